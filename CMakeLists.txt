@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(grugsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# Project options (GRUG_ prefix).
+option(GRUG_BUILD_TESTS "Build the test suite" ON)
+option(GRUG_BUILD_BENCH "Build the benchmarks" ON)
+option(GRUG_BUILD_FIRMWARE "Cross-build the RV32IMF firmware" ON)
+option(GRUG_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GrugDependencies)
+include(GrugWarnings)
+
+if(GRUG_BUILD_TESTS)
+  enable_testing()
+endif()
+
+if(GRUG_BUILD_FIRMWARE)
+  include(GrugFirmware)
+endif()
+add_subdirectory(tlm)
+add_subdirectory(scenes)
+add_subdirectory(models)
+if(GRUG_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(GRUG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

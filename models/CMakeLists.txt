@@ -1,0 +1,2 @@
+# Hardware models, one folder per block, and the simulator's command-line entry.
+add_subdirectory(cli)

@@ -1,0 +1,43 @@
+/// grugsim: the GrUG virtual platform's command-line entry.
+
+#include "models/cli/command.h"
+
+#include <systemc>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <exception>
+
+int sc_main(int argc, char* argv[]) {
+  CLI::App app{"grugsim: virtual platform of the GrUG ray-traversal accelerator"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "grugsim 0.1.0");
+
+  cli::Action action;
+  const cli::CommandFactory commands[] = {
+      nullptr, // placeholder so the array is never empty; skipped below
+  };
+  for (auto factory : commands)
+    if (factory)
+      factory(app, action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : EXIT_FAILURE;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "grugsim: error: {}\n", e.what());
+    return EXIT_FAILURE;
+  }
+}
+
+/// The banner of SystemC is printed before sc_main runs; hide it unless asked for.
+int main(int argc, char* argv[]) {
+  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+  return sc_core::sc_elab_and_sim(argc, argv);
+}

@@ -1,0 +1,29 @@
+# Test suite. Labels: quick (unit and model tests, well under a minute in all),
+# full (exhaustive, minutes), perf (timing-sensitive; never run by CI).
+# gtest_discover_tests makes every TEST its own ctest entry, so each runs in its own
+# process: a SystemC simulation can be elaborated only once per process.
+
+add_library(grug_test_sc_main STATIC support/gtest_sc_main.cpp)
+target_link_libraries(grug_test_sc_main PUBLIC GTest::gtest SystemC::systemc PRIVATE grug_warnings)
+
+# grug_add_gtest(NAME SOURCES src... [LIBS lib...] [LABELS label...] [SYSTEMC])
+function(grug_add_gtest name)
+  cmake_parse_arguments(ARG "SYSTEMC" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_SYSTEMC)
+    target_link_libraries(${name} PRIVATE grug_test_sc_main)
+  else()
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gmock ${ARG_LIBS} grug_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS quick)
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+endfunction()
+
+add_subdirectory(tlm)

@@ -1,0 +1,8 @@
+# Reusable TLM infrastructure (namespace vp): no GrUG knowledge here.
+add_library(grug_tlm STATIC
+  log.cpp
+)
+target_include_directories(grug_tlm PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grug_tlm
+  PUBLIC SystemC::systemc fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE grug_warnings)
