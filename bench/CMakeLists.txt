@@ -1,1 +1,3 @@
 # Benchmarks (not tests): each prints its figures.
+add_executable(bench_registers bench_registers.cpp)
+target_link_libraries(bench_registers PRIVATE grug_tlm SystemC::systemc fmt::fmt grug_warnings)

@@ -1,6 +1,11 @@
 # Reusable TLM infrastructure (namespace vp): no GrUG knowledge here.
 add_library(grug_tlm STATIC
+  config.cpp
   log.cpp
+  register.cpp
+  register_array.cpp
+  register_bank.cpp
+  stats.cpp
 )
 target_include_directories(grug_tlm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grug_tlm

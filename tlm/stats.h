@@ -1,0 +1,221 @@
+#pragma once
+/// Simulation statistics: counters, scalars, histograms and formulas, each with a name, a unit
+/// and a description, collected in a hierarchy of StatGroups and dumped as one flat JSON object
+/// keyed by full dotted path ("memory.module0.bytes_read"). Format: docs/stats.md.
+/// Hot loops count in a local variable and add() once; every stat has a stable address.
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vp {
+
+/// A bad stat declaration (duplicate or malformed name, bad histogram shape, failing formula).
+class StatError : public std::runtime_error {
+public:
+  using runtime_error::runtime_error;
+};
+
+/// Common part of every statistic: identity, reset and JSON form.
+class Stat {
+public:
+  Stat(std::string name, std::string unit, std::string desc);
+  virtual ~Stat() = default;
+  Stat(const Stat&) = delete;
+  Stat& operator=(const Stat&) = delete;
+
+  const std::string& name() const { return m_name; }
+  /// Full dotted path once added to a StatGroup, else the name.
+  const std::string& path() const { return m_path; }
+  const std::string& unit() const { return m_unit; }
+  const std::string& desc() const { return m_desc; }
+  /// "counter", "scalar", "histogram" or "formula" (the "type" field of the JSON entry).
+  virtual const char* type() const = 0;
+  /// Back to the state right after construction (formulas: nothing to do).
+  virtual void reset() = 0;
+  /// The JSON entry {"type", "value" (or histogram fields), "unit", "desc"}.
+  virtual nlohmann::json to_json() const = 0;
+  /// The value column of the text summary, e.g. "123" or "n=10 mean=2.5 min=1 max=4".
+  virtual std::string value_text() const = 0;
+
+private:
+  friend class StatGroup;
+  std::string m_name;
+  std::string m_path;
+  std::string m_unit;
+  std::string m_desc;
+};
+
+/// An event count.
+class Counter final : public Stat {
+public:
+  using Stat::Stat;
+  void add(uint64_t n = 1) { m_value += n; }
+  Counter& operator+=(uint64_t n) {
+    m_value += n;
+    return *this;
+  }
+  Counter& operator++() {
+    ++m_value;
+    return *this;
+  }
+  uint64_t value() const { return m_value; }
+
+  const char* type() const override { return "counter"; }
+  void reset() override { m_value = 0; }
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  uint64_t m_value = 0;
+};
+
+/// A measured value (last one set wins); non-finite values dump as null.
+class Scalar final : public Stat {
+public:
+  using Stat::Stat;
+  void set(double v) { m_value = v; }
+  double value() const { return m_value; }
+
+  const char* type() const override { return "scalar"; }
+  void reset() override { m_value = 0.0; }
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  double m_value = 0.0;
+};
+
+/// Fixed-width buckets: bucket i counts samples in [lower + i*width, lower + (i+1)*width);
+/// samples below `lower` count as underflow, at or above the last edge as overflow. count, sum,
+/// min, max and mean cover every sample except NaN, which only counts in nan_count().
+class Histogram final : public Stat {
+public:
+  /// Throws StatError naming `who` unless width > 0 and finite, buckets >= 1 and lower is finite.
+  static void check_shape(const std::string& who, double bucket_width, size_t buckets,
+                          double lower);
+  /// Throws as check_shape() does, naming the histogram.
+  Histogram(std::string name, std::string unit, std::string desc, double bucket_width,
+            size_t buckets, double lower = 0.0);
+
+  void sample(double v, uint64_t count = 1);
+  /// Samples taken, NaN excluded (= sum of buckets + underflow + overflow).
+  uint64_t count() const { return m_count; }
+  double sum() const { return m_sum; }
+  /// 0 when count() == 0.
+  double mean() const { return m_count ? m_sum / static_cast<double>(m_count) : 0.0; }
+  /// Smallest and largest finite sample; 0 when count() == 0.
+  double min() const { return m_count ? m_min : 0.0; }
+  double max() const { return m_count ? m_max : 0.0; }
+  double lower() const { return m_lower; }
+  double bucket_width() const { return m_width; }
+  const std::vector<uint64_t>& buckets() const { return m_buckets; }
+  uint64_t underflow() const { return m_underflow; }
+  uint64_t overflow() const { return m_overflow; }
+  uint64_t nan_count() const { return m_nan; }
+
+  const char* type() const override { return "histogram"; }
+  void reset() override;
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  double m_lower;
+  double m_width;
+  std::vector<uint64_t> m_buckets;
+  uint64_t m_underflow = 0;
+  uint64_t m_overflow = 0;
+  uint64_t m_nan = 0;
+  uint64_t m_count = 0;
+  double m_sum = 0.0;
+  double m_min = 0.0;
+  double m_max = 0.0;
+};
+
+/// A value computed from other stats when dumped (e.g. bytes / cycles).
+class Formula final : public Stat {
+public:
+  Formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
+  /// Evaluates the function now; an exception from it becomes a StatError naming the formula.
+  double value() const;
+
+  const char* type() const override { return "formula"; }
+  void reset() override {}
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  std::function<double()> m_function;
+};
+
+/// A named set of stats and child groups. A group's full path is "parent.path().name" (a root
+/// group with an empty name adds no prefix). Names are non-empty and contain no '.' or
+/// whitespace; a stat or child name used twice in one group is a StatError naming the full path.
+/// Groups are neither copyable nor movable: parents and stats refer to them by address.
+class StatGroup {
+public:
+  explicit StatGroup(std::string name);           // a root group
+  StatGroup(StatGroup& parent, std::string name); // a child group; full name "parent.name"
+  ~StatGroup();
+  StatGroup(const StatGroup&) = delete;
+  StatGroup& operator=(const StatGroup&) = delete;
+
+  Counter& counter(std::string name, std::string unit, std::string desc);
+  Scalar& scalar(std::string name, std::string unit, std::string desc);
+  Histogram& histogram(std::string name, std::string unit, std::string desc, double bucket_width,
+                       size_t buckets);
+  /// Buckets start at `lower` instead of 0.
+  Histogram& histogram(std::string name, std::string unit, std::string desc, double bucket_width,
+                       size_t buckets, double lower);
+  void formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
+  /// A child group owned by this group (for per-instance groups made in a loop).
+  StatGroup& child(std::string name);
+
+  const std::string& name() const { return m_name; }
+  const std::string& path() const { return m_path; }
+
+  /// Flat: {"bus.cpu0.requests": {"type":..,"value":..,"unit":..,"desc":..}, ...} for this group
+  /// and all children. Keys sort byte-wise by full path (nlohmann::json objects are ordered).
+  nlohmann::json to_json() const;
+  /// Counters, scalars and histograms to zero, recursively (formulas follow their inputs).
+  void reset();
+
+  /// Visits every stat of this group and its children in full-path order.
+  void for_each(const std::function<void(const std::string& path, const Stat& stat)>& f) const;
+  /// The stat at `relative_path` below this group ("module0.bytes_read"), or nullptr.
+  const Stat* find(const std::string& relative_path) const;
+  /// One line per stat, full-path order: "<path>  <value>  <unit>" in aligned columns.
+  std::string summary() const;
+  /// Writes to_json() to `path` (pretty, trailing newline); throws StatError naming the file.
+  void write_json(const std::string& path) const;
+
+private:
+  struct Entry {
+    std::string name;
+    Stat* stat = nullptr; // exactly one of stat and group is set
+    StatGroup* group = nullptr;
+  };
+
+  template <typename S, typename... Args>
+  S& add_stat(std::string name, Args&&... args);
+  void check_name(const std::string& name, const char* what) const;
+  void attach(StatGroup& child);
+  void detach(const StatGroup& child);
+  void collect(std::vector<std::pair<std::string, const Stat*>>& out) const;
+
+  std::string m_name;
+  std::string m_path;
+  StatGroup* m_parent = nullptr;
+  std::vector<Entry> m_entries; // declaration order
+  std::deque<std::unique_ptr<Stat>> m_stats;
+  std::deque<std::unique_ptr<StatGroup>> m_owned_children;
+};
+
+} // namespace vp
