@@ -1,2 +1,3 @@
 # Hardware models, one folder per block, and the simulator's command-line entry.
+add_subdirectory(platform)
 add_subdirectory(cli)

@@ -27,3 +27,4 @@ function(grug_add_gtest name)
 endfunction()
 
 add_subdirectory(tlm)
+add_subdirectory(platform)

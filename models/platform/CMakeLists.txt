@@ -1,0 +1,9 @@
+# Platform devices (namespace platform): simulation control, console UART and the host core's
+# interrupt controller, each built from its generated register table.
+add_library(grug_platform_devices STATIC
+  irq_controller.cpp
+  sim_control.cpp
+  uart.cpp
+)
+target_include_directories(grug_platform_devices PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grug_platform_devices PUBLIC grug_tlm SystemC::systemc PRIVATE grug_warnings)
