@@ -2,10 +2,14 @@
 add_library(grug_tlm STATIC
   config.cpp
   log.cpp
+  memory.cpp
   register.cpp
   register_array.cpp
   register_bank.cpp
+  reservation.cpp
+  router.cpp
   stats.cpp
+  trace.cpp
 )
 target_include_directories(grug_tlm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grug_tlm

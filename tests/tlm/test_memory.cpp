@@ -1,0 +1,449 @@
+/// Global memory: latency, bandwidth, contention, temporal decoupling, sparse backing, region
+/// stats and DMI, all in simulated time with stimulus initiators on real sockets.
+
+#include "tests/tlm/stream_initiator.h"
+#include "tlm/log.h"
+#include "tlm/memory.h"
+#include "tlm/router.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+using sc_core::SC_NS;
+using sc_core::sc_time;
+using vp::Memory;
+using vp::Router;
+using vp_test::Request;
+using vp_test::ScriptInitiator;
+using vp_test::StreamInitiator;
+
+namespace {
+
+const sc_time CYCLE(1, SC_NS); // NOLINT(readability-identifier-naming): a constant
+
+Memory::Params paper_memory(uint32_t latency = 20) {
+  Memory::Params p;
+  p.size = uint64_t{1} << 32;
+  p.modules = 8;
+  p.interleave_bytes = 64;
+  p.bytes_per_cycle = 8;
+  p.latency_cycles = latency;
+  return p;
+}
+
+/// N stream initiators -> router -> memory. A wide crossbar router so that only the memory
+/// limits bandwidth, or an untimed one so that the memory alone sets every delay.
+template <typename Initiator>
+struct SystemOf {
+  vp::StatGroup stats{"sys"};
+  Router bus;
+  Memory mem;
+  std::vector<std::unique_ptr<Initiator>> inits;
+
+  SystemOf(const char* name, size_t n, uint64_t quantum, const Memory::Params& mp, bool timed_bus)
+      : bus(fmt::format("{}_bus", name).c_str(), bus_params(timed_bus), &stats),
+        mem(fmt::format("{}_mem", name).c_str(), mp, &stats) {
+    bus.map("dram", 0, mp.size, mem.in);
+    for (size_t i = 0; i < n; ++i) {
+      inits.push_back(
+          std::make_unique<Initiator>(fmt::format("{}_init{}", name, i).c_str(), quantum, CYCLE));
+      inits.back()->out.bind(bus.initiator_socket(fmt::format("init{}", i)));
+    }
+  }
+  static Router::Params bus_params(bool timed) {
+    Router::Params p;
+    p.width_bytes = 64;
+    p.latency_cycles = 1;
+    p.crossbar = true;
+    p.timed = timed;
+    return p;
+  }
+  /// Bytes moved / (last response - first issue), in bytes per cycle.
+  double bandwidth() const {
+    uint64_t bytes = 0, first = UINT64_MAX, last = 0;
+    for (const auto& in : inits)
+      for (const Request& r : in->requests) {
+        EXPECT_EQ(r.status, tlm::TLM_OK_RESPONSE);
+        bytes += r.size;
+        first = std::min(first, r.issue);
+        last = std::max(last, r.done);
+      }
+    return static_cast<double>(bytes) / static_cast<double>(last - first);
+  }
+};
+using System = SystemOf<StreamInitiator>;
+
+} // namespace
+
+TEST(Memory, UnloadedAccessTakesExactlyTheConfiguredLatency) {
+  Memory mem("mem", paper_memory(37));
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  sc_time single, burst, later;
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t word = 0;
+    sc_time d = sc_core::SC_ZERO_TIME;
+    EXPECT_EQ(c.access(false, 0x1000, &word, 4, d), tlm::TLM_OK_RESPONSE);
+    single = d;
+    sc_core::wait(1000, SC_NS);
+    uint8_t line[64];
+    d = sc_time(3, SC_NS); // annotated request time: 3 cycles ahead of SystemC time
+    EXPECT_EQ(c.access(false, 0x2000, line, 64, d), tlm::TLM_OK_RESPONSE);
+    burst = d;
+    sc_core::wait(1000, SC_NS);
+    d = sc_time(0.5, SC_NS); // mid-cycle request: served from the next cycle edge
+    EXPECT_EQ(c.access(true, 0x3000, &word, 4, d), tlm::TLM_OK_RESPONSE);
+    later = d;
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(single, CYCLE * 37);
+  EXPECT_EQ(burst, CYCLE * (3 + 37 + 7)); // 8 beats of 8 bytes: 7 more cycles
+  EXPECT_EQ(later, CYCLE * (1 + 37));
+}
+
+TEST(Memory, EightInitiatorsStreamingDisjointAddressesGet64BytesPerCycle) {
+  // Each initiator streams 64-byte reads through its own 1 MiB window, one every 8 cycles
+  // (its 8 bytes/cycle share); all start on module 0 together, so they collide in lockstep.
+  System sys("s", 8, 64, paper_memory(), true);
+  for (size_t i = 0; i < 8; ++i)
+    for (uint64_t k = 0; k < 2048; ++k)
+      sys.inits[i]->requests.push_back({k * 8, (i << 20) + k * 64, 64, k % 4 == 3});
+  sc_core::sc_start();
+  const double bw = sys.bandwidth();
+  std::printf("delivered %.3f bytes/cycle\n", bw);
+  EXPECT_LE(bw, 64.0);
+  EXPECT_GE(bw, 64.0 * 0.98);
+  for (size_t m = 0; m < 8; ++m)
+    EXPECT_EQ(sys.mem.timeline(m).busy_cycles(), 8u * 2048 * 8 / 8);
+}
+
+TEST(Memory, AllInitiatorsHammeringOneModuleGetBBytesPerCycleInTotal) {
+  // Every address maps to module 3 (stride = modules * interleave); offered load 8x capacity.
+  System sys("s", 8, 64, paper_memory(), true);
+  for (size_t i = 0; i < 8; ++i)
+    for (uint64_t k = 0; k < 512; ++k)
+      sys.inits[i]->requests.push_back(
+          {k * 8, (i << 20) + 3 * 64 + k * uint64_t{512}, 64, i % 2 == 1});
+  sc_core::sc_start();
+  const double bw = sys.bandwidth();
+  std::printf("delivered %.3f bytes/cycle\n", bw);
+  EXPECT_LE(bw, 8.0);
+  EXPECT_GE(bw, 8.0 * 0.98);
+  for (size_t m = 0; m < 8; ++m)
+    EXPECT_EQ(sys.mem.timeline(m).busy_cycles(), m == 3 ? 8u * 512 * 8 : 0u);
+  const auto* util = dynamic_cast<const vp::Formula*>(sys.mem.stats().find("module3.utilisation"));
+  ASSERT_NE(util, nullptr);
+  EXPECT_GE(util->value(), 0.98);
+  EXPECT_LE(util->value(), 1.0);
+  const auto* queue =
+      dynamic_cast<const vp::Histogram*>(sys.mem.stats().find("module3.queue_cycles"));
+  ASSERT_NE(queue, nullptr);
+  EXPECT_EQ(queue->count(), 8u * 512);
+  EXPECT_GT(queue->mean(), 1000.0); // 8x oversubscribed: the queue builds up
+}
+
+TEST(Memory, OutOfOrderArrivalsStayWithinTheDocumentedBound) {
+  // The same mixed load (sizes 4..128 bytes, random modules, reads and writes) through two
+  // identical systems: one in strict time order (quantum 1 cycle), one temporally decoupled
+  // (quantum Q: each initiator issues a whole quantum before the next runs). docs/timing.md:
+  // every completion differs by at most (N-1) * (Q + n_max) cycles, and each module's busy
+  // cycles (hence when it drains) are identical.
+  constexpr size_t N = 4;
+  constexpr uint64_t Q = 200;
+  constexpr uint64_t N_MAX = 16; // 128 bytes in one module at 8 bytes/cycle
+  System ref("ref", N, 1, paper_memory(), false);
+  System td("td", N, Q, paper_memory(), false);
+  std::mt19937_64 rng(2024);
+  const uint32_t sizes[] = {4, 8, 16, 64, 128};
+  for (size_t i = 0; i < N; ++i) {
+    uint64_t t = rng() % 10;
+    for (int k = 0; k < 1500; ++k) {
+      const uint32_t size = sizes[rng() % 5];
+      const uint64_t addr = (rng() % (1 << 20)) / size * size;
+      const bool write = rng() % 3 == 0;
+      ref.inits[i]->requests.push_back({t, addr, size, write});
+      td.inits[i]->requests.push_back({t, addr, size, write});
+      t += (size + 7) / 8 + rng() % 12; // at most one beat per cycle per initiator
+    }
+  }
+  sc_core::sc_start();
+  const double bound = (N - 1) * (Q + N_MAX);
+  double max_diff = 0, sum_ref = 0, sum_td = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < N; ++i)
+    for (size_t k = 0; k < ref.inits[i]->requests.size(); ++k) {
+      const Request& a = ref.inits[i]->requests[k];
+      const Request& b = td.inits[i]->requests[k];
+      ASSERT_EQ(a.status, tlm::TLM_OK_RESPONSE);
+      ASSERT_EQ(b.status, tlm::TLM_OK_RESPONSE);
+      max_diff = std::max(max_diff, std::fabs(double(a.done) - double(b.done)));
+      sum_ref += double(a.done - a.issue);
+      sum_td += double(b.done - b.issue);
+      ++count;
+    }
+  const double mean_diff = std::fabs(sum_ref - sum_td) / double(count);
+  std::printf("mean latency %.2f vs %.2f cycles, max |diff| %.0f, bound %.0f\n",
+              sum_ref / double(count), sum_td / double(count), max_diff, bound);
+  EXPECT_LE(max_diff, bound);
+  EXPECT_LE(mean_diff, bound);
+  EXPECT_GT(max_diff, 0.0) << "the decoupled run should reorder something";
+  for (size_t m = 0; m < 8; ++m) {
+    EXPECT_EQ(ref.mem.timeline(m).busy_cycles(), td.mem.timeline(m).busy_cycles());
+    EXPECT_EQ(ref.mem.timeline(m).last_end(), td.mem.timeline(m).last_end()) << "module " << m;
+    EXPECT_EQ(td.mem.timeline(m).filled_cycles(), 0u);
+    EXPECT_EQ(td.mem.timeline(m).clamped(), 0u);
+  }
+}
+
+TEST(Memory, DecoupledBlockingInitiatorsStayCloseToTimeOrder) {
+  // 8 blocking initiators (one request in flight each, like cores without caches) through the
+  // timed bus share 1 MiB on 2 modules (about 60 % utilised): quantum 1 cycle (the reference)
+  // vs 100 and 1000 cycles. docs/timing.md quotes these figures and their tolerances.
+  constexpr size_t N = 8;
+  constexpr int REQUESTS = 2000;
+  Memory::Params mp = paper_memory(20);
+  mp.modules = 2;
+  SystemOf<vp_test::BlockingInitiator> ref("ref", N, 1, mp, true);
+  SystemOf<vp_test::BlockingInitiator> q100("q100", N, 100, mp, true);
+  SystemOf<vp_test::BlockingInitiator> q1000("q1000", N, 1000, mp, true);
+  std::mt19937_64 rng(99);
+  const uint32_t sizes[] = {4, 4, 8, 16, 64, 128};
+  for (size_t i = 0; i < N; ++i)
+    for (int k = 0; k < REQUESTS; ++k) {
+      const uint32_t size = sizes[rng() % 6];
+      const Request r{0, (rng() % (1 << 20)) / size * size, size, rng() % 4 == 0};
+      const auto think = static_cast<uint32_t>(rng() % 8);
+      for (auto* s : {&ref, &q100, &q1000}) {
+        s->inits[i]->requests.push_back(r);
+        s->inits[i]->think.push_back(think);
+      }
+    }
+  sc_core::sc_start();
+  struct Error {
+    double mean_latency;
+    double worst_finish;
+  };
+  auto compare = [&](const SystemOf<vp_test::BlockingInitiator>& td) {
+    double lat_ref = 0, lat_td = 0, worst = 0;
+    for (size_t i = 0; i < N; ++i) {
+      const auto& a = ref.inits[i]->requests;
+      const auto& b = td.inits[i]->requests;
+      for (size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(b[k].status, tlm::TLM_OK_RESPONSE);
+        lat_ref += double(a[k].done - a[k].issue);
+        lat_td += double(b[k].done - b[k].issue);
+      }
+      const double fa = double(a.back().done), fb = double(b.back().done);
+      worst = std::max(worst, std::fabs(fa - fb) / fa);
+    }
+    std::printf("mean latency %.2f vs %.2f cycles, ", lat_ref / (N * REQUESTS),
+                lat_td / (N * REQUESTS));
+    return Error{std::fabs(lat_td - lat_ref) / lat_ref, worst};
+  };
+  const Error e100 = compare(q100);
+  std::printf("Q=100: mean latency error %.2f %%, worst finishing-time error %.2f %%\n",
+              100 * e100.mean_latency, 100 * e100.worst_finish);
+  const Error e1000 = compare(q1000);
+  std::printf("Q=1000: mean latency error %.2f %%, worst finishing-time error %.2f %%\n",
+              100 * e1000.mean_latency, 100 * e1000.worst_finish);
+  EXPECT_LE(e100.mean_latency, 0.01);
+  EXPECT_LE(e100.worst_finish, 0.03);
+  EXPECT_LE(e1000.mean_latency, 0.03);
+  EXPECT_LE(e1000.worst_finish, 0.15);
+}
+
+TEST(Memory, SparseBackingAllocatesOnlyTouchedPages) {
+  Memory mem("mem", paper_memory());
+  uint32_t word = 0;
+  // Before sc_start: ASan loses track of the stack across SystemC's coroutine switches, and an
+  // exception thrown after them would leave false "stack-use-after-scope" reports.
+  EXPECT_THROW(mem.write(0xFFFF'FFFE, &word, 4), std::out_of_range);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  uint32_t far = 0, untouched = 1;
+  cpu.script = [&](ScriptInitiator& c) {
+    sc_time d;
+    uint32_t v = 0xdeadbeef;
+    EXPECT_EQ(c.access(true, 0x10, &v, 4, d), tlm::TLM_OK_RESPONSE);
+    v = 0x12345678;
+    EXPECT_EQ(c.access(true, 0xFFFF'FFF0, &v, 4, d), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(c.access(false, 0xFFFF'FFF0, &far, 4, d), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(c.access(false, 0x8000'0000, &untouched, 4, d), tlm::TLM_OK_RESPONSE);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(far, 0x12345678u);
+  EXPECT_EQ(untouched, 0u);
+  EXPECT_EQ(mem.pages_allocated(), 2u);
+  uint32_t low = 0;
+  mem.read(0x10, &low, 4);
+  EXPECT_EQ(low, 0xdeadbeefu);
+  EXPECT_EQ(mem.pages_allocated(), 2u);
+}
+
+TEST(Memory, CountsBytesPerLabelledRegion) {
+  Memory mem("mem", paper_memory());
+  mem.label_region("firmware", 0x0, 0x1000);
+  mem.label_region("nodes", 0x10000, 0x100);
+  EXPECT_THROW(mem.label_region("triangles", 0x10080, 0x100), std::invalid_argument);
+  try {
+    mem.label_region("triangles", 0x10080, 0x100);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nodes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("triangles"), std::string::npos) << e.what();
+  }
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  cpu.script = [&](ScriptInitiator& c) {
+    sc_time d;
+    uint8_t buf[256] = {};
+    c.access(false, 0x100, buf, 16, d);   // firmware read 16
+    c.access(true, 0x10000, buf, 64, d);  // nodes write 64
+    c.access(false, 0x100F0, buf, 32, d); // 16 in nodes, 16 unlabelled
+    c.access(false, 0x50000, buf, 8, d);  // unlabelled
+  };
+  sc_core::sc_start();
+  auto value = [&](const char* path) {
+    const auto* s = dynamic_cast<const vp::Counter*>(mem.stats().find(path));
+    EXPECT_NE(s, nullptr) << path;
+    return s ? s->value() : 0;
+  };
+  EXPECT_EQ(value("regions.firmware.bytes_read"), 16u);
+  EXPECT_EQ(value("regions.firmware.bytes_written"), 0u);
+  EXPECT_EQ(value("regions.nodes.bytes_written"), 64u);
+  EXPECT_EQ(value("regions.nodes.bytes_read"), 16u);
+  EXPECT_EQ(value("unlabelled_bytes_read"), 24u);
+  EXPECT_EQ(value("reads"), 3u);
+  EXPECT_EQ(value("writes"), 1u);
+  const auto json = mem.stats().to_json();
+  EXPECT_TRUE(json.contains("mem.regions.nodes.bytes_read"));
+  EXPECT_TRUE(json.contains("mem.module0.utilisation"));
+}
+
+TEST(Memory, FunctionalModeGrantsPageDmiAndTheSwitchInvalidates) {
+  Memory::Params p = paper_memory();
+  p.timed = false;
+  Memory mem("mem", p);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t v = 0xCAFEF00D;
+    sc_time d = sc_core::SC_ZERO_TIME;
+    EXPECT_EQ(c.access(true, 0x12344, &v, 4, d), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(d, sc_core::SC_ZERO_TIME); // functional: no delay
+    EXPECT_TRUE(c.last_dmi_hint);
+    tlm::tlm_dmi dmi;
+    ASSERT_TRUE(c.dmi(0x12345, dmi));
+    EXPECT_EQ(dmi.get_start_address(), 0x10000u);
+    EXPECT_EQ(dmi.get_end_address(), 0x1FFFFu);
+    EXPECT_TRUE(dmi.is_read_write_allowed());
+    uint32_t seen = 0;
+    std::memcpy(&seen, dmi.get_dmi_ptr() + 0x2344, 4);
+    EXPECT_EQ(seen, 0xCAFEF00Du);
+    const uint32_t w = 0x0BADC0DE;
+    std::memcpy(dmi.get_dmi_ptr() + 0x100, &w, 4);
+    mem.set_timed(true);
+    EXPECT_EQ(c.invalidations.size(), 1u);
+    tlm::tlm_dmi denied;
+    EXPECT_FALSE(c.dmi(0x12345, denied));
+    d = sc_core::SC_ZERO_TIME;
+    EXPECT_EQ(c.access(false, 0x10100, &seen, 4, d), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(seen, 0x0BADC0DEu);
+    EXPECT_FALSE(c.last_dmi_hint);
+    EXPECT_EQ(d, CYCLE * 20);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(cpu.invalidations.size(), 1u);
+  EXPECT_EQ(cpu.invalidations[0].first, 0u);
+  EXPECT_EQ(cpu.invalidations[0].second, p.size - 1);
+}
+
+TEST(Memory, BadAccessesAnswerWithErrorsAndOneLogLineEach) {
+  Memory::Params p = paper_memory();
+  p.size = 1 << 20;
+  Memory mem("mem", p);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  auto& log = vp::Log::get();
+  log.set_console_level(vp::LogLevel::ERROR);
+  log.reset_counts();
+  cpu.script = [&](ScriptInitiator& c) {
+    sc_time d;
+    uint8_t buf[8] = {};
+    EXPECT_EQ(c.access(false, 1 << 20, buf, 4, d), tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(c.access(true, (1 << 20) - 2, buf, 4, d), tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(c.debug(false, (1 << 20) - 2, buf, 8), 2u);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(log.count(vp::LogLevel::WARNING), 2u);
+}
+
+TEST(Memory, RejectsBadParametersNamingThem) {
+  Memory::Params bad = paper_memory();
+  bad.interleave_bytes = 48;
+  try {
+    Memory mem("bad", bad);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("interleave_bytes 48"), std::string::npos) << e.what();
+  }
+  vp::Config cfg;
+  cfg.set_from_string("memory.interleave_bytes=48");
+  try {
+    Memory::params_from(cfg, "memory", CYCLE);
+    ADD_FAILURE() << "no exception";
+  } catch (const vp::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("memory: interleave_bytes 48"), std::string::npos)
+        << e.what();
+  }
+  vp::Config given;
+  given.set_from_string("memory.modules=4");
+  given.set_from_string("memory.latency_cycles=250");
+  const Memory::Params p = Memory::params_from(given, "memory", CYCLE);
+  EXPECT_EQ(p.modules, 4u);
+  EXPECT_EQ(p.latency_cycles, 250u);
+  EXPECT_EQ(p.bytes_per_cycle, 8u);
+  EXPECT_NO_THROW(given.check_unused());
+}
+
+TEST(Memory, HonoursByteEnablesAndRejectsStreaming) {
+  Memory mem("mem", paper_memory());
+  const uint64_t before = 0x1111111111111111;
+  mem.write(0x40, &before, 8);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  auto& log = vp::Log::get();
+  log.set_console_level(vp::LogLevel::ERROR);
+  log.reset_counts();
+  cpu.script = [&](ScriptInitiator& c) {
+    uint8_t data[8] = {0xA0, 0xA1, 0xA2, 0xA3, 0xA4, 0xA5, 0xA6, 0xA7};
+    uint8_t enables[2] = {TLM_BYTE_ENABLED, TLM_BYTE_DISABLED}; // repeats over the data
+    tlm::tlm_generic_payload tx;
+    tx.set_command(tlm::TLM_WRITE_COMMAND);
+    tx.set_address(0x40);
+    tx.set_data_ptr(data);
+    tx.set_data_length(8);
+    tx.set_streaming_width(8);
+    tx.set_byte_enable_ptr(enables);
+    tx.set_byte_enable_length(2);
+    sc_time d;
+    c.out->b_transport(tx, d);
+    EXPECT_EQ(tx.get_response_status(), tlm::TLM_OK_RESPONSE);
+    tx.set_byte_enable_ptr(nullptr);
+    tx.set_byte_enable_length(0);
+    tx.set_streaming_width(4);
+    c.out->b_transport(tx, d);
+    EXPECT_EQ(tx.get_response_status(), tlm::TLM_BURST_ERROR_RESPONSE);
+  };
+  sc_core::sc_start();
+  uint8_t after[8];
+  mem.read(0x40, after, 8);
+  const uint8_t expected[8] = {0xA0, 0x11, 0xA2, 0x11, 0xA4, 0x11, 0xA6, 0x11};
+  EXPECT_EQ(std::memcmp(after, expected, 8), 0);
+  EXPECT_EQ(log.count(vp::LogLevel::WARNING), 1u);
+}

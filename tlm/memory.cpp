@@ -1,0 +1,386 @@
+#include "tlm/memory.h"
+
+#include "tlm/log.h"
+#include "tlm/trace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace vp {
+
+namespace {
+
+uint64_t ceil_div(uint64_t a, uint64_t b) {
+  return (a + b - 1) / b;
+}
+
+bool is_power_of_two(uint64_t v) {
+  return v != 0 && (v & (v - 1)) == 0;
+}
+
+unsigned log2_exact(uint64_t v) {
+  unsigned bits = 0;
+  while ((uint64_t{1} << bits) < v)
+    ++bits;
+  return bits;
+}
+
+const char* command_name(tlm::tlm_command cmd) {
+  switch (cmd) {
+  case tlm::TLM_READ_COMMAND:
+    return "read";
+  case tlm::TLM_WRITE_COMMAND:
+    return "write";
+  default:
+    return "ignore";
+  }
+}
+
+} // namespace
+
+Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGroup* parent)
+    : sc_core::sc_module(name), m_params(params), in("in") {
+  if (const std::string why = problem(params); !why.empty())
+    throw std::invalid_argument(fmt::format("memory '{}': {}", this->name(), why));
+  m_cycle_ticks = params.cycle.value();
+  m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
+  m_interleave_bits = log2_exact(params.interleave_bytes);
+  m_pages.resize(static_cast<size_t>(ceil_div(params.size, PAGE_SIZE)));
+  m_timelines.assign(params.modules, ReservationTimeline(params.max_intervals));
+  m_module_bytes.assign(params.modules, 0);
+
+  m_stats = parent ? std::make_unique<StatGroup>(*parent, basename())
+                   : std::make_unique<StatGroup>(basename());
+  StatGroup& s = *m_stats;
+  m_reads = &s.counter("reads", "transactions", "read transactions (b_transport)");
+  m_writes = &s.counter("writes", "transactions", "write transactions (b_transport)");
+  m_errors = &s.counter("errors", "transactions", "transactions answered with an error");
+  m_unlabelled_read = &s.counter("unlabelled_bytes_read", "bytes", "bytes read outside labels");
+  m_unlabelled_written =
+      &s.counter("unlabelled_bytes_written", "bytes", "bytes written outside labels");
+  s.formula("pages", "pages", "backing pages allocated (64 KiB each)",
+            [this] { return static_cast<double>(m_pages_allocated); });
+  for (uint32_t m = 0; m < params.modules; ++m) {
+    StatGroup& g = s.child(fmt::format("module{}", m));
+    ModuleStats ms{};
+    ms.accesses = &g.counter("accesses", "transactions", "accesses touching this module");
+    ms.bytes_read = &g.counter("bytes_read", "bytes", "bytes read from this module");
+    ms.bytes_written = &g.counter("bytes_written", "bytes", "bytes written to this module");
+    ms.queue_cycles = &g.histogram("queue_cycles", "cycles",
+                                   "cycles from request to first beat (contention)", 8, 64);
+    g.formula("busy_cycles", "cycles", "beat cycles reserved",
+              [this, m] { return static_cast<double>(m_timelines[m].busy_cycles()); });
+    g.formula("utilisation", "ratio", "busy cycles / elapsed cycles", [this, m] {
+      const uint64_t now = sc_core::sc_time_stamp().value() / m_cycle_ticks;
+      const uint64_t elapsed = std::max(now, m_last_done);
+      return elapsed ? static_cast<double>(m_timelines[m].busy_cycles()) / elapsed : 0.0;
+    });
+    m_module_stats.push_back(ms);
+  }
+  m_region_stats = &s.child("regions");
+
+  in.register_b_transport(this, &Memory::b_transport);
+  in.register_transport_dbg(this, &Memory::transport_dbg);
+  in.register_get_direct_mem_ptr(this, &Memory::get_direct_mem_ptr);
+}
+
+Memory::~Memory() = default;
+
+std::string Memory::problem(const Params& p) {
+  if (p.size == 0 || p.size > (uint64_t{1} << 36))
+    return fmt::format("size_bytes {} is not in 1..2^36", p.size);
+  if (p.modules == 0)
+    return "modules must be at least 1";
+  if (!is_power_of_two(p.interleave_bytes))
+    return fmt::format("interleave_bytes {} is not a power of two", p.interleave_bytes);
+  if (p.bytes_per_cycle == 0)
+    return "bytes_per_cycle must be at least 1";
+  if (p.latency_cycles == 0)
+    return "latency_cycles must be at least 1";
+  if (p.cycle.value() == 0)
+    return "the cycle must be longer than the time resolution";
+  if (p.max_intervals < 2)
+    return "max_intervals must be at least 2";
+  return {};
+}
+
+Memory::Params Memory::params_from(Config& cfg, const std::string& prefix,
+                                   const sc_core::sc_time& cycle) {
+  const Params d;
+  Params p;
+  p.size = cfg.get<uint64_t>(prefix + ".size_bytes", d.size, "bytes of address space");
+  p.modules = cfg.get<uint32_t>(prefix + ".modules", d.modules, "memory modules (M)");
+  p.interleave_bytes = cfg.get<uint64_t>(prefix + ".interleave_bytes", d.interleave_bytes,
+                                         "bytes per module before the next (power of two)");
+  p.bytes_per_cycle =
+      cfg.get<uint32_t>(prefix + ".bytes_per_cycle", d.bytes_per_cycle, "bandwidth per module (B)");
+  p.latency_cycles = cfg.get<uint32_t>(prefix + ".latency_cycles", d.latency_cycles,
+                                       "cycles of an unloaded single-beat access (L)");
+  p.max_intervals = cfg.get<uint64_t>(prefix + ".max_intervals", d.max_intervals,
+                                      "busy intervals kept per module (docs/timing.md)");
+  p.cycle = cycle;
+  if (const std::string why = problem(p); !why.empty())
+    throw ConfigError(fmt::format("{}: {}", prefix, why));
+  return p;
+}
+
+void Memory::reset() {
+  for (auto& t : m_timelines)
+    t.clear();
+  m_last_done = 0;
+  m_stats->reset();
+}
+
+void Memory::set_trace(Trace* trace) {
+  m_trace = trace;
+  m_tracks.clear();
+  if (trace)
+    for (uint32_t m = 0; m < m_params.modules; ++m)
+      m_tracks.push_back(trace->track(name(), fmt::format("module{}", m)));
+}
+
+void Memory::set_timed(bool timed) {
+  if (timed == m_params.timed)
+    return;
+  m_params.timed = timed;
+  if (m_dmi_granted) {
+    m_dmi_granted = false;
+    in->invalidate_direct_mem_ptr(0, m_params.size - 1);
+  }
+}
+
+void Memory::label_region(const std::string& name, uint64_t base, uint64_t size) {
+  if (size == 0 || base >= m_params.size || size > m_params.size - base)
+    throw std::out_of_range(
+        fmt::format("memory '{}': region '{}' [0x{:x}, +0x{:x}) leaves the memory (size 0x{:x})",
+                    this->name(), name, base, size, m_params.size));
+  auto pos = std::lower_bound(m_regions.begin(), m_regions.end(), base,
+                              [](const Region& r, uint64_t b) { return r.base < b; });
+  auto clash = [&](const Region& r) {
+    throw std::invalid_argument(fmt::format(
+        "memory '{}': region '{}' [0x{:x}, 0x{:x}) overlaps region '{}' [0x{:x}, 0x{:x})",
+        this->name(), name, base, base + size, r.name, r.base, r.end));
+  };
+  if (pos != m_regions.end() && pos->base < base + size)
+    clash(*pos);
+  if (pos != m_regions.begin() && std::prev(pos)->end > base)
+    clash(*std::prev(pos));
+  StatGroup& g = m_region_stats->child(name);
+  Region r{name, base, base + size,
+           &g.counter("bytes_read", "bytes", "bytes read from this region"),
+           &g.counter("bytes_written", "bytes", "bytes written to this region")};
+  m_regions.insert(pos, std::move(r));
+  m_last_region = 0;
+}
+
+uint8_t* Memory::page_for_write(uint64_t page) {
+  auto& p = m_pages[static_cast<size_t>(page)];
+  if (!p) {
+    p = std::make_unique<uint8_t[]>(PAGE_SIZE); // value-initialised: zero
+    ++m_pages_allocated;
+  }
+  return p.get();
+}
+
+void Memory::copy_in(uint64_t addr, const uint8_t* src, uint64_t size) {
+  while (size > 0) {
+    const uint64_t off = addr & (PAGE_SIZE - 1);
+    const uint64_t n = std::min(size, PAGE_SIZE - off);
+    std::memcpy(page_for_write(addr >> PAGE_BITS) + off, src, static_cast<size_t>(n));
+    addr += n;
+    src += n;
+    size -= n;
+  }
+}
+
+void Memory::copy_out(uint64_t addr, uint8_t* dst, uint64_t size) const {
+  while (size > 0) {
+    const uint64_t off = addr & (PAGE_SIZE - 1);
+    const uint64_t n = std::min(size, PAGE_SIZE - off);
+    const auto& p = m_pages[static_cast<size_t>(addr >> PAGE_BITS)];
+    if (p)
+      std::memcpy(dst, p.get() + off, static_cast<size_t>(n));
+    else
+      std::memset(dst, 0, static_cast<size_t>(n));
+    addr += n;
+    dst += n;
+    size -= n;
+  }
+}
+
+void Memory::write(uint64_t addr, const void* data, uint64_t size) {
+  if (addr > m_params.size || size > m_params.size - addr)
+    throw std::out_of_range(fmt::format("memory '{}': write of {} bytes at 0x{:x} leaves 0..0x{:x}",
+                                        name(), size, addr, m_params.size));
+  copy_in(addr, static_cast<const uint8_t*>(data), size);
+}
+
+void Memory::read(uint64_t addr, void* data, uint64_t size) const {
+  if (addr > m_params.size || size > m_params.size - addr)
+    throw std::out_of_range(fmt::format("memory '{}': read of {} bytes at 0x{:x} leaves 0..0x{:x}",
+                                        name(), size, addr, m_params.size));
+  copy_out(addr, static_cast<uint8_t*>(data), size);
+}
+
+void Memory::masked_access(tlm::tlm_generic_payload& tx) {
+  const uint64_t addr = tx.get_address();
+  const unsigned len = tx.get_data_length();
+  const unsigned char* be = tx.get_byte_enable_ptr();
+  const unsigned be_len = tx.get_byte_enable_length();
+  unsigned char* data = tx.get_data_ptr();
+  const bool is_write = tx.is_write();
+  for (unsigned i = 0; i < len; ++i) {
+    if (be[i % be_len] != TLM_BYTE_ENABLED)
+      continue;
+    if (is_write)
+      copy_in(addr + i, data + i, 1);
+    else
+      copy_out(addr + i, data + i, 1);
+  }
+}
+
+bool Memory::reject(tlm::tlm_generic_payload& tx, tlm::tlm_response_status status,
+                    const char* why) {
+  tx.set_response_status(status);
+  ++*m_errors;
+  log_warning(name(), "{} of {} bytes at 0x{:x}: {}", command_name(tx.get_command()),
+              tx.get_data_length(), tx.get_address(), why);
+  return false;
+}
+
+void Memory::count_region_bytes(uint64_t addr, uint64_t size, bool is_write) {
+  const uint64_t end = addr + size;
+  if (m_last_region < m_regions.size()) {
+    const Region& r = m_regions[m_last_region];
+    if (addr >= r.base && end <= r.end) {
+      *(is_write ? r.bytes_written : r.bytes_read) += size;
+      return;
+    }
+  }
+  uint64_t labelled = 0;
+  auto it = std::upper_bound(m_regions.begin(), m_regions.end(), addr,
+                             [](uint64_t a, const Region& r) { return a < r.end; });
+  for (; it != m_regions.end() && it->base < end; ++it) {
+    const uint64_t n = std::min(end, it->end) - std::max(addr, it->base);
+    *(is_write ? it->bytes_written : it->bytes_read) += n;
+    labelled += n;
+    m_last_region = static_cast<size_t>(it - m_regions.begin());
+  }
+  if (labelled < size)
+    *(is_write ? m_unlabelled_written : m_unlabelled_read) += size - labelled;
+}
+
+uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write) {
+  const uint64_t now = sc_core::sc_time_stamp().value() / m_cycle_ticks;
+  const uint64_t first_chunk = addr >> m_interleave_bits;
+  const uint64_t last_chunk = (addr + size - 1) >> m_interleave_bits;
+  const uint64_t modules = m_params.modules;
+  const uint64_t latency = m_params.latency_cycles;
+  auto reserve = [&](size_t m, uint64_t bytes) {
+    ReservationTimeline& tl = m_timelines[m];
+    tl.prune(now); // no request can start before the current simulation time
+    const auto grant = tl.reserve(start, ceil_div(bytes, m_params.bytes_per_cycle));
+    const ModuleStats& ms = m_module_stats[m];
+    ++*ms.accesses;
+    *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
+    ms.queue_cycles->sample(static_cast<double>(grant.first - start));
+    if (m_trace)
+      m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
+                        (grant.end - grant.first) * m_cycle_ps, addr, bytes);
+    return grant.end - 1 + latency;
+  };
+  uint64_t done = 0;
+  if (first_chunk == last_chunk) {
+    done = reserve(static_cast<size_t>(first_chunk % modules), size);
+  } else {
+    // Bytes per module, then one reservation per touched module (modules work in parallel).
+    const uint64_t chunk = m_params.interleave_bytes;
+    for (uint64_t c = first_chunk; c <= last_chunk; ++c) {
+      const uint64_t lo = std::max(addr, c * chunk);
+      const uint64_t hi = std::min(addr + size, (c + 1) * chunk);
+      m_module_bytes[static_cast<size_t>(c % modules)] += hi - lo;
+    }
+    for (size_t m = 0; m < modules; ++m) {
+      if (m_module_bytes[m] == 0)
+        continue;
+      done = std::max(done, reserve(m, m_module_bytes[m]));
+      m_module_bytes[m] = 0;
+    }
+  }
+  m_last_done = std::max(m_last_done, done);
+  return done;
+}
+
+void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
+  const uint64_t addr = tx.get_address();
+  const uint64_t len = tx.get_data_length();
+  if (len == 0 || addr >= m_params.size || len > m_params.size - addr) {
+    reject(tx, tlm::TLM_ADDRESS_ERROR_RESPONSE, "outside the memory");
+    return;
+  }
+  if (tx.get_streaming_width() < len) {
+    reject(tx, tlm::TLM_BURST_ERROR_RESPONSE, "streaming width below the data length");
+    return;
+  }
+  const tlm::tlm_command cmd = tx.get_command();
+  if (cmd == tlm::TLM_IGNORE_COMMAND) {
+    tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    return;
+  }
+  const bool is_write = cmd == tlm::TLM_WRITE_COMMAND;
+  if (tx.get_byte_enable_ptr() && tx.get_byte_enable_length() > 0)
+    masked_access(tx);
+  else if (is_write)
+    copy_in(addr, tx.get_data_ptr(), len);
+  else
+    copy_out(addr, tx.get_data_ptr(), len);
+  ++*(is_write ? m_writes : m_reads);
+  count_region_bytes(addr, len, is_write);
+
+  if (m_params.timed) {
+    const uint64_t now = sc_core::sc_time_stamp().value();
+    const uint64_t start = ceil_div(now + delay.value(), m_cycle_ticks);
+    const uint64_t done = schedule(addr, len, start, is_write);
+    delay = sc_core::sc_time::from_value(done * m_cycle_ticks - now);
+  }
+  tx.set_dmi_allowed(!m_params.timed);
+  tx.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+unsigned int Memory::transport_dbg(tlm::tlm_generic_payload& tx) {
+  const uint64_t addr = tx.get_address();
+  if (addr >= m_params.size)
+    return 0;
+  const uint64_t len = std::min<uint64_t>(tx.get_data_length(), m_params.size - addr);
+  if (tx.is_write())
+    copy_in(addr, tx.get_data_ptr(), len);
+  else if (tx.is_read())
+    copy_out(addr, tx.get_data_ptr(), len);
+  tx.set_response_status(tlm::TLM_OK_RESPONSE);
+  return static_cast<unsigned int>(len);
+}
+
+bool Memory::get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi) {
+  const uint64_t addr = tx.get_address();
+  if (m_params.timed || addr >= m_params.size) {
+    // Denied for the whole memory: timed accesses must go through b_transport.
+    dmi.set_granted_access(tlm::tlm_dmi::DMI_ACCESS_NONE);
+    dmi.set_start_address(0);
+    dmi.set_end_address(m_params.size - 1);
+    return false;
+  }
+  const uint64_t page = addr >> PAGE_BITS;
+  const uint64_t start = page << PAGE_BITS;
+  dmi.set_dmi_ptr(page_for_write(page));
+  dmi.set_start_address(start);
+  dmi.set_end_address(std::min(start + PAGE_SIZE, m_params.size) - 1);
+  dmi.set_granted_access(tlm::tlm_dmi::DMI_ACCESS_READ_WRITE);
+  dmi.set_read_latency(sc_core::SC_ZERO_TIME);
+  dmi.set_write_latency(sc_core::SC_ZERO_TIME);
+  m_dmi_granted = true;
+  return true;
+}
+
+} // namespace vp

@@ -1,0 +1,138 @@
+#pragma once
+/// Global memory: sparse paged backing store behind M interleaved modules with their own
+/// bandwidth and latency. Addresses are offsets within the memory (the router translates).
+///
+/// Timing (timed mode): an access is cut into interleave chunks; chunk c lives in module
+/// (c / interleave) % modules. Each touched module reserves ceil(bytes_in_module / B) beat
+/// cycles on its ReservationTimeline at or after the request's time; the access completes
+/// L - 1 cycles after the last beat of the slowest module, so an unloaded single-beat access
+/// takes exactly L cycles. Functional mode: no delay, DMI granted one page at a time.
+/// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
+
+#include "tlm/config.h"
+#include "tlm/reservation.h"
+#include "tlm/stats.h"
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vp {
+
+class Trace;
+
+class Memory : public sc_core::sc_module {
+public:
+  /// Backing pages: allocated on first write (or DMI grant); untouched pages read as zero.
+  static constexpr unsigned PAGE_BITS = 16;
+  static constexpr uint64_t PAGE_SIZE = uint64_t{1} << PAGE_BITS;
+
+  struct Params {
+    uint64_t size = uint64_t{1} << 32; ///< bytes of address space
+    uint32_t modules = 8;              ///< M
+    uint64_t interleave_bytes = 64;    ///< chunk size, a power of two
+    uint32_t bytes_per_cycle = 8;      ///< B, per module
+    uint32_t latency_cycles = 100;     ///< L >= 1: unloaded single-beat access
+    sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
+    bool timed = true;           ///< false: functional (no delay, DMI)
+    size_t max_intervals = 4096; ///< per-module timeline cap (docs/timing.md)
+  };
+
+private:
+  struct Region {
+    std::string name;
+    uint64_t base;
+    uint64_t end; // one past the last byte
+    Counter* bytes_read;
+    Counter* bytes_written;
+  };
+  struct ModuleStats {
+    Counter* accesses;
+    Counter* bytes_read;
+    Counter* bytes_written;
+    Histogram* queue_cycles;
+  };
+
+  void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
+  unsigned int transport_dbg(tlm::tlm_generic_payload& tx);
+  bool get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
+
+  uint8_t* page_for_write(uint64_t page);
+  void copy_in(uint64_t addr, const uint8_t* src, uint64_t size);
+  void copy_out(uint64_t addr, uint8_t* dst, uint64_t size) const;
+  void masked_access(tlm::tlm_generic_payload& tx);
+  /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`.
+  uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write);
+  void count_region_bytes(uint64_t addr, uint64_t size, bool is_write);
+  bool reject(tlm::tlm_generic_payload& tx, tlm::tlm_response_status status, const char* why);
+
+  Params m_params;
+  uint64_t m_cycle_ticks = 1; // cycle in units of the SystemC time resolution
+  uint64_t m_cycle_ps = 1;
+  uint64_t m_last_done = 0; // latest completion cycle so far
+  bool m_dmi_granted = false;
+  unsigned m_interleave_bits;
+  std::vector<std::unique_ptr<uint8_t[]>> m_pages;
+  size_t m_pages_allocated = 0;
+  std::vector<ReservationTimeline> m_timelines;
+  std::vector<uint64_t> m_module_bytes; // scratch for multi-chunk accesses
+  std::vector<Region> m_regions;        // sorted by base, disjoint
+  size_t m_last_region = 0;
+  std::unique_ptr<StatGroup> m_stats;
+  std::vector<ModuleStats> m_module_stats;
+  StatGroup* m_region_stats = nullptr;
+  Counter* m_reads = nullptr;
+  Counter* m_writes = nullptr;
+  Counter* m_unlabelled_read = nullptr;
+  Counter* m_unlabelled_written = nullptr;
+  Counter* m_errors = nullptr;
+  Trace* m_trace = nullptr;
+  std::vector<uint32_t> m_tracks;
+
+public:
+  tlm_utils::simple_target_socket<Memory> in;
+
+  /// Throws std::invalid_argument naming the memory and the bad parameter.
+  /// Stats go under `parent` (as a child named like the module), else into an own root group.
+  Memory(const sc_core::sc_module_name& name, const Params& params, StatGroup* parent = nullptr);
+  ~Memory() override;
+
+  /// Params from config keys `<prefix>.size_bytes`, `.modules`, `.interleave_bytes`,
+  /// `.bytes_per_cycle`, `.latency_cycles`, `.max_intervals`; a bad value is a ConfigError.
+  static Params params_from(Config& cfg, const std::string& prefix, const sc_core::sc_time& cycle);
+  /// Why `params` are unusable ("" when they are fine).
+  static std::string problem(const Params& params);
+
+  /// Functional <-> timed; every DMI pointer handed out is invalidated on a change.
+  void set_timed(bool timed);
+  bool timed() const { return m_params.timed; }
+  const Params& params() const { return m_params; }
+
+  /// Names [base, base + size) for per-region byte stats; throws naming both regions on an
+  /// overlap, or the region when it leaves the memory.
+  void label_region(const std::string& name, uint64_t base, uint64_t size);
+
+  /// Loader access: no timing, no stats; throws std::out_of_range naming the range.
+  void write(uint64_t addr, const void* data, uint64_t size);
+  void read(uint64_t addr, void* data, uint64_t size) const;
+
+  size_t pages_allocated() const { return m_pages_allocated; }
+  const ReservationTimeline& timeline(size_t module) const { return m_timelines.at(module); }
+  size_t module_of(uint64_t addr) const {
+    return static_cast<size_t>((addr >> m_interleave_bits) % m_params.modules);
+  }
+  StatGroup& stats() { return *m_stats; }
+
+  /// Records every module reservation on one track per module; nullptr turns it off.
+  void set_trace(Trace* trace);
+
+  /// Forgets reservations and zeroes the stats; contents and region labels stay.
+  void reset();
+};
+
+} // namespace vp
