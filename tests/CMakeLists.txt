@@ -27,4 +27,5 @@ function(grug_add_gtest name)
 endfunction()
 
 add_subdirectory(tlm)
+add_subdirectory(grug)
 add_subdirectory(platform)

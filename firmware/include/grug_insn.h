@@ -1,0 +1,124 @@
+/* The GrUG custom instructions (RISC-V custom-0 opcode space) and the arithmetic a kernel
+   needs to stay bit-consistent with the unit. Documented in docs/isa.md, "GrUG instruction".
+
+   Per ray, outside the traversal loop:
+       grug_set_origin(ox, oy, oz);      grug.seto  -- R4, writes the hart's ray origin
+       grug_set_direction(dx, dy, dz);   grug.setd  -- R4, writes the hart's ray direction
+   Per traversal iteration, one instruction:
+       group = grug_trav(tmin);          grug.trav  -- R, rd <- address of the GrUG group
+                                                       containing o + tmin * d
+
+   C and C++ both include this file; the .insn wrappers exist only when compiling for RISC-V,
+   the encodings and the arithmetic helpers everywhere (the models and tests use them). */
+#ifndef GRUG_INSN_H
+#define GRUG_INSN_H
+
+#include <stdint.h>
+
+/* ---- Encoding (single source for the decoder's match/mask table) ---- */
+#define GRUG_INSN_OPCODE 0x0Bu     /* custom-0 */
+#define GRUG_INSN_FUNCT3_TRAV 0u   /* R-type, funct7 = 0, rs2 = 0 */
+#define GRUG_INSN_FUNCT3_SETRAY 1u /* R4-type, rd = 0, funct2 selects the vector */
+#define GRUG_INSN_FUNCT2_ORIGIN 0u
+#define GRUG_INSN_FUNCT2_DIRECTION 1u
+
+/* grug.trav rd, fs1        : 0000000 00000 fs1 000 rd 0001011 */
+#define GRUG_INSN_TRAV_MATCH 0x0000000Bu
+#define GRUG_INSN_TRAV_MASK 0xFFF0707Fu
+/* grug.seto fs1, fs2, fs3  : fs3 00 fs2 fs1 001 00000 0001011 */
+#define GRUG_INSN_SETO_MATCH 0x0000100Bu
+#define GRUG_INSN_SETO_MASK 0x06007FFFu
+/* grug.setd fs1, fs2, fs3  : fs3 01 fs2 fs1 001 00000 0001011 */
+#define GRUG_INSN_SETD_MATCH 0x0200100Bu
+#define GRUG_INSN_SETD_MASK 0x06007FFFu
+
+/* Latency of grug.trav on a hash-cache hit, in unit cycles: projection (2) + hash (5) + the
+   cache's hit latency (a config key); a miss adds the line fetch over the bus. */
+#define GRUG_INSN_PROJECTION_CYCLES 2u
+#define GRUG_INSN_HASH_CYCLES 5u
+
+/* grug.trav's result for a lane the unit cannot answer: unit not enabled, a NaN or infinite
+   projected coordinate (ERROR.NAN_INF), or a bus error on the hash-table fetch
+   (ERROR.BUS_ERROR). A kernel treats it as "the ray leaves the scene". A finite coordinate
+   outside [-1, 1] still returns a group, the edge cell's (ERROR.RANGE). */
+#define GRUG_INSN_NO_GROUP 0u
+
+#if defined(__riscv)
+/* Sets this hart's ray origin (three single-precision values in f registers). */
+static inline void grug_set_origin(float ox, float oy, float oz) {
+  __asm__ volatile(".insn r4 CUSTOM_0, 1, 0, x0, %0, %1, %2" : : "f"(ox), "f"(oy), "f"(oz));
+}
+
+/* Sets this hart's ray direction. */
+static inline void grug_set_direction(float dx, float dy, float dz) {
+  __asm__ volatile(".insn r4 CUSTOM_0, 1, 1, x0, %0, %1, %2" : : "f"(dx), "f"(dy), "f"(dz));
+}
+
+/* Address of the GrUG group containing origin + tmin * direction (fused, see grug_project),
+   or GRUG_INSN_NO_GROUP. Volatile: it reads the ray set by grug_set_origin/direction. */
+static inline uint32_t grug_trav(float tmin) {
+  uint32_t group;
+  __asm__ volatile(".insn r CUSTOM_0, 0, 0, %0, %1, x0" : "=r"(group) : "f"(tmin));
+  return group;
+}
+#endif
+
+/* ---- Arithmetic shared with the unit ---- */
+
+/* The unit's projection of one axis: o + t * d with ONE rounding (fused multiply-add, fmadd.s
+   on RV32F), bit-identical to grug::project_axis in the model. */
+static inline float grug_project(float o, float d, float t) {
+  return __builtin_fmaf(d, t, o);
+}
+
+/* t raised by n units in the last place (t >= 0 finite; saturates at +inf). */
+static inline float grug_add_ulps(float t, uint32_t n) {
+  uint32_t bits;
+  __builtin_memcpy(&bits, &t, sizeof bits);
+  bits &= 0x7FFFFFFFu; /* -0 -> +0 */
+  bits = bits >= 0x7F800000u - n ? 0x7F800000u : bits + n;
+  __builtin_memcpy(&t, &bits, sizeof t);
+  return t;
+}
+
+/* Whether the unit would hash point p into box [lo, hi]: the hash puts a cell boundary into
+   the cell above it, so a box of whole cells holds lo <= p < hi on every axis (the scene
+   boundary +1 is the one closed face; a point on it is outside for traversal purposes). */
+static inline int grug_box_holds(const float p[3], const float lo[3], const float hi[3]) {
+  return lo[0] <= p[0] && p[0] < hi[0] && lo[1] <= p[1] && p[1] < hi[1] && lo[2] <= p[2] &&
+         p[2] < hi[2];
+}
+
+/* Where the ray o + t * d leaves box [lo, hi] (a GrUG group's, or the scene's [-1, 1]^3 for
+   tabsmax), as the next tmin (tmin >= 0): the smallest slab exit, made larger than tmin and
+   then raised in doubling ulp steps until the unit's projection at it lies outside the box.
+   With it, "tmin <- exit; grug.trav(tmin)" always reaches another group, and the last group's
+   exit equals the scene's, so the loop "while tmin < tabsmax" ends. +inf when d = 0. */
+static inline float grug_box_exit(const float o[3], const float d[3], const float lo[3],
+                                  const float hi[3], float tmin) {
+  float t = __builtin_inff();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] != 0.0f) {
+      const float face = d[a] > 0.0f ? hi[a] : lo[a];
+      const float ta = (face - o[a]) / d[a];
+      if (ta < t)
+        t = ta;
+    }
+  }
+  if (t == __builtin_inff())
+    return t;
+  if (!(t > tmin))
+    t = grug_add_ulps(tmin, 1);
+  for (uint32_t step = 1; step <= (1u << 20); step <<= 1) {
+    float p[3];
+    p[0] = grug_project(o[0], d[0], t);
+    p[1] = grug_project(o[1], d[1], t);
+    p[2] = grug_project(o[2], d[2], t);
+    if (!grug_box_holds(p, lo, hi))
+      break;
+    t = grug_add_ulps(t, step);
+  }
+  return t;
+}
+
+#endif

@@ -1,0 +1,33 @@
+#include "models/grug/grug_hash.h"
+
+#include <stdexcept>
+
+namespace grug {
+
+std::string hash_error_names(uint32_t errors) {
+  if (errors == HASH_OK)
+    return "none";
+  std::string names;
+  const auto add = [&names](const char* name) {
+    if (!names.empty())
+      names += '|';
+    names += name;
+  };
+  if (errors & HASH_ERR_RANGE)
+    add("out-of-range");
+  if (errors & HASH_ERR_NAN)
+    add("nan");
+  if (errors & HASH_ERR_INFINITE)
+    add("infinite");
+  if (errors & ~uint32_t{HASH_ERR_RANGE | HASH_ERR_NAN | HASH_ERR_INFINITE})
+    add("unknown");
+  return names;
+}
+
+void throw_bad_grid_log2(unsigned log2) {
+  throw std::invalid_argument("grug::GridSize: grid log2 " + std::to_string(log2) + " is outside " +
+                              std::to_string(GRID_LOG2_MIN) + ".." + std::to_string(GRID_LOG2_MAX) +
+                              " (grids 128..512 per axis)");
+}
+
+} // namespace grug

@@ -1,0 +1,459 @@
+#include "models/grug/grug_unit.h"
+
+#include "models/grug/generated/grug_regs.h"
+#include "models/grug/grug_projection.h"
+
+#include "firmware/include/grug_layout.h"
+#include "tlm/log.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace grug {
+
+namespace rdl = grug_regs;
+
+namespace {
+
+constexpr const char* COMPONENT = "grug";
+
+uint64_t checked_key(vp::Config& config, const std::string& key, uint64_t default_value,
+                     uint64_t min, uint64_t max, const std::string& desc) {
+  const uint64_t value = config.get<uint64_t>(key, default_value, desc);
+  if (value < min || value > max)
+    throw vp::ConfigError("config key '" + key + "' = " + std::to_string(value) + " is outside " +
+                          std::to_string(min) + ".." + std::to_string(max));
+  return value;
+}
+
+void check_param(bool ok, const std::string& unit, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument("grug::GrugUnit '" + unit + "': " + what);
+}
+
+} // namespace
+
+GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc_time& cycle) {
+  GrugUnitParams p;
+  p.cycle = cycle;
+  p.lanes = static_cast<uint32_t>(
+      checked_key(config, "grug.lanes", p.lanes, 1, TRAV_MAX_LANES,
+                  "rays the GrUG projection/hash pipeline accepts per cycle (vector width)"));
+  p.hit_latency = static_cast<uint32_t>(
+      checked_key(config, "grug.cache.hit_latency", p.hit_latency, 1, 1000,
+                  "cycles from a hash-table cache lookup to the result on a hit"));
+  p.mshrs = static_cast<uint32_t>(checked_key(
+      config, "grug.cache.mshrs", p.mshrs, 0, 64,
+      "outstanding hash-table cache misses; 0: blocking cache, a miss stalls the pipeline"));
+  p.register_latency = static_cast<uint32_t>(checked_key(
+      config, "grug.register_latency", p.register_latency, 0, 1000, "cycles per register access"));
+  p.cache.size_bytes = checked_key(config, "grug.cache.size", p.cache.size_bytes, 4,
+                                   uint64_t{1} << 30, "hash-table cache capacity in bytes");
+  p.cache.ways = static_cast<uint32_t>(
+      checked_key(config, "grug.cache.ways", p.cache.ways, 1, 1024, "hash-table cache ways"));
+  p.cache.line_bytes = static_cast<uint32_t>(checked_key(
+      config, "grug.cache.line", p.cache.line_bytes, 4, 4096,
+      "hash-table cache line size in bytes (the paper does not give it; one 64-byte burst)"));
+  p.cache.replacement =
+      parse_replacement(config.get_enum("grug.cache.replacement", "lru", {"lru", "fifo", "random"},
+                                        "hash-table cache replacement policy"));
+  p.cache.seed = config.get<uint64_t>("grug.cache.seed", p.cache.seed,
+                                      "seed of the random replacement policy");
+  try {
+    const HashCache probe(p.cache);
+  } catch (const std::invalid_argument& e) {
+    throw vp::ConfigError(std::string("config keys grug.cache.{size,ways,line}: ") + e.what());
+  }
+  return p;
+}
+
+GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& params,
+                   vp::StatGroup* stats_parent)
+    : sc_core::sc_module(name), m_params(params), m_cache(params.cache),
+      m_line(params.cache.line_bytes),
+      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
+      in(regs.in), out("out"), trav_in("trav_in"), irq("irq") {
+  check_param(params.lanes >= 1 && params.lanes <= TRAV_MAX_LANES, this->name(),
+              "lanes " + std::to_string(params.lanes) + " is outside 1.." +
+                  std::to_string(TRAV_MAX_LANES));
+  check_param(params.hit_latency >= 1, this->name(), "hit_latency must be at least 1 cycle");
+  check_param(params.mshrs <= 64, this->name(),
+              "mshrs " + std::to_string(params.mshrs) + " is above 64");
+  check_param(params.cycle > sc_core::SC_ZERO_TIME, this->name(), "cycle must be positive");
+  m_mshr_free.assign(params.mshrs, 0);
+  trav_in.bind(*this);
+  irq.initialize(false);
+
+  if (stats_parent != nullptr) {
+    m_stats = &stats_parent->child(basename());
+  } else {
+    m_own_stats = std::make_unique<vp::StatGroup>(basename());
+    m_stats = m_own_stats.get();
+  }
+  m_stat_requests = &m_stats->counter("requests", "count", "warp-wide grug.trav requests");
+  m_stat_rays = &m_stats->counter("rays", "count", "rays (active lanes) hashed");
+  m_stat_hits = &m_stats->counter("cache_hits", "count", "hash-table cache lookups that hit");
+  m_stat_misses = &m_stats->counter("cache_misses", "count",
+                                    "hash-table cache lookups that missed and fetched a line");
+  m_stat_merged = &m_stats->counter("mshr_merges", "count",
+                                    "lookups of a line already being fetched (waited for it)");
+  m_stat_stall_cycles =
+      &m_stats->counter("stall_cycles", "cycles", "cycles the pipeline stalled on cache misses");
+  m_stat_errors = &m_stats->counter("errors", "count", "lanes that raised an ERROR flag");
+  m_stat_bus_errors =
+      &m_stats->counter("bus_errors", "count", "line fetches answered with a bus error");
+  m_stat_latency = &m_stats->histogram("latency", "cycles",
+                                       "request latency, issue to last lane's result", 4, 64);
+  m_stats->formula("cache_hit_rate", "ratio", "cache hits / lookups", [this] {
+    const double lookups = static_cast<double>(m_stat_hits->value() + m_stat_misses->value());
+    return lookups > 0 ? static_cast<double>(m_stat_hits->value()) / lookups : 0.0;
+  });
+
+  regs.reg(rdl::CTRL_INDEX).on_write(this, &GrugUnit::write_ctrl);
+  for (size_t index :
+       {rdl::CONFIG_INDEX, rdl::HASH_TABLE_BASE_INDEX, rdl::GROUP_TABLE_BASE_INDEX}) {
+    vp::Register& reg = regs.reg(index);
+    reg.on_write(
+        [this, &reg](uint32_t old_value, uint32_t) { write_locked_config(reg, old_value); });
+  }
+  regs.reg(rdl::ERROR_INDEX).on_write(this, &GrugUnit::write_irq_state);
+  regs.reg(rdl::INT_ENABLE_INDEX).on_write(this, &GrugUnit::write_irq_state);
+  regs.reg(rdl::STATUS_INDEX).sync_on_read().on_read(this, &GrugUnit::read_status);
+  regs.reg(rdl::CACHE_CTRL_INDEX).on_write(this, &GrugUnit::write_cache_ctrl);
+  regs.reg(rdl::PERF_CTRL_INDEX).on_write(this, &GrugUnit::write_perf_ctrl);
+  reset_state();
+}
+
+void GrugUnit::reset() {
+  reset_state();
+  update_irq();
+}
+
+void GrugUnit::reset_state() {
+  regs.reset();
+  regs.reg(rdl::CACHE_SIZE_INDEX).set(static_cast<uint32_t>(m_cache.size_bytes()));
+  regs.reg(rdl::CACHE_WAYS_INDEX).set(m_cache.ways());
+  regs.reg(rdl::CACHE_LINE_INDEX).set(m_cache.line_bytes());
+  m_cache.invalidate_all();
+  m_issue.clear();
+  m_inflight.clear();
+  std::fill(m_mshr_free.begin(), m_mshr_free.end(), 0);
+  m_busy_until = 0;
+  m_warned_disabled = false;
+}
+
+bool GrugUnit::enabled() const {
+  return (regs.find(rdl::CTRL_OFFSET)->get() & rdl::CTRL_ENABLE_MASK) != 0;
+}
+
+const char* GrugUnit::config_problem() const {
+  const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
+  const uint32_t log2 = config.field(rdl::CONFIG_GRID_LOG2_MASK);
+  const uint32_t entry = config.field(rdl::CONFIG_ENTRY_BYTES_MASK);
+  if (log2 < GRID_LOG2_MIN || log2 > GRID_LOG2_MAX)
+    return "CONFIG.GRID_LOG2 is outside 7..9";
+  if (entry != 2 && entry != 4)
+    return "CONFIG.ENTRY_BYTES is neither 2 nor 4";
+  if (regs.find(rdl::HASH_TABLE_BASE_OFFSET)->get() % entry != 0)
+    return "HASH_TABLE_BASE is not aligned to CONFIG.ENTRY_BYTES";
+  if (regs.find(rdl::GROUP_TABLE_BASE_OFFSET)->get() % 4 != 0)
+    return "GROUP_TABLE_BASE is not aligned to 4";
+  return nullptr;
+}
+
+void GrugUnit::write_ctrl(uint32_t old_value, uint32_t new_value) {
+  vp::Register& ctrl = regs.reg(rdl::CTRL_INDEX);
+  if (new_value & rdl::CTRL_SOFT_RESET_MASK) {
+    soft_reset();
+    return;
+  }
+  const bool was = (old_value & rdl::CTRL_ENABLE_MASK) != 0;
+  const bool now = (new_value & rdl::CTRL_ENABLE_MASK) != 0;
+  if (now && !was) {
+    if (const char* problem = config_problem()) {
+      vp::log_warning(COMPONENT, "{}: enable refused: {} (ERROR.CONFIG_INVALID)", name(), problem);
+      ctrl.clear_bits(rdl::CTRL_ENABLE_MASK);
+      raise_error(rdl::ERROR_CONFIG_INVALID_MASK, 1);
+      return;
+    }
+    m_warned_disabled = false;
+  }
+}
+
+void GrugUnit::write_locked_config(vp::Register& reg, uint32_t old_value) {
+  if (!enabled())
+    return;
+  vp::log_warning(COMPONENT,
+                  "{}: write to {} while CTRL.ENABLE is set ignored "
+                  "(ERROR.CONFIG_INVALID)",
+                  name(), reg.name());
+  reg.set(old_value);
+  raise_error(rdl::ERROR_CONFIG_INVALID_MASK, 1);
+}
+
+void GrugUnit::write_irq_state(uint32_t, uint32_t) {
+  update_irq();
+}
+
+uint32_t GrugUnit::read_status() {
+  const vp::Register& error = *regs.find(rdl::ERROR_OFFSET);
+  const vp::Register& enable = *regs.find(rdl::INT_ENABLE_OFFSET);
+  uint32_t status = 0;
+  if (now_cycle() < m_busy_until)
+    status |= rdl::STATUS_BUSY_MASK;
+  if (enabled())
+    status |= rdl::STATUS_ENABLED_MASK;
+  if ((error.get() & enable.get()) != 0)
+    status |= rdl::STATUS_IRQ_MASK;
+  return status;
+}
+
+void GrugUnit::write_cache_ctrl(uint32_t, uint32_t new_value) {
+  if (new_value & rdl::CACHE_CTRL_INVALIDATE_MASK) {
+    m_cache.invalidate_all();
+    m_inflight.clear();
+  }
+}
+
+void GrugUnit::write_perf_ctrl(uint32_t, uint32_t new_value) {
+  if (new_value & rdl::PERF_CTRL_CLEAR_MASK)
+    clear_perf();
+}
+
+void GrugUnit::clear_perf() {
+  for (size_t index :
+       {rdl::PERF_REQUESTS_INDEX, rdl::PERF_RAYS_INDEX, rdl::PERF_CACHE_HITS_INDEX,
+        rdl::PERF_CACHE_MISSES_INDEX, rdl::PERF_STALL_CYCLES_INDEX, rdl::PERF_ERRORS_INDEX})
+    regs.reg(index).set(0);
+}
+
+void GrugUnit::soft_reset() {
+  m_cache.invalidate_all();
+  m_inflight.clear();
+  std::fill(m_mshr_free.begin(), m_mshr_free.end(), 0);
+  regs.reg(rdl::CTRL_INDEX).clear_bits(rdl::CTRL_ENABLE_MASK);
+  regs.reg(rdl::STATUS_INDEX).set(0);
+  regs.reg(rdl::ERROR_INDEX).set(0);
+  clear_perf();
+  m_busy_until = 0;
+  update_irq();
+}
+
+void GrugUnit::add_perf(size_t index, uint64_t n) {
+  if (n == 0)
+    return;
+  vp::Register& reg = regs.reg(index);
+  reg.set(static_cast<uint32_t>(reg.get() + n)); // 32-bit counters wrap
+}
+
+void GrugUnit::raise_error(uint32_t error_mask, uint64_t events) {
+  regs.reg(rdl::ERROR_INDEX).set_bits(error_mask);
+  add_perf(rdl::PERF_ERRORS_INDEX, events);
+  m_stat_errors->add(events);
+  update_irq();
+}
+
+void GrugUnit::update_irq() {
+  const bool level =
+      (regs.find(rdl::ERROR_OFFSET)->get() & regs.find(rdl::INT_ENABLE_OFFSET)->get()) != 0;
+  vp::Register& status = regs.reg(rdl::STATUS_INDEX);
+  if (level)
+    status.set_bits(rdl::STATUS_IRQ_MASK);
+  else
+    status.clear_bits(rdl::STATUS_IRQ_MASK);
+  irq.write(level);
+}
+
+uint64_t GrugUnit::now_cycle() const {
+  return sc_core::sc_time_stamp().value() / m_params.cycle.value();
+}
+
+uint64_t GrugUnit::to_cycle(const sc_core::sc_time& t) const {
+  const uint64_t ticks = m_params.cycle.value();
+  return (t.value() + ticks - 1) / ticks;
+}
+
+uint64_t GrugUnit::fetch_line(uint64_t line_address, uint64_t cycle, bool& bus_error) {
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(line_address);
+  gp.set_data_ptr(m_line.data());
+  gp.set_data_length(static_cast<unsigned int>(m_line.size()));
+  gp.set_streaming_width(static_cast<unsigned int>(m_line.size()));
+  gp.set_byte_enable_ptr(nullptr);
+  gp.set_dmi_allowed(false);
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  sc_core::sc_time delay = m_params.cycle * static_cast<double>(cycle) - sc_core::sc_time_stamp();
+  out->b_transport(gp, delay);
+  bus_error = gp.is_response_error();
+  if (bus_error)
+    vp::log_warning(COMPONENT,
+                    "{}: hash-table line fetch at 0x{:08x} failed: {} "
+                    "(ERROR.BUS_ERROR)",
+                    name(), line_address, gp.get_response_string());
+  return std::max(cycle + 1, to_cycle(sc_core::sc_time_stamp() + delay));
+}
+
+void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core::sc_time& delay) {
+  if (request.lane_count > TRAV_MAX_LANES)
+    throw std::invalid_argument(std::string("grug::GrugUnit '") + name() +
+                                "': request lane_count " + std::to_string(request.lane_count) +
+                                " is above " + std::to_string(TRAV_MAX_LANES));
+  const uint32_t lane_mask =
+      request.lane_count >= 32 ? 0xFFFFFFFFu : (uint32_t{1} << request.lane_count) - 1u;
+  if ((request.active_mask & ~lane_mask) != 0)
+    throw std::invalid_argument(std::string("grug::GrugUnit '") + name() +
+                                "': request active_mask has lanes beyond lane_count " +
+                                std::to_string(request.lane_count));
+  response = TravResponse{};
+  const uint64_t arrival = to_cycle(sc_core::sc_time_stamp() + delay);
+  const uint64_t now = now_cycle();
+  m_issue.prune(now);
+  if (m_inflight.size() > 4096) {
+    for (auto it = m_inflight.begin(); it != m_inflight.end();)
+      it = it->second <= now ? m_inflight.erase(it) : std::next(it);
+  }
+
+  if (!enabled()) {
+    if (!m_warned_disabled)
+      vp::log_warning(COMPONENT, "{}: grug.trav while CTRL.ENABLE is 0: every lane gets no group",
+                      name());
+    m_warned_disabled = true;
+    for (uint32_t lane = 0; lane < request.lane_count; ++lane)
+      if (request.active_mask >> lane & 1u)
+        response.group[lane] = GRUG_INSN_NO_GROUP;
+    delay = m_params.cycle * static_cast<double>(arrival + 1) - sc_core::sc_time_stamp();
+    return;
+  }
+
+  const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
+  const GridSize grid(config.field(rdl::CONFIG_GRID_LOG2_MASK)); // validated at enable
+  const uint32_t entry_bytes = config.field(rdl::CONFIG_ENTRY_BYTES_MASK);
+  const uint64_t hash_base = regs.find(rdl::HASH_TABLE_BASE_OFFSET)->get();
+  const uint64_t group_base = regs.find(rdl::GROUP_TABLE_BASE_OFFSET)->get();
+  constexpr uint64_t PIPE = PROJECTION_PIPELINE_DEPTH + HASH_PIPELINE_DEPTH;
+  const uint64_t hit_latency = m_params.hit_latency;
+
+  uint64_t rays = 0, hits = 0, misses = 0, merged = 0, stalls = 0;
+  uint64_t range_lanes = 0, nan_inf_lanes = 0, bus_errors = 0;
+  uint64_t done = arrival;
+  uint64_t beat_earliest = arrival;
+  uint32_t lane = 0;
+  for (;;) {
+    while (lane < request.lane_count && (request.active_mask >> lane & 1u) == 0)
+      ++lane;
+    if (lane == request.lane_count)
+      break;
+    // One beat: the next `lanes` active lanes enter the pipeline in one cycle.
+    const uint64_t issue = m_issue.reserve(beat_earliest, 1).first;
+    const uint64_t lookup = issue + PIPE;
+    uint64_t beat_stall = 0;
+    uint32_t in_beat = 0;
+    for (; lane < request.lane_count && in_beat < m_params.lanes; ++lane) {
+      if ((request.active_mask >> lane & 1u) == 0)
+        continue;
+      ++in_beat;
+      ++rays;
+      const RayRegisters& ray = request.ray[lane];
+      const float t = request.tmin[lane];
+      const CellHash h =
+          hash_cell(float_bits(project_axis(ray.origin[0], ray.direction[0], t)),
+                    float_bits(project_axis(ray.origin[1], ray.direction[1], t)),
+                    float_bits(project_axis(ray.origin[2], ray.direction[2], t)), grid);
+      response.cell[lane] = h.cell;
+      response.errors[lane] = h.errors;
+      const uint64_t at = lookup + beat_stall;
+      if (h.errors & (HASH_ERR_NAN | HASH_ERR_INFINITE)) {
+        ++nan_inf_lanes;
+        response.group[lane] = GRUG_INSN_NO_GROUP;
+        done = std::max(done, at + hit_latency);
+        continue;
+      }
+      if (h.errors & HASH_ERR_RANGE)
+        ++range_lanes;
+
+      const uint64_t address = hash_base + uint64_t{h.cell} * entry_bytes;
+      const HashCacheLookup r = m_cache.lookup(address);
+      const uint8_t* line = r.line;
+      uint64_t ready = at + hit_latency;
+      if (r.hit) {
+        const auto inflight = m_inflight.find(r.line_address);
+        if (inflight != m_inflight.end() && inflight->second > at) {
+          ++merged;
+          ready = inflight->second + hit_latency;
+        } else {
+          ++hits;
+        }
+      } else {
+        ++misses;
+        uint64_t start = at;
+        size_t mshr = 0;
+        if (!m_mshr_free.empty()) {
+          // Non-blocking: wait only if every MSHR is busy.
+          mshr = static_cast<size_t>(std::min_element(m_mshr_free.begin(), m_mshr_free.end()) -
+                                     m_mshr_free.begin());
+          if (m_mshr_free[mshr] > at) {
+            start = m_mshr_free[mshr];
+            beat_stall += start - at;
+            stalls += start - at;
+          }
+        }
+        bool bus_error = false;
+        const uint64_t back = fetch_line(r.line_address, start, bus_error);
+        if (m_mshr_free.empty()) {
+          beat_stall += back - start; // blocking: the pipeline waits for the line
+          stalls += back - start;
+        } else {
+          m_mshr_free[mshr] = back;
+        }
+        ready = back + hit_latency;
+        done = std::max(done, ready);
+        if (bus_error) {
+          ++bus_errors;
+          response.group[lane] = GRUG_INSN_NO_GROUP;
+          continue;
+        }
+        m_cache.fill(r.line_address, m_line.data());
+        m_inflight[r.line_address] = back;
+        line = m_line.data();
+      }
+      const uint8_t* entry = line + (address - r.line_address);
+      uint32_t index = uint32_t{entry[0]} | uint32_t{entry[1]} << 8;
+      if (entry_bytes == 4)
+        index |= uint32_t{entry[2]} << 16 | uint32_t{entry[3]} << 24;
+      response.group[lane] =
+          static_cast<uint32_t>(group_base + uint64_t{index} * sizeof(GrugGroup));
+      done = std::max(done, ready);
+    }
+    if (beat_stall > 0)
+      m_issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
+    beat_earliest = issue + 1;
+  }
+
+  // Counters once per request.
+  m_stat_requests->add(1);
+  m_stat_rays->add(rays);
+  m_stat_hits->add(hits + merged);
+  m_stat_misses->add(misses);
+  m_stat_merged->add(merged);
+  m_stat_stall_cycles->add(stalls);
+  m_stat_bus_errors->add(bus_errors);
+  add_perf(rdl::PERF_REQUESTS_INDEX, 1);
+  add_perf(rdl::PERF_RAYS_INDEX, rays);
+  add_perf(rdl::PERF_CACHE_HITS_INDEX, hits + merged);
+  add_perf(rdl::PERF_CACHE_MISSES_INDEX, misses);
+  add_perf(rdl::PERF_STALL_CYCLES_INDEX, stalls);
+  if (range_lanes > 0)
+    raise_error(rdl::ERROR_RANGE_MASK, range_lanes);
+  if (nan_inf_lanes > 0)
+    raise_error(rdl::ERROR_NAN_INF_MASK, nan_inf_lanes);
+  if (bus_errors > 0)
+    raise_error(rdl::ERROR_BUS_ERROR_MASK, bus_errors);
+
+  m_busy_until = std::max(m_busy_until, done);
+  m_stat_latency->sample(static_cast<double>(done - arrival));
+  delay = m_params.cycle * static_cast<double>(done) - sc_core::sc_time_stamp();
+}
+
+} // namespace grug

@@ -1,0 +1,125 @@
+#pragma once
+
+// The GrUG unit as a TLM device (paper section IV.A, Fig. 4): memory-mapped registers, the
+// projection (2 cycles) and hash (5 cycles) pipeline with `lanes` rays per cycle, and the
+// hash-table cache whose misses fetch lines from global memory over the bus.
+//
+// Timing of one request issued at cycle A: its active lanes enter the pipeline `lanes` per
+// cycle (beats at A, A+1, ...; a beat waits for a free issue slot if other requests hold the
+// pipeline), each beat looks up the cache 2 + 5 cycles after it enters and its results are
+// ready hit_latency cycles later. Blocking cache (mshrs = 0, the paper's): a miss fetches the
+// line over `out` and stalls the pipeline until the line is back; later beats issue after the
+// stall. Non-blocking (mshrs > 0): a miss holds one MSHR until its line is back, only that lane
+// waits, a miss to a line already in flight merges, and the pipeline stalls only when every
+// MSHR is busy.
+//
+// Loosely timed: requests are computed when they arrive, in host order, against a reservation
+// timeline of pipeline slots, so requests from several cores (each core may have its own unit
+// or share one; bind any number of sc_port<TravIf> to `trav_in`) interleave at their issue
+// cycles. One approximation: a stall delays the beats issued after the missing one, not beats
+// of requests that were already answered (they would have been frozen too in hardware).
+
+#include "models/grug/grug_hash.h"
+#include "models/grug/hash_cache.h"
+#include "models/grug/trav_if.h"
+
+#include "tlm/config.h"
+#include "tlm/register_bank.h"
+#include "tlm/reservation.h"
+#include "tlm/stats.h"
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+namespace grug {
+
+struct GrugUnitParams {
+  uint32_t lanes = 8;            ///< rays entering the pipeline per cycle (vector width)
+  uint32_t hit_latency = 1;      ///< cycles from cache lookup to result on a hit
+  uint32_t mshrs = 0;            ///< 0: blocking cache (paper); else outstanding misses
+  uint32_t register_latency = 1; ///< cycles per MMIO register access
+  HashCacheConfig cache;
+  sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
+
+  /// Declares and reads the grug.* keys (grug.lanes, grug.cache.size, ...); `cycle` is the
+  /// platform clock. Throws vp::ConfigError naming the key on an out-of-range value.
+  static GrugUnitParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
+};
+
+class GrugUnit : public sc_core::sc_module, public TravIf {
+private:
+  GrugUnitParams m_params;
+  HashCache m_cache;
+  vp::ReservationTimeline m_issue;                   ///< pipeline entry slots, one per beat
+  std::unordered_map<uint64_t, uint64_t> m_inflight; ///< line address -> cycle it is back
+  std::vector<uint64_t> m_mshr_free;                 ///< per MSHR: cycle it is free again
+  std::vector<uint8_t> m_line;                       ///< fetch buffer
+  uint64_t m_busy_until = 0;                         ///< cycle the last result is ready
+  bool m_warned_disabled = false;
+
+  std::unique_ptr<vp::StatGroup> m_own_stats;
+  vp::StatGroup* m_stats;
+  vp::Counter* m_stat_requests;
+  vp::Counter* m_stat_rays;
+  vp::Counter* m_stat_hits;
+  vp::Counter* m_stat_misses;
+  vp::Counter* m_stat_merged;
+  vp::Counter* m_stat_stall_cycles;
+  vp::Counter* m_stat_errors;
+  vp::Counter* m_stat_bus_errors;
+  vp::Histogram* m_stat_latency;
+
+  // Register handlers.
+  void write_ctrl(uint32_t old_value, uint32_t new_value);
+  void write_locked_config(vp::Register& reg, uint32_t old_value);
+  void write_irq_state(uint32_t old_value, uint32_t new_value);
+  uint32_t read_status();
+  void write_cache_ctrl(uint32_t old_value, uint32_t new_value);
+  void write_perf_ctrl(uint32_t old_value, uint32_t new_value);
+
+  bool enabled() const;
+  /// Why the configuration is invalid, or nullptr.
+  const char* config_problem() const;
+  void soft_reset();
+  void reset_state(); ///< reset() without driving the interrupt line
+  /// Sets ERROR bits, counts `events` in PERF_ERRORS and the stats, updates the interrupt.
+  void raise_error(uint32_t error_mask, uint64_t events);
+  void update_irq();
+  void add_perf(size_t index, uint64_t n);
+  void clear_perf();
+
+  uint64_t now_cycle() const;
+  uint64_t to_cycle(const sc_core::sc_time& t) const; ///< rounded up
+  /// Fetches the line at `line_address` starting at `cycle`; returns the cycle it is back, or
+  /// sets `bus_error` (the line is then not filled).
+  uint64_t fetch_line(uint64_t line_address, uint64_t cycle, bool& bus_error);
+
+public:
+  vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
+  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
+  tlm_utils::simple_initiator_socket<GrugUnit> out; ///< hash-table line fetches
+  sc_core::sc_export<TravIf> trav_in;               ///< warp-wide requests from the cores
+  sc_core::sc_out<bool> irq;                        ///< high while (ERROR & INT_ENABLE) != 0
+
+  /// Throws std::invalid_argument naming the unit and the parameter on a bad one. Stats go
+  /// under `stats_parent` as a child named like the module, else into an own root group.
+  GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& params,
+           vp::StatGroup* stats_parent = nullptr);
+
+  void trav(const TravRequest& request, TravResponse& response, sc_core::sc_time& delay) override;
+
+  const GrugUnitParams& params() const { return m_params; }
+  const HashCache& cache() const { return m_cache; }
+  vp::StatGroup& stats() { return *m_stats; }
+
+  /// Power-on state: registers to reset values, cache invalid, pipeline idle, stats kept.
+  void reset();
+};
+
+} // namespace grug
