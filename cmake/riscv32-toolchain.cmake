@@ -11,7 +11,8 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(GRUG_RV_FLAGS "-march=rv32imf -mabi=ilp32f --specs=picolibc.specs")
 set(CMAKE_C_FLAGS_INIT "${GRUG_RV_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${GRUG_RV_FLAGS}")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${GRUG_RV_FLAGS} -nostartfiles -Wl,--gc-sections")
+# The link line already carries CMAKE_C_FLAGS (with the specs file, which GCC refuses twice).
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-nostartfiles -Wl,--gc-sections")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)

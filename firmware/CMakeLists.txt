@@ -5,3 +5,18 @@ project(grug_firmware LANGUAGES C ASM)
 set(CMAKE_C_STANDARD 11)
 add_compile_options(-O2 -g -Wall -Wextra -Werror)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# Bare-metal runtime: crt0, linker script at 0x80000000, UART stdout, exit, HTIF tohost.
+add_library(grug_runtime OBJECT runtime/crt0.S runtime/runtime.c)
+target_include_directories(grug_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
+set(GRUG_RUNTIME_LD ${CMAKE_CURRENT_SOURCE_DIR}/runtime/link.ld)
+
+# grug_firmware_program(NAME SOURCES...): an ELF linked at 0x80000000 with the runtime.
+function(grug_firmware_program name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_RUNTIME_LD})
+  target_link_libraries(${name} PRIVATE grug_runtime m)
+  target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
+endfunction()
+
+add_subdirectory(tests)

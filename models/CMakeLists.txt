@@ -1,4 +1,6 @@
 # Hardware models, one folder per block, and the simulator's command-line entry.
 add_subdirectory(grug)
+add_subdirectory(cpu)
+add_subdirectory(host)
 add_subdirectory(platform)
 add_subdirectory(cli)

@@ -7,14 +7,13 @@ add_library(grug_test_sc_main STATIC support/gtest_sc_main.cpp)
 target_link_libraries(grug_test_sc_main PUBLIC GTest::gtest SystemC::systemc PRIVATE grug_warnings)
 
 # grug_add_gtest(NAME SOURCES src... [LIBS lib...] [LABELS label...] [SYSTEMC])
+# SYSTEMC marks a test that elaborates a simulation (documentation; every test runs alone).
 function(grug_add_gtest name)
   cmake_parse_arguments(ARG "SYSTEMC" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  if(ARG_SYSTEMC)
-    target_link_libraries(${name} PRIVATE grug_test_sc_main)
-  else()
-    target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  endif()
+  # Every test gets the sc_main entry, SystemC or not: project libraries pull in libsystemc
+  # (which needs an sc_main) as soon as any object of theirs uses it, e.g. under sanitizers.
+  target_link_libraries(${name} PRIVATE grug_test_sc_main)
   target_link_libraries(${name} PRIVATE GTest::gmock ${ARG_LIBS} grug_warnings)
   target_compile_definitions(${name} PRIVATE
     GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -27,5 +26,6 @@ function(grug_add_gtest name)
 endfunction()
 
 add_subdirectory(tlm)
+add_subdirectory(cpu)
 add_subdirectory(grug)
 add_subdirectory(platform)

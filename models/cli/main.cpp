@@ -10,6 +10,10 @@
 #include <cstdlib>
 #include <exception>
 
+namespace cli {
+void add_elf_command(CLI::App& app, Action& action);   // cmd_elf.cpp
+} // namespace cli
+
 int sc_main(int argc, char* argv[]) {
   CLI::App app{"grugsim: virtual platform of the GrUG ray-traversal accelerator"};
   app.require_subcommand(1);
@@ -18,6 +22,7 @@ int sc_main(int argc, char* argv[]) {
   cli::Action action;
   const cli::CommandFactory commands[] = {
       nullptr, // placeholder so the array is never empty; skipped below
+      cli::add_elf_command,
   };
   for (auto factory : commands)
     if (factory)

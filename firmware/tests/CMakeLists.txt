@@ -1,0 +1,12 @@
+# The project's instruction tests: self-checking programs that exit 0, or the number of the
+# first failing check. tests/cpu runs each on the host core.
+grug_firmware_program(test_rv32im rv32im.S)
+grug_firmware_program(test_fp fp.c)
+grug_firmware_program(test_traps traps.c trap_vector.S)
+grug_firmware_program(test_hello hello.c)
+grug_firmware_program(test_interrupt interrupt.c trap_vector.S)
+# Programs that must fault: tests/cpu checks the simulator's report.
+grug_firmware_program(fault_illegal fault_illegal.c)
+grug_firmware_program(fault_load fault_load.c)
+grug_firmware_program(fault_runaway fault_runaway.c)
+grug_firmware_program(fault_double fault_double.c)

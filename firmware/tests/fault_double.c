@@ -1,0 +1,10 @@
+/* The trap handler itself traps: a double fault, reported by the simulator. */
+#include <stdint.h>
+
+void bad_handler(void);
+__asm__(".align 4\n bad_handler: .word 0\n");
+
+int main(void) {
+  __asm__ volatile("csrw mtvec, %0\n ecall" ::"r"((uint32_t)(uintptr_t)bad_handler));
+  return 0;
+}

@@ -1,0 +1,14 @@
+# The RV32IMF + Zicsr instruction-set model shared by the host core and every SIMT lane.
+add_library(grug_cpu STATIC
+  csr.cpp
+  decode_cache.cpp
+  elf_image.cpp
+  fault_report.cpp
+  fpu.cpp
+  isa.cpp
+)
+target_include_directories(grug_cpu PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grug_cpu PUBLIC fmt::fmt PRIVATE PkgConfig::GRUG_LIBELF grug_warnings)
+# The FP slow path changes the host rounding mode: keep the compiler from folding or moving
+# floating-point operations across it.
+set_source_files_properties(fpu.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math;-fno-math-errno")

@@ -1,0 +1,73 @@
+#pragma once
+/// Predecoded instruction cache: every 4 KiB code page is decoded once, on first execution,
+/// into an array of Decoded indexed by pc; stores into a decoded page re-decode the words
+/// they touch, so self-modifying code and loaders stay coherent without fence.i. One cache
+/// can serve many harts or SIMT lanes: they all execute the same Decoded objects.
+
+#include "models/cpu/isa.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace cpu {
+
+class DecodeCache {
+public:
+  static constexpr unsigned PAGE_BITS = 12;
+  static constexpr uint32_t PAGE_SIZE = 1u << PAGE_BITS;
+  /// Reads one instruction word; false when the address cannot be fetched.
+  using FetchFn = std::function<bool(uint32_t addr, uint32_t& word)>;
+
+  /// Covers code in [base, base + size); base and size are multiples of PAGE_SIZE.
+  DecodeCache(uint32_t base, uint32_t size, FetchFn fetch);
+
+  /// The decoded instruction at a 4-byte aligned `pc`, or nullptr outside the covered range.
+  const Decoded* lookup(uint32_t pc) {
+    const uint32_t off = pc - m_base;
+    if (off >= m_size)
+      return nullptr;
+    Decoded* page = m_pages[off >> PAGE_BITS].get();
+    if (!page)
+      page = fill(off >> PAGE_BITS);
+    return page + ((off & (PAGE_SIZE - 1)) >> 2);
+  }
+  /// The decoded page holding `pc` (index it with (pc % PAGE_SIZE) / 4), or nullptr outside
+  /// the covered range. Stays valid until clear(); stores re-decode its entries in place.
+  const Decoded* page(uint32_t pc) {
+    const uint32_t off = pc - m_base;
+    if (off >= m_size)
+      return nullptr;
+    Decoded* p = m_pages[off >> PAGE_BITS].get();
+    return p ? p : fill(off >> PAGE_BITS);
+  }
+  /// To be called after every store of `size` bytes at `addr` (cheap when not code).
+  void on_store(uint32_t addr, unsigned size) {
+    const uint32_t off = addr - m_base;
+    if (off < m_size && m_pages[off >> PAGE_BITS])
+      refresh(addr & ~3u, size);
+  }
+  /// Whether the page holding `addr` has been decoded (a code page).
+  bool is_code(uint32_t addr) const {
+    const uint32_t off = addr - m_base;
+    return off < m_size && m_pages[off >> PAGE_BITS];
+  }
+  /// Forgets every decoded page (e.g. after a DMI invalidation or a reload).
+  void clear();
+  uint32_t base() const { return m_base; }
+  uint32_t size() const { return m_size; }
+  uint64_t pages_decoded() const { return m_pages_decoded; }
+
+private:
+  Decoded* fill(uint32_t page);
+  void refresh(uint32_t addr, unsigned size);
+
+  uint32_t m_base;
+  uint32_t m_size;
+  FetchFn m_fetch;
+  std::vector<std::unique_ptr<Decoded[]>> m_pages;
+  uint64_t m_pages_decoded = 0;
+};
+
+} // namespace cpu

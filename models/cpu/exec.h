@@ -1,0 +1,451 @@
+#pragma once
+/// Instruction semantics: exec() runs one predecoded instruction on one hart's (or lane's)
+/// architectural state. It reads s.pc, never writes it, and returns the next pc or the trap
+/// to take, so a SIMT lane runs the same Decoded on each active lane's HartState.
+
+#include "models/cpu/csr.h"
+#include "models/cpu/fpu.h"
+#include "models/cpu/hart_state.h"
+#include "models/cpu/isa.h"
+#include "models/cpu/memory_if.h"
+
+#include <cstdint>
+
+namespace cpu {
+
+enum class Event : uint8_t {
+  NONE,
+  TRAP,      ///< take exception `cause` with `tval`; next_pc is the faulting pc
+  WFI,       ///< wait for an interrupt, then continue at next_pc
+  CSR_WRITE, ///< interrupt enables or pending bits may have changed: check interrupts
+  SYNC,      ///< a memory access asked to leave the fast loop (MMIO, tohost)
+  ACCEL,     ///< custom-0 instruction for an attached accelerator; the caller executes it
+};
+
+struct ExecResult {
+  uint32_t next_pc;
+  Event event;
+  Exception cause;
+  uint32_t tval;
+};
+
+namespace detail {
+inline ExecResult trap(uint32_t pc, Exception cause, uint32_t tval) {
+  return {pc, Event::TRAP, cause, tval};
+}
+inline int32_t sx(uint32_t v) {
+  return static_cast<int32_t>(v);
+}
+} // namespace detail
+
+#define GRUG_LOAD(T, EXT)                                                                          \
+  do {                                                                                             \
+    const uint32_t a = x[d.rs1] + static_cast<uint32_t>(d.imm);                                    \
+    if (a & (sizeof(T) - 1))                                                                       \
+      return detail::trap(pc, Exception::LOAD_MISALIGNED, a);                                      \
+    T v;                                                                                           \
+    const MemStatus st = mem.load(a, v);                                                           \
+    if (st != MemStatus::OK) {                                                                     \
+      if (st == MemStatus::FAULT)                                                                  \
+        return detail::trap(pc, Exception::LOAD_ACCESS, a);                                        \
+      ev = Event::SYNC;                                                                            \
+    }                                                                                              \
+    x[d.rd] = static_cast<uint32_t>(static_cast<EXT>(v));                                          \
+  } while (0)
+
+#define GRUG_STORE(T, VALUE)                                                                       \
+  do {                                                                                             \
+    const uint32_t a = x[d.rs1] + static_cast<uint32_t>(d.imm);                                    \
+    if (a & (sizeof(T) - 1))                                                                       \
+      return detail::trap(pc, Exception::STORE_MISALIGNED, a);                                     \
+    const MemStatus st = mem.store(a, static_cast<T>(VALUE));                                      \
+    if (st != MemStatus::OK) {                                                                     \
+      if (st == MemStatus::FAULT)                                                                  \
+        return detail::trap(pc, Exception::STORE_ACCESS, a);                                       \
+      ev = Event::SYNC;                                                                            \
+    }                                                                                              \
+  } while (0)
+
+#define GRUG_BRANCH(COND)                                                                          \
+  do {                                                                                             \
+    if (COND) {                                                                                    \
+      npc = pc + static_cast<uint32_t>(d.imm);                                                     \
+      if (npc & 2)                                                                                 \
+        return detail::trap(pc, Exception::INSN_MISALIGNED, npc);                                  \
+    }                                                                                              \
+  } while (0)
+
+/// FP instructions are illegal while mstatus.FS is Off; those that write FP state set Dirty.
+#define GRUG_FP_ON()                                                                               \
+  do {                                                                                             \
+    if (!(s.mstatus & mstatus::FS))                                                                \
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);                                     \
+    s.mstatus |= mstatus::FS_DIRTY;                                                                \
+  } while (0)
+
+/// Effective rounding mode; reserved static or dynamic modes are illegal.
+#define GRUG_FP_RM(rm)                                                                             \
+  const unsigned rm = d.rm == fp::DYN ? s.frm : d.rm;                                              \
+  if (rm > fp::RMM)                                                                                \
+  return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw)
+
+#define GRUG_FP_ARITH(KIND, RNE_EXPR)                                                              \
+  do {                                                                                             \
+    GRUG_FP_ON();                                                                                  \
+    GRUG_FP_RM(rm);                                                                                \
+    const uint32_t ab = f[d.rs1], bb = f[d.rs2];                                                   \
+    if (rm == fp::RNE) {                                                                           \
+      f[d.rd] = fp::rne(s, ab, bb, [](float fa, float fb) { return RNE_EXPR; });                   \
+    } else {                                                                                       \
+      f[d.rd] = fp::arith_rounded(fp::Arith::KIND, ab, bb, 0, rm, s.fflags);                       \
+    }                                                                                              \
+  } while (0)
+
+#define GRUG_FP_FMA(KIND, NEG_PRODUCT, NEG_ADDEND)                                                 \
+  do {                                                                                             \
+    GRUG_FP_ON();                                                                                  \
+    GRUG_FP_RM(rm);                                                                                \
+    const uint32_t ab = f[d.rs1], bb = f[d.rs2], cb = f[d.rs3];                                    \
+    if (rm == fp::RNE)                                                                             \
+      f[d.rd] = fp::fma_rne(s, ab ^ (NEG_PRODUCT ? 0x80000000u : 0), bb,                           \
+                            cb ^ (NEG_ADDEND ? 0x80000000u : 0));                                  \
+    else                                                                                           \
+      f[d.rd] = fp::arith_rounded(fp::Arith::KIND, ab, bb, cb, rm, s.fflags);                      \
+  } while (0)
+
+/// Executes `d` at s.pc on `s`. Never writes s.pc; the caller commits next_pc (or takes
+/// the trap) and counts the instruction as retired unless it trapped.
+template <typename M>
+__attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartState& s, M& mem) {
+  const uint32_t pc = s.pc;
+  uint32_t npc = pc + 4;
+  Event ev = Event::NONE;
+  uint32_t* x = s.x;
+  uint32_t* f = s.f;
+  const uint32_t imm = static_cast<uint32_t>(d.imm);
+  using detail::sx;
+
+  switch (d.op) {
+  // RV32I
+  case Op::LUI:
+    x[d.rd] = imm;
+    break;
+  case Op::AUIPC:
+    x[d.rd] = pc + imm;
+    break;
+  case Op::JAL:
+    npc = pc + imm;
+    if (npc & 2)
+      return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
+    x[d.rd] = pc + 4;
+    break;
+  case Op::JALR:
+    npc = (x[d.rs1] + imm) & ~1u;
+    if (npc & 2)
+      return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
+    x[d.rd] = pc + 4;
+    break;
+  case Op::BEQ:
+    GRUG_BRANCH(x[d.rs1] == x[d.rs2]);
+    break;
+  case Op::BNE:
+    GRUG_BRANCH(x[d.rs1] != x[d.rs2]);
+    break;
+  case Op::BLT:
+    GRUG_BRANCH(sx(x[d.rs1]) < sx(x[d.rs2]));
+    break;
+  case Op::BGE:
+    GRUG_BRANCH(sx(x[d.rs1]) >= sx(x[d.rs2]));
+    break;
+  case Op::BLTU:
+    GRUG_BRANCH(x[d.rs1] < x[d.rs2]);
+    break;
+  case Op::BGEU:
+    GRUG_BRANCH(x[d.rs1] >= x[d.rs2]);
+    break;
+  case Op::LB:
+    GRUG_LOAD(uint8_t, int8_t);
+    break;
+  case Op::LH:
+    GRUG_LOAD(uint16_t, int16_t);
+    break;
+  case Op::LW:
+    GRUG_LOAD(uint32_t, uint32_t);
+    break;
+  case Op::LBU:
+    GRUG_LOAD(uint8_t, uint8_t);
+    break;
+  case Op::LHU:
+    GRUG_LOAD(uint16_t, uint16_t);
+    break;
+  case Op::SB:
+    GRUG_STORE(uint8_t, x[d.rs2]);
+    break;
+  case Op::SH:
+    GRUG_STORE(uint16_t, x[d.rs2]);
+    break;
+  case Op::SW:
+    GRUG_STORE(uint32_t, x[d.rs2]);
+    break;
+  case Op::ADDI:
+    x[d.rd] = x[d.rs1] + imm;
+    break;
+  case Op::SLTI:
+    x[d.rd] = sx(x[d.rs1]) < d.imm;
+    break;
+  case Op::SLTIU:
+    x[d.rd] = x[d.rs1] < imm;
+    break;
+  case Op::XORI:
+    x[d.rd] = x[d.rs1] ^ imm;
+    break;
+  case Op::ORI:
+    x[d.rd] = x[d.rs1] | imm;
+    break;
+  case Op::ANDI:
+    x[d.rd] = x[d.rs1] & imm;
+    break;
+  case Op::SLLI:
+    x[d.rd] = x[d.rs1] << d.rs2;
+    break;
+  case Op::SRLI:
+    x[d.rd] = x[d.rs1] >> d.rs2;
+    break;
+  case Op::SRAI:
+    x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> d.rs2);
+    break;
+  case Op::ADD:
+    x[d.rd] = x[d.rs1] + x[d.rs2];
+    break;
+  case Op::SUB:
+    x[d.rd] = x[d.rs1] - x[d.rs2];
+    break;
+  case Op::SLL:
+    x[d.rd] = x[d.rs1] << (x[d.rs2] & 31);
+    break;
+  case Op::SLT:
+    x[d.rd] = sx(x[d.rs1]) < sx(x[d.rs2]);
+    break;
+  case Op::SLTU:
+    x[d.rd] = x[d.rs1] < x[d.rs2];
+    break;
+  case Op::XOR:
+    x[d.rd] = x[d.rs1] ^ x[d.rs2];
+    break;
+  case Op::SRL:
+    x[d.rd] = x[d.rs1] >> (x[d.rs2] & 31);
+    break;
+  case Op::SRA:
+    x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> (x[d.rs2] & 31));
+    break;
+  case Op::OR:
+    x[d.rd] = x[d.rs1] | x[d.rs2];
+    break;
+  case Op::AND:
+    x[d.rd] = x[d.rs1] & x[d.rs2];
+    break;
+  case Op::FENCE:
+    break;
+  case Op::FENCE_I:
+    break; // the predecode cache is kept coherent on every store
+  case Op::ECALL:
+    return detail::trap(pc, Exception::ECALL_M, 0);
+  case Op::EBREAK:
+    return detail::trap(pc, Exception::BREAKPOINT, pc);
+  case Op::MRET:
+    npc = s.mepc;
+    s.mstatus = (s.mstatus & ~mstatus::MIE) | ((s.mstatus & mstatus::MPIE) ? mstatus::MIE : 0) |
+                mstatus::MPIE;
+    s.in_trap = false;
+    ev = Event::CSR_WRITE;
+    break;
+  case Op::WFI:
+    ev = Event::WFI;
+    break;
+  case Op::CSRRW:
+  case Op::CSRRS:
+  case Op::CSRRC:
+  case Op::CSRRWI:
+  case Op::CSRRSI:
+  case Op::CSRRCI: {
+    uint32_t old;
+    if (!csr_instruction(s, d, old))
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    x[d.rd] = old;
+    ev = Event::CSR_WRITE;
+    break;
+  }
+  // M
+  case Op::MUL:
+    x[d.rd] = x[d.rs1] * x[d.rs2];
+    break;
+  case Op::MULH:
+    x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{sx(x[d.rs2])}) >> 32);
+    break;
+  case Op::MULHSU:
+    x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{x[d.rs2]}) >> 32);
+    break;
+  case Op::MULHU:
+    x[d.rd] = static_cast<uint32_t>((uint64_t{x[d.rs1]} * x[d.rs2]) >> 32);
+    break;
+  case Op::DIV: {
+    const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
+    x[d.rd] = b == 0                        ? ~0u
+              : (a == INT32_MIN && b == -1) ? static_cast<uint32_t>(a)
+                                            : static_cast<uint32_t>(a / b);
+    break;
+  }
+  case Op::DIVU:
+    x[d.rd] = x[d.rs2] == 0 ? ~0u : x[d.rs1] / x[d.rs2];
+    break;
+  case Op::REM: {
+    const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
+    x[d.rd] = b == 0                        ? static_cast<uint32_t>(a)
+              : (a == INT32_MIN && b == -1) ? 0u
+                                            : static_cast<uint32_t>(a % b);
+    break;
+  }
+  case Op::REMU:
+    x[d.rd] = x[d.rs2] == 0 ? x[d.rs1] : x[d.rs1] % x[d.rs2];
+    break;
+  // F
+  case Op::FLW: {
+    if (!(s.mstatus & mstatus::FS))
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    const uint32_t a = x[d.rs1] + imm;
+    if (a & 3)
+      return detail::trap(pc, Exception::LOAD_MISALIGNED, a);
+    uint32_t v;
+    const MemStatus st = mem.load(a, v);
+    if (st != MemStatus::OK) {
+      if (st == MemStatus::FAULT)
+        return detail::trap(pc, Exception::LOAD_ACCESS, a);
+      ev = Event::SYNC;
+    }
+    s.mstatus |= mstatus::FS_DIRTY;
+    f[d.rd] = v;
+    break;
+  }
+  case Op::FSW:
+    if (!(s.mstatus & mstatus::FS))
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_STORE(uint32_t, f[d.rs2]);
+    break;
+  case Op::FMADD_S:
+    GRUG_FP_FMA(MADD, false, false);
+    break;
+  case Op::FMSUB_S:
+    GRUG_FP_FMA(MSUB, false, true);
+    break;
+  case Op::FNMSUB_S:
+    GRUG_FP_FMA(NMSUB, true, false);
+    break;
+  case Op::FNMADD_S:
+    GRUG_FP_FMA(NMADD, true, true);
+    break;
+  case Op::FADD_S:
+    GRUG_FP_ARITH(ADD, fa + fb);
+    break;
+  case Op::FSUB_S:
+    GRUG_FP_ARITH(SUB, fa - fb);
+    break;
+  case Op::FMUL_S:
+    GRUG_FP_ARITH(MUL, fa * fb);
+    break;
+  case Op::FDIV_S:
+    GRUG_FP_ARITH(DIV, fa / fb);
+    break;
+  case Op::FSQRT_S:
+    GRUG_FP_ARITH(SQRT, ((void)fb, fp::host_sqrt(fa)));
+    break;
+  case Op::FSGNJ_S:
+    GRUG_FP_ON();
+    f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (f[d.rs2] & 0x80000000u);
+    break;
+  case Op::FSGNJN_S:
+    GRUG_FP_ON();
+    f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (~f[d.rs2] & 0x80000000u);
+    break;
+  case Op::FSGNJX_S:
+    GRUG_FP_ON();
+    f[d.rd] = f[d.rs1] ^ (f[d.rs2] & 0x80000000u);
+    break;
+  case Op::FMIN_S:
+    GRUG_FP_ON();
+    f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], false, s.fflags);
+    break;
+  case Op::FMAX_S:
+    GRUG_FP_ON();
+    f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], true, s.fflags);
+    break;
+  case Op::FCVT_W_S:
+  case Op::FCVT_WU_S: {
+    GRUG_FP_ON();
+    GRUG_FP_RM(rm);
+    x[d.rd] = fp::to_int(f[d.rs1], rm, d.op == Op::FCVT_WU_S, s.fflags);
+    break;
+  }
+  case Op::FMV_X_W:
+    if (!(s.mstatus & mstatus::FS))
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    x[d.rd] = f[d.rs1];
+    break;
+  case Op::FEQ_S:
+    GRUG_FP_ON();
+    x[d.rd] = fp::feq(f[d.rs1], f[d.rs2], s.fflags);
+    break;
+  case Op::FLT_S:
+    GRUG_FP_ON();
+    x[d.rd] = fp::flt(f[d.rs1], f[d.rs2], s.fflags);
+    break;
+  case Op::FLE_S:
+    GRUG_FP_ON();
+    x[d.rd] = fp::fle(f[d.rs1], f[d.rs2], s.fflags);
+    break;
+  case Op::FCLASS_S:
+    if (!(s.mstatus & mstatus::FS))
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    x[d.rd] = fp::fclass(f[d.rs1]);
+    break;
+  case Op::FCVT_S_W:
+  case Op::FCVT_S_WU: {
+    GRUG_FP_ON();
+    GRUG_FP_RM(rm);
+    const uint32_t v = x[d.rs1];
+    if (rm == fp::RNE) {
+      if (d.op == Op::FCVT_S_W)
+        f[d.rd] = fp::rne_from_int(s, sx(v));
+      else
+        f[d.rd] = fp::rne_from_int(s, v);
+    } else {
+      f[d.rd] = fp::arith_rounded(d.op == Op::FCVT_S_W ? fp::Arith::CVT_S_W : fp::Arith::CVT_S_WU,
+                                  v, 0, 0, rm, s.fflags);
+    }
+    break;
+  }
+  case Op::FMV_W_X:
+    GRUG_FP_ON();
+    f[d.rd] = x[d.rs1];
+    break;
+  case Op::CUSTOM0:
+    ev = Event::ACCEL;
+    break;
+  case Op::ILLEGAL:
+  case Op::COUNT:
+  default:
+    if (d.flags & DECODED_FETCH_FAULT)
+      return detail::trap(pc, Exception::INSN_ACCESS, pc);
+    return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+  }
+  return {npc, ev, Exception::INSN_MISALIGNED, 0};
+}
+
+#undef GRUG_LOAD
+#undef GRUG_STORE
+#undef GRUG_BRANCH
+#undef GRUG_FP_ON
+#undef GRUG_FP_RM
+#undef GRUG_FP_ARITH
+#undef GRUG_FP_FMA
+
+} // namespace cpu

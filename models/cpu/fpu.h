@@ -1,0 +1,192 @@
+#pragma once
+/// IEEE-754 single precision for the F extension. The default rounding mode (RNE) runs on the
+/// host FPU; exception flags are read from the host status register after each operation and
+/// accrued into HartState::fflags. RTZ/RDN/RUP set the host rounding mode around one
+/// operation; RMM is exact software rounding from an RTZ double result (fpu.cpp).
+/// Invariant kept by fp_enter(): host sticky flags are a subset of the hart's fflags, so
+/// the simulator's own float math can never leak into a guest's flags.
+
+#include "models/cpu/hart_state.h"
+
+#include <cstdint>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#define GRUG_FP_BARRIER(v) asm volatile("" : "+x"(v))
+#else
+#include <cfenv>
+#define GRUG_FP_BARRIER(v) asm volatile("" : "+r"(v))
+#endif
+
+namespace cpu::fp {
+
+constexpr uint32_t NX = 1, UF = 2, OF = 4, DZ = 8, NV = 16;
+constexpr uint32_t CANONICAL_NAN = 0x7fc00000u;
+enum Rm : unsigned { RNE = 0, RTZ = 1, RDN = 2, RUP = 3, RMM = 4, DYN = 7 };
+
+inline float as_float(uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, 4);
+  return f;
+}
+inline uint32_t as_bits(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+inline bool is_nan(uint32_t b) {
+  return (b & 0x7fffffffu) > 0x7f800000u;
+}
+inline bool is_snan(uint32_t b) {
+  return is_nan(b) && !(b & 0x00400000u);
+}
+inline uint32_t canonical(uint32_t b) {
+  return is_nan(b) ? CANONICAL_NAN : b;
+}
+
+#if defined(__SSE2__)
+/// MXCSR flag bits (IE DE ZE OE UE PE) -> RISC-V fflags; DE (denormal operand) is not IEEE.
+inline uint32_t host_to_fflags(uint32_t mxcsr) {
+  return ((mxcsr & 0x01) << 4) | ((mxcsr & 0x04) << 1) | ((mxcsr & 0x08) >> 1) |
+         ((mxcsr & 0x10) >> 3) | ((mxcsr & 0x20) >> 5);
+}
+inline void fp_enter(const HartState& s) {
+  const uint32_t c = _mm_getcsr();
+  if (host_to_fflags(c) & ~s.fflags)
+    _mm_setcsr(c & ~0x3fu);
+}
+inline void fp_leave(HartState& s) {
+  s.fflags |= host_to_fflags(_mm_getcsr());
+}
+#else
+inline uint32_t host_to_fflags(int e) {
+  return ((e & FE_INVALID) ? NV : 0) | ((e & FE_DIVBYZERO) ? DZ : 0) |
+         ((e & FE_OVERFLOW) ? OF : 0) | ((e & FE_UNDERFLOW) ? UF : 0) | ((e & FE_INEXACT) ? NX : 0);
+}
+inline void fp_enter(const HartState&) {
+  std::feclearexcept(FE_ALL_EXCEPT);
+}
+inline void fp_leave(HartState& s) {
+  s.fflags |= host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT));
+}
+#endif
+
+/// Operations with a rounding mode that the slow path (fpu.cpp) implements.
+enum class Arith : uint8_t {
+  ADD,
+  SUB,
+  MUL,
+  DIV,
+  SQRT,
+  MADD,
+  MSUB,
+  NMSUB,
+  NMADD,
+  CVT_S_W,
+  CVT_S_WU
+};
+
+/// `op` rounded with `rm` in 1..4 (RTZ RDN RUP RMM); accrues flags into `fflags`. For
+/// CVT_S_W[U] `a` is the integer operand.
+uint32_t arith_rounded(Arith op, uint32_t a, uint32_t b, uint32_t c, unsigned rm, uint32_t& fflags);
+/// Rounds a finite non-zero double that is the RTZ truncation of an exact value (`sticky`:
+/// the exact value had further non-zero bits) to single precision with `rm` (0..4),
+/// with tininess detected after rounding as RISC-V requires.
+uint32_t round_to_single(double truncated, bool sticky, unsigned rm, uint32_t& fflags);
+
+/// Default-rounding (RNE) arithmetic on the host FPU: op(a, b) between reading and accruing
+/// the host flags. The barriers keep the operation between the two status-register accesses.
+template <typename F>
+inline uint32_t rne(HartState& s, uint32_t a_bits, uint32_t b_bits, F&& op) {
+  fp_enter(s);
+  float a = as_float(a_bits), b = as_float(b_bits);
+  GRUG_FP_BARRIER(a);
+  GRUG_FP_BARRIER(b);
+  float r = op(a, b);
+  GRUG_FP_BARRIER(r);
+  fp_leave(s);
+  return canonical(as_bits(r));
+}
+/// Integer to single in RNE on the host FPU.
+template <typename I>
+inline uint32_t rne_from_int(HartState& s, I v) {
+  fp_enter(s);
+  asm volatile("" : "+r"(v));
+  float r = static_cast<float>(v);
+  GRUG_FP_BARRIER(r);
+  fp_leave(s);
+  return as_bits(r);
+}
+
+inline float host_sqrt(float a) {
+#if defined(__SSE2__)
+  return _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(a)));
+#else
+  return __builtin_sqrtf(a);
+#endif
+}
+
+/// fma(a, b, c) with one rounding; NV also for inf*0 + qNaN (RISC-V requires it).
+uint32_t fma_rne(HartState& s, uint32_t a, uint32_t b, uint32_t c);
+
+/// fcvt.w.s / fcvt.wu.s: round with `rm` (0..4), saturate, NV on NaN/out of range, else NX
+/// when inexact. Integer-only code: no host flags involved.
+uint32_t to_int(uint32_t a, unsigned rm, bool is_unsigned, uint32_t& fflags);
+
+inline uint32_t fclass(uint32_t b) {
+  const bool neg = b >> 31;
+  const uint32_t exp = (b >> 23) & 0xff, man = b & 0x7fffff;
+  if (exp == 0xff) {
+    if (man == 0)
+      return neg ? 1u << 0 : 1u << 7;
+    return (man & 0x400000) ? 1u << 9 : 1u << 8;
+  }
+  if (exp == 0)
+    return man == 0 ? (neg ? 1u << 3 : 1u << 4) : (neg ? 1u << 2 : 1u << 5);
+  return neg ? 1u << 1 : 1u << 6;
+}
+
+/// feq (quiet: NV only for sNaN), flt/fle (signalling: NV for any NaN).
+inline uint32_t feq(uint32_t a, uint32_t b, uint32_t& fflags) {
+  if (is_nan(a) || is_nan(b)) {
+    if (is_snan(a) || is_snan(b))
+      fflags |= NV;
+    return 0;
+  }
+  return as_float(a) == as_float(b);
+}
+inline uint32_t flt(uint32_t a, uint32_t b, uint32_t& fflags) {
+  if (is_nan(a) || is_nan(b)) {
+    fflags |= NV;
+    return 0;
+  }
+  return as_float(a) < as_float(b);
+}
+inline uint32_t fle(uint32_t a, uint32_t b, uint32_t& fflags) {
+  if (is_nan(a) || is_nan(b)) {
+    fflags |= NV;
+    return 0;
+  }
+  return as_float(a) <= as_float(b);
+}
+
+/// fmin/fmax (F 2.2): a NaN operand yields the other one, two NaNs the canonical NaN,
+/// sNaN sets NV, -0 < +0.
+inline uint32_t fminmax(uint32_t a, uint32_t b, bool is_max, uint32_t& fflags) {
+  const bool na = is_nan(a), nb = is_nan(b);
+  if (is_snan(a) || is_snan(b))
+    fflags |= NV;
+  if (na && nb)
+    return CANONICAL_NAN;
+  if (na)
+    return b;
+  if (nb)
+    return a;
+  if (((a | b) & 0x7fffffffu) == 0) // both zeros
+    return is_max ? (a & b) : (a | b);
+  const bool a_less = as_float(a) < as_float(b);
+  return (a_less != is_max) ? a : b;
+}
+
+} // namespace cpu::fp

@@ -1,0 +1,44 @@
+#pragma once
+/// Trap entry for machine mode, and the rule that makes a trap a reported fault.
+
+#include "models/cpu/hart_state.h"
+
+#include <cstdint>
+
+namespace cpu {
+
+/// An exception nobody can handle: mtvec is still 0 (no handler installed), or a second
+/// exception arrives before the handler of the first returned with mret (double fault).
+inline bool exception_unhandled(const HartState& s) {
+  return s.mtvec == 0 || s.in_trap;
+}
+
+/// Takes a trap at s.pc: mepc, mcause, mtval, mstatus.MPIE <- MIE, MIE <- 0, pc <- mtvec
+/// (vectored mode sends interrupts to base + 4 * cause).
+inline void enter_trap(HartState& s, uint32_t cause, uint32_t tval) {
+  const bool interrupt = cause & MCAUSE_INTERRUPT;
+  s.mepc = s.pc;
+  s.mcause = cause;
+  s.mtval = tval;
+  s.mstatus = (s.mstatus & ~(mstatus::MPIE | mstatus::MIE)) |
+              ((s.mstatus & mstatus::MIE) ? mstatus::MPIE : 0);
+  const uint32_t base = s.mtvec & ~3u;
+  s.pc = (interrupt && (s.mtvec & 1)) ? base + 4 * (cause & ~MCAUSE_INTERRUPT) : base;
+  if (!interrupt)
+    s.in_trap = true;
+}
+
+/// The highest-priority interrupt that is pending, enabled and globally enabled (mcause
+/// value), or 0 when none is.
+inline uint32_t pending_interrupt(const HartState& s) {
+  const uint32_t p = s.mip & s.mie;
+  if (!p || !(s.mstatus & mstatus::MIE))
+    return 0;
+  if (p & irq::MEI)
+    return MCAUSE_INTERRUPT | 11;
+  if (p & irq::MSI)
+    return MCAUSE_INTERRUPT | 3;
+  return MCAUSE_INTERRUPT | 7;
+}
+
+} // namespace cpu

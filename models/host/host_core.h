@@ -1,0 +1,149 @@
+#pragma once
+/// The host core: one RV32IMF hart on the bus, running the shared ISA model (models/cpu).
+/// Functional mode: loosely timed with a quantum keeper, CPI 1, memory through DMI pointers
+/// (acquired lazily per page), b_transport for MMIO and regions without DMI; every MMIO
+/// access synchronises. Stops (and calls sc_stop()) on an HTIF tohost exit, an unhandled fault
+/// and at the instruction limit; request_exit() (the platform's sim-control) stops it too.
+
+#include "models/cpu/decode_cache.h"
+#include "models/cpu/elf_image.h"
+#include "models/cpu/exec.h"
+#include "models/cpu/fault_report.h"
+#include "models/cpu/hart_state.h"
+#include "tlm/config.h"
+#include "tlm/stats.h"
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/tlm_quantumkeeper.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace host {
+
+class HostCore : public sc_core::sc_module {
+public:
+  struct Params {
+    uint32_t hart_id = 0;
+    sc_core::sc_time clock_period = sc_core::sc_time(1, sc_core::SC_NS);
+    sc_core::sc_time quantum = sc_core::sc_time(1, sc_core::SC_US);
+    uint64_t max_instructions = 0;    ///< 0: no limit; else a runaway fault when reached
+    uint32_t code_base = 0x80000000u; ///< range the predecode cache covers
+    uint32_t code_size = 0x80000000u;
+
+    /// Declares and reads the host.* keys (quantum_ns, max_instructions); `cycle` is the
+    /// platform clock.
+    static Params from_config(vp::Config& config, const sc_core::sc_time& cycle);
+  };
+  enum class Stop { RUNNING, EXIT, FAULT, LIMIT };
+
+private:
+  /// Memory seen by exec(): per-4-KiB-page DMI pointers, else the core's slow path.
+  struct Mem {
+    HostCore& core;
+    const uintptr_t* rd;
+    const uintptr_t* wr;
+    template <typename T>
+    cpu::MemStatus load(uint32_t a, T& v) {
+      const uintptr_t base = rd[a >> 12];
+      if (__builtin_expect(base != 0, 1)) {
+        std::memcpy(&v, reinterpret_cast<const void*>(base + a), sizeof(T));
+        return cpu::MemStatus::OK;
+      }
+      return core.slow_access(a, &v, sizeof(T), false);
+    }
+    template <typename T>
+    cpu::MemStatus store(uint32_t a, T v) {
+      const uintptr_t base = wr[a >> 12];
+      if (__builtin_expect(base != 0, 1)) {
+        std::memcpy(reinterpret_cast<void*>(base + a), &v, sizeof(T));
+        core.m_dcache.on_store(a, sizeof(T));
+        if (__builtin_expect(a - core.m_tohost < 8, 0))
+          return core.tohost_written();
+        return cpu::MemStatus::OK;
+      }
+      return core.slow_access(a, &v, sizeof(T), true);
+    }
+  };
+  struct FreeDeleter {
+    void operator()(uintptr_t* p) const { std::free(p); }
+  };
+  using PageTable = std::unique_ptr<uintptr_t[], FreeDeleter>;
+
+  void run();
+  /// The interpreter's hot loop: at most `budget` instructions; `executed` gets the count.
+  cpu::ExecResult execute(uint64_t budget, uint64_t& executed);
+  cpu::MemStatus slow_access(uint32_t addr, void* data, unsigned size, bool is_write);
+  cpu::MemStatus tohost_written();
+  bool try_dmi(uint32_t addr);
+  bool fetch_word(uint32_t addr, uint32_t& word);
+  void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
+  void irq_changed();
+  void handle_trap(const cpu::ExecResult& r);
+  void stop(Stop why);
+  void fault(cpu::Exception cause, uint32_t tval, std::string detail);
+
+  Params m_params;
+  cpu::HartState m_hart;
+  cpu::DecodeCache m_dcache;
+  tlm_utils::tlm_quantumkeeper m_qk;
+  PageTable m_dmi_read;
+  PageTable m_dmi_write;
+  std::vector<uint8_t> m_dmi_tried; // per page: DMI already requested
+  uint64_t m_quantum_insns;
+  uint64_t m_executed = 0;         // instructions retired (independent of minstret writes)
+  uint64_t m_block_start = 0;      // minstret where the not yet accounted part of the block starts
+  uint64_t m_accounted = 0;        // instructions of the current block already in m_qk
+  uint32_t m_tohost = 0xfffffff0u; // outside any memory until an ELF names one
+  uint32_t m_fromhost = 0;
+  std::shared_ptr<const cpu::ElfImage> m_elf;
+  sc_core::sc_event m_irq_event;
+  std::string m_bus_error;
+  Stop m_stop = Stop::RUNNING;
+  int m_exit_code = 0;
+  bool m_exit_requested = false; // request_exit() was called: the requester stops the simulation
+  std::optional<cpu::FaultReport> m_fault;
+  std::string m_console; // HTIF SYS_write bytes of the current line
+
+  std::unique_ptr<vp::StatGroup> m_stats;
+  vp::Counter& m_stat_instructions;
+  vp::Counter& m_stat_traps;
+  vp::Counter& m_stat_interrupts;
+  vp::Counter& m_stat_sleep_cycles;
+  vp::Counter& m_stat_mmio;
+
+public:
+  tlm_utils::simple_initiator_socket<HostCore> bus;
+  /// Optional interrupt line (machine external interrupt, mip.MEIP); set_irq() is the same.
+  sc_core::sc_port<sc_core::sc_signal_in_if<bool>, 1, sc_core::SC_ZERO_OR_MORE_BOUND> irq_in;
+
+  HostCore(const sc_core::sc_module_name& name, const Params& params,
+           vp::StatGroup* stats_parent = nullptr);
+
+  /// Copies `elf`'s segments into memory over the bus (debug transport or DMI), resets the
+  /// hart at its entry point and learns its `tohost`/`fromhost` symbols.
+  void load(std::shared_ptr<const cpu::ElfImage> elf);
+  /// Level of the machine external interrupt line.
+  void set_irq(bool level);
+  /// The platform's sim-control register: stop issuing and exit with `code`. The caller
+  /// ends the simulation (sc_stop); the core calls sc_stop() itself for every other stop.
+  void request_exit(int code);
+  void reset(uint32_t pc);
+
+  Stop stop_reason() const { return m_stop; }
+  int exit_code() const { return m_exit_code; }
+  const std::optional<cpu::FaultReport>& fault_report() const { return m_fault; }
+  uint64_t instructions() const { return m_executed; }
+  cpu::HartState& hart() { return m_hart; }
+  vp::StatGroup& stats() { return *m_stats; }
+  std::string core_name() const;
+};
+
+} // namespace host

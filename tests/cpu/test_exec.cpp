@@ -1,0 +1,130 @@
+/// exec() on plain HartStates: the same Decoded runs on several lanes' states (as a SIMT
+/// warp does), traps leave the state untouched, memory goes through the interface.
+
+#include "models/cpu/decode_cache.h"
+#include "models/cpu/exec.h"
+#include "models/cpu/trap.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <vector>
+
+namespace {
+
+/// 4 KiB of memory at 0x1000 that records every access (as a coalescer would see them).
+struct RecordingMemory {
+  std::array<uint8_t, 4096> bytes{};
+  std::vector<uint32_t> addresses;
+  template <typename T>
+  cpu::MemStatus load(uint32_t a, T& v) {
+    if (a < 0x1000 || a + sizeof(T) > 0x2000)
+      return cpu::MemStatus::FAULT;
+    addresses.push_back(a);
+    std::memcpy(&v, &bytes[a - 0x1000], sizeof(T));
+    return cpu::MemStatus::OK;
+  }
+  template <typename T>
+  cpu::MemStatus store(uint32_t a, T v) {
+    if (a < 0x1000 || a + sizeof(T) > 0x2000)
+      return cpu::MemStatus::FAULT;
+    addresses.push_back(a);
+    std::memcpy(&bytes[a - 0x1000], &v, sizeof(T));
+    return cpu::MemStatus::OK;
+  }
+};
+
+TEST(Exec, OneDecodedManyLanes) {
+  const cpu::Decoded add = cpu::decode(0x00b50533u); // add a0, a0, a1
+  const cpu::Decoded bne = cpu::decode(0x00b51463u); // bne a0, a1, +8
+  const cpu::Decoded lw = cpu::decode(0x00052603u);  // lw a2, 0(a0)
+  RecordingMemory mem;
+  std::array<cpu::HartState, 4> lanes;
+  for (uint32_t i = 0; i < lanes.size(); ++i) {
+    lanes[i].pc = 0x100;
+    lanes[i].x[10] = 0x1000 + 4 * i;
+    lanes[i].x[11] = i == 2 ? 0 : 4;
+  }
+  for (auto& s : lanes)
+    EXPECT_EQ(cpu::exec(lw, s, mem).event, cpu::Event::NONE);
+  EXPECT_EQ(mem.addresses, (std::vector<uint32_t>{0x1000, 0x1004, 0x1008, 0x100c}));
+  for (auto& s : lanes)
+    cpu::exec(add, s, mem);
+  EXPECT_EQ(lanes[1].x[10], 0x1008u);
+  EXPECT_EQ(lanes[2].x[10], 0x1008u);
+  // Divergence: lane-dependent next pc from the same branch.
+  EXPECT_EQ(cpu::exec(bne, lanes[0], mem).next_pc, 0x108u);
+  lanes[3].x[11] = lanes[3].x[10];
+  EXPECT_EQ(cpu::exec(bne, lanes[3], mem).next_pc, 0x104u);
+}
+
+TEST(Exec, TrapsReportCauseAndLeaveRegisters) {
+  RecordingMemory mem;
+  cpu::HartState s;
+  s.pc = 0x200;
+  s.x[10] = 0x3000;
+  const cpu::ExecResult r = cpu::exec(cpu::decode(0x00052603u), s, mem); // lw a2, 0(a0)
+  EXPECT_EQ(r.event, cpu::Event::TRAP);
+  EXPECT_EQ(r.cause, cpu::Exception::LOAD_ACCESS);
+  EXPECT_EQ(r.tval, 0x3000u);
+  EXPECT_EQ(s.x[12], 0u);
+  s.x[10] = 0x1002;
+  EXPECT_EQ(cpu::exec(cpu::decode(0x00052603u), s, mem).cause, cpu::Exception::LOAD_MISALIGNED);
+  // FP with mstatus.FS = Off is illegal.
+  EXPECT_EQ(cpu::exec(cpu::decode(0x00b57553u), s, mem).cause, cpu::Exception::ILLEGAL_INSN);
+  // Trap entry.
+  s.mtvec = 0x400;
+  s.mstatus = cpu::mstatus::MIE;
+  cpu::enter_trap(s, 2, 0x1234);
+  EXPECT_EQ(s.pc, 0x400u);
+  EXPECT_EQ(s.mepc, 0x200u);
+  EXPECT_EQ(s.mstatus & (cpu::mstatus::MIE | cpu::mstatus::MPIE), cpu::mstatus::MPIE);
+  EXPECT_TRUE(cpu::exception_unhandled(s)); // a second one now is a double fault
+  s.pc = 0x400;
+  const cpu::ExecResult m = cpu::exec(cpu::decode(0x30200073u), s, mem); // mret
+  EXPECT_EQ(m.next_pc, 0x200u);
+  EXPECT_EQ(s.mstatus & cpu::mstatus::MIE, cpu::mstatus::MIE);
+  EXPECT_FALSE(cpu::exception_unhandled(s));
+}
+
+TEST(Exec, DivisionEdgeCases) {
+  RecordingMemory mem;
+  cpu::HartState s;
+  s.x[11] = 0x80000000u;
+  s.x[12] = static_cast<uint32_t>(-1);
+  cpu::exec(cpu::decode(0x02c5c533u), s, mem); // div a0, a1, a2
+  EXPECT_EQ(s.x[10], 0x80000000u);
+  cpu::exec(cpu::decode(0x02c5e533u), s, mem); // rem a0, a1, a2
+  EXPECT_EQ(s.x[10], 0u);
+  s.x[12] = 0;
+  cpu::exec(cpu::decode(0x02c5d533u), s, mem); // divu a0, a1, a2
+  EXPECT_EQ(s.x[10], 0xffffffffu);
+  cpu::exec(cpu::decode(0x02c5f533u), s, mem); // remu a0, a1, a2
+  EXPECT_EQ(s.x[10], 0x80000000u);
+}
+
+TEST(DecodeCache, DecodesOncePerPageAndFollowsStores) {
+  std::vector<uint32_t> words(2048, 0x00150513u); // addi a0, a0, 1
+  unsigned fetches = 0;
+  cpu::DecodeCache cache(0x1000, 0x2000, [&](uint32_t a, uint32_t& w) {
+    ++fetches;
+    w = words[(a - 0x1000) / 4];
+    return true;
+  });
+  const cpu::Decoded* d = cache.lookup(0x1004);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->op, cpu::Op::ADDI);
+  EXPECT_EQ(fetches, 1024u);
+  EXPECT_EQ(cache.lookup(0x1ffc), d + 1022); // same page: no new decode
+  EXPECT_EQ(fetches, 1024u);
+  EXPECT_EQ(cache.lookup(0x3000), nullptr); // outside the covered range
+  // A store into a decoded page re-decodes that word; one elsewhere does nothing.
+  words[1] = 0x02b50533u; // mul a0, a0, a1
+  cache.on_store(0x1006, 2);
+  EXPECT_EQ(cache.lookup(0x1004)->op, cpu::Op::MUL);
+  EXPECT_FALSE(cache.is_code(0x2000));
+  cache.on_store(0x2000, 4);
+  EXPECT_EQ(fetches, 1025u);
+}
+
+} // namespace
