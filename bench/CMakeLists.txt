@@ -7,6 +7,8 @@ add_executable(bench_grug bench_grug.cpp)
 target_link_libraries(bench_grug PRIVATE grug_unit SystemC::systemc fmt::fmt grug_warnings)
 # Host-core MIPS on the shared ray-traversal-like benchmark (built from ../shared/bench when
 # that folder is beside the repository).
+add_executable(bench_cpu bench_cpu.cpp)
+target_link_libraries(bench_cpu PRIVATE grug_host SystemC::systemc fmt::fmt grug_warnings)
 set(GRUG_SHARED_BENCH_SRC ${PROJECT_SOURCE_DIR}/../shared/bench)
 if(EXISTS ${GRUG_SHARED_BENCH_SRC}/Makefile)
   set(GRUG_SHARED_BENCH_OUT ${CMAKE_CURRENT_BINARY_DIR}/shared_bench)
@@ -22,3 +24,8 @@ if(EXISTS ${GRUG_SHARED_BENCH_SRC}/Makefile)
                                          ${GRUG_SHARED_BENCH_OUT}/bench_native)
   add_dependencies(bench_cpu shared_bench)
   target_compile_definitions(bench_cpu PRIVATE GRUG_SHARED_BENCH_DIR="${GRUG_SHARED_BENCH_OUT}")
+endif()
+add_executable(bench_scene bench_scene.cpp)
+target_link_libraries(bench_scene PRIVATE grug_scene fmt::fmt grug_warnings)
+target_compile_definitions(bench_scene PRIVATE GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               GRUG_SHARED_SCENES_DIR="${PROJECT_SOURCE_DIR}/../shared/scenes")

@@ -1,9 +1,11 @@
 # grugsim: the simulator's command-line entry. Each subcommand lives in its own cmd_*.cpp.
 add_executable(grugsim
   main.cpp
+  cmd_scene.cpp
   cmd_elf.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
+target_link_libraries(grugsim PRIVATE grug_scene)
 target_link_libraries(grugsim PRIVATE grug_host)
 # grugsim sits at the top of the build folder, beside firmware/.
 set_target_properties(grugsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -11,6 +11,7 @@
 #include <exception>
 
 namespace cli {
+void add_scene_command(CLI::App& app, Action& action); // cmd_scene.cpp
 void add_elf_command(CLI::App& app, Action& action);   // cmd_elf.cpp
 } // namespace cli
 
@@ -22,6 +23,7 @@ int sc_main(int argc, char* argv[]) {
   cli::Action action;
   const cli::CommandFactory commands[] = {
       nullptr, // placeholder so the array is never empty; skipped below
+      cli::add_scene_command,
       cli::add_elf_command,
   };
   for (auto factory : commands)

@@ -1,0 +1,50 @@
+#pragma once
+/// GrUG structure (paper III.B): a SAH kd-tree whose split planes snap to the uniform grid's
+/// cell boundaries; its leaves are the GrUG groups (cell-aligned boxes, no gaps, no overlaps),
+/// each with its own unconstrained kd subtree; the hash table maps every grid cell to its
+/// group (x-major cell id, see grug_layout.h).
+
+#include "firmware/include/grug_layout.h"
+#include "scenes/kd_builder.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace scene {
+
+enum class HashEntrySize { AUTO, TWO, FOUR };
+
+struct GrugParams {
+  uint32_t grid = 512; ///< cells per axis: 128, 256 or 512 (any power of two 2..512)
+  HashEntrySize entry = HashEntrySize::AUTO;
+  KdBuildParams kd; ///< costs for both the constrained tree and the subtrees
+};
+
+struct GrugStructure {
+  uint32_t grid = 0;
+  uint32_t grid_log2 = 0;
+  uint32_t entry_bytes = 0;
+  std::vector<GrugGroup> groups;
+  KdArrays subtrees;                          ///< nodes and ids of every group's subtree
+  std::shared_ptr<std::vector<uint8_t>> hash; ///< grid^3 entries of entry_bytes
+  uint32_t top_depth = 0;                     ///< depth of the constrained tree (groups at it)
+  KdStats subtree_stats;                      ///< depth = deepest group subtree
+  uint64_t empty_groups = 0;
+
+  uint64_t cell_id(uint32_t ix, uint32_t iy, uint32_t iz) const {
+    return (uint64_t{ix} << (2 * grid_log2)) | (uint64_t{iy} << grid_log2) | iz;
+  }
+  uint32_t entry(uint64_t cell) const;
+  uint64_t memory_bytes() const;
+};
+
+class GrugBuilder {
+public:
+  /// Builds the structure over `tris` (normalised into [-1,1]^3); `degenerate` marks
+  /// triangles never hit. Throws SceneError for a bad grid or a 2-byte table that overflows.
+  static GrugStructure build(const std::vector<Triangle>& tris,
+                             const std::vector<uint8_t>& degenerate, const GrugParams& params);
+};
+
+} // namespace scene

@@ -1,0 +1,88 @@
+#pragma once
+/// SAH kd-tree builder in O(N log N) (Wald and Havran 2006: one global event sort per axis,
+/// sort order kept through split-preserving classification) with perfect splits (straddling
+/// triangles clipped to the child boxes), the empty-space bonus, a termination cost rule and
+/// a depth limit of 8 + 1.3 log2 N. Nodes are GrugKdNode (grug_layout.h): children of an
+/// inner node are adjacent; leaves point into a shared triangle-id list.
+
+#include "firmware/include/grug_layout.h"
+#include "scenes/aabb.h"
+#include "scenes/scene.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace scene {
+
+struct KdBuildParams {
+  float traversal_cost = 15.0f; ///< K_T
+  float intersect_cost = 20.0f; ///< K_I
+  float empty_bonus = 0.8f;     ///< cost factor when one side is empty
+  int max_depth = -1;           ///< -1: 8 + 1.3 log2 N
+};
+
+/// A triangle reference: its id and its box clipped to the node it lies in.
+struct TriRef {
+  uint32_t id;
+  Aabb box;
+};
+
+struct KdStats {
+  uint32_t depth = 0; ///< deepest leaf (root = 0)
+  uint64_t inner_nodes = 0;
+  uint64_t leaves = 0;
+  uint64_t empty_leaves = 0;
+  uint64_t references = 0; ///< triangle ids in leaves
+  void merge(const KdStats& o);
+};
+
+/// The output arrays of one or several trees (GrUG group subtrees share them).
+struct KdArrays {
+  std::vector<GrugKdNode> nodes;
+  std::vector<uint32_t> indices;
+};
+
+class KdBuilder {
+public:
+  KdBuilder(const std::vector<Triangle>& tris, KdBuildParams params = {});
+
+  /// Builds a tree over `refs` inside `box`, appending to `out`; returns the root index.
+  uint32_t build(const std::vector<TriRef>& refs, const Aabb& box, KdArrays& out, KdStats& stats);
+  /// All non-degenerate triangles of the builder's list, in their common bounds.
+  uint32_t build_all(const std::vector<uint8_t>& degenerate, KdArrays& out, KdStats& stats,
+                     Aabb* bounds = nullptr);
+
+  /// The box of `tri` clipped to `box` (Sutherland-Hodgman); `fallback` when clipping leaves
+  /// nothing (rounding), so a triangle is never lost.
+  static Aabb clip(const Triangle& tri, const Aabb& box, const Aabb& fallback);
+  static int auto_depth(size_t n);
+
+private:
+  struct Event {
+    float pos;
+    uint32_t tri;
+    uint32_t type; // END, PLANAR, START
+    bool operator<(const Event& o) const { return pos < o.pos || (pos == o.pos && type < o.type); }
+  };
+  using Events = std::vector<Event>;
+  using EventLists = std::array<Events, 3>;
+  /// Nodes of at most this many triangles take their children's lists from m_pool (kept
+  /// capacity, no allocation); larger ones allocate and free theirs.
+  static constexpr size_t SMALL_NODE = 4096;
+
+  void node(uint32_t index, EventLists& ev, bool pooled, size_t n, const Aabb& box, int depth,
+            KdArrays& out, KdStats& stats);
+  static void add_events(EventLists& ev, uint32_t id, const Aabb& b);
+  static void merge_into(Events& dst, Events& extra);
+
+  const std::vector<Triangle>& m_tris;
+  KdBuildParams m_params;
+  int m_max_depth = 0;
+  std::vector<uint8_t> m_side;                   // per triangle id, during classification
+  std::vector<std::array<EventLists, 2>> m_pool; // per depth: left and right children
+  std::vector<uint32_t> m_straddlers;
+  EventLists m_extra_left, m_extra_right;
+};
+
+} // namespace scene

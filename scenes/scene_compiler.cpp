@@ -1,0 +1,93 @@
+#include "scenes/scene_compiler.h"
+
+#include "scenes/scene_error.h"
+#include "scenes/wald_triangle.h"
+
+#include <chrono>
+#include <cstring>
+#include <ctime>
+
+namespace scene {
+
+namespace {
+
+template <typename T>
+std::shared_ptr<const std::vector<uint8_t>> bytes_of(const std::vector<T>& v) {
+  auto out = std::make_shared<std::vector<uint8_t>>(v.size() * sizeof(T));
+  if (!v.empty())
+    std::memcpy(out->data(), v.data(), out->size());
+  return out;
+}
+
+GrugRegion region(const MemoryImage& img, const char* name) {
+  const MemoryRegion* r = img.find(name);
+  return GrugRegion{static_cast<uint32_t>(r->base), static_cast<uint32_t>(r->size)};
+}
+
+} // namespace
+
+CompiledScene SceneCompiler::compile(Scene loaded, const KdBuildParams& params) {
+  CompiledScene cs;
+  cs.scene = std::move(loaded);
+  if (cs.scene.triangles.size() >= GRUG_KD_MAX_CHILD)
+    throw SceneError(cs.scene.source + ": too many triangles for 30-bit leaf counts");
+  cs.norm = Normaliser::apply(cs.scene);
+  cs.wald = WaldTriangle::make_all(cs.scene.triangles, &cs.degenerate);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  KdBuilder builder(cs.scene.triangles, params);
+  cs.kd_root = builder.build_all(cs.degenerate, cs.kd, cs.kd_stats, &cs.kd_bounds);
+  cs.kd_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cs.kd_cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return cs;
+}
+
+MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStructure& grug,
+                                        const Camera& camera) {
+  MemoryImage img;
+  img.add_zero("boot", sizeof(GrugBootDescriptor));
+  img.add("triangles", bytes_of(cs.wald));
+  img.add("kd.nodes", bytes_of(cs.kd.nodes));
+  img.add("kd.indices", bytes_of(cs.kd.indices));
+  img.add("grug.hash", grug.hash);
+  img.add("grug.groups", bytes_of(grug.groups));
+  img.add("grug.nodes", bytes_of(grug.subtrees.nodes));
+  img.add("grug.indices", bytes_of(grug.subtrees.indices));
+  img.add_zero("framebuffer", uint64_t{camera.width()} * camera.height() * sizeof(GrugHit));
+
+  GrugBootDescriptor d{};
+  d.magic = GRUG_BOOT_MAGIC;
+  d.version = GRUG_LAYOUT_VERSION;
+  d.descriptor_size = sizeof(GrugBootDescriptor);
+  d.triangle_count = static_cast<uint32_t>(cs.wald.size());
+  d.triangles = region(img, "triangles");
+  d.kd_nodes = region(img, "kd.nodes");
+  d.kd_indices = region(img, "kd.indices");
+  d.grug_hash = region(img, "grug.hash");
+  d.grug_groups = region(img, "grug.groups");
+  d.grug_nodes = region(img, "grug.nodes");
+  d.grug_indices = region(img, "grug.indices");
+  d.framebuffer = region(img, "framebuffer");
+  d.kd_root = cs.kd_root;
+  d.group_count = static_cast<uint32_t>(grug.groups.size());
+  d.grid_log2 = grug.grid_log2;
+  d.hash_entry_bytes = grug.entry_bytes;
+  for (int k = 0; k < 3; ++k) {
+    d.scene_lo[k] = cs.kd_bounds.lo[k];
+    d.scene_hi[k] = cs.kd_bounds.hi[k];
+    d.cam_origin[k] = camera.origin()[k];
+    d.cam_corner[k] = camera.corner()[k];
+    d.cam_du[k] = camera.du()[k];
+    d.cam_dv[k] = camera.dv()[k];
+    d.norm_center[k] = cs.norm.center[k];
+  }
+  d.norm_scale = cs.norm.scale;
+  d.image_width = camera.width();
+  d.image_height = camera.height();
+  auto boot = std::make_shared<std::vector<uint8_t>>(sizeof d);
+  std::memcpy(boot->data(), &d, sizeof d);
+  img.set_data("boot", boot);
+  return img;
+}
+
+} // namespace scene

@@ -1,0 +1,43 @@
+#pragma once
+/// The scene compiler's pipeline: normalise a loaded scene, precompute Wald triangles, build
+/// the baseline kd-tree; GrUG structures per grid; the memory image with its boot descriptor.
+
+#include "scenes/camera.h"
+#include "scenes/grug_builder.h"
+#include "scenes/kd_builder.h"
+#include "scenes/memory_image.h"
+#include "scenes/normaliser.h"
+#include "scenes/scene.h"
+
+#include <vector>
+
+namespace scene {
+
+struct CompiledScene {
+  Scene scene; ///< normalised
+  Normalisation norm;
+  std::vector<GrugWaldTriangle> wald;
+  std::vector<uint8_t> degenerate; ///< per triangle: zero area, never hit
+  KdArrays kd;
+  uint32_t kd_root = 0;
+  KdStats kd_stats;
+  Aabb kd_bounds;
+  double kd_seconds = 0.0;     ///< wall clock
+  double kd_cpu_seconds = 0.0; ///< process CPU time (the build is single-threaded)
+
+  uint64_t kd_memory_bytes() const {
+    return kd.nodes.size() * sizeof(GrugKdNode) + kd.indices.size() * sizeof(uint32_t);
+  }
+  uint64_t triangle_bytes() const { return wald.size() * sizeof(GrugWaldTriangle); }
+};
+
+class SceneCompiler {
+public:
+  static CompiledScene compile(Scene loaded, const KdBuildParams& params = {});
+  /// Regions "boot", "triangles", "kd.nodes", "kd.indices", "grug.hash", "grug.groups",
+  /// "grug.nodes", "grug.indices", "framebuffer" from 0x9000_0000.
+  static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
+                                  const Camera& camera);
+};
+
+} // namespace scene

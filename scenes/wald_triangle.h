@@ -1,0 +1,28 @@
+#pragma once
+/// Wald's projection-method triangle test (thesis 2004, sec. 7.1) on GrugWaldTriangle
+/// records. Plain float arithmetic in the order the firmware kernel uses; this library is
+/// built with -ffp-contract=off so that no multiply-add is fused.
+
+#include "firmware/include/grug_layout.h"
+#include "scenes/ray.h"
+#include "scenes/scene.h"
+
+#include <vector>
+
+namespace scene {
+
+class WaldTriangle {
+public:
+  /// The record of triangle `id`; `ok` is false for a degenerate (zero-area) triangle,
+  /// which is then never hit.
+  static GrugWaldTriangle make(const Triangle& tri, uint32_t id, bool& ok);
+  /// Records for every triangle (degenerate ones get a record that never hits).
+  static std::vector<GrugWaldTriangle> make_all(const std::vector<Triangle>& tris,
+                                                std::vector<uint8_t>* degenerate = nullptr);
+
+  /// Updates `t_best` and returns true when the ray hits `w` at t in [t_lo, t_hi], t < t_best.
+  static bool intersect(const GrugWaldTriangle& w, const Ray& ray, float t_lo, float t_hi,
+                        float& t_best);
+};
+
+} // namespace scene
