@@ -8,7 +8,7 @@ target_link_libraries(bench_grug PRIVATE grug_unit SystemC::systemc fmt::fmt gru
 # Host-core MIPS on the shared ray-traversal-like benchmark (built from ../shared/bench when
 # that folder is beside the repository).
 add_executable(bench_cpu bench_cpu.cpp)
-target_link_libraries(bench_cpu PRIVATE grug_host SystemC::systemc fmt::fmt grug_warnings)
+target_link_libraries(bench_cpu PRIVATE grug_platform SystemC::systemc fmt::fmt grug_warnings)
 set(GRUG_SHARED_BENCH_SRC ${PROJECT_SOURCE_DIR}/../shared/bench)
 if(EXISTS ${GRUG_SHARED_BENCH_SRC}/Makefile)
   set(GRUG_SHARED_BENCH_OUT ${CMAKE_CURRENT_BINARY_DIR}/shared_bench)

@@ -3,7 +3,7 @@
 /// same C compiled for the host (bench_native) for the ratio.
 /// Usage: bench_cpu [BENCH_ELF [BENCH_NATIVE]] (defaults: the build's copy of the shared bench).
 
-#include "models/host/elf_runner.h"
+#include "models/platform/elf_run.h"
 
 #include <systemc>
 
@@ -30,11 +30,11 @@ int sc_main(int argc, char* argv[]) {
   const std::string elf = argc > 1 ? argv[1] : std::string(DEFAULT_DIR) + "/bench_check.elf";
   const std::string native = argc > 2 ? argv[2] : std::string(DEFAULT_DIR) + "/bench_native";
 
-  host::ElfRunOptions opts;
+  platform::ElfRunOptions opts;
   opts.elf_path = elf;
-  host::ElfRunResult r;
+  platform::ElfRunResult r;
   try {
-    r = host::run_elf(opts);
+    r = platform::run_elf(opts);
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_cpu: {}\n", e.what());
     return EXIT_FAILURE;

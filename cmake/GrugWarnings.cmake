@@ -1,7 +1,8 @@
 # Warnings for project code only (dependencies' headers are SYSTEM includes).
 add_library(grug_warnings INTERFACE)
 target_compile_options(grug_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:C,CXX>:-Wall -Wextra -Werror -Wshadow=local -Wno-error=deprecated-declarations>)
+  $<$<COMPILE_LANGUAGE:C,CXX>:-Wall -Wextra -Werror>
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 # Sanitizer builds are selected by GRUG_SANITIZE (set by the asan/ubsan presets).
 set(GRUG_SANITIZE "" CACHE STRING "Sanitizers: '', address, undefined")

@@ -3,7 +3,9 @@ cmake_minimum_required(VERSION 3.25)
 project(grug_firmware LANGUAGES C ASM)
 
 set(CMAKE_C_STANDARD 11)
-add_compile_options(-O2 -g -Wall -Wextra -Werror)
+# No FMA contraction: the native reference tracers compute the same per-ray arithmetic
+# without it, bit for bit; fused operations are written explicitly (__builtin_fmaf).
+add_compile_options(-O2 -g -ffp-contract=off -Wall -Wextra -Werror)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # Bare-metal runtime: crt0, linker script at 0x80000000, UART stdout, exit, HTIF tohost.

@@ -108,7 +108,12 @@ std::string Memory::problem(const Params& p) {
 
 Memory::Params Memory::params_from(Config& cfg, const std::string& prefix,
                                    const sc_core::sc_time& cycle) {
-  const Params d;
+  return params_from(cfg, prefix, cycle, Params{});
+}
+
+Memory::Params Memory::params_from(Config& cfg, const std::string& prefix,
+                                   const sc_core::sc_time& cycle, const Params& defaults) {
+  const Params& d = defaults;
   Params p;
   p.size = cfg.get<uint64_t>(prefix + ".size_bytes", d.size, "bytes of address space");
   p.modules = cfg.get<uint32_t>(prefix + ".modules", d.modules, "memory modules (M)");

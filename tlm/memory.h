@@ -105,6 +105,9 @@ public:
   /// Params from config keys `<prefix>.size_bytes`, `.modules`, `.interleave_bytes`,
   /// `.bytes_per_cycle`, `.latency_cycles`, `.max_intervals`; a bad value is a ConfigError.
   static Params params_from(Config& cfg, const std::string& prefix, const sc_core::sc_time& cycle);
+  /// As above; `defaults` gives the values of keys that are not set (e.g. a platform's size).
+  static Params params_from(Config& cfg, const std::string& prefix, const sc_core::sc_time& cycle,
+                            const Params& defaults);
   /// Why `params` are unusable ("" when they are fine).
   static std::string problem(const Params& params);
 

@@ -12,8 +12,8 @@
 #define PLATFORM_SIMT_CONTROL_BASE 0x10010000u /* kernel launch registers */
 #define PLATFORM_GRUG_REGS_BASE 0x10020000u    /* GrUG unit registers */
 
-#define PLATFORM_DRAM_BASE 0x80000000u /* global memory; firmware is linked here */
-#define PLATFORM_DRAM_SIZE 0x80000000u /* up to 2 GiB, sparse */
+#define PLATFORM_DRAM_BASE 0x80000000u       /* global memory; firmware is linked here */
+#define PLATFORM_DRAM_SIZE 0x80000000u       /* up to 2 GiB, sparse */
 #define PLATFORM_SIMT_STACK_BASE 0x88000000u /* per-lane stacks, lane-interleaved */
 #define PLATFORM_SIMT_STACK_SIZE 0x08000000u
 #define PLATFORM_BOOT_DESCRIPTOR 0x90000000u /* scene compiler's boot descriptor, then regions */

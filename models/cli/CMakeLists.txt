@@ -6,7 +6,7 @@ add_executable(grugsim
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene)
-target_link_libraries(grugsim PRIVATE grug_host)
+target_link_libraries(grugsim PRIVATE grug_platform)
 # grugsim sits at the top of the build folder, beside firmware/.
 set_target_properties(grugsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(TARGET firmware)

@@ -2,7 +2,7 @@
 /// and exits with its tohost / sim-control code; 255 after a fault or the instruction limit.
 
 #include "models/cli/command.h"
-#include "models/host/elf_runner.h"
+#include "models/platform/elf_run.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -10,6 +10,8 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace cli {
 
@@ -21,17 +23,20 @@ struct ElfOptions {
   std::string file;
   uint64_t max_instructions = 0;
   std::string stats_file;
-  uint64_t memory_mib = 256;
-  double quantum_ns = 1000;
+  std::vector<std::string> config_files;
+  std::vector<std::string> sets;
 };
 
 int run_elf_command(const ElfOptions& o) {
-  host::ElfRunOptions opts;
+  platform::ElfRunOptions opts;
   opts.elf_path = o.file;
-  opts.max_instructions = o.max_instructions;
-  opts.dram_bytes = o.memory_mib << 20;
-  opts.quantum = sc_core::sc_time(o.quantum_ns, sc_core::SC_NS);
-  const host::ElfRunResult r = host::run_elf(opts);
+  for (const auto& file : o.config_files)
+    opts.config.load_json_file(file);
+  for (const auto& set : o.sets)
+    opts.config.set_from_string(set);
+  if (o.max_instructions)
+    opts.config.set_from_string(fmt::format("host.max_instructions={}", o.max_instructions));
+  const platform::ElfRunResult r = platform::run_elf(opts);
   std::fflush(stdout);
   fmt::print(stderr,
              "grugsim: {} instructions in {:.3f} s host time: {:.1f} MIPS ({:.3f} s CPU time: "
@@ -70,10 +75,9 @@ void add_elf_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-instructions", opts->max_instructions,
                   "Stop with a runaway fault after N instructions (0: no limit)");
   cmd->add_option("--stats", opts->stats_file, "Write statistics as JSON to FILE");
-  cmd->add_option("--memory-mib", opts->memory_mib, "DRAM size at 0x80000000 in MiB")
-      ->check(CLI::Range(1, 2048));
-  cmd->add_option("--quantum-ns", opts->quantum_ns, "Temporal-decoupling quantum in ns")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");
   cmd->callback([opts, &action] { action = [opts] { return run_elf_command(*opts); }; });
 }
 

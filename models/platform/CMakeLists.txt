@@ -7,3 +7,12 @@ add_library(grug_platform_devices STATIC
 )
 target_include_directories(grug_platform_devices PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grug_platform_devices PUBLIC grug_tlm SystemC::systemc PRIVATE grug_warnings)
+
+# The platform: instantiates and wires the blocks, owns the memory map.
+add_library(grug_platform STATIC
+  platform.cpp
+  elf_run.cpp
+)
+target_link_libraries(grug_platform
+  PUBLIC grug_platform_devices grug_host grug_unit grug_tlm SystemC::systemc
+  PRIVATE grug_warnings)

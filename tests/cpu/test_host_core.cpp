@@ -1,9 +1,9 @@
-/// The host core on the MiniSoc: the project's instruction tests pass, faults are reported
+/// The host core on the platform: the project's instruction tests pass, faults are reported
 /// with hart, pc, instruction and symbol, wfi sleeps until the interrupt.
 
-#include "models/host/elf_runner.h"
 #include "models/host/host_core.h"
-#include "models/host/mini_soc.h"
+#include "models/platform/elf_run.h"
+#include "models/platform/platform.h"
 
 #include <gtest/gtest.h>
 
@@ -16,16 +16,16 @@ std::string firmware(const std::string& name) {
   return std::string(GRUG_BINARY_DIR) + "/firmware/tests/" + name + ".elf";
 }
 
-host::ElfRunResult run(const std::string& name, uint64_t max_instructions = 10'000'000) {
-  host::ElfRunOptions o;
+platform::ElfRunResult run(const std::string& name, uint64_t max_instructions = 10'000'000) {
+  platform::ElfRunOptions o;
   o.elf_path = firmware(name);
-  o.max_instructions = max_instructions;
-  o.dram_bytes = 32u << 20;
-  return host::run_elf(o);
+  o.config.set_from_string("host.max_instructions=" + std::to_string(max_instructions));
+  o.config.set_from_string("uart.echo_stdout=false");
+  return platform::run_elf(o);
 }
 
 void expect_passes(const std::string& name) {
-  const host::ElfRunResult r = run(name);
+  const platform::ElfRunResult r = run(name);
   ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
   EXPECT_EQ(r.exit_code, 0) << name << ": check " << r.exit_code << " failed";
   EXPECT_GT(r.instructions, 10u);
@@ -42,15 +42,15 @@ TEST(HostFirmware, CsrsAndTraps) {
 }
 
 TEST(HostFirmware, PrintfOnUartAndTohostExit) {
-  const host::ElfRunResult r = run("test_hello");
+  const platform::ElfRunResult r = run("test_hello");
   ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.uart_text, "hello 42 grug 3.25\n");
-  EXPECT_EQ(r.stats.at("host.cpu0.instructions").at("value").get<uint64_t>(), r.instructions);
+  EXPECT_EQ(r.stats.at("host.instructions").at("value").get<uint64_t>(), r.instructions);
 }
 
 TEST(HostFaults, IllegalInstructionReport) {
-  const host::ElfRunResult r = run("fault_illegal");
+  const platform::ElfRunResult r = run("fault_illegal");
   ASSERT_EQ(r.stop, host::HostCore::Stop::FAULT);
   ASSERT_TRUE(r.fault);
   EXPECT_EQ(r.fault->kind, "illegal instruction");
@@ -63,7 +63,7 @@ TEST(HostFaults, IllegalInstructionReport) {
 }
 
 TEST(HostFaults, UnmappedLoadReport) {
-  const host::ElfRunResult r = run("fault_load");
+  const platform::ElfRunResult r = run("fault_load");
   ASSERT_TRUE(r.fault);
   EXPECT_EQ(r.fault->kind, "load access fault");
   EXPECT_EQ(r.fault->tval, 0x20000000u);
@@ -72,7 +72,7 @@ TEST(HostFaults, UnmappedLoadReport) {
 }
 
 TEST(HostFaults, DoubleFaultReport) {
-  const host::ElfRunResult r = run("fault_double");
+  const platform::ElfRunResult r = run("fault_double");
   ASSERT_TRUE(r.fault);
   EXPECT_EQ(r.fault->where, "bad_handler");
   EXPECT_NE(r.fault->detail.find("double fault"), std::string::npos) << r.fault->detail;
@@ -80,7 +80,7 @@ TEST(HostFaults, DoubleFaultReport) {
 }
 
 TEST(HostFaults, RunawayStopsAtTheLimit) {
-  const host::ElfRunResult r = run("fault_runaway", 50'000);
+  const platform::ElfRunResult r = run("fault_runaway", 50'000);
   EXPECT_EQ(r.stop, host::HostCore::Stop::LIMIT);
   EXPECT_EQ(r.instructions, 50'000u);
   ASSERT_TRUE(r.fault);
@@ -102,13 +102,13 @@ SC_MODULE(IrqSource) {
 
 TEST(HostCore, WfiSleepsUntilTheInterrupt) {
   auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(firmware("test_interrupt")));
-  host::MiniSoc soc("soc", 32u << 20);
-  host::HostCore core("cpu0", host::HostCore::Params{});
+  vp::Config config;
+  vp::StatGroup stats("");
+  platform::Platform soc("platform", config, stats);
+  host::HostCore& core = soc.host;
   IrqSource irq("irq");
-  core.bus.bind(soc.socket);
   core.irq_in.bind(irq.line);
-  soc.on_exit = [&core](int code) { core.request_exit(code); };
-  core.load(elf);
+  soc.load_host_program(elf);
   sc_core::sc_start();
   ASSERT_EQ(core.stop_reason(), host::HostCore::Stop::EXIT)
       << (core.fault_report() ? core.fault_report()->to_string() : "");

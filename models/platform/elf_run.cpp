@@ -1,29 +1,22 @@
-#include "models/host/elf_runner.h"
+#include "models/platform/elf_run.h"
 
-#include "models/host/mini_soc.h"
+#include "models/platform/platform.h"
 #include "tlm/log.h"
+#include "tlm/stats.h"
 
 #include <chrono>
 #include <ctime>
+#include <memory>
 
-namespace host {
+namespace platform {
 
-ElfRunResult run_elf(const ElfRunOptions& options) {
+ElfRunResult run_elf(ElfRunOptions& options) {
   auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(options.elf_path));
-  elf->check_fits({{MiniSoc::DRAM_BASE, options.dram_bytes}});
 
-  vp::StatGroup stats("host");
-  MiniSoc soc("soc", options.dram_bytes, options.uart_out);
-  HostCore::Params params;
-  params.max_instructions = options.max_instructions;
-  params.quantum = options.quantum;
-  params.code_base = static_cast<uint32_t>(MiniSoc::DRAM_BASE);
-  params.code_size = static_cast<uint32_t>(
-      std::min<uint64_t>(options.dram_bytes, uint64_t{1} << 31) & ~uint64_t{0xfff});
-  HostCore core("cpu0", params, &stats);
-  core.bus.bind(soc.socket);
-  soc.on_exit = [&core](int code) { core.request_exit(code); };
-  core.load(elf);
+  vp::StatGroup stats("");
+  Platform soc("platform", options.config, stats);
+  options.config.check_unused();
+  soc.load_host_program(elf);
 
   // sc_stop()'s "simulation stopped by user" note is not news here.
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -32,12 +25,14 @@ ElfRunResult run_elf(const ElfRunOptions& options) {
   sc_core::sc_start();
   const auto t1 = std::chrono::steady_clock::now();
   const std::clock_t c1 = std::clock();
+  soc.uart.flush();
 
   ElfRunResult r;
+  host::HostCore& core = soc.host;
   r.stop = core.stop_reason();
   r.exit_code = core.exit_code();
   r.fault = core.fault_report();
-  if (r.stop == HostCore::Stop::RUNNING) {
+  if (r.stop == host::HostCore::Stop::RUNNING) {
     // The simulation ran out of events with the hart still running: asleep in wfi with
     // no interrupt source left.
     cpu::FaultReport f;
@@ -52,9 +47,10 @@ ElfRunResult run_elf(const ElfRunOptions& options) {
   r.instructions = core.instructions();
   r.host_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = static_cast<double>(c1 - c0) / CLOCKS_PER_SEC;
-  r.uart_text = soc.uart_text();
+  r.uart_text = soc.uart.output();
   r.stats = stats.to_json();
+  r.config = options.config.effective();
   return r;
 }
 
-} // namespace host
+} // namespace platform

@@ -1,0 +1,40 @@
+#pragma once
+/// Runs a bare-metal RV32IMF ELF on the platform's host core (what `grugsim elf`, the
+/// firmware tests and bench_cpu do). Elaborates and runs SystemC: once per process.
+
+#include "models/cpu/fault_report.h"
+#include "models/host/host_core.h"
+#include "tlm/config.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace platform {
+
+struct ElfRunOptions {
+  std::string elf_path;
+  vp::Config config; ///< values given (file, --set); the platform declares the keys
+};
+
+struct ElfRunResult {
+  host::HostCore::Stop stop = host::HostCore::Stop::RUNNING;
+  int exit_code = 0;
+  std::optional<cpu::FaultReport> fault; ///< why the run stopped, when not an exit
+  uint64_t instructions = 0;
+  double host_seconds = 0; ///< wall clock
+  double cpu_seconds = 0;  ///< process CPU time (what MIPS is computed from on a shared host)
+  std::string uart_text;
+  nlohmann::json stats;  ///< every block's statistics (flat, docs/stats.md)
+  nlohmann::json config; ///< the effective configuration
+  double mips() const { return host_seconds > 0 ? instructions / host_seconds / 1e6 : 0; }
+  double cpu_mips() const { return cpu_seconds > 0 ? instructions / cpu_seconds / 1e6 : 0; }
+};
+
+/// Throws cpu::ElfError for a file that cannot be loaded and vp::ConfigError for a bad or
+/// unknown config key. A fault or runaway is not an exception: it is in the result.
+ElfRunResult run_elf(ElfRunOptions& options);
+
+} // namespace platform

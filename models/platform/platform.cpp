@@ -1,0 +1,99 @@
+#include "models/platform/platform.h"
+
+#include "firmware/include/platform_map.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace platform {
+
+namespace {
+/// Global memory spans the memory map's DRAM window unless configured smaller.
+vp::Memory::Params dram_defaults() {
+  vp::Memory::Params p;
+  p.size = PLATFORM_DRAM_SIZE;
+  return p;
+}
+} // namespace
+
+PlatformParams PlatformParams::from_config(vp::Config& config) {
+  PlatformParams p;
+  const double period_ns =
+      config.get<double>("clock.period_ns", 1.0, "Clock period of the platform in ns (1 GHz)");
+  if (!(period_ns > 0) || !std::isfinite(period_ns))
+    throw vp::ConfigError(
+        fmt::format("config key 'clock.period_ns': expected a positive period, got {}", period_ns));
+  p.cycle = sc_core::sc_time(period_ns, sc_core::SC_NS);
+  p.timed = config.get_enum("platform.mode", "functional", {"functional", "timed"},
+                            "functional: no timing, DMI, as fast as possible; timed: loosely "
+                            "timed with bus and memory contention") == "timed";
+  p.trace_file = config.get<std::string>(
+      "trace.file", "", "Perfetto/Chrome JSON transaction trace to write; empty: no trace");
+  return p;
+}
+
+Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats)
+    : sc_module(name), m_params(PlatformParams::from_config(config)),
+      bus("bus", vp::Router::params_from(config, "bus", m_params.cycle), &stats),
+      dram("memory", vp::Memory::params_from(config, "memory", m_params.cycle, dram_defaults()),
+           &stats),
+      sim_control("sim_control", SimControlParams::from_config(config, m_params.cycle), &stats),
+      uart("uart", UartParams::from_config(config, m_params.cycle), &stats),
+      irq_controller("irq_controller", IrqControllerParams::from_config(config, m_params.cycle),
+                     &stats),
+      grug("grug", grug::GrugUnitParams::from_config(config, m_params.cycle), &stats),
+      host("host", host::HostCore::Params::from_config(config, m_params.cycle), &stats) {
+  if (dram.params().size > PLATFORM_DRAM_SIZE)
+    throw vp::ConfigError(fmt::format(
+        "config key 'memory.size_bytes': {} bytes do not fit the {} bytes of the memory map",
+        dram.params().size, uint64_t{PLATFORM_DRAM_SIZE}));
+
+  // Address map (firmware/include/platform_map.h).
+  bus.map("sim_control", PLATFORM_SIM_CONTROL_BASE, PLATFORM_MMIO_BLOCK_SIZE, sim_control.in);
+  bus.map("uart", PLATFORM_UART_BASE, PLATFORM_MMIO_BLOCK_SIZE, uart.in);
+  bus.map("irq_controller", PLATFORM_IRQ_CONTROLLER_BASE, PLATFORM_MMIO_BLOCK_SIZE,
+          irq_controller.in);
+  bus.map("grug_regs", PLATFORM_GRUG_REGS_BASE, PLATFORM_MMIO_BLOCK_SIZE, grug.in);
+  bus.map("dram", PLATFORM_DRAM_BASE, dram.params().size, dram.in);
+
+  // Initiators.
+  host.bus.bind(bus.initiator_socket("host"));
+  grug.out.bind(bus.initiator_socket("grug"));
+
+  // Interrupts: device lines into the controller, its level into mip.MEIP at once (so an
+  // ACK is seen before the core's next instruction).
+  grug.irq.bind(m_grug_irq);
+  irq_controller.irq_in[PLATFORM_IRQ_GRUG].bind(m_grug_irq);
+  irq_controller.on_level_change([this](bool level) { host.set_irq(level); });
+
+  // One place ends a run: the EXIT register (and the core's own tohost/fault stops).
+  sim_control.on_exit(
+      [this](uint32_t code, const std::string&) { host.request_exit(static_cast<int>(code)); });
+
+  bus.set_timed(m_params.timed);
+  dram.set_timed(m_params.timed);
+  if (!m_params.trace_file.empty()) {
+    m_trace = std::make_unique<vp::Trace>(m_params.trace_file);
+    bus.set_trace(m_trace.get());
+    dram.set_trace(m_trace.get());
+  }
+}
+
+void Platform::load_host_program(std::shared_ptr<const cpu::ElfImage> elf) {
+  elf->check_fits({{PLATFORM_DRAM_BASE, dram.params().size}});
+  host.load(std::move(elf));
+}
+
+void Platform::load_region(const std::string& name, uint64_t address, const void* data,
+                           uint64_t size) {
+  if (address < PLATFORM_DRAM_BASE)
+    throw std::out_of_range(fmt::format("region '{}' at {:#x} lies below global memory ({:#x})",
+                                        name, address, uint64_t{PLATFORM_DRAM_BASE}));
+  const uint64_t offset = address - PLATFORM_DRAM_BASE;
+  dram.write(offset, data, size);
+  dram.label_region(name, offset, size);
+}
+
+} // namespace platform

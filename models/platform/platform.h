@@ -1,0 +1,69 @@
+#pragma once
+/// The platform: the one place that instantiates the blocks, wires them and owns the memory
+/// map (firmware/include/platform_map.h). Built from a vp::Config: every block declares its
+/// own keys; the platform adds clock.period_ns, platform.mode and trace.file.
+///
+///   host core --+                      +-- sim-control, UART, irq controller (MMIO)
+///   GrUG fetch -+-- bus (vp::Router) --+-- GrUG registers (MMIO)
+///                                      +-- global memory (vp::Memory) at PLATFORM_DRAM_BASE
+/// Interrupts: GrUG -> irq controller -> host core mip.MEIP. EXIT and HTIF tohost end the run.
+
+#include "models/cpu/elf_image.h"
+#include "models/grug/grug_unit.h"
+#include "models/host/host_core.h"
+#include "models/platform/irq_controller.h"
+#include "models/platform/sim_control.h"
+#include "models/platform/uart.h"
+#include "tlm/config.h"
+#include "tlm/memory.h"
+#include "tlm/router.h"
+#include "tlm/stats.h"
+#include "tlm/trace.h"
+
+#include <systemc>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace platform {
+
+struct PlatformParams {
+  sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
+  bool timed = false;     ///< timed: bus and memory contention; functional: DMI, no delays
+  std::string trace_file; ///< Perfetto JSON transaction trace; empty: off
+
+  /// Declares and reads clock.period_ns, platform.mode and trace.file.
+  static PlatformParams from_config(vp::Config& config);
+};
+
+class Platform : public sc_core::sc_module {
+private:
+  PlatformParams m_params;
+  std::unique_ptr<vp::Trace> m_trace;
+  sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> m_grug_irq{"grug_irq"};
+
+public:
+  vp::Router bus;
+  vp::Memory dram;
+  SimControl sim_control;
+  Uart uart;
+  IrqController irq_controller;
+  grug::GrugUnit grug;
+  host::HostCore host;
+
+  /// Builds and wires every block from `config`; their stats go under `stats`. Throws
+  /// vp::ConfigError for a bad key or value, std::invalid_argument for an inconsistent map.
+  Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats);
+
+  /// Loads `elf` into global memory over the bus and resets the host core at its entry.
+  /// Throws cpu::ElfError when a segment lies outside global memory.
+  void load_host_program(std::shared_ptr<const cpu::ElfImage> elf);
+  /// Copies `size` bytes to global memory at bus address `address` and labels the range
+  /// `name` for the per-region byte statistics. Throws std::out_of_range outside memory.
+  void load_region(const std::string& name, uint64_t address, const void* data, uint64_t size);
+
+  const PlatformParams& params() const { return m_params; }
+};
+
+} // namespace platform
