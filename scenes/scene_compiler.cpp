@@ -47,12 +47,12 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   MemoryImage img;
   img.add_zero("boot", sizeof(GrugBootDescriptor));
   img.add("triangles", bytes_of(cs.wald));
-  img.add("kd.nodes", bytes_of(cs.kd.nodes));
-  img.add("kd.indices", bytes_of(cs.kd.indices));
-  img.add("grug.hash", grug.hash);
-  img.add("grug.groups", bytes_of(grug.groups));
-  img.add("grug.nodes", bytes_of(grug.subtrees.nodes));
-  img.add("grug.indices", bytes_of(grug.subtrees.indices));
+  img.add("kd_nodes", bytes_of(cs.kd.nodes));
+  img.add("kd_indices", bytes_of(cs.kd.indices));
+  img.add("grug_hash", grug.hash);
+  img.add("grug_groups", bytes_of(grug.groups));
+  img.add("grug_nodes", bytes_of(grug.subtrees.nodes));
+  img.add("grug_indices", bytes_of(grug.subtrees.indices));
   img.add_zero("framebuffer", uint64_t{camera.width()} * camera.height() * sizeof(GrugHit));
 
   GrugBootDescriptor d{};
@@ -61,12 +61,12 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   d.descriptor_size = sizeof(GrugBootDescriptor);
   d.triangle_count = static_cast<uint32_t>(cs.wald.size());
   d.triangles = region(img, "triangles");
-  d.kd_nodes = region(img, "kd.nodes");
-  d.kd_indices = region(img, "kd.indices");
-  d.grug_hash = region(img, "grug.hash");
-  d.grug_groups = region(img, "grug.groups");
-  d.grug_nodes = region(img, "grug.nodes");
-  d.grug_indices = region(img, "grug.indices");
+  d.kd_nodes = region(img, "kd_nodes");
+  d.kd_indices = region(img, "kd_indices");
+  d.grug_hash = region(img, "grug_hash");
+  d.grug_groups = region(img, "grug_groups");
+  d.grug_nodes = region(img, "grug_nodes");
+  d.grug_indices = region(img, "grug_indices");
   d.framebuffer = region(img, "framebuffer");
   d.kd_root = cs.kd_root;
   d.group_count = static_cast<uint32_t>(grug.groups.size());

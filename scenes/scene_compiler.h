@@ -34,8 +34,8 @@ struct CompiledScene {
 class SceneCompiler {
 public:
   static CompiledScene compile(Scene loaded, const KdBuildParams& params = {});
-  /// Regions "boot", "triangles", "kd.nodes", "kd.indices", "grug.hash", "grug.groups",
-  /// "grug.nodes", "grug.indices", "framebuffer" from 0x9000_0000.
+  /// Regions "boot", "triangles", "kd_nodes", "kd_indices", "grug_hash", "grug_groups",
+  /// "grug_nodes", "grug_indices", "framebuffer" from 0x9000_0000.
   static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
                                   const Camera& camera);
 };

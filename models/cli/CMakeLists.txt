@@ -1,14 +1,19 @@
 # grugsim: the simulator's command-line entry. Each subcommand lives in its own cmd_*.cpp.
 add_executable(grugsim
   main.cpp
+  camera_options.cpp
+  cmd_run.cpp
   cmd_scene.cpp
   cmd_elf.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene)
-target_link_libraries(grugsim PRIVATE grug_platform)
+target_link_libraries(grugsim PRIVATE grug_platform PkgConfig::GRUG_OIIO)
 # grugsim sits at the top of the build folder, beside firmware/.
 set_target_properties(grugsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(TARGET firmware)
   add_dependencies(grugsim firmware)
 endif()
+# The built-in default scene of `grugsim run`, beside the executable.
+configure_file(${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb
+               ${PROJECT_BINARY_DIR}/scenes/stanford_bunny.glb COPYONLY)

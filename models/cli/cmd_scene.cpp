@@ -2,6 +2,7 @@
 /// their figures (paper Table III and Fig. 8) and, with --verify, the agreement of the native
 /// reference tracers with Embree on the camera's primary rays.
 
+#include "models/cli/camera_options.h"
 #include "models/cli/command.h"
 #include "scenes/agreement.h"
 #include "scenes/camera.h"
@@ -33,8 +34,7 @@ struct SceneOptions {
   bool verify = false;
   uint32_t width = 512, height = 512;
   std::string json;
-  std::vector<float> camera_pos, camera_target;
-  float fov = 0.0f;
+  CameraOptions camera;
   std::string entry = "auto";
 };
 
@@ -66,33 +66,23 @@ int run_scene(const SceneOptions& o) {
   auto t_load = std::chrono::steady_clock::now();
   scene::Scene loaded = scene::GltfLoader::load_file(o.file);
   const double load_s = seconds_since(t_load);
-  const bool file_camera = loaded.camera.has_value();
   scene::CompiledScene cs = scene::SceneCompiler::compile(std::move(loaded));
   const size_t n_tris = cs.scene.triangles.size();
   size_t n_degenerate = 0;
   for (uint8_t d : cs.degenerate)
     n_degenerate += d;
 
-  // Camera: the file's, else one framing the scene; overrides are in scene units.
-  scene::CameraSpec spec = cs.scene.camera ? *cs.scene.camera : scene::Camera::frame(cs.kd_bounds);
-  if (o.camera_pos.size() == 3)
-    spec.position = cs.norm.to_normalised({o.camera_pos[0], o.camera_pos[1], o.camera_pos[2]});
-  if (o.camera_target.size() == 3)
-    spec.target =
-        cs.norm.to_normalised({o.camera_target[0], o.camera_target[1], o.camera_target[2]});
-  if (o.fov > 0.0f)
-    spec.yfov_deg = o.fov;
-  const scene::Camera camera(spec, o.width, o.height);
+  scene::CameraSpec spec;
+  std::string camera_source;
+  const scene::Camera camera = o.camera.resolve(cs, o.width, o.height, spec, camera_source);
 
   fmt::print("scene {}\n", o.file);
   fmt::print("  triangles          {} ({} degenerate, never hit)\n", n_tris, n_degenerate);
   fmt::print("  normalisation      center ({:.6g}, {:.6g}, {:.6g}) scale {:.6g} margin {}\n",
              cs.norm.center.x, cs.norm.center.y, cs.norm.center.z, cs.norm.scale, cs.norm.margin);
   fmt::print("  camera             {} eye ({:.4g}, {:.4g}, {:.4g}) fov {:.4g} deg, {}x{}\n",
-             (o.camera_pos.empty() && o.camera_target.empty() && o.fov <= 0.0f)
-                 ? (file_camera ? "glTF" : "default")
-                 : "command line",
-             spec.position.x, spec.position.y, spec.position.z, spec.yfov_deg, o.width, o.height);
+             camera_source, spec.position.x, spec.position.y, spec.position.z, spec.yfov_deg,
+             o.width, o.height);
   fmt::print("  load               {:.3f} s\n", load_s);
   fmt::print("  kd-tree            depth {}, {} nodes ({} inner, {} leaves, {} empty), {} refs, "
              "built in {:.3f} s ({:.3f} s CPU)\n",
@@ -255,14 +245,7 @@ void add_scene_command(CLI::App& app, Action& action) {
   cmd->add_option("--height", opts->height, "image height for --verify")
       ->check(CLI::Range(1u, 16384u));
   cmd->add_option("--json", opts->json, "write the figures as flat JSON");
-  cmd->add_option("--camera-pos", opts->camera_pos, "camera position x,y,z (scene units)")
-      ->delimiter(',')
-      ->expected(3);
-  cmd->add_option("--camera-target", opts->camera_target, "camera target x,y,z (scene units)")
-      ->delimiter(',')
-      ->expected(3);
-  cmd->add_option("--fov", opts->fov, "vertical field of view in degrees")
-      ->check(CLI::Range(0.01f, 179.0f));
+  opts->camera.add_to(*cmd);
   cmd->add_option("--entry", opts->entry,
                   "hash entry size: auto, 2 (error when groups do not fit) or 4")
       ->check(CLI::IsMember({"auto", "2", "4"}));

@@ -13,6 +13,7 @@
 namespace cli {
 void add_scene_command(CLI::App& app, Action& action); // cmd_scene.cpp
 void add_elf_command(CLI::App& app, Action& action);   // cmd_elf.cpp
+void add_run_command(CLI::App& app, Action& action);   // cmd_run.cpp
 } // namespace cli
 
 int sc_main(int argc, char* argv[]) {
@@ -22,13 +23,12 @@ int sc_main(int argc, char* argv[]) {
 
   cli::Action action;
   const cli::CommandFactory commands[] = {
-      nullptr, // placeholder so the array is never empty; skipped below
+      cli::add_run_command,
       cli::add_scene_command,
       cli::add_elf_command,
   };
   for (auto factory : commands)
-    if (factory)
-      factory(app, action);
+    factory(app, action);
 
   try {
     app.parse(argc, argv);

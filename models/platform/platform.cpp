@@ -92,7 +92,8 @@ void Platform::load_region(const std::string& name, uint64_t address, const void
     throw std::out_of_range(fmt::format("region '{}' at {:#x} lies below global memory ({:#x})",
                                         name, address, uint64_t{PLATFORM_DRAM_BASE}));
   const uint64_t offset = address - PLATFORM_DRAM_BASE;
-  dram.write(offset, data, size);
+  if (data)
+    dram.write(offset, data, size);
   dram.label_region(name, offset, size);
 }
 

@@ -60,7 +60,8 @@ public:
   /// Throws cpu::ElfError when a segment lies outside global memory.
   void load_host_program(std::shared_ptr<const cpu::ElfImage> elf);
   /// Copies `size` bytes to global memory at bus address `address` and labels the range
-  /// `name` for the per-region byte statistics. Throws std::out_of_range outside memory.
+  /// `name` for the per-region byte statistics; with `data` null the range stays zero (as
+  /// after reset) and is only labelled. Throws std::out_of_range outside memory.
   void load_region(const std::string& name, uint64_t address, const void* data, uint64_t size);
 
   const PlatformParams& params() const { return m_params; }

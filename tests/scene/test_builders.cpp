@@ -232,7 +232,7 @@ TEST(MemoryImage, RegionsFollowTheBootDescriptor) {
   EXPECT_EQ(d.magic, GRUG_BOOT_MAGIC);
   EXPECT_EQ(d.grid_log2, 5u);
   EXPECT_EQ(d.triangle_count, 100u);
-  EXPECT_EQ(d.grug_hash.base, img.find("grug.hash")->base);
+  EXPECT_EQ(d.grug_hash.base, img.find("grug_hash")->base);
   EXPECT_EQ(d.grug_hash.size, 32u * 32 * 32 * d.hash_entry_bytes);
   EXPECT_EQ(d.framebuffer.size, 16u * 8 * sizeof(GrugHit));
   EXPECT_EQ(d.triangles.size, 100u * 48);
