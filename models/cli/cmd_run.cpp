@@ -84,9 +84,9 @@ struct RunSettings {
         "run.agree_threshold", 0.9999,
         "smallest fraction of rays that must agree with Embree; below it the exit status is 1");
     if (!(s.agree_threshold >= 0.0 && s.agree_threshold <= 1.0))
-      throw vp::ConfigError(fmt::format(
-          "config key 'run.agree_threshold': expected a fraction in [0, 1], got {}",
-          s.agree_threshold));
+      throw vp::ConfigError(
+          fmt::format("config key 'run.agree_threshold': expected a fraction in [0, 1], got {}",
+                      s.agree_threshold));
     return s;
   }
 };
@@ -195,8 +195,7 @@ int run(RunOptions& o) {
   config.write_effective((out / "config.json").string());
 
   // Scene compiler: normalise, kd-tree, GrUG for the chosen grid, memory image.
-  fmt::print("grugsim run: {} kernel on {}, {}x{} rays\n", s.kernel, scene_path, s.width,
-             s.height);
+  fmt::print("grugsim run: {} kernel on {}, {}x{} rays\n", s.kernel, scene_path, s.width, s.height);
   scene::CompiledScene cs = scene::SceneCompiler::compile(scene::GltfLoader::load_file(scene_path));
   scene::CameraSpec spec;
   std::string camera_source;
@@ -211,10 +210,8 @@ int run(RunOptions& o) {
 
   vp::StatGroup& st_scene = stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += cs.scene.triangles.size();
-  st_scene.counter("kdtree_depth", "levels", "depth of the baseline kd-tree") +=
-      cs.kd_stats.depth;
-  st_scene.counter("grug_groups", "count", "GrUG groups at the chosen grid") +=
-      grug.groups.size();
+  st_scene.counter("kdtree_depth", "levels", "depth of the baseline kd-tree") += cs.kd_stats.depth;
+  st_scene.counter("grug_groups", "count", "GrUG groups at the chosen grid") += grug.groups.size();
   st_scene.counter("grug_depth", "levels", "deepest GrUG group subtree") +=
       grug.subtree_stats.depth;
   st_scene.counter("image_bytes", "byte", "bytes of the scene's memory image") +=
@@ -234,8 +231,7 @@ int run(RunOptions& o) {
   } else {
     const scene::KdTracer tracer(cs.kd.nodes, cs.kd.indices, cs.wald);
     for (size_t i = 0; i < rays.size(); ++i) {
-      hits[i] = tracer.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i],
-                             counters);
+      hits[i] = tracer.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], counters);
       progress.update(i + 1);
     }
   }
