@@ -17,10 +17,11 @@ add_library(grug_scene STATIC
 )
 target_include_directories(grug_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grug_scene
-  PUBLIC grug_tlm TinyGLTF::TinyGLTF embree glm::glm fmt::fmt nlohmann_json::nlohmann_json
+  PUBLIC grug_tlm grug_core TinyGLTF::TinyGLTF embree glm::glm fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE grug_warnings)
 # The reference tracers must compute exactly what the firmware computes: no fused
-# multiply-add anywhere in this library (see docs/scene.md).
+# multiply-add anywhere in this library (see docs/scene.md); the per-ray arithmetic itself is
+# the firmware's headers (grug_traverse.h, kd_traverse.h, wald_intersect.h).
 target_compile_options(grug_scene PRIVATE -ffp-contract=off)
 
 # libFuzzer target for the loader (fuzz preset: clang, GRUG_BUILD_FUZZERS=ON).

@@ -1,70 +1,40 @@
 #include "scenes/grug_tracer.h"
 
-#include <cmath>
-#include <limits>
+#include "firmware/include/grug_traverse.h"
+#include "models/grug/grug_hash.h"
+#include "models/grug/grug_projection.h"
 
 namespace scene {
 
-uint32_t GrugTracer::cell_index(float x, uint32_t grid) {
-  // (x + 1) * N / 2 is exact in double for every float x in [-1, 1] and N <= 512.
-  const double v = std::floor((static_cast<double>(x) + 1.0) * (0.5 * grid));
-  if (!(v >= 0.0))
-    return 0;
-  if (v >= static_cast<double>(grid))
-    return grid - 1;
-  return static_cast<uint32_t>(v);
-}
-
-float GrugTracer::exit_t(const GrugGroup& g, const Ray& ray, const float inv_d[3]) {
-  float t = std::numeric_limits<float>::infinity();
+uint32_t GrugTracer::unit_cell(const Ray& ray, float t, uint32_t grid_log2) {
+  const unsigned drop = grug::HASH_AXIS_BITS - grid_log2;
+  uint32_t cell = 0;
   for (int k = 0; k < 3; ++k) {
-    if (ray.d[k] == 0.0f)
-      continue;
-    const float plane = ray.d[k] > 0.0f ? g.hi[k] : g.lo[k];
-    const float tk = (plane - ray.o[k]) * inv_d[k];
-    if (tk < t)
-      t = tk;
+    const float p = grug::project_axis(ray.o[k], ray.d[k], t);
+    cell = cell << grid_log2 | grug::hash_axis_512(grug::float_bits(p)).index >> drop;
   }
-  return t;
+  return cell;
 }
 
-Hit GrugTracer::trace(const Ray& ray, TraceCounters& c) const {
+Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* steps) const {
+  static const float SCENE_LO[3] = {-1.0f, -1.0f, -1.0f};
+  static const float SCENE_HI[3] = {1.0f, 1.0f, 1.0f};
   Hit hit;
   float inv_d[3];
-  KdTracer::inverse(ray, inv_d);
-  const float lo[3] = {-1.0f, -1.0f, -1.0f}, hi[3] = {1.0f, 1.0f, 1.0f};
-  float t_enter, t_abs_max;
-  if (!KdTracer::clip_box(ray, inv_d, lo, hi, t_enter, t_abs_max))
+  grug_inverse(ray.d, inv_d);
+  float t_min, t_abs_max;
+  if (!grug_clip(ray.o, ray.d, inv_d, SCENE_LO, SCENE_HI, &t_min, &t_abs_max))
     return hit;
-  float t_min = t_enter; // clip_box starts at 0: max(enter, 0)
-  // Every iteration leaves a group through a face; a ray crosses at most 3 * grid faces.
-  uint32_t budget = 3 * m_g.grid + 8;
-  while (t_min < t_abs_max && budget-- > 0) {
-    float t_hash = t_min;
-    const GrugGroup* group = nullptr;
-    float t_max = t_min;
-    for (int attempt = 0; attempt <= NUDGE_TRIES; ++attempt) {
-      float p[3];
-      uint32_t cell[3];
-      for (int k = 0; k < 3; ++k) {
-        p[k] = ray.o[k] + t_hash * ray.d[k];
-        cell[k] = cell_index(p[k], m_g.grid);
-      }
-      group = &m_g.groups[m_g.entry(m_g.cell_id(cell[0], cell[1], cell[2]))];
-      t_max = exit_t(*group, ray, inv_d);
-      if (t_max > t_min)
-        break;
-      t_hash = t_min + (t_min + 1.0f) * (NUDGE * static_cast<float>(1u << attempt));
-    }
+  while (t_min < t_abs_max) {
+    const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2);
+    const uint32_t index = m_g.entry(cell);
+    const GrugGroup& group = m_g.groups[index];
+    const float t_max = grug_group_tmax(ray.o, ray.d, inv_d, &group, t_min);
     ++c.groups;
-    if (!(t_max > t_min)) { // no group ahead found: skip the nudged interval
-      t_min = t_hash;
-      continue;
-    }
-    if (t_max > t_abs_max)
-      t_max = t_abs_max;
-    if (group->tri_count > 0 &&
-        m_kd.traverse(group->root, ray, inv_d, t_min, t_max, t_min, t_max, hit, c))
+    if (steps)
+      steps->push_back(GrugStep{t_min, t_max, cell, index});
+    if (group.tri_count > 0 &&
+        m_kd.traverse(group.root, ray, inv_d, t_min, t_max, t_min, t_max, hit, c))
       return hit;
     t_min = t_max;
   }

@@ -1,30 +1,36 @@
 #pragma once
-/// Reference GrUG traversal (paper Algorithm 1): clip the ray to [-1,1]^3; repeatedly hash
-/// p = o + tmin * d to a cell (software model of the hardware hash), read the cell's group,
-/// take tmax from the group box, traverse the group's kd subtree over [tmin, tmax] and
-/// continue with tmin = tmax on a miss. Plain float arithmetic, as the firmware computes it.
+/// Reference GrUG traversal (paper Algorithm 1), computing exactly what the GrUG unit and the
+/// firmware kernel compute: the unit's fused projection and bit-accurate hash
+/// (models/grug/grug_projection.h, grug_hash.h) for the group at tmin, and the firmware's own
+/// scene clip, tmax and progress rule (firmware/include/grug_traverse.h) and kd-subtree
+/// traversal (firmware/include/kd_traverse.h). See docs/scene.md, "Reference tracers".
 
 #include "scenes/grug_builder.h"
 #include "scenes/kd_tracer.h"
 
+#include <vector>
+
 namespace scene {
+
+/// One iteration of the loop: the group the unit returns for t_min, and its exit t_max.
+struct GrugStep {
+  float t_min;
+  float t_max;
+  uint32_t cell;  ///< cell id hashed from the projection at t_min
+  uint32_t group; ///< index into GrugStructure::groups
+};
 
 class GrugTracer {
 public:
-  /// When p lies on the exit face of its hashed group (tmax <= tmin), the hash point is
-  /// moved forward by (tmin + 1) * NUDGE, doubled up to NUDGE_TRIES times.
-  static constexpr float NUDGE = 0x1p-20f;
-  static constexpr int NUDGE_TRIES = 8;
-
   GrugTracer(const GrugStructure& g, const std::vector<GrugWaldTriangle>& tris)
       : m_g(g), m_kd(g.subtrees.nodes, g.subtrees.indices, tris) {}
 
-  /// Exact model of the hardware hash for one axis: clamp(floor((x + 1) / 2 * N), 0, N - 1).
-  static uint32_t cell_index(float x, uint32_t grid);
-  /// Exit parameter of the ray from a group box (far planes only); +inf if d == 0.
-  static float exit_t(const GrugGroup& g, const Ray& ray, const float inv_d[3]);
+  /// Cell id the unit hashes for o + t * d (grug::project_axis, grug::hash_axis_512 with the
+  /// low bits dropped for grids below 512).
+  static uint32_t unit_cell(const Ray& ray, float t, uint32_t grid_log2);
 
-  Hit trace(const Ray& ray, TraceCounters& c) const;
+  /// Closest hit; with `steps`, every iteration of the loop is appended to it.
+  Hit trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* steps = nullptr) const;
 
 private:
   const GrugStructure& m_g;

@@ -1,101 +1,35 @@
 #include "scenes/kd_tracer.h"
 
-#include "scenes/wald_triangle.h"
+#include "firmware/include/grug_traverse.h"
+#include "firmware/include/kd_traverse.h"
 
-#include <cstring>
 #include <limits>
 
 namespace scene {
 
+static_assert(KdTracer::STACK_SIZE == KD_TRAVERSE_STACK, "one stack depth for both");
+
 void KdTracer::inverse(const Ray& ray, float inv_d[3]) {
-  for (int k = 0; k < 3; ++k)
-    inv_d[k] = 1.0f / ray.d[k];
+  grug_inverse(ray.d, inv_d);
 }
 
 bool KdTracer::clip_box(const Ray& ray, const float inv_d[3], const float lo[3], const float hi[3],
                         float& t0, float& t1) {
-  t0 = 0.0f;
-  t1 = std::numeric_limits<float>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    if (ray.d[k] == 0.0f) {
-      if (ray.o[k] < lo[k] || ray.o[k] > hi[k])
-        return false;
-      continue;
-    }
-    float tn = (lo[k] - ray.o[k]) * inv_d[k];
-    float tf = (hi[k] - ray.o[k]) * inv_d[k];
-    if (tn > tf) {
-      const float s = tn;
-      tn = tf;
-      tf = s;
-    }
-    if (tn > t0)
-      t0 = tn;
-    if (tf < t1)
-      t1 = tf;
-  }
-  return t0 <= t1;
+  return kd_clip_box(ray.o, ray.d, inv_d, lo, hi, &t0, &t1) != 0;
 }
 
 bool KdTracer::traverse(uint32_t root, const Ray& ray, const float inv_d[3], float t0, float t1,
                         float t_lo, float t_hi, Hit& hit, TraceCounters& c) const {
-  struct Entry {
-    uint32_t node;
-    float t0, t1;
-  };
-  Entry stack[STACK_SIZE];
-  int sp = 0;
-  uint32_t node = root;
-  float best = hit.hit() ? hit.t : std::numeric_limits<float>::infinity();
-  bool found = false;
-  for (;;) {
-    if (best < t0)
-      break;
-    const GrugKdNode n = m_nodes[node];
-    const uint32_t axis = n.info & GRUG_KD_AXIS_MASK;
-    if (axis != GRUG_KD_LEAF) {
-      ++c.inner_steps;
-      float split;
-      std::memcpy(&split, &n.data, 4);
-      const uint32_t child = n.info >> GRUG_KD_SHIFT;
-      const bool below_first = ray.o[axis] < split || (ray.o[axis] == split && ray.d[axis] <= 0.0f);
-      const uint32_t first = below_first ? child : child + 1;
-      const uint32_t second = below_first ? child + 1 : child;
-      if (ray.d[axis] == 0.0f) {
-        node = first;
-        continue;
-      }
-      const float t_split = (split - ray.o[axis]) * inv_d[axis];
-      if (t_split > t1 || t_split <= 0.0f) {
-        node = first;
-      } else if (t_split < t0) {
-        node = second;
-      } else {
-        if (sp < STACK_SIZE)
-          stack[sp++] = {second, t_split, t1};
-        node = first;
-        t1 = t_split;
-      }
-      continue;
-    }
-    ++c.leaves;
-    const uint32_t first = n.data;
-    const uint32_t count = n.info >> GRUG_KD_SHIFT;
-    for (uint32_t i = 0; i < count; ++i) {
-      const uint32_t id = m_indices[first + i];
-      ++c.tests;
-      if (WaldTriangle::intersect(m_tris[id], ray, t_lo, t_hi, best)) {
-        hit.t = best;
-        hit.tri = m_tris[id].tri_id;
-        found = true;
-      }
-    }
-    if (sp == 0)
-      break;
-    --sp;
-    node = stack[sp].node;
-    t0 = stack[sp].t0;
-    t1 = stack[sp].t1;
+  GrugHit h{hit.t, hit.tri};
+  KdTraverseCounts n{0, 0, 0};
+  const bool found = kd_traverse(m_nodes.data(), m_indices.data(), m_tris.data(), root, ray.o,
+                                 ray.d, inv_d, t0, t1, t_lo, t_hi, &h, &n) != 0;
+  c.inner_steps += n.inner_steps;
+  c.leaves += n.leaves;
+  c.tests += n.tests;
+  if (found) {
+    hit.t = h.t;
+    hit.tri = h.tri_id;
   }
   return found;
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// Reference kd-tree traversal, the algorithm of the firmware kernel: stack-based front-to-back
-/// traversal (pbrt / Radius-CUDA style) with Wald intersection. Plain float arithmetic (built
-/// with -ffp-contract=off) so that the RV32IMF kernel reproduces it bit for bit.
+/// traversal (pbrt / Radius-CUDA style) with Wald intersection. The per-ray arithmetic is the
+/// firmware's own (firmware/include/kd_traverse.h), so the RV32IMF kernel matches it bit for bit.
 
 #include "firmware/include/grug_layout.h"
 #include "scenes/ray.h"
@@ -20,7 +20,8 @@ struct TraceCounters {
 
 class KdTracer {
 public:
-  /// Deeper than any tree the builder makes (depth <= 60): one entry per level at most.
+  /// Deeper than any tree the builder makes (depth <= 60): one entry per level at most
+  /// (KD_TRAVERSE_STACK in kd_traverse.h).
   static constexpr int STACK_SIZE = 64;
 
   KdTracer(const std::vector<GrugKdNode>& nodes, const std::vector<uint32_t>& indices,
@@ -36,9 +37,11 @@ public:
   Hit trace(uint32_t root, const float bounds_lo[3], const float bounds_hi[3], const Ray& ray,
             TraceCounters& c) const;
 
-  /// Slab test of a ray against a box; false when it misses or lies outside [0, inf).
+  /// Slab test of a ray against a box (kd_clip_box); false when it misses or lies outside
+  /// [0, inf).
   static bool clip_box(const Ray& ray, const float inv_d[3], const float lo[3], const float hi[3],
                        float& t0, float& t1);
+  /// inv_d = 1 / d per axis (grug_inverse).
   static void inverse(const Ray& ray, float inv_d[3]);
 
 private:

@@ -1,5 +1,7 @@
 #include "scenes/wald_triangle.h"
 
+#include "firmware/include/wald_intersect.h"
+
 #include <cmath>
 #include <cstring>
 
@@ -71,27 +73,7 @@ std::vector<GrugWaldTriangle> WaldTriangle::make_all(const std::vector<Triangle>
 
 bool WaldTriangle::intersect(const GrugWaldTriangle& w, const Ray& ray, float t_lo, float t_hi,
                              float& t_best) {
-  static const uint32_t NEXT[5] = {0, 1, 2, 0, 1};
-  const uint32_t k = w.k;
-  const uint32_t u = NEXT[k + 1];
-  const uint32_t v = NEXT[k + 2];
-  const float den = ray.d[k] + w.n_u * ray.d[u] + w.n_v * ray.d[v];
-  const float nd = 1.0f / den;
-  const float f = (w.n_d - ray.o[k] - w.n_u * ray.o[u] - w.n_v * ray.o[v]) * nd;
-  if (!(f >= t_lo && f <= t_hi && f < t_best))
-    return false;
-  const float hu = ray.o[u] + f * ray.d[u];
-  const float hv = ray.o[v] + f * ray.d[v];
-  const float beta = hu * w.b_nu + hv * w.b_nv + w.b_d;
-  if (!(beta >= 0.0f))
-    return false;
-  const float gamma = hu * w.c_nu + hv * w.c_nv + w.c_d;
-  if (!(gamma >= 0.0f))
-    return false;
-  if (!(beta + gamma <= 1.0f))
-    return false;
-  t_best = f;
-  return true;
+  return wald_intersect(&w, ray.o, ray.d, t_lo, t_hi, &t_best) != 0;
 }
 
 } // namespace scene

@@ -1,7 +1,7 @@
 #pragma once
 /// Wald's projection-method triangle test (thesis 2004, sec. 7.1) on GrugWaldTriangle
-/// records. Plain float arithmetic in the order the firmware kernel uses; this library is
-/// built with -ffp-contract=off so that no multiply-add is fused.
+/// records. The per-ray test is the firmware's own, `wald_intersect` from
+/// firmware/include/wald_intersect.h; the precomputation runs in double, rounded once.
 
 #include "firmware/include/grug_layout.h"
 #include "scenes/ray.h"
@@ -20,7 +20,8 @@ public:
   static std::vector<GrugWaldTriangle> make_all(const std::vector<Triangle>& tris,
                                                 std::vector<uint8_t>* degenerate = nullptr);
 
-  /// Updates `t_best` and returns true when the ray hits `w` at t in [t_lo, t_hi], t < t_best.
+  /// Updates `t_best` and returns true when the ray hits `w` at t in [t_lo, t_hi], t < t_best
+  /// (wald_intersect).
   static bool intersect(const GrugWaldTriangle& w, const Ray& ray, float t_lo, float t_hi,
                         float& t_best);
 };

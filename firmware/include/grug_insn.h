@@ -8,7 +8,8 @@
        group = grug_trav(tmin);          grug.trav  -- R, rd <- address of the GrUG group
                                                        containing o + tmin * d
 
-   C and C++ both include this file; the .insn wrappers exist only when compiling for RISC-V,
+   C and C++ both include this file (fixed-width types, static inline, no FMA contraction:
+   build with -ffp-contract=off); the .insn wrappers exist only when compiling for RISC-V,
    the encodings and the arithmetic helpers everywhere (the models and tests use them). */
 #ifndef GRUG_INSN_H
 #define GRUG_INSN_H
@@ -71,54 +72,7 @@ static inline float grug_project(float o, float d, float t) {
   return __builtin_fmaf(d, t, o);
 }
 
-/* t raised by n units in the last place (t >= 0 finite; saturates at +inf). */
-static inline float grug_add_ulps(float t, uint32_t n) {
-  uint32_t bits;
-  __builtin_memcpy(&bits, &t, sizeof bits);
-  bits &= 0x7FFFFFFFu; /* -0 -> +0 */
-  bits = bits >= 0x7F800000u - n ? 0x7F800000u : bits + n;
-  __builtin_memcpy(&t, &bits, sizeof t);
-  return t;
-}
-
-/* Whether the unit would hash point p into box [lo, hi]: the hash puts a cell boundary into
-   the cell above it, so a box of whole cells holds lo <= p < hi on every axis (the scene
-   boundary +1 is the one closed face; a point on it is outside for traversal purposes). */
-static inline int grug_box_holds(const float p[3], const float lo[3], const float hi[3]) {
-  return lo[0] <= p[0] && p[0] < hi[0] && lo[1] <= p[1] && p[1] < hi[1] && lo[2] <= p[2] &&
-         p[2] < hi[2];
-}
-
-/* Where the ray o + t * d leaves box [lo, hi] (a GrUG group's, or the scene's [-1, 1]^3 for
-   tabsmax), as the next tmin (tmin >= 0): the smallest slab exit, made larger than tmin and
-   then raised in doubling ulp steps until the unit's projection at it lies outside the box.
-   With it, "tmin <- exit; grug.trav(tmin)" always reaches another group, and the last group's
-   exit equals the scene's, so the loop "while tmin < tabsmax" ends. +inf when d = 0. */
-static inline float grug_box_exit(const float o[3], const float d[3], const float lo[3],
-                                  const float hi[3], float tmin) {
-  float t = __builtin_inff();
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] != 0.0f) {
-      const float face = d[a] > 0.0f ? hi[a] : lo[a];
-      const float ta = (face - o[a]) / d[a];
-      if (ta < t)
-        t = ta;
-    }
-  }
-  if (t == __builtin_inff())
-    return t;
-  if (!(t > tmin))
-    t = grug_add_ulps(tmin, 1);
-  for (uint32_t step = 1; step <= (1u << 20); step <<= 1) {
-    float p[3];
-    p[0] = grug_project(o[0], d[0], t);
-    p[1] = grug_project(o[1], d[1], t);
-    p[2] = grug_project(o[2], d[2], t);
-    if (!grug_box_holds(p, lo, hi))
-      break;
-    t = grug_add_ulps(t, step);
-  }
-  return t;
-}
+/* The traversal arithmetic built on grug_project (scene clip, tmax from the group box, the
+   progress rule) is in firmware/include/grug_traverse.h. */
 
 #endif

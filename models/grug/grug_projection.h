@@ -7,7 +7,8 @@
 // fusedMultiplyAdd, round to nearest even), as a hardware MAC does and as RISC-V fmadd.s does.
 // The firmware computes the same value with grug_project() from firmware/include/grug_insn.h
 // (__builtin_fmaf, i.e. fmadd.s), so a kernel can predict bit-exactly which point the unit
-// hashes for a given tmin (docs/isa.md, "GrUG instruction").
+// hashes for a given tmin; firmware/include/grug_traverse.h builds the traversal rule
+// (exact tmax, guaranteed progress) on it (docs/isa.md, "GrUG traversal rule").
 
 #include <array>
 #include <cmath>

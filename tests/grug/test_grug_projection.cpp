@@ -1,13 +1,15 @@
-// The projection stage (fused o + t * d) and the firmware's consistency helpers from
-// firmware/include/grug_insn.h, checked against the model's projection and hash.
+// The projection stage (fused o + t * d) and the firmware's traversal arithmetic from
+// firmware/include/grug_traverse.h, checked against the model's projection and hash.
 
 #include "models/grug/grug_hash.h"
 #include "models/grug/grug_projection.h"
 
 #include "firmware/include/grug_insn.h"
+#include "firmware/include/grug_traverse.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -64,22 +66,59 @@ bool unit_hashes_into(const float p[3], const uint32_t lo_cell[3], const uint32_
   return true;
 }
 
-TEST(GrugProjection, BoxExitAlwaysLeavesTheGroupForTheUnit) {
-  // Random cell-aligned boxes and rays starting inside them: the unit's hash of the point
-  // projected at the exit lies outside the box, and that point is next to the exact exit point.
+float next_up(float t) {
+  return std::nextafter(t, INFINITY);
+}
+
+float next_down(float t) {
+  return std::nextafter(t, 0.0f);
+}
+
+TEST(GrugTraverse, FirstCrossingIsExactAndIndependentOfTheEstimate) {
+  // The smallest t >= 0 at which the unit's projection has crossed the face: crossed there, not
+  // at the float below, whatever the search starts from.
+  std::mt19937 rng(4243);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> plane(0, 256);
+  int off_slab = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const float o = i % 4 == 0 ? unit(rng) * 5.0f : unit(rng);
+    float d = unit(rng);
+    if (i % 8 == 1)
+      d *= 1e-6f; // nearly parallel: many ulps of t per ulp of p
+    if (d == 0.0f)
+      continue;
+    const float face = static_cast<float>(plane(rng)) / 128.0f - 1.0f;
+    const float slab = (face - o) * (1.0f / d);
+    const float t = grug_first_crossing(o, d, face, slab);
+    const auto crossed = [&](float x) {
+      return grug_crossed(o, d, face, grug::float_bits(x)) != 0;
+    };
+    ASSERT_TRUE(crossed(t)) << o << " " << d << " " << face;
+    if (t > 0.0f) {
+      ASSERT_FALSE(crossed(next_down(t))) << o << " " << d << " " << face;
+    }
+    for (float start : {0.0f, slab * 2.0f, next_up(slab), -slab, INFINITY, NAN})
+      ASSERT_EQ(grug_first_crossing(o, d, face, start), t) << "start " << start;
+    off_slab += slab > 0.0f && t != slab;
+  }
+  EXPECT_GT(off_slab, 0) << "rounding should make the slab value miss sometimes";
+}
+
+TEST(GrugTraverse, GroupExitIsTheFirstPointTheUnitHashesOutsideTheBox) {
+  // Random cell-aligned boxes and rays starting inside them: at tmax the unit's hash lies
+  // outside the box, at the float below tmax still inside it (no cell is skipped).
   const grug::GridSize grid(8);
   const float cell = 2.0f / static_cast<float>(grid.cells_per_axis());
   std::mt19937 rng(4242);
   std::uniform_int_distribution<uint32_t> corner(0, grid.cells_per_axis() - 1);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
   std::uniform_real_distribution<float> frac(0.0f, 1.0f);
-  int nudged = 0;
   int checked = 0;
   for (int i = 0; i < 20000; ++i) {
     uint32_t lo_cell[3];
     uint32_t hi_cell[3];
-    float lo[3];
-    float hi[3];
+    GrugGroup g{};
     float o[3];
     float d[3];
     for (int a = 0; a < 3; ++a) {
@@ -87,73 +126,77 @@ TEST(GrugProjection, BoxExitAlwaysLeavesTheGroupForTheUnit) {
       const uint32_t c1 = corner(rng);
       lo_cell[a] = std::min(c0, c1);
       hi_cell[a] = std::max(c0, c1) + 1;
-      lo[a] = static_cast<float>(lo_cell[a]) * cell - 1.0f; // exact: multiples of 2^-7
-      hi[a] = static_cast<float>(hi_cell[a]) * cell - 1.0f;
-      o[a] = lo[a] + frac(rng) * (hi[a] - lo[a]);
-      if (!(o[a] < hi[a]))
-        o[a] = lo[a];
-      d[a] = unit(rng);
+      g.lo[a] = static_cast<float>(lo_cell[a]) * cell - 1.0f; // exact: multiples of 2^-7
+      g.hi[a] = static_cast<float>(hi_cell[a]) * cell - 1.0f;
+      // Origins on a face, edge or corner of the box, or inside it; some zero directions.
+      o[a] = i % 3 == a ? g.lo[a] : g.lo[a] + frac(rng) * (g.hi[a] - g.lo[a]);
+      if (!(o[a] < g.hi[a]))
+        o[a] = g.lo[a];
+      d[a] = i % 5 == a ? (i % 2 ? 0.0f : -0.0f) : unit(rng);
     }
     if (!unit_hashes_into(o, lo_cell, hi_cell, grid))
       continue;
-    const float t = grug_box_exit(o, d, lo, hi, 0.0f);
-    ASSERT_TRUE(std::isfinite(t));
+    float inv_d[3];
+    grug_inverse(d, inv_d);
+    const float t = grug_group_tmax(o, d, inv_d, &g, 0.0f);
     ASSERT_GT(t, 0.0f);
+    ASSERT_TRUE(std::isfinite(t));
     const float p[3] = {grug_project(o[0], d[0], t), grug_project(o[1], d[1], t),
                         grug_project(o[2], d[2], t)};
-    // A point on or beyond the scene's faces is clamped by the hash into an edge cell: the ray
-    // has left the scene (t >= tabsmax) and the kernel stops before asking the unit; skip.
+    const float q[3] = {grug_project(o[0], d[0], next_down(t)),
+                        grug_project(o[1], d[1], next_down(t)),
+                        grug_project(o[2], d[2], next_down(t))};
+    EXPECT_TRUE(unit_hashes_into(q, lo_cell, hi_cell, grid)) << "ray " << i;
+    ++checked;
+    // On or beyond the scene's +1 face the hash clamps into the edge cell; the box test
+    // (p < hi) still says outside, and the kernel's loop has reached tabsmax there.
     if (std::fabs(p[0]) >= 1.0f || std::fabs(p[1]) >= 1.0f || std::fabs(p[2]) >= 1.0f)
       continue;
-    ++checked;
-    EXPECT_FALSE(unit_hashes_into(p, lo_cell, hi_cell, grid))
-        << "ray " << i << " exit " << t << " still hashes into its box";
-    // No cell is skipped: on the exit axis the point is within a few ulps past the face (the
-    // doubling nudge overshoots at most twice what is needed), and every axis's cell is in the
-    // box or next to it.
-    int exit_axis = -1;
-    double exact = INFINITY;
-    for (int a = 0; a < 3; ++a) {
-      if (d[a] == 0.0f)
-        continue;
-      const double ta = ((d[a] > 0 ? hi[a] : lo[a]) - double{o[a]}) / d[a];
-      if (ta < exact) {
-        exact = ta;
-        exit_axis = a;
-      }
-    }
-    ASSERT_GE(exit_axis, 0);
-    const float face = d[exit_axis] > 0 ? hi[exit_axis] : lo[exit_axis];
-    EXPECT_NEAR(p[exit_axis], face, 1e-6) << "ray " << i;
-    for (int a = 0; a < 3; ++a) {
-      const uint32_t c = grug::hash_axis(grug::float_bits(p[a]), grid).index;
-      EXPECT_TRUE(c + 1 >= lo_cell[a] && c <= hi_cell[a]) << "ray " << i << " axis " << a;
-    }
-    nudged += t != static_cast<float>(exact);
+    EXPECT_FALSE(unit_hashes_into(p, lo_cell, hi_cell, grid)) << "ray " << i << " exit " << t;
   }
-  // Rounding does make some exits need the nudge; the test exercises it.
-  EXPECT_GT(nudged, 0);
   EXPECT_GT(checked, 10000);
 }
 
-TEST(GrugProjection, BoxExitExceedsTminAndHandlesZeroDirection) {
+TEST(GrugTraverse, ClipAndZeroDirections) {
   const float lo[3] = {-1.0f, -1.0f, -1.0f};
   const float hi[3] = {1.0f, 1.0f, 1.0f};
   const float o[3] = {0.0f, 0.0f, 0.0f};
-  const float zero[3] = {0.0f, 0.0f, 0.0f};
-  EXPECT_TRUE(std::isinf(grug_box_exit(o, zero, lo, hi, 0.0f)));
-  const float d[3] = {-1.0f, 0.0f, 0.0f};
-  // Exit through -1: the point must be strictly below -1 for the unit to leave the box.
-  const float t = grug_box_exit(o, d, lo, hi, 0.0f);
-  EXPECT_LT(grug_project(0.0f, -1.0f, t), -1.0f);
-  // A tmin already beyond the slab exit is still exceeded.
-  EXPECT_GT(grug_box_exit(o, d, lo, hi, 3.0f), 3.0f);
-}
-
-TEST(GrugProjection, AddUlps) {
-  EXPECT_EQ(grug_add_ulps(1.0f, 1), std::nextafter(1.0f, 2.0f));
-  EXPECT_EQ(grug_add_ulps(-0.0f, 1), std::nextafter(0.0f, 1.0f));
-  EXPECT_TRUE(std::isinf(grug_add_ulps(std::numeric_limits<float>::max(), 4)));
+  const float zero[3] = {0.0f, -0.0f, 0.0f};
+  float inv_d[3];
+  float t0 = -1.0f;
+  float t1 = -1.0f;
+  grug_inverse(zero, inv_d);
+  ASSERT_TRUE(grug_clip(o, zero, inv_d, lo, hi, &t0, &t1));
+  EXPECT_EQ(t0, 0.0f);
+  EXPECT_TRUE(std::isinf(t1));
+  GrugGroup g{{-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f}, 0, 0};
+  EXPECT_TRUE(std::isinf(grug_group_tmax(o, zero, inv_d, &g, 0.0f)));
+  // Leaving through -1: the box is half-open, the exit is the first t with p < -1.
+  const float d[3] = {-1.0f, 0.0f, -0.0f};
+  grug_inverse(d, inv_d);
+  ASSERT_TRUE(grug_clip(o, d, inv_d, lo, hi, &t0, &t1));
+  EXPECT_EQ(t0, 0.0f);
+  EXPECT_EQ(t1, next_up(1.0f));
+  // Leaving through +1: p = 1 is already outside.
+  const float e[3] = {1.0f, 0.0f, 0.0f};
+  grug_inverse(e, inv_d);
+  ASSERT_TRUE(grug_clip(o, e, inv_d, lo, hi, &t0, &t1));
+  EXPECT_EQ(t1, 1.0f);
+  // An origin on the +1 face with d = 0 on that axis is outside; on -1 inside.
+  const float on_hi[3] = {1.0f, 0.0f, 0.0f};
+  const float along_y[3] = {0.0f, 1.0f, 0.0f};
+  grug_inverse(along_y, inv_d);
+  EXPECT_FALSE(grug_clip(on_hi, along_y, inv_d, lo, hi, &t0, &t1));
+  const float on_lo[3] = {-1.0f, 0.0f, 0.0f};
+  EXPECT_TRUE(grug_clip(on_lo, along_y, inv_d, lo, hi, &t0, &t1));
+  // Entering from outside: the first t with p >= -1.
+  const float far[3] = {-3.0f, 0.5f, 0.5f};
+  grug_inverse(e, inv_d);
+  ASSERT_TRUE(grug_clip(far, e, inv_d, lo, hi, &t0, &t1));
+  EXPECT_EQ(t0, 2.0f);
+  EXPECT_EQ(t1, 4.0f);
+  // A tmin the group's box does not hold (inconsistent data) is still exceeded.
+  EXPECT_EQ(grug_group_tmax(o, e, inv_d, &g, 3.0f), next_up(3.0f));
 }
 
 } // namespace

@@ -10,6 +10,9 @@
 #include "scenes/wald_triangle.h"
 #include "tests/scene/random_scene.h"
 
+#include "models/grug/grug_hash.h"
+#include "models/grug/grug_projection.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +20,16 @@
 #include <random>
 
 using namespace scene;
+
+// tests/scene/traverse_check.c: the firmware headers compiled as C.
+extern "C" {
+int grug_traverse_c_clip(const float o[3], const float d[3], float* t_enter, float* t_exit);
+float grug_traverse_c_group_tmax(const float o[3], const float d[3], const GrugGroup* g,
+                                 float tmin);
+int grug_traverse_c_kd(const GrugKdNode* nodes, const uint32_t* indices,
+                       const GrugWaldTriangle* tris, uint32_t root, const float lo[3],
+                       const float hi[3], const float o[3], const float d[3], GrugHit* hit);
+}
 
 TEST(WaldTriangle, HitsInsideAndMissesOutside) {
   const Triangle t{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
@@ -45,17 +58,157 @@ TEST(WaldTriangle, DegenerateNeverHits) {
   EXPECT_FALSE(WaldTriangle::intersect(w, Ray{{1, 1, 5}, {0, 0, -1}}, 0.0f, best, best));
 }
 
-TEST(GrugTracer, HashModelIsExactAtCellBoundaries) {
-  EXPECT_EQ(GrugTracer::cell_index(-1.0f, 512), 0u);
-  EXPECT_EQ(GrugTracer::cell_index(1.0f, 512), 511u);
-  EXPECT_EQ(GrugTracer::cell_index(0.5f, 512), 384u);
+TEST(GrugTracer, UnitCellIsTheExactHashAtCellBoundaries) {
+  // The x index of o = (x, -1, -1), d = 0, at t = 0: the unit's hash, exact floor.
+  const auto ix = [](float x, uint32_t log2) {
+    return GrugTracer::unit_cell(Ray{{x, -1.0f, -1.0f}, {0.0f, 0.0f, 0.0f}}, 0.0f, log2) >>
+           (2 * log2);
+  };
+  EXPECT_EQ(ix(-1.0f, 9), 0u);
+  EXPECT_EQ(ix(1.0f, 9), 511u);
+  EXPECT_EQ(ix(0.5f, 9), 384u);
   // The float just below 0.5: (x + 1) rounds to 1.5 in float, but the exact cell is 383.
-  EXPECT_EQ(GrugTracer::cell_index(std::nextafter(0.5f, 0.0f), 512), 383u);
-  EXPECT_EQ(GrugTracer::cell_index(std::nextafter(-0.5f, 0.0f), 512), 128u);
-  EXPECT_EQ(GrugTracer::cell_index(-0.5f, 512), 128u);
-  EXPECT_EQ(GrugTracer::cell_index(std::nextafter(-0.5f, -1.0f), 512), 127u);
-  EXPECT_EQ(GrugTracer::cell_index(0.0f, 128), 64u);
-  EXPECT_EQ(GrugTracer::cell_index(-2.0f, 128), 0u);
+  EXPECT_EQ(ix(std::nextafter(0.5f, 0.0f), 9), 383u);
+  EXPECT_EQ(ix(std::nextafter(-0.5f, 0.0f), 9), 128u);
+  EXPECT_EQ(ix(-0.5f, 9), 128u);
+  EXPECT_EQ(ix(std::nextafter(-0.5f, -1.0f), 9), 127u);
+  EXPECT_EQ(ix(-0.0f, 7), 64u);
+  EXPECT_EQ(ix(-2.0f, 7), 0u);
+  EXPECT_EQ(ix(std::nextafter(0.0f, -1.0f), 4), 7u);
+}
+
+namespace {
+
+/// Rays for the traversal test: random ones, and rays lying in cell faces, running along cell
+/// edges, through cell corners, axis-parallel with +0/-0 components, from outside the cube.
+std::vector<Ray> special_rays(uint32_t grid, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::uniform_int_distribution<uint32_t> plane_index(0, grid);
+  const auto plane = [&] { return static_cast<float>(plane_index(rng)) * 2.0f / grid - 1.0f; };
+  const auto sign = [&] { return u(rng) < 0.0f ? -1.0f : 1.0f; };
+  std::vector<Ray> rays;
+  for (int i = 0; i < 300; ++i) {
+    // Random origin inside or outside, random direction.
+    rays.push_back(Ray{{u(rng) * 2.0f, u(rng) * 2.0f, u(rng) * 2.0f}, {u(rng), u(rng), u(rng)}});
+    // In a cell face plane (x = plane, d_x = +-0).
+    rays.push_back(Ray{{plane(), u(rng), u(rng)}, {i % 2 ? 0.0f : -0.0f, u(rng), u(rng)}});
+    // Along a cell edge (x, y on planes), axis-parallel in z, from outside the cube.
+    rays.push_back(Ray{{plane(), plane(), 1.5f * sign()}, {0.0f, -0.0f, u(rng)}});
+    // Through cell corners: from a corner along a diagonal hitting a corner every cell.
+    const float step = 2.0f / static_cast<float>(grid);
+    rays.push_back(Ray{{plane(), plane(), plane()}, {sign() * step, sign() * step, sign() * step}});
+    // Across a face: starting on a plane, leaving backwards through it.
+    rays.push_back(Ray{{plane(), u(rng), u(rng)}, {-std::fabs(u(rng)), u(rng), u(rng)}});
+    // Axis-parallel along each axis, origin on a plane of that axis.
+    const int a = i % 3;
+    Ray r{{u(rng), u(rng), u(rng)}, {0.0f, -0.0f, 0.0f}};
+    r.o[a] = plane();
+    r.d[a] = sign();
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+} // namespace
+
+TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
+  Scene s;
+  s.source = "random";
+  s.triangles = scene_test::random_triangles(300, 0.05f, 21); // sparse: most rays pass through
+  const CompiledScene cs = SceneCompiler::compile(std::move(s));
+  for (uint32_t log2 : {7u, 9u}) {
+    const grug::GridSize grid(log2);
+    const uint32_t n = grid.cells_per_axis();
+    GrugParams params;
+    params.grid = n;
+    const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.degenerate, params);
+    const GrugTracer tracer(g, cs.wald);
+    const KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
+    // The unit: projection and hash; the cell's axis indices; whether p is in [-1, 1)^3.
+    const auto unit_point = [](const Ray& r, float t, float p[3]) {
+      for (int k = 0; k < 3; ++k)
+        p[k] = grug::project_axis(r.o[k], r.d[k], t);
+    };
+    const auto in_scene = [](const float p[3]) {
+      return p[0] >= -1.0f && p[0] < 1.0f && p[1] >= -1.0f && p[1] < 1.0f && p[2] >= -1.0f &&
+             p[2] < 1.0f;
+    };
+    const auto cell_in_group = [&](const float p[3], const GrugGroup& box) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t c = grug::hash_axis(grug::float_bits(p[k]), grid).index;
+        const auto lo = static_cast<uint32_t>((double{box.lo[k]} + 1.0) * n / 2.0);
+        const auto hi = static_cast<uint32_t>((double{box.hi[k]} + 1.0) * n / 2.0);
+        if (c < lo || c >= hi)
+          return false;
+      }
+      return true;
+    };
+    uint64_t steps_total = 0;
+    uint64_t traversed = 0;
+    uint64_t c_kd_hits = 0;
+    for (const Ray& r : special_rays(n, 100 + log2)) {
+      std::vector<GrugStep> steps;
+      TraceCounters c;
+      const Hit h = tracer.trace(r, c, &steps);
+      // The baseline kernel's C build gives the native kd tracer's hit bit for bit.
+      GrugHit ch{0.0f, GRUG_NO_HIT};
+      grug_traverse_c_kd(cs.kd.nodes.data(), cs.kd.indices.data(), cs.wald.data(), cs.kd_root,
+                         &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, r.o, r.d, &ch);
+      const Hit kh = kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, r, c);
+      ASSERT_EQ(ch.tri_id, kh.tri);
+      ASSERT_EQ(grug::float_bits(ch.t), grug::float_bits(kh.t));
+      c_kd_hits += kh.hit();
+      ASSERT_LE(steps.size(), 3u * n) << "more groups than cells crossed";
+      steps_total += steps.size();
+      for (size_t i = 0; i < steps.size(); ++i) {
+        const GrugStep& st = steps[i];
+        float p[3];
+        unit_point(r, st.t_min, p);
+        ASSERT_TRUE(in_scene(p)) << "step " << i << " hashes outside the scene";
+        const grug::CellHash cell = grug::hash_point(p[0], p[1], p[2], grid);
+        ASSERT_EQ(cell.errors, 0u);
+        ASSERT_EQ(st.cell, cell.cell) << "step " << i;
+        ASSERT_EQ(st.group, g.entry(cell.cell)) << "step " << i;
+        const GrugGroup& box = g.groups[st.group];
+        ASSERT_GT(st.t_max, st.t_min);
+        ASSERT_EQ(grug::float_bits(grug_traverse_c_group_tmax(r.o, r.d, &box, st.t_min)),
+                  grug::float_bits(st.t_max))
+            << "the C build of grug_traverse.h differs";
+        // The exact exit: still in the group just below t_max, out of it (or the scene) at it.
+        float q[3];
+        unit_point(r, std::nextafter(st.t_max, 0.0f), q);
+        ASSERT_TRUE(cell_in_group(q, box)) << "step " << i << " skips part of its group";
+        unit_point(r, st.t_max, q);
+        ASSERT_TRUE(!in_scene(q) || !cell_in_group(q, box)) << "step " << i << " stays";
+        if (i > 0) {
+          ASSERT_EQ(st.t_min, steps[i - 1].t_max);
+          ASSERT_NE(st.group, steps[i - 1].group);
+        }
+      }
+      float t_enter = 0.0f;
+      float t_exit = 0.0f;
+      ASSERT_EQ(grug_traverse_c_clip(r.o, r.d, &t_enter, &t_exit) != 0, !steps.empty());
+      if (steps.empty())
+        continue;
+      ASSERT_EQ(grug::float_bits(steps.front().t_min), grug::float_bits(t_enter));
+      if (h.hit())
+        continue;
+      // A ray that missed everything went from the scene entry to its exit.
+      ++traversed;
+      ASSERT_EQ(grug::float_bits(steps.back().t_max), grug::float_bits(t_exit));
+      float p[3];
+      if (steps.front().t_min > 0.0f) {
+        unit_point(r, std::nextafter(steps.front().t_min, 0.0f), p);
+        EXPECT_FALSE(in_scene(p)) << "the entry is the first t inside the scene";
+      }
+      unit_point(r, steps.back().t_max, p);
+      EXPECT_FALSE(in_scene(p)) << "the last exit leaves the scene";
+    }
+    EXPECT_GT(traversed, 500u);
+    EXPECT_GT(c_kd_hits, 20u);
+    EXPECT_GT(steps_total, 3u * traversed) << "rays should cross several groups";
+  }
 }
 
 namespace {
@@ -73,10 +226,16 @@ void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, doub
   const KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
   Agreement a("kdtree", cs.scene.triangles);
   TraceCounters c;
-  for (size_t i = 0; i < rays.size(); ++i)
-    a.compare(static_cast<uint32_t>(i), rays[i],
-              kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], c), ref[i],
-              &embree);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Hit h = kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], c);
+    a.compare(static_cast<uint32_t>(i), rays[i], h, ref[i], &embree);
+    // The C build of kd_traverse.h (the firmware's) returns the same hit bit for bit.
+    GrugHit ch{0.0f, GRUG_NO_HIT};
+    grug_traverse_c_kd(cs.kd.nodes.data(), cs.kd.indices.data(), cs.wald.data(), cs.kd_root,
+                       &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i].o, rays[i].d, &ch);
+    ASSERT_EQ(ch.tri_id, h.tri) << "ray " << i;
+    ASSERT_EQ(grug::float_bits(ch.t), grug::float_bits(h.t)) << "ray " << i;
+  }
   EXPECT_GE(a.fraction(), min_fraction) << a.to_json().dump();
   for (uint32_t grid : grids) {
     GrugParams p;
