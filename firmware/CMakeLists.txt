@@ -22,3 +22,4 @@ function(grug_firmware_program name)
 endfunction()
 
 add_subdirectory(tests)
+add_subdirectory(simt)

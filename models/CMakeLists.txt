@@ -2,5 +2,6 @@
 add_subdirectory(grug)
 add_subdirectory(cpu)
 add_subdirectory(host)
+add_subdirectory(simt)
 add_subdirectory(platform)
 add_subdirectory(cli)

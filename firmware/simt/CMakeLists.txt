@@ -1,0 +1,15 @@
+# SIMT kernel images (tests/simt runs them on the cluster): the SIMT crt0, the kernel linker
+# script at 0x80000000, the kernels' SIMT_KERNEL entries.
+set(GRUG_SIMT_LD ${CMAKE_CURRENT_SOURCE_DIR}/link.ld)
+
+# grug_simt_kernel(NAME SOURCES...): a kernel image linked with the SIMT runtime.
+function(grug_simt_kernel name)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/crt0.S ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_SIMT_LD})
+  target_link_libraries(${name} PRIVATE m)
+  # Results are compared bit-exactly with the same C built for the host: no implicit FMA.
+  target_compile_options(${name} PRIVATE -ffp-contract=off)
+  target_link_options(${name} PRIVATE -T ${GRUG_SIMT_LD} -Wl,--no-warn-rwx-segments)
+endfunction()
+
+grug_simt_kernel(simt_test_kernels test_kernels.c)

@@ -1,0 +1,67 @@
+#pragma once
+/// Timing of one SIMT core, consuming the functional warp instructions (STYLE.md 6): an
+/// issue port (one warp instruction per issue_cycles = ceil(warp_size / lanes) cycles, a
+/// vp::ReservationTimeline, so an instruction whose operands are ready fills a slot left by a
+/// stalled warp: latency hiding), in-order issue per warp, and a per-warp scoreboard of
+/// x/f destination registers with latencies by timing class (loads: the memory latency plus
+/// one cycle per extra coalesced transaction).
+
+#include "models/cpu/isa.h"
+#include "tlm/config.h"
+#include "tlm/reservation.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace simt {
+
+struct TimingParams {
+  uint32_t issue_cycles = 2; ///< ceil(warp_size / lanes)
+  std::array<uint32_t, static_cast<size_t>(cpu::TimingClass::COUNT)> latency{};
+  uint32_t memory_latency = 100; ///< unloaded global-memory load, cycles
+
+  TimingParams();
+  /// Declares and reads simt.latency.<class> and simt.memory_latency.
+  static TimingParams from_config(vp::Config& config, uint32_t issue_cycles);
+};
+
+/// Registers an instruction reads and writes, from the decode table's operand template:
+/// index r for x r, 32 + r for f r.
+struct RegUse {
+  uint8_t src[3];
+  uint8_t nsrc;
+  uint8_t dst;
+  bool has_dst;
+};
+RegUse reg_use(const cpu::Decoded& d);
+
+class CoreTiming {
+public:
+  CoreTiming(const TimingParams& params, uint32_t warps);
+
+  /// A warp starts (new threads) no earlier than cycle `at`: its scoreboard is clear.
+  void start_warp(uint32_t warp, uint64_t at);
+  /// Charges warp instruction `d` of `warp` with `transactions` coalesced memory transactions;
+  /// returns the cycle it starts issuing.
+  /// `result_cycles`, when not 0, replaces the table latency (an accelerator's answer time).
+  uint64_t issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,
+                 uint64_t result_cycles = 0);
+  /// When everything issued so far has completed (results written).
+  uint64_t finish_cycle() const { return m_finish; }
+  /// When `warp` can issue its next instruction at the earliest (in-order).
+  uint64_t warp_next(uint32_t warp) const { return m_warps[warp].next; }
+  uint64_t busy_cycles() const { return m_port.busy_cycles(); }
+
+private:
+  struct WarpState {
+    uint64_t next = 0;
+    uint64_t ready[64] = {};
+  };
+  const TimingParams& m_params;
+  vp::ReservationTimeline m_port;
+  std::vector<WarpState> m_warps;
+  uint64_t m_finish = 0;
+};
+
+} // namespace simt

@@ -1,0 +1,148 @@
+#pragma once
+/// The functional SIMT cluster: `cores` SimtCores of resident warps, one shared predecode
+/// cache, the lanes' memory path and the reconvergence table of the loaded kernel image.
+/// A launch deals threads to warps (warp g of the launch to core g % cores), refills a warp
+/// whose threads all exited with the next undealt group, and ends when every thread exited
+/// or one lane faulted. SIMT efficiency is counted per kernel and per function. No timing.
+
+#include "models/cpu/decode_cache.h"
+#include "models/cpu/elf_image.h"
+#include "models/cpu/fault_report.h"
+#include "models/simt/accel_port.h"
+#include "models/simt/core_timing.h"
+#include "models/simt/global_memory.h"
+#include "models/simt/lane_memory.h"
+#include "models/simt/reconvergence_table.h"
+#include "models/simt/simt_core.h"
+#include "models/simt/simt_params.h"
+#include "tlm/stats.h"
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace simt {
+
+class SimtCluster {
+public:
+  enum class State : uint8_t { IDLE, RUNNING, DONE, FAULT };
+  /// Where and why a kernel stopped; `cause` uses the FAULT_INFO.CAUSE encoding.
+  struct Fault {
+    uint32_t core = 0;
+    uint32_t warp = 0;
+    uint32_t lane = 0;
+    uint32_t pc = 0;
+    uint32_t cause = 0;
+    cpu::FaultReport report;
+  };
+  /// Totals of one launch.
+  struct KernelSummary {
+    uint64_t threads = 0;
+    uint64_t warp_instructions = 0;
+    uint64_t lane_instructions = 0;
+    uint64_t lane_accesses = 0;
+    uint64_t transactions = 0;
+    uint64_t divergences = 0;
+    /// Active lanes per issued warp instruction over the warp size (1.0: no lane idle).
+    double efficiency(uint32_t warp_size) const {
+      return warp_instructions ? double(lane_instructions) / double(warp_instructions * warp_size)
+                               : 0.0;
+    }
+  };
+  /// Per-function totals (ELF function symbols) since the image was loaded.
+  struct FunctionProfile {
+    std::string name;
+    uint64_t warp_instructions = 0;
+    uint64_t lane_instructions = 0;
+  };
+
+  SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::StatGroup* stats_parent,
+              const TimingParams& timing = TimingParams());
+
+  /// Analyses the kernel image (basic blocks, post-dominators) and takes its symbols; the
+  /// image must already be in memory. Code is decoded from memory on first execution.
+  /// Without an image every divergence reconverges at its function's return (correct, slower).
+  void load_image(std::shared_ptr<const cpu::ElfImage> image);
+  void set_accelerator(AccelPort* accel) { m_accel = accel; }
+  /// Starts `threads` threads at `entry` with a0 = arg. A misaligned entry is a fault.
+  void launch(uint32_t entry, uint32_t arg, uint32_t threads);
+  /// Executes up to `budget` warp instructions; returns how many issued.
+  uint64_t run(uint64_t budget);
+  /// Runs until the kernel completes or faults.
+  void run_to_completion();
+  /// Stops a running kernel without a fault (a reset).
+  void abort();
+
+  State state() const { return m_state; }
+  bool busy() const { return m_state == State::RUNNING; }
+  const std::optional<Fault>& fault() const { return m_fault; }
+  const KernelSummary& kernel() const { return m_kernel; }
+  /// Timed mode: cycles since the launch until every result issued so far is written (the
+  /// slowest core). Functional mode: 0.
+  uint64_t kernel_cycles() const;
+  std::vector<FunctionProfile> function_profile() const;
+  const SimtParams& params() const { return m_params; }
+  SimtCore& core(uint32_t index) { return *m_cores[index]; }
+  const ReconvergenceTable& table() const { return m_table; }
+  LaneMemory& lane_memory() { return m_mem; }
+  cpu::DecodeCache& decode_cache() { return m_dcache; }
+  /// Drops DMI pointers and decoded code (after a DMI invalidation or a reload).
+  void invalidate_memory();
+  vp::StatGroup& stats() { return *m_stats; }
+
+private:
+  void deal(Warp& warp);
+  void stop_with_fault(Warp& warp, const StepResult& r);
+  void stop_at_limit(Warp& warp);
+  void flush_profile();
+  /// Per-function counters for the functions of m_table (plus "unknown").
+  void rebuild_profile();
+  std::string lane_name(const Warp& w, uint32_t lane) const;
+
+  SimtParams m_params;
+  GlobalMemory& m_memory;
+  cpu::DecodeCache m_dcache;
+  LaneMemory m_mem;
+  ReconvergenceTable m_table;
+  std::shared_ptr<const cpu::ElfImage> m_image;
+  AccelPort* m_accel = nullptr;
+  std::vector<std::unique_ptr<SimtCore>> m_cores;
+  TimingParams m_timing_params;
+  std::vector<CoreTiming> m_timing; // per core, timed mode only
+
+  State m_state = State::IDLE;
+  std::optional<Fault> m_fault;
+  uint32_t m_entry = 0;
+  uint32_t m_arg = 0;
+  uint32_t m_threads = 0;
+  uint32_t m_next_group = 0; // next group of warp_size threads to deal
+  uint32_t m_groups = 0;
+  KernelSummary m_kernel;
+
+  // Per-function profile: function index of every code word, local counts flushed to stats.
+  uint32_t m_prof_base = 0;
+  std::vector<int32_t> m_prof_func;
+  std::vector<uint64_t> m_fn_warp;
+  std::vector<uint64_t> m_fn_lane;
+  std::vector<uint64_t> m_fn_warp_flushed;
+  std::vector<uint64_t> m_fn_lane_flushed;
+
+  std::unique_ptr<vp::StatGroup> m_stats;
+  vp::StatGroup& m_mem_stats;
+  vp::StatGroup* m_fn_stats = nullptr;
+  std::map<std::string, std::pair<vp::Counter*, vp::Counter*>> m_fn_counters; // by name
+  vp::Counter& m_stat_kernels;
+  vp::Counter& m_stat_warp_insns;
+  vp::Counter& m_stat_lane_insns;
+  vp::Counter& m_stat_accesses;
+  vp::Counter& m_stat_transactions;
+  vp::Counter& m_stat_divergences;
+  vp::Counter& m_stat_faults;
+  std::vector<vp::Counter*> m_stat_fn_warp;
+  std::vector<vp::Counter*> m_stat_fn_lane;
+};
+
+} // namespace simt

@@ -1,0 +1,197 @@
+#include "models/simt/simt_device.h"
+
+#include "models/simt/generated/simt_regs.h"
+#include "tlm/log.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace simt {
+
+namespace rdl = simt_regs;
+
+SimtDeviceParams SimtDeviceParams::from_config(vp::Config& config, const sc_core::sc_time& cycle) {
+  SimtDeviceParams p;
+  p.cluster = SimtParams::from_config(config);
+  p.timing = TimingParams::from_config(config, p.cluster.issue_cycles());
+  p.cycle = cycle;
+  p.quantum_instructions = config.get<uint64_t>(
+      "simt.quantum_instructions", p.quantum_instructions,
+      "warp instructions the cluster runs between synchronisations with simulated time");
+  if (p.quantum_instructions == 0)
+    throw vp::ConfigError("simt.quantum_instructions: must be at least 1");
+  p.register_latency = config.get<uint32_t>("simt.register_latency", p.register_latency,
+                                            "cycles per SIMT control register access");
+  return p;
+}
+
+SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDeviceParams& params,
+                       vp::StatGroup* stats_parent)
+    : sc_core::sc_module(name), m_params(params),
+      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
+      in(regs.in), bus("bus"), trav_out("trav_out") {
+  if (stats_parent) {
+    m_stats = &stats_parent->child(basename());
+  } else {
+    m_own_stats = std::make_unique<vp::StatGroup>(basename());
+    m_stats = m_own_stats.get();
+  }
+  m_stat_cycles = &m_stats->counter("busy_cycles", "cycles", "cycles with a kernel running");
+  GlobalMemory& memory = *this;
+  m_cluster = std::make_unique<SimtCluster>(m_params.cluster, memory, m_stats, m_params.timing);
+  bus.register_invalidate_direct_mem_ptr(this, &SimtDevice::invalidate_direct_mem_ptr);
+
+  regs.reg(rdl::CTRL_INDEX).on_write(this, &SimtDevice::write_ctrl);
+  regs.reg(rdl::STATUS_INDEX).sync_on_read();
+  regs.reg(rdl::IRQ_ENABLE_INDEX).on_write(this, &SimtDevice::update_irq);
+  regs.reg(rdl::IRQ_STATUS_INDEX).on_write(this, &SimtDevice::update_irq);
+  reset();
+  SC_THREAD(run);
+  SC_METHOD(drive_irq);
+  sensitive << m_irq_update;
+}
+
+void SimtDevice::reset() {
+  regs.reset();
+  const SimtParams& c = m_params.cluster;
+  regs.reg(rdl::NUM_CORES_INDEX).set(c.cores);
+  regs.reg(rdl::NUM_WARPS_INDEX).set(c.warps_per_core);
+  regs.reg(rdl::WARP_SIZE_INDEX).set(c.warp_size);
+  regs.reg(rdl::NUM_LANES_INDEX).set(c.lanes);
+  m_cluster->abort();
+  if (m_grug)
+    m_grug->reset();
+  m_launch_pending = false;
+  update_irq();
+}
+
+void SimtDevice::load_image(std::shared_ptr<const cpu::ElfImage> image) {
+  m_cluster->load_image(std::move(image));
+}
+
+void SimtDevice::write_ctrl(uint32_t, uint32_t new_value) {
+  if (!(new_value & rdl::CTRL_START_MASK))
+    return;
+  vp::Register& status = regs.reg(rdl::STATUS_INDEX);
+  if (status.get() & rdl::STATUS_BUSY_MASK) {
+    vp::log_warning(name(), "CTRL.START while a kernel is running: ignored");
+    return;
+  }
+  status.set(rdl::STATUS_BUSY_MASK);
+  m_launch_pending = true;
+  m_start.notify(sc_core::SC_ZERO_TIME);
+}
+
+void SimtDevice::update_irq(uint32_t, uint32_t) {
+  m_irq_update.notify(sc_core::SC_ZERO_TIME);
+}
+
+void SimtDevice::drive_irq() {
+  const bool level =
+      (regs.reg(rdl::IRQ_STATUS_INDEX).get() & regs.reg(rdl::IRQ_ENABLE_INDEX).get()) != 0;
+  if (irq.size())
+    irq->write(level);
+}
+
+void SimtDevice::run() {
+  const SimtParams& c = m_params.cluster;
+  const uint64_t issue_cycles = c.issue_cycles();
+  for (;;) {
+    if (!m_launch_pending)
+      sc_core::wait(m_start);
+    m_launch_pending = false;
+    m_cluster->launch(regs.reg(rdl::ENTRY_PC_INDEX).get(), regs.reg(rdl::ARG_PTR_INDEX).get(),
+                      regs.reg(rdl::THREAD_COUNT_INDEX).get());
+    uint64_t waited = 0; // timed mode: kernel cycles already spent in simulated time
+    while (m_cluster->busy()) {
+      const uint64_t issued = m_cluster->run(m_params.quantum_instructions);
+      uint64_t cycles;
+      if (c.timed) {
+        const uint64_t now = m_cluster->kernel_cycles();
+        cycles = now - std::min(now, waited);
+        waited = std::max(now, waited);
+      } else {
+        // The cores issue in parallel: a quantum takes its per-core share of issue slots.
+        cycles = std::max<uint64_t>(1, (issued + c.cores - 1) / c.cores) * issue_cycles;
+      }
+      *m_stat_cycles += cycles;
+      if (cycles)
+        sc_core::wait(m_params.cycle * static_cast<double>(cycles));
+      else if (!issued)
+        sc_core::wait(m_params.cycle); // no progress: let time pass
+    }
+    finish();
+  }
+}
+
+void SimtDevice::finish() {
+  vp::Register& status = regs.reg(rdl::STATUS_INDEX);
+  vp::Register& irq_status = regs.reg(rdl::IRQ_STATUS_INDEX);
+  if (m_cluster->state() == SimtCluster::State::FAULT && m_cluster->fault()) {
+    const SimtCluster::Fault& f = *m_cluster->fault();
+    regs.reg(rdl::FAULT_INFO_INDEX)
+        .set((f.cause << rdl::FAULT_INFO_CAUSE_LSB) |
+             ((f.lane & 0xff) << rdl::FAULT_INFO_LANE_LSB) |
+             ((f.warp & 0xff) << rdl::FAULT_INFO_WARP_LSB) |
+             ((f.core & 0xff) << rdl::FAULT_INFO_CORE_LSB));
+    regs.reg(rdl::FAULT_PC_INDEX).set(f.pc);
+    status.set(rdl::STATUS_FAULT_MASK);
+    irq_status.set_bits(rdl::IRQ_STATUS_FAULT_MASK);
+  } else if (m_cluster->state() == SimtCluster::State::DONE) {
+    regs.reg(rdl::FAULT_INFO_INDEX).set(0);
+    status.set(rdl::STATUS_DONE_MASK);
+    irq_status.set_bits(rdl::IRQ_STATUS_DONE_MASK);
+  } else {
+    status.set(0); // abandoned by a reset
+  }
+  update_irq();
+}
+
+uint8_t* SimtDevice::dmi_page(uint32_t page_addr) {
+  tlm::tlm_generic_payload gp;
+  tlm::tlm_dmi dmi;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(page_addr);
+  gp.set_data_length(4);
+  if (!bus->get_direct_mem_ptr(gp, dmi))
+    return nullptr;
+  const uint64_t last = uint64_t{page_addr} + (1u << PAGE_BITS) - 1;
+  if (!dmi.is_read_write_allowed() || dmi.get_start_address() > page_addr ||
+      dmi.get_end_address() < last)
+    return nullptr;
+  return dmi.get_dmi_ptr() + (page_addr - dmi.get_start_address());
+}
+
+cpu::MemStatus SimtDevice::access(uint32_t addr, void* data, unsigned size, bool is_write,
+                                  AccessError& error) {
+  tlm::tlm_generic_payload gp;
+  gp.set_command(is_write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  gp.set_address(addr);
+  gp.set_data_ptr(static_cast<unsigned char*>(data));
+  gp.set_data_length(size);
+  gp.set_streaming_width(size);
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+  bus->b_transport(gp, delay);
+  if (gp.is_response_error()) {
+    error.bus_error = gp.get_response_status() != tlm::TLM_ADDRESS_ERROR_RESPONSE;
+    error.text = fmt::format("{:#010x}: {}", addr, gp.get_response_string());
+    return cpu::MemStatus::FAULT;
+  }
+  return cpu::MemStatus::OK;
+}
+
+void SimtDevice::end_of_elaboration() {
+  if (trav_out.size()) {
+    m_grug =
+        std::make_unique<GrugAccel>(m_params.cluster.thread_slots(), *trav_out[0], m_params.cycle);
+    m_cluster->set_accelerator(m_grug.get());
+  }
+}
+
+void SimtDevice::invalidate_direct_mem_ptr(sc_dt::uint64, sc_dt::uint64) {
+  m_cluster->invalidate_memory();
+}
+
+} // namespace simt

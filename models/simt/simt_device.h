@@ -1,0 +1,93 @@
+#pragma once
+/// The SIMT cluster as a platform device: the launch registers (models/simt/simt_regs.rdl,
+/// docs/registers/simt.md), the completion interrupt and the cluster's bus port. A START
+/// launches the kernel on the functional SimtCluster in this module's thread, a quantum of
+/// warp instructions at a time. Simulated time advances by the cores' issue slots (each core
+/// issues one warp instruction every ceil(warp_size / lanes) cycles), or with simt.timed by
+/// the CoreTiming cycles (latencies, scoreboard, latency hiding). Lanes reach memory through
+/// DMI pages of the bus target, else b_transport.
+
+#include "models/cpu/elf_image.h"
+#include "models/grug/trav_if.h"
+#include "models/simt/global_memory.h"
+#include "models/simt/grug_accel.h"
+#include "models/simt/simt_cluster.h"
+#include "models/simt/simt_params.h"
+#include "tlm/config.h"
+#include "tlm/register_bank.h"
+#include "tlm/stats.h"
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace simt {
+
+struct SimtDeviceParams {
+  SimtParams cluster;
+  TimingParams timing; ///< used when cluster.timed
+  sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
+  uint64_t quantum_instructions = 4096; ///< warp instructions between synchronisations
+  uint32_t register_latency = 1;        ///< cycles per register access
+
+  /// Declares and reads the simt.* keys; `cycle` is the platform clock.
+  static SimtDeviceParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
+};
+
+class SimtDevice : public sc_core::sc_module, private GlobalMemory {
+  SimtDeviceParams m_params;
+  sc_core::sc_event m_start;
+  sc_core::sc_event m_irq_update;
+  bool m_launch_pending = false;
+  std::unique_ptr<vp::StatGroup> m_own_stats;
+  vp::StatGroup* m_stats;
+  vp::Counter* m_stat_cycles;
+  std::unique_ptr<SimtCluster> m_cluster;
+  std::unique_ptr<GrugAccel> m_grug; // when trav_out is bound
+
+  void run();
+  void write_ctrl(uint32_t old_value, uint32_t new_value);
+  /// Register handlers and the run thread request a new level; drive_irq() (a method, the
+  /// line's only driver) writes it.
+  void update_irq(uint32_t old_value = 0, uint32_t new_value = 0);
+  void drive_irq();
+  void finish();
+  // GlobalMemory: the bus.
+  uint8_t* dmi_page(uint32_t page_addr) override;
+  cpu::MemStatus access(uint32_t addr, void* data, unsigned size, bool is_write,
+                        AccessError& error) override;
+  void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
+  void end_of_elaboration() override;
+
+public:
+  vp::RegisterBank regs; ///< the launch registers (bind the bus to `in`)
+  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
+  tlm_utils::simple_initiator_socket<SimtDevice> bus; ///< lanes' loads, stores, fetches
+  /// Completion interrupt: high while (IRQ_STATUS & IRQ_ENABLE) != 0. Optional.
+  sc_core::sc_port<sc_core::sc_signal_inout_if<bool>, 1, sc_core::SC_ZERO_OR_MORE_BOUND> irq;
+  /// The GrUG unit (optional): custom-0 instructions of every core go there through a
+  /// GrugAccel; unbound, they are illegal instructions.
+  sc_core::sc_port<grug::TravIf, 1, sc_core::SC_ZERO_OR_MORE_BOUND> trav_out;
+
+  SC_HAS_PROCESS(SimtDevice);
+  /// Stats go under `stats_parent` (child named like the module), else into an own root.
+  SimtDevice(const sc_core::sc_module_name& name, const SimtDeviceParams& params,
+             vp::StatGroup* stats_parent = nullptr);
+
+  /// The kernel image (already in memory): its CFG gives the reconvergence points, its
+  /// symbols the fault reports and per-function statistics.
+  void load_image(std::shared_ptr<const cpu::ElfImage> image);
+  /// Another accelerator instead of trav_out's GrUG unit.
+  void set_accelerator(AccelPort* accel) { m_cluster->set_accelerator(accel); }
+  GrugAccel* grug() { return m_grug.get(); }
+  SimtCluster& cluster() { return *m_cluster; }
+  vp::StatGroup& stats() { return *m_stats; }
+  /// Registers and cluster to their reset state (a running kernel is abandoned).
+  void reset();
+};
+
+} // namespace simt

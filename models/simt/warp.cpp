@@ -1,0 +1,265 @@
+#include "models/simt/warp.h"
+
+#include "firmware/include/simt.h"
+#include "models/cpu/exec.h"
+
+#include <algorithm>
+
+namespace simt {
+
+namespace {
+
+constexpr uint8_t RA = 1;
+constexpr uint8_t SP = 2;
+constexpr uint8_t A0 = 10;
+
+unsigned lowest(uint32_t mask) {
+  return static_cast<unsigned>(__builtin_ctz(mask));
+}
+
+} // namespace
+
+Warp::Warp(uint32_t core, uint32_t warp, uint32_t warp_size, uint32_t first_slot)
+    : m_core(core), m_warp(warp), m_warp_size(warp_size), m_first_slot(first_slot),
+      m_lanes(warp_size) {
+  m_stack.reserve(64);
+}
+
+void Warp::launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t first_thread,
+                  uint32_t mask) {
+  m_first_thread = first_thread;
+  m_live = mask;
+  m_exit_pending = 0;
+  for (uint32_t l = 0; l < m_warp_size; ++l) {
+    cpu::HartState& s = m_lanes[l];
+    s.reset(entry, first_thread + l);
+    s.x[A0] = arg;
+    s.x[SP] = stack_top;
+    s.csr_ext = this;
+  }
+  m_stack.clear();
+  if (mask)
+    m_stack.push_back({entry, RPC_NONE, mask, 0, 0});
+}
+
+bool Warp::read_csr(const cpu::HartState& s, uint32_t csr, uint32_t& value) {
+  const auto lane = static_cast<uint32_t>(&s - m_lanes.data());
+  switch (csr) {
+  case SIMT_CSR_THREAD_ID:
+    value = m_first_thread + lane;
+    return true;
+  case SIMT_CSR_LANE_ID:
+    value = lane;
+    return true;
+  case SIMT_CSR_WARP_ID:
+    value = m_warp;
+    return true;
+  case SIMT_CSR_CORE_ID:
+    value = m_core;
+    return true;
+  case SIMT_CSR_THREAD_COUNT:
+    value = m_env ? m_env->thread_count : 0;
+    return true;
+  case SIMT_CSR_WARP_SIZE:
+    value = m_warp_size;
+    return true;
+  case SIMT_CSR_NUM_CORES:
+    value = m_env ? m_env->cores : 0;
+    return true;
+  case SIMT_CSR_NUM_WARPS:
+    value = m_env ? m_env->warps_per_core : 0;
+    return true;
+  case SIMT_CSR_ACTIVE_MASK:
+    value = m_exec_mask;
+    return true;
+  case SIMT_CSR_EXIT:
+    value = 0;
+    return true;
+  default:
+    return false;
+  }
+}
+
+bool Warp::write_csr(cpu::HartState& s, uint32_t csr, uint32_t /*value*/) {
+  if (csr != SIMT_CSR_EXIT)
+    return false;
+  m_exit_pending |= 1u << (&s - m_lanes.data());
+  return true;
+}
+
+bool Warp::select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d) {
+  for (;;) {
+    if (m_stack.empty())
+      return false;
+    Entry& t = m_stack.back();
+    // Lanes at their reconvergence point (in the frame that pushed it) rejoin the entry below.
+    if (t.mask == 0 || (t.pc == t.rpc && t.depth == t.rpc_depth)) {
+      m_stack.pop_back();
+      continue;
+    }
+    d = env.dcache.lookup(t.pc);
+    // Reconvergence at the function exit: lanes that reach a return in the frame wait there.
+    if (d && t.rpc == RPC_RETURN && t.depth == t.rpc_depth && m_stack.size() > 1 && is_return(*d)) {
+      // The reconvergence entry is the nearest one below still waiting for its return pc
+      // (siblings in between have real pcs); it resumes at this ret.
+      const uint32_t at = t.pc;
+      m_stack.pop_back();
+      for (size_t k = m_stack.size(); k-- > 0;)
+        if (m_stack[k].pc == PC_AT_RETURN) {
+          m_stack[k].pc = at;
+          break;
+        }
+      continue;
+    }
+    pc = t.pc;
+    mask = t.mask;
+    return true;
+  }
+}
+
+bool Warp::select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask,
+                           const cpu::Decoded*& d) {
+  if (!m_live)
+    return false;
+  uint32_t best_sp = 0xffffffffu, best_pc = 0xffffffffu;
+  mask = 0;
+  for (uint32_t m = m_live; m; m &= m - 1) {
+    const unsigned l = lowest(m);
+    const uint32_t sp = m_lanes[l].x[SP], p = m_lanes[l].pc;
+    if (sp < best_sp || (sp == best_sp && p < best_pc)) {
+      best_sp = sp;
+      best_pc = p;
+      mask = 1u << l;
+    } else if (sp == best_sp && p == best_pc) {
+      mask |= 1u << l;
+    }
+  }
+  pc = best_pc;
+  d = env.dcache.lookup(pc);
+  return true;
+}
+
+StepResult Warp::step(const WarpEnv& env) {
+  StepResult r;
+  m_env = &env;
+  uint32_t pc = 0, mask = 0;
+  const cpu::Decoded* d = nullptr;
+  const bool ipdom = env.policy == Reconvergence::IPDOM;
+  if (!(ipdom ? select_ipdom(env, pc, mask, d) : select_minsp_pc(env, pc, mask, d))) {
+    m_live = 0;
+    return r;
+  }
+  r.kind = StepResult::Kind::ISSUED;
+  r.pc = pc;
+  r.mask = mask;
+  const auto fault = [&](unsigned lane, cpu::Exception cause, uint32_t tval, std::string detail) {
+    r.kind = StepResult::Kind::FAULT;
+    r.lane = lane;
+    r.cause = cause;
+    r.tval = tval;
+    m_fault_detail = std::move(detail);
+    m_lanes[lane].pc = pc;
+    return r;
+  };
+  if (!d || (d->flags & cpu::DECODED_FETCH_FAULT))
+    return fault(lowest(mask), cpu::Exception::INSN_ACCESS, pc,
+                 "instruction fetch outside the decoded code range");
+  r.op = d->op;
+  r.insn = d;
+
+  // One decoded instruction, executed for every active lane.
+  uint32_t npc[32];
+  bool accel = false;
+  m_exec_mask = mask;
+  env.mem.begin_insn();
+  for (uint32_t m = mask; m; m &= m - 1) {
+    const unsigned l = lowest(m);
+    cpu::HartState& s = m_lanes[l];
+    s.pc = pc;
+    LaneMemory::Lane lm{env.mem, m_first_slot + l};
+    const cpu::ExecResult e = cpu::exec(*d, s, lm);
+    if (e.event == cpu::Event::TRAP) {
+      const bool access =
+          e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
+      r.bus_error = access && env.mem.bus_error();
+      return fault(l, e.cause, e.tval, access ? env.mem.error() : std::string());
+    }
+    accel |= e.event == cpu::Event::ACCEL;
+    ++s.instret;
+    npc[l] = e.next_pc;
+  }
+  r.transactions = env.mem.end_insn();
+  if (accel) {
+    std::string error = "no accelerator attached to the core";
+    AccelRequest req{d, pc, mask, m_lanes.data(), m_warp_size, m_core, m_warp, m_first_slot, 0};
+    if (!env.accel || !env.accel->execute(req, error))
+      return fault(lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
+    r.accel_cycles = req.result_cycles;
+  }
+
+  // Threads that wrote the exit CSR leave the warp.
+  const uint32_t exited = m_exit_pending & mask;
+  m_exit_pending = 0;
+  if (exited) {
+    m_live &= ~exited;
+    for (Entry& e : m_stack)
+      e.mask &= ~exited;
+  }
+  const uint32_t go_on = mask & ~exited;
+  for (uint32_t m = go_on; m; m &= m - 1) {
+    const unsigned l = lowest(m);
+    m_lanes[l].pc = npc[l];
+  }
+  if (ipdom && go_on)
+    advance_ipdom(env, *d, pc, go_on, npc, r);
+  else if (go_on) {
+    const uint32_t first = npc[lowest(go_on)];
+    for (uint32_t m = go_on; m; m &= m - 1)
+      r.diverged |= npc[lowest(m)] != first;
+  }
+  return r;
+}
+
+void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                         const uint32_t* npc, StepResult& r) {
+  const bool jump = d.op == cpu::Op::JAL || d.op == cpu::Op::JALR;
+  const bool call = jump && d.rd == RA;
+  const bool ret = is_return(d);
+  Entry& t = m_stack.back();
+  const int32_t pre = t.depth;
+  const int32_t post = pre + (call ? 1 : 0) - (ret ? 1 : 0);
+  const uint32_t first = npc[lowest(mask)];
+  bool uniform = true;
+  for (uint32_t m = mask; m; m &= m - 1)
+    uniform &= npc[lowest(m)] == first;
+  if (uniform) {
+    t.pc = first;
+    t.depth = post;
+    return;
+  }
+
+  // Divergence: the entry waits at the reconvergence point; one entry per target above it,
+  // the lowest target on top.
+  r.diverged = true;
+  const uint32_t rpc = call ? pc + 4 : env.table.reconvergence_pc(pc);
+  t.pc = rpc == RPC_RETURN ? PC_AT_RETURN : rpc;
+  t.depth = pre;
+  uint32_t targets[32];
+  unsigned n = 0;
+  for (uint32_t m = mask; m; m &= m - 1)
+    targets[n++] = npc[lowest(m)];
+  std::sort(targets, targets + n);
+  n = static_cast<unsigned>(std::unique(targets, targets + n) - targets);
+  for (unsigned k = n; k-- > 0;) {
+    const uint32_t target = targets[k];
+    if (target == rpc && post == pre)
+      continue; // already at the reconvergence point: wait in the entry below
+    uint32_t group = 0;
+    for (uint32_t m = mask; m; m &= m - 1)
+      if (npc[lowest(m)] == target)
+        group |= 1u << lowest(m);
+    m_stack.push_back({target, rpc, group, pre, post});
+  }
+}
+
+} // namespace simt

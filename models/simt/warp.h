@@ -1,0 +1,116 @@
+#pragma once
+/// One warp: warp_size lanes, each with its own architectural state (cpu::HartState), that
+/// execute one decoded instruction together under an active mask. Divergence is handled by
+/// the policy of the launch: a reconvergence stack (IPDOM) or per-lane pcs (MinSP-PC). The
+/// identity CSRs and the thread-exit CSR are this warp's cpu::CsrExtension. No timing here.
+
+#include "models/cpu/decode_cache.h"
+#include "models/cpu/hart_state.h"
+#include "models/simt/accel_port.h"
+#include "models/simt/lane_memory.h"
+#include "models/simt/reconvergence_table.h"
+#include "models/simt/simt_params.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace simt {
+
+/// What a warp instruction needs from its core and cluster.
+struct WarpEnv {
+  cpu::DecodeCache& dcache;
+  LaneMemory& mem;
+  const ReconvergenceTable& table;
+  AccelPort* accel;
+  Reconvergence policy;
+  uint32_t thread_count;
+  uint32_t cores;
+  uint32_t warps_per_core;
+};
+
+/// The outcome of one step().
+struct StepResult {
+  enum class Kind : uint8_t { ISSUED, DONE, FAULT };
+  Kind kind = Kind::DONE;
+  uint32_t pc = 0;
+  uint32_t mask = 0;         ///< lanes that executed the instruction
+  unsigned transactions = 0; ///< coalesced memory transactions
+  bool diverged = false;     ///< the lanes left with different next pcs
+  uint64_t accel_cycles = 0; ///< the accelerator's result latency (custom-0), 0: the table's
+  const cpu::Decoded* insn = nullptr; ///< the instruction (ISSUED), for the timing model
+  cpu::Op op = cpu::Op::ILLEGAL;      ///< the instruction (its timing class for a timing model)
+  // Valid for FAULT:
+  uint32_t lane = 0;
+  cpu::Exception cause = cpu::Exception::ILLEGAL_INSN;
+  uint32_t tval = 0;
+  bool bus_error = false; ///< an access fault the bus answered with an error
+};
+
+class Warp final : public cpu::CsrExtension {
+public:
+  /// A reconvergence-stack entry: lanes `mask` run at `pc` (call depth `depth`) until they
+  /// reach `rpc` at depth `rpc_depth`.
+  struct Entry {
+    uint32_t pc;
+    uint32_t rpc;
+    uint32_t mask;
+    int32_t rpc_depth;
+    int32_t depth;
+  };
+  /// rpc of the bottom entry: never reached.
+  static constexpr uint32_t RPC_NONE = 0xfffffffeu;
+  /// pc of an entry whose lanes reconverge at a function return not yet known.
+  static constexpr uint32_t PC_AT_RETURN = 0xfffffffdu;
+
+  Warp(uint32_t core, uint32_t warp, uint32_t warp_size, uint32_t first_slot);
+  Warp(const Warp&) = delete;
+  Warp& operator=(const Warp&) = delete;
+
+  /// Starts threads first_thread + lane for the lanes of `mask` at `entry` with a0 = arg and
+  /// sp = stack_top; the other lanes stay idle.
+  void launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t first_thread,
+              uint32_t mask);
+  /// Executes one warp instruction for the lanes the policy selects.
+  StepResult step(const WarpEnv& env);
+  bool done() const { return m_live == 0; }
+  void stop() {
+    m_live = 0;
+    m_stack.clear();
+  }
+
+  uint32_t live_mask() const { return m_live; }
+  uint32_t core() const { return m_core; }
+  uint32_t index() const { return m_warp; }
+  uint32_t first_thread() const { return m_first_thread; }
+  uint32_t first_slot() const { return m_first_slot; }
+  std::vector<cpu::HartState>& lanes() { return m_lanes; }
+  const std::vector<cpu::HartState>& lanes() const { return m_lanes; }
+  const std::vector<Entry>& stack() const { return m_stack; }
+  /// Context of the last FAULT step (bus error text, ...), possibly empty.
+  const std::string& fault_detail() const { return m_fault_detail; }
+
+  bool read_csr(const cpu::HartState& s, uint32_t csr, uint32_t& value) override;
+  bool write_csr(cpu::HartState& s, uint32_t csr, uint32_t value) override;
+
+private:
+  bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
+  bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
+  void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                     const uint32_t* npc, StepResult& r);
+
+  uint32_t m_core;
+  uint32_t m_warp;
+  uint32_t m_warp_size;
+  uint32_t m_first_slot;
+  uint32_t m_first_thread = 0;
+  uint32_t m_live = 0;         // lanes whose thread has not exited
+  uint32_t m_exec_mask = 0;    // lanes of the instruction executing now
+  uint32_t m_exit_pending = 0; // lanes that wrote the exit CSR in this instruction
+  const WarpEnv* m_env = nullptr;
+  std::vector<cpu::HartState> m_lanes;
+  std::vector<Entry> m_stack;
+  std::string m_fault_detail;
+};
+
+} // namespace simt
