@@ -14,5 +14,5 @@ add_library(grug_platform STATIC
   elf_run.cpp
 )
 target_link_libraries(grug_platform
-  PUBLIC grug_platform_devices grug_host grug_unit grug_tlm SystemC::systemc
+  PUBLIC grug_platform_devices grug_host grug_unit grug_simt grug_tlm SystemC::systemc
   PRIVATE grug_warnings)

@@ -44,6 +44,7 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
       irq_controller("irq_controller", IrqControllerParams::from_config(config, m_params.cycle),
                      &stats),
       grug("grug", grug::GrugUnitParams::from_config(config, m_params.cycle), &stats),
+      simt("simt", simt::SimtDeviceParams::from_config(config, m_params.cycle), &stats),
       host("host", host::HostCore::Params::from_config(config, m_params.cycle), &stats) {
   if (dram.params().size > PLATFORM_DRAM_SIZE)
     throw vp::ConfigError(fmt::format(
@@ -55,17 +56,22 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   bus.map("uart", PLATFORM_UART_BASE, PLATFORM_MMIO_BLOCK_SIZE, uart.in);
   bus.map("irq_controller", PLATFORM_IRQ_CONTROLLER_BASE, PLATFORM_MMIO_BLOCK_SIZE,
           irq_controller.in);
+  bus.map("simt_regs", PLATFORM_SIMT_CONTROL_BASE, PLATFORM_MMIO_BLOCK_SIZE, simt.in);
   bus.map("grug_regs", PLATFORM_GRUG_REGS_BASE, PLATFORM_MMIO_BLOCK_SIZE, grug.in);
   bus.map("dram", PLATFORM_DRAM_BASE, dram.params().size, dram.in);
 
   // Initiators.
   host.bus.bind(bus.initiator_socket("host"));
+  simt.bus.bind(bus.initiator_socket("simt"));
   grug.out.bind(bus.initiator_socket("grug"));
+  simt.trav_out.bind(grug.trav_in);
 
   // Interrupts: device lines into the controller, its level into mip.MEIP at once (so an
   // ACK is seen before the core's next instruction).
   grug.irq.bind(m_grug_irq);
   irq_controller.irq_in[PLATFORM_IRQ_GRUG].bind(m_grug_irq);
+  simt.irq.bind(m_simt_irq);
+  irq_controller.irq_in[PLATFORM_IRQ_SIMT].bind(m_simt_irq);
   irq_controller.on_level_change([this](bool level) { host.set_irq(level); });
 
   // One place ends a run: the EXIT register (and the core's own tohost/fault stops).
@@ -83,6 +89,7 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
 
 void Platform::load_host_program(std::shared_ptr<const cpu::ElfImage> elf) {
   elf->check_fits({{PLATFORM_DRAM_BASE, dram.params().size}});
+  simt.load_image(elf); // kernels linked into the host program; launched through registers
   host.load(std::move(elf));
 }
 

@@ -3,10 +3,11 @@
 /// map (firmware/include/platform_map.h). Built from a vp::Config: every block declares its
 /// own keys; the platform adds clock.period_ns, platform.mode and trace.file.
 ///
-///   host core --+                      +-- sim-control, UART, irq controller (MMIO)
-///   GrUG fetch -+-- bus (vp::Router) --+-- GrUG registers (MMIO)
-///                                      +-- global memory (vp::Memory) at PLATFORM_DRAM_BASE
-/// Interrupts: GrUG -> irq controller -> host core mip.MEIP. EXIT and HTIF tohost end the run.
+///   host core ---+                      +-- sim-control, UART, irq controller (MMIO)
+///   SIMT cluster +-- bus (vp::Router) --+-- SIMT launch and GrUG registers (MMIO)
+///   GrUG fetch --+                      +-- global memory (vp::Memory) at PLATFORM_DRAM_BASE
+/// The SIMT cluster's custom-0 instructions go to the GrUG unit. Interrupts: SIMT completion
+/// and GrUG errors -> irq controller -> host core mip.MEIP. EXIT and HTIF tohost end the run.
 
 #include "models/cpu/elf_image.h"
 #include "models/grug/grug_unit.h"
@@ -14,6 +15,7 @@
 #include "models/platform/irq_controller.h"
 #include "models/platform/sim_control.h"
 #include "models/platform/uart.h"
+#include "models/simt/simt_device.h"
 #include "tlm/config.h"
 #include "tlm/memory.h"
 #include "tlm/router.h"
@@ -42,6 +44,7 @@ private:
   PlatformParams m_params;
   std::unique_ptr<vp::Trace> m_trace;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> m_grug_irq{"grug_irq"};
+  sc_core::sc_signal<bool> m_simt_irq{"simt_irq"};
 
 public:
   vp::Router bus;
@@ -50,13 +53,15 @@ public:
   Uart uart;
   IrqController irq_controller;
   grug::GrugUnit grug;
+  simt::SimtDevice simt;
   host::HostCore host;
 
   /// Builds and wires every block from `config`; their stats go under `stats`. Throws
   /// vp::ConfigError for a bad key or value, std::invalid_argument for an inconsistent map.
   Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats);
 
-  /// Loads `elf` into global memory over the bus and resets the host core at its entry.
+  /// Loads `elf` into global memory over the bus and resets the host core at its entry; the
+  /// SIMT cluster analyses the same image for the kernels the host program launches.
   /// Throws cpu::ElfError when a segment lies outside global memory.
   void load_host_program(std::shared_ptr<const cpu::ElfImage> elf);
   /// Copies `size` bytes to global memory at bus address `address` and labels the range
