@@ -85,10 +85,14 @@ void Register::add_field(const FieldSpec& f, const std::string& owner) {
 }
 
 uint32_t Register::field(uint32_t mask) const {
+  if (mask == 0)
+    return 0; // no bits: and no shift by 32
   return (m_value & mask) >> lowest_bit(mask);
 }
 
 void Register::set_field(uint32_t mask, uint32_t value) {
+  if (mask == 0)
+    return;
   set((m_value & ~mask) | ((value << lowest_bit(mask)) & mask));
 }
 

@@ -75,11 +75,11 @@ ElfImage ElfImage::load_memory(const std::vector<uint8_t>& bytes, const std::str
   ElfImage img;
   img.m_name = name;
   img.m_entry = eh->e_entry;
-  const Elf32_Phdr* ph = elf32_getphdr(elf.get());
-  if (!ph)
-    fail(name, fmt::format("cannot read program headers: {}", elf_errmsg(-1)));
   for (unsigned i = 0; i < eh->e_phnum; ++i) {
-    const Elf32_Phdr& p = ph[i];
+    // gelf copies the header out: the file's e_phoff need not be aligned.
+    GElf_Phdr p;
+    if (!gelf_getphdr(elf.get(), static_cast<int>(i), &p))
+      fail(name, fmt::format("program header {}: {}", i, elf_errmsg(-1)));
     if (p.p_type != PT_LOAD || p.p_memsz == 0)
       continue;
     if (p.p_filesz > p.p_memsz)
