@@ -21,5 +21,6 @@ function(grug_firmware_program name)
   target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
 endfunction()
 
+add_subdirectory(drivers)
 add_subdirectory(tests)
 add_subdirectory(simt)

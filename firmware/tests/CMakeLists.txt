@@ -10,3 +10,10 @@ grug_firmware_program(fault_illegal fault_illegal.c)
 grug_firmware_program(fault_load fault_load.c)
 grug_firmware_program(fault_runaway fault_runaway.c)
 grug_firmware_program(fault_double fault_double.c)
+# GrUG driver tests (firmware/drivers): the real unit through the host core, and a register
+# block in RAM for the paths the unit cannot produce on demand.
+grug_firmware_program(test_grug_driver test_grug_driver.c grug_irq_vector.S)
+target_link_libraries(test_grug_driver PRIVATE grug_drivers)
+grug_firmware_program(test_grug_driver_fake test_grug_driver_fake.c)
+target_link_libraries(test_grug_driver_fake PRIVATE grug_drivers)
+grug_firmware_program(test_grug_port test_grug_port.c)

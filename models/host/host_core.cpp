@@ -75,7 +75,9 @@ HostCore::HostCore(const sc_core::sc_module_name& name, const Params& params,
                                            "cycles spent in wfi waiting for an interrupt")),
       m_stat_mmio(m_stats->counter("bus_accesses", "count",
                                    "loads and stores through b_transport (MMIO, no DMI)")),
-      bus("bus") {
+      m_stat_grug_trav(
+          m_stats->counter("grug_trav", "count", "grug.trav instructions sent to the GrUG unit")),
+      bus("bus"), grug_port("grug_port") {
   if (!m_dmi_read || !m_dmi_write)
     throw std::bad_alloc();
   if (params.clock_period == sc_core::SC_ZERO_TIME)
@@ -103,6 +105,7 @@ void HostCore::reset(uint32_t pc) {
   m_fault.reset();
   m_exit_code = 0;
   m_exit_requested = false;
+  m_ray = grug::RayRegisters{};
 }
 
 void HostCore::load(std::shared_ptr<const cpu::ElfImage> elf) {
@@ -360,6 +363,39 @@ void HostCore::handle_trap(const cpu::ExecResult& r) {
   m_bus_error.clear();
 }
 
+void HostCore::execute_accel() {
+  const uint32_t raw = m_dcache.lookup(m_hart.pc)->raw;
+  const grug::DecodedInsn insn = grug::decode_insn(raw);
+  if (grug_port.size() == 0 || insn.kind == grug::InsnKind::ILLEGAL) {
+    handle_trap({m_hart.pc, cpu::Event::TRAP, cpu::Exception::ILLEGAL_INSN, raw});
+    return;
+  }
+  sc_core::sc_time done = m_qk.get_local_time() + m_params.clock_period; // CPI 1
+  if (insn.kind == grug::InsnKind::TRAV) {
+    // One lane; the hart waits for the result (loosely timed: the unit's latency included).
+    m_trav_request.active_mask = 1;
+    m_trav_request.lane_count = 1;
+    m_trav_request.source = m_params.hart_id;
+    m_trav_request.ray[0] = m_ray;
+    std::memcpy(&m_trav_request.tmin[0], &m_hart.f[insn.rs1], sizeof(float));
+    sc_core::sc_time delay = m_qk.get_local_time();
+    grug_port->trav(m_trav_request, m_trav_response, delay);
+    ++m_stat_grug_trav;
+    m_hart.x[insn.rd == 0 ? cpu::X_SINK : insn.rd] = m_trav_response.group[0];
+    if (delay > done) {
+      m_hart.cycle_offset += static_cast<uint64_t>((delay - done) / m_params.clock_period + 0.5);
+      done = delay;
+    }
+  } else {
+    grug::execute_set_ray(insn, m_hart.f, m_ray);
+  }
+  m_qk.set(done);
+  m_hart.pc += 4;
+  ++m_hart.instret;
+  ++m_executed;
+  ++m_stat_instructions;
+}
+
 void HostCore::run() {
   if (irq_in.size() > 0) {
     sc_core::sc_spawn_options opts;
@@ -406,9 +442,7 @@ void HostCore::run() {
       handle_trap(r);
       break;
     case cpu::Event::ACCEL:
-      // The host core has no accelerator port: custom-0 is an illegal instruction here.
-      handle_trap({m_hart.pc, cpu::Event::TRAP, cpu::Exception::ILLEGAL_INSN,
-                   m_dcache.lookup(m_hart.pc)->raw});
+      execute_accel();
       break;
     case cpu::Event::WFI: {
       // With no interrupt enabled in mie nothing could ever wake the hart: wfi is a nop.

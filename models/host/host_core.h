@@ -10,6 +10,8 @@
 #include "models/cpu/exec.h"
 #include "models/cpu/fault_report.h"
 #include "models/cpu/hart_state.h"
+#include "models/grug/grug_isa.h"
+#include "models/grug/trav_if.h"
 #include "tlm/config.h"
 #include "tlm/stats.h"
 
@@ -87,6 +89,9 @@ private:
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
   void irq_changed();
   void handle_trap(const cpu::ExecResult& r);
+  /// Executes the custom-0 word at pc on the accelerator port (illegal instruction if the
+  /// port is unbound or the word is no GrUG instruction) and retires it.
+  void execute_accel();
   void stop(Stop why);
   void fault(cpu::Exception cause, uint32_t tval, std::string detail);
 
@@ -110,7 +115,10 @@ private:
   int m_exit_code = 0;
   bool m_exit_requested = false; // request_exit() was called: the requester stops the simulation
   std::optional<cpu::FaultReport> m_fault;
-  std::string m_console; // HTIF SYS_write bytes of the current line
+  std::string m_console;            // HTIF SYS_write bytes of the current line
+  grug::RayRegisters m_ray{};       // the hart's grug.seto/grug.setd state
+  grug::TravRequest m_trav_request; // one-lane request of grug.trav
+  grug::TravResponse m_trav_response;
 
   std::unique_ptr<vp::StatGroup> m_stats;
   vp::Counter& m_stat_instructions;
@@ -118,11 +126,14 @@ private:
   vp::Counter& m_stat_interrupts;
   vp::Counter& m_stat_sleep_cycles;
   vp::Counter& m_stat_mmio;
+  vp::Counter& m_stat_grug_trav;
 
 public:
   tlm_utils::simple_initiator_socket<HostCore> bus;
   /// Optional interrupt line (machine external interrupt, mip.MEIP); set_irq() is the same.
   sc_core::sc_port<sc_core::sc_signal_in_if<bool>, 1, sc_core::SC_ZERO_OR_MORE_BOUND> irq_in;
+  /// Optional GrUG unit: grug.seto/setd/trav execute on it; unbound, custom-0 is illegal.
+  sc_core::sc_port<grug::TravIf, 1, sc_core::SC_ZERO_OR_MORE_BOUND> grug_port;
 
   HostCore(const sc_core::sc_module_name& name, const Params& params,
            vp::StatGroup* stats_parent = nullptr);
@@ -142,6 +153,7 @@ public:
   const std::optional<cpu::FaultReport>& fault_report() const { return m_fault; }
   uint64_t instructions() const { return m_executed; }
   cpu::HartState& hart() { return m_hart; }
+  const grug::RayRegisters& ray_registers() const { return m_ray; }
   vp::StatGroup& stats() { return *m_stats; }
   std::string core_name() const;
 };

@@ -64,6 +64,7 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   host.bus.bind(bus.initiator_socket("host"));
   simt.bus.bind(bus.initiator_socket("simt"));
   grug.out.bind(bus.initiator_socket("grug"));
+  host.grug_port.bind(grug.trav_in);
   simt.trav_out.bind(grug.trav_in);
 
   // Interrupts: device lines into the controller, its level into mip.MEIP at once (so an
