@@ -34,6 +34,18 @@ void check_param(bool ok, const std::string& unit, const std::string& what) {
 
 } // namespace
 
+GrugInstances parse_instances(const std::string& text) {
+  if (text == "shared")
+    return GrugInstances::SHARED;
+  if (text == "per_core")
+    return GrugInstances::PER_CORE;
+  throw std::invalid_argument("GrUG instances '" + text + "' is neither shared nor per_core");
+}
+
+const char* to_string(GrugInstances instances) {
+  return instances == GrugInstances::PER_CORE ? "per_core" : "shared";
+}
+
 GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc_time& cycle) {
   GrugUnitParams p;
   p.cycle = cycle;
@@ -48,6 +60,11 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
       "outstanding hash-table cache misses; 0: blocking cache, a miss stalls the pipeline"));
   p.register_latency = static_cast<uint32_t>(checked_key(
       config, "grug.register_latency", p.register_latency, 0, 1000, "cycles per register access"));
+  p.instances = parse_instances(config.get_enum(
+      "grug.instances", to_string(p.instances), {"shared", "per_core"},
+      "shared: one GrUG pipeline and hash-table cache for every core (the paper's); per_core: "
+      "each issuing core gets its own pipeline and cache of the same geometry, behind the one "
+      "register block and bus port"));
   p.cache.size_bytes = checked_key(config, "grug.cache.size", p.cache.size_bytes, 4,
                                    uint64_t{1} << 30, "hash-table cache capacity in bytes");
   p.cache.ways = static_cast<uint32_t>(
@@ -68,10 +85,20 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
   return p;
 }
 
+GrugUnit::Pipeline::Pipeline(const GrugUnitParams& params)
+    : cache(params.cache), mshr_free(params.mshrs, 0) {}
+
+void GrugUnit::Pipeline::idle() {
+  cache.invalidate_all();
+  issue.clear();
+  inflight.clear();
+  std::fill(mshr_free.begin(), mshr_free.end(), 0);
+  busy_until = 0;
+}
+
 GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& params,
                    vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name), m_params(params), m_cache(params.cache),
-      m_line(params.cache.line_bytes),
+    : sc_core::sc_module(name), m_params(params), m_line(params.cache.line_bytes),
       regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
       in(regs.in), out("out"), trav_in("trav_in"), irq("irq") {
   check_param(params.lanes >= 1 && params.lanes <= TRAV_MAX_LANES, this->name(),
@@ -81,7 +108,10 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
   check_param(params.mshrs <= 64, this->name(),
               "mshrs " + std::to_string(params.mshrs) + " is above 64");
   check_param(params.cycle > sc_core::SC_ZERO_TIME, this->name(), "cycle must be positive");
-  m_mshr_free.assign(params.mshrs, 0);
+  if (params.instances == GrugInstances::SHARED)
+    pipeline_for(0); // the one instance; its construction checks the cache geometry
+  else
+    (void)HashCache(params.cache); // checks the geometry before the first request
   trav_in.bind(*this);
   irq.initialize(false);
 
@@ -109,6 +139,10 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
     const double lookups = static_cast<double>(m_stat_hits->value() + m_stat_misses->value());
     return lookups > 0 ? static_cast<double>(m_stat_hits->value()) / lookups : 0.0;
   });
+  m_stats->formula("instances", "count",
+                   "GrUG pipelines with their own hash-table cache (grug.instances: shared 1, "
+                   "per_core one per core that has issued)",
+                   [this] { return static_cast<double>(m_instance_count); });
 
   regs.reg(rdl::CTRL_INDEX).on_write(this, &GrugUnit::write_ctrl);
   for (size_t index :
@@ -132,15 +166,36 @@ void GrugUnit::reset() {
 
 void GrugUnit::reset_state() {
   regs.reset();
-  regs.reg(rdl::CACHE_SIZE_INDEX).set(static_cast<uint32_t>(m_cache.size_bytes()));
-  regs.reg(rdl::CACHE_WAYS_INDEX).set(m_cache.ways());
-  regs.reg(rdl::CACHE_LINE_INDEX).set(m_cache.line_bytes());
-  m_cache.invalidate_all();
-  m_issue.clear();
-  m_inflight.clear();
-  std::fill(m_mshr_free.begin(), m_mshr_free.end(), 0);
-  m_busy_until = 0;
+  regs.reg(rdl::CACHE_SIZE_INDEX).set(static_cast<uint32_t>(m_params.cache.size_bytes));
+  regs.reg(rdl::CACHE_WAYS_INDEX).set(m_params.cache.ways);
+  regs.reg(rdl::CACHE_LINE_INDEX).set(m_params.cache.line_bytes);
+  for (const auto& pipeline : m_pipelines)
+    if (pipeline)
+      pipeline->idle();
   m_warned_disabled = false;
+}
+
+size_t GrugUnit::pipeline_index(uint32_t source) const {
+  return m_params.instances == GrugInstances::PER_CORE ? source : 0;
+}
+
+GrugUnit::Pipeline& GrugUnit::pipeline_for(uint32_t source) {
+  const size_t index = pipeline_index(source);
+  if (index >= m_pipelines.size())
+    m_pipelines.resize(index + 1);
+  if (!m_pipelines[index]) {
+    m_pipelines[index] = std::make_unique<Pipeline>(m_params);
+    ++m_instance_count;
+  }
+  return *m_pipelines[index];
+}
+
+const HashCache& GrugUnit::cache(uint32_t source) const {
+  const size_t index = pipeline_index(source);
+  if (index >= m_pipelines.size() || !m_pipelines[index])
+    throw std::out_of_range(std::string("grug::GrugUnit '") + name() + "': core " +
+                            std::to_string(source) + " has no GrUG instance yet (per_core)");
+  return m_pipelines[index]->cache;
 }
 
 bool GrugUnit::enabled() const {
@@ -200,8 +255,10 @@ uint32_t GrugUnit::read_status() {
   const vp::Register& error = *regs.find(rdl::ERROR_OFFSET);
   const vp::Register& enable = *regs.find(rdl::INT_ENABLE_OFFSET);
   uint32_t status = 0;
-  if (now_cycle() < m_busy_until)
-    status |= rdl::STATUS_BUSY_MASK;
+  const uint64_t now = now_cycle();
+  for (const auto& pipeline : m_pipelines)
+    if (pipeline && now < pipeline->busy_until)
+      status |= rdl::STATUS_BUSY_MASK;
   if (enabled())
     status |= rdl::STATUS_ENABLED_MASK;
   if ((error.get() & enable.get()) != 0)
@@ -211,8 +268,12 @@ uint32_t GrugUnit::read_status() {
 
 void GrugUnit::write_cache_ctrl(uint32_t, uint32_t new_value) {
   if (new_value & rdl::CACHE_CTRL_INVALIDATE_MASK) {
-    m_cache.invalidate_all();
-    m_inflight.clear();
+    for (const auto& pipeline : m_pipelines) {
+      if (pipeline) {
+        pipeline->cache.invalidate_all();
+        pipeline->inflight.clear();
+      }
+    }
   }
 }
 
@@ -229,14 +290,18 @@ void GrugUnit::clear_perf() {
 }
 
 void GrugUnit::soft_reset() {
-  m_cache.invalidate_all();
-  m_inflight.clear();
-  std::fill(m_mshr_free.begin(), m_mshr_free.end(), 0);
+  for (const auto& pipeline : m_pipelines) {
+    if (pipeline) {
+      pipeline->cache.invalidate_all();
+      pipeline->inflight.clear();
+      std::fill(pipeline->mshr_free.begin(), pipeline->mshr_free.end(), 0);
+      pipeline->busy_until = 0;
+    }
+  }
   regs.reg(rdl::CTRL_INDEX).clear_bits(rdl::CTRL_ENABLE_MASK);
   regs.reg(rdl::STATUS_INDEX).set(0);
   regs.reg(rdl::ERROR_INDEX).set(0);
   clear_perf();
-  m_busy_until = 0;
   update_irq();
 }
 
@@ -306,14 +371,14 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
     throw std::invalid_argument(std::string("grug::GrugUnit '") + name() +
                                 "': request active_mask has lanes beyond lane_count " +
                                 std::to_string(request.lane_count));
+  if (pipeline_index(request.source) >= GRUG_MAX_INSTANCES)
+    throw std::invalid_argument(std::string("grug::GrugUnit '") + name() + "': request source " +
+                                std::to_string(request.source) + " is at or above " +
+                                std::to_string(GRUG_MAX_INSTANCES) +
+                                " (the most cores a per_core unit serves)");
   response = TravResponse{};
   const uint64_t arrival = to_cycle(sc_core::sc_time_stamp() + delay);
   const uint64_t now = now_cycle();
-  m_issue.prune(now);
-  if (m_inflight.size() > 4096) {
-    for (auto it = m_inflight.begin(); it != m_inflight.end();)
-      it = it->second <= now ? m_inflight.erase(it) : std::next(it);
-  }
 
   if (!enabled()) {
     if (!m_warned_disabled)
@@ -327,6 +392,12 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
     return;
   }
 
+  Pipeline& pipe = pipeline_for(request.source);
+  pipe.issue.prune(now);
+  if (pipe.inflight.size() > 4096) {
+    for (auto it = pipe.inflight.begin(); it != pipe.inflight.end();)
+      it = it->second <= now ? pipe.inflight.erase(it) : std::next(it);
+  }
   const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
   const GridSize grid(config.field(rdl::CONFIG_GRID_LOG2_MASK)); // validated at enable
   const uint32_t entry_bytes = config.field(rdl::CONFIG_ENTRY_BYTES_MASK);
@@ -346,7 +417,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
     if (lane == request.lane_count)
       break;
     // One beat: the next `lanes` active lanes enter the pipeline in one cycle.
-    const uint64_t issue = m_issue.reserve(beat_earliest, 1).first;
+    const uint64_t issue = pipe.issue.reserve(beat_earliest, 1).first;
     const uint64_t lookup = issue + PIPE;
     uint64_t beat_stall = 0;
     uint32_t in_beat = 0;
@@ -374,12 +445,12 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
         ++range_lanes;
 
       const uint64_t address = hash_base + uint64_t{h.cell} * entry_bytes;
-      const HashCacheLookup r = m_cache.lookup(address);
+      const HashCacheLookup r = pipe.cache.lookup(address);
       const uint8_t* line = r.line;
       uint64_t ready = at + hit_latency;
       if (r.hit) {
-        const auto inflight = m_inflight.find(r.line_address);
-        if (inflight != m_inflight.end() && inflight->second > at) {
+        const auto inflight = pipe.inflight.find(r.line_address);
+        if (inflight != pipe.inflight.end() && inflight->second > at) {
           ++merged;
           ready = inflight->second + hit_latency;
         } else {
@@ -389,23 +460,24 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
         ++misses;
         uint64_t start = at;
         size_t mshr = 0;
-        if (!m_mshr_free.empty()) {
+        if (!pipe.mshr_free.empty()) {
           // Non-blocking: wait only if every MSHR is busy.
-          mshr = static_cast<size_t>(std::min_element(m_mshr_free.begin(), m_mshr_free.end()) -
-                                     m_mshr_free.begin());
-          if (m_mshr_free[mshr] > at) {
-            start = m_mshr_free[mshr];
+          mshr =
+              static_cast<size_t>(std::min_element(pipe.mshr_free.begin(), pipe.mshr_free.end()) -
+                                  pipe.mshr_free.begin());
+          if (pipe.mshr_free[mshr] > at) {
+            start = pipe.mshr_free[mshr];
             beat_stall += start - at;
             stalls += start - at;
           }
         }
         bool bus_error = false;
         const uint64_t back = fetch_line(r.line_address, start, bus_error);
-        if (m_mshr_free.empty()) {
+        if (pipe.mshr_free.empty()) {
           beat_stall += back - start; // blocking: the pipeline waits for the line
           stalls += back - start;
         } else {
-          m_mshr_free[mshr] = back;
+          pipe.mshr_free[mshr] = back;
         }
         ready = back + hit_latency;
         done = std::max(done, ready);
@@ -414,8 +486,8 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
           response.group[lane] = GRUG_INSN_NO_GROUP;
           continue;
         }
-        m_cache.fill(r.line_address, m_line.data());
-        m_inflight[r.line_address] = back;
+        pipe.cache.fill(r.line_address, m_line.data());
+        pipe.inflight[r.line_address] = back;
         line = m_line.data();
       }
       const uint8_t* entry = line + (address - r.line_address);
@@ -427,7 +499,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
       done = std::max(done, ready);
     }
     if (beat_stall > 0)
-      m_issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
+      pipe.issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
     beat_earliest = issue + 1;
   }
 
@@ -451,7 +523,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
   if (bus_errors > 0)
     raise_error(rdl::ERROR_BUS_ERROR_MASK, bus_errors);
 
-  m_busy_until = std::max(m_busy_until, done);
+  pipe.busy_until = std::max(pipe.busy_until, done);
   m_stat_latency->sample(static_cast<double>(done - arrival));
   delay = m_params.cycle * static_cast<double>(done) - sc_core::sc_time_stamp();
 }

@@ -13,11 +13,19 @@
 // waits, a miss to a line already in flight merges, and the pipeline stalls only when every
 // MSHR is busy.
 //
+// Instances (grug.instances): `shared` (the paper's) is one pipeline and one hash-table cache
+// that every core's requests go through; `per_core` gives each issuing core (TravRequest::source)
+// its own pipeline and cache of the same geometry, created on that core's first request, so the
+// unit need not know the core count. Either way it is one device: one register block (enable,
+// configuration, invalidate and soft reset apply to every instance, STATUS.BUSY is set while
+// any instance is busy), performance counters and stats summed over the instances, and every
+// instance's line fetches go through the one `out` socket, where they compete with each other.
+//
 // Loosely timed: requests are computed when they arrive, in host order, against a reservation
-// timeline of pipeline slots, so requests from several cores (each core may have its own unit
-// or share one; bind any number of sc_port<TravIf> to `trav_in`) interleave at their issue
-// cycles. One approximation: a stall delays the beats issued after the missing one, not beats
-// of requests that were already answered (they would have been frozen too in hardware).
+// timeline of pipeline slots, so requests from several cores (bind any number of
+// sc_port<TravIf> to `trav_in`) interleave at their issue cycles. One approximation: a stall
+// delays the beats issued after the missing one, not beats of requests that were already
+// answered (they would have been frozen too in hardware).
 
 #include "models/grug/grug_hash.h"
 #include "models/grug/hash_cache.h"
@@ -34,16 +42,31 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 namespace grug {
+
+/// How the cores' requests map onto pipelines (grug.instances).
+enum class GrugInstances {
+  SHARED,  ///< one pipeline and cache for every core (the paper's)
+  PER_CORE ///< one pipeline and cache per issuing core, created on its first request
+};
+
+/// Parses "shared" / "per_core"; throws std::invalid_argument naming the value otherwise.
+GrugInstances parse_instances(const std::string& text);
+const char* to_string(GrugInstances instances);
+
+/// Most distinct sources (cores) a per_core unit serves; a request from a higher one is refused.
+constexpr uint32_t GRUG_MAX_INSTANCES = 1024;
 
 struct GrugUnitParams {
   uint32_t lanes = 8;            ///< rays entering the pipeline per cycle (vector width)
   uint32_t hit_latency = 1;      ///< cycles from cache lookup to result on a hit
   uint32_t mshrs = 0;            ///< 0: blocking cache (paper); else outstanding misses
   uint32_t register_latency = 1; ///< cycles per MMIO register access
+  GrugInstances instances = GrugInstances::SHARED;
   HashCacheConfig cache;
   sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
 
@@ -54,13 +77,22 @@ struct GrugUnitParams {
 
 class GrugUnit : public sc_core::sc_module, public TravIf {
 private:
+  /// One projection/hash pipeline with its hash-table cache and miss state.
+  struct Pipeline {
+    HashCache cache;
+    vp::ReservationTimeline issue;                   ///< pipeline entry slots, one per beat
+    std::unordered_map<uint64_t, uint64_t> inflight; ///< line address -> cycle it is back
+    std::vector<uint64_t> mshr_free;                 ///< per MSHR: cycle it is free again
+    uint64_t busy_until = 0;                         ///< cycle the last result is ready
+
+    explicit Pipeline(const GrugUnitParams& params);
+    void idle(); ///< cache invalid, no miss in flight, nothing issued
+  };
+
   GrugUnitParams m_params;
-  HashCache m_cache;
-  vp::ReservationTimeline m_issue;                   ///< pipeline entry slots, one per beat
-  std::unordered_map<uint64_t, uint64_t> m_inflight; ///< line address -> cycle it is back
-  std::vector<uint64_t> m_mshr_free;                 ///< per MSHR: cycle it is free again
-  std::vector<uint8_t> m_line;                       ///< fetch buffer
-  uint64_t m_busy_until = 0;                         ///< cycle the last result is ready
+  std::vector<std::unique_ptr<Pipeline>> m_pipelines; ///< [per_core ? source : 0], null: unused
+  size_t m_instance_count = 0;
+  std::vector<uint8_t> m_line; ///< fetch buffer
   bool m_warned_disabled = false;
 
   std::unique_ptr<vp::StatGroup> m_own_stats;
@@ -88,6 +120,10 @@ private:
   const char* config_problem() const;
   void soft_reset();
   void reset_state(); ///< reset() without driving the interrupt line
+  /// The pipeline serving `source` (pipeline_index below GRUG_MAX_INSTANCES), created on first
+  /// use.
+  Pipeline& pipeline_for(uint32_t source);
+  size_t pipeline_index(uint32_t source) const;
   /// Sets ERROR bits, counts `events` in PERF_ERRORS and the stats, updates the interrupt.
   void raise_error(uint32_t error_mask, uint64_t events);
   void update_irq();
@@ -112,10 +148,16 @@ public:
   GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& params,
            vp::StatGroup* stats_parent = nullptr);
 
+  /// With per_core, `request.source` picks the instance; a source at or above
+  /// GRUG_MAX_INSTANCES is refused like a malformed request (std::invalid_argument).
   void trav(const TravRequest& request, TravResponse& response, sc_core::sc_time& delay) override;
 
   const GrugUnitParams& params() const { return m_params; }
-  const HashCache& cache() const { return m_cache; }
+  /// The hash-table cache of the instance serving `source` (with `shared`, the one cache).
+  /// Throws std::out_of_range when a per_core instance for `source` has not been created yet.
+  const HashCache& cache(uint32_t source = 0) const;
+  /// Instances created so far: 1 with `shared`, the distinct sources seen with `per_core`.
+  size_t instances() const { return m_instance_count; }
   vp::StatGroup& stats() { return *m_stats; }
 
   /// Power-on state: registers to reset values, cache invalid, pipeline idle, stats kept.

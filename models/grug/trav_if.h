@@ -19,7 +19,7 @@ constexpr unsigned TRAV_MAX_LANES = 32;
 struct TravRequest {
   uint32_t active_mask = 0; ///< bit i set: lane i takes part
   uint32_t lane_count = 0;  ///< lanes of the warp, <= TRAV_MAX_LANES; mask bits above are zero
-  uint32_t source = 0;      ///< issuing core, for statistics and traces
+  uint32_t source = 0;      ///< issuing core: stats, traces, and the per-core instance
   RayRegisters ray[TRAV_MAX_LANES] = {};
   float tmin[TRAV_MAX_LANES] = {};
 };

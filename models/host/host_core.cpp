@@ -375,7 +375,7 @@ void HostCore::execute_accel() {
     // One lane; the hart waits for the result (loosely timed: the unit's latency included).
     m_trav_request.active_mask = 1;
     m_trav_request.lane_count = 1;
-    m_trav_request.source = m_params.hart_id;
+    m_trav_request.source = m_params.accel_source;
     m_trav_request.ray[0] = m_ray;
     std::memcpy(&m_trav_request.tmin[0], &m_hart.f[insn.rs1], sizeof(float));
     sc_core::sc_time delay = m_qk.get_local_time();

@@ -34,6 +34,9 @@ class HostCore : public sc_core::sc_module {
 public:
   struct Params {
     uint32_t hart_id = 0;
+    /// Source id of this core's grug.trav requests (the GrUG unit's per-core instances are
+    /// chosen by it); the platform numbers it after the SIMT cores.
+    uint32_t accel_source = 0;
     sc_core::sc_time clock_period = sc_core::sc_time(1, sc_core::SC_NS);
     sc_core::sc_time quantum = sc_core::sc_time(1, sc_core::SC_US);
     uint64_t max_instructions = 0;    ///< 0: no limit; else a runaway fault when reached

@@ -10,6 +10,15 @@
 namespace platform {
 
 namespace {
+/// The host core's GrUG requests are numbered after the SIMT cores' (grug.instances=per_core
+/// gives every requesting core its own pipeline).
+host::HostCore::Params host_params(vp::Config& config, const sc_core::sc_time& cycle,
+                                   const simt::SimtDeviceParams& simt) {
+  host::HostCore::Params p = host::HostCore::Params::from_config(config, cycle);
+  p.accel_source = simt.cluster.cores + p.hart_id;
+  return p;
+}
+
 /// Global memory spans the memory map's DRAM window unless configured smaller.
 vp::Memory::Params dram_defaults() {
   vp::Memory::Params p;
@@ -44,8 +53,9 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
       irq_controller("irq_controller", IrqControllerParams::from_config(config, m_params.cycle),
                      &stats),
       grug("grug", grug::GrugUnitParams::from_config(config, m_params.cycle), &stats),
-      simt("simt", simt::SimtDeviceParams::from_config(config, m_params.cycle), &stats),
-      host("host", host::HostCore::Params::from_config(config, m_params.cycle), &stats) {
+      simt_params(simt::SimtDeviceParams::from_config(config, m_params.cycle)),
+      simt("simt", simt_params, &stats),
+      host("host", host_params(config, m_params.cycle, simt_params), &stats) {
   if (dram.params().size > PLATFORM_DRAM_SIZE)
     throw vp::ConfigError(fmt::format(
         "config key 'memory.size_bytes': {} bytes do not fit the {} bytes of the memory map",

@@ -53,6 +53,7 @@ public:
   Uart uart;
   IrqController irq_controller;
   grug::GrugUnit grug;
+  const simt::SimtDeviceParams simt_params;
   simt::SimtDevice simt;
   host::HostCore host;
 

@@ -543,6 +543,154 @@ TEST(GrugUnit, InvalidateForcesMisses) {
   });
 }
 
+/// A 16-lane warp of one point (one cache line), issued by core `source`.
+grug::TravRequest warp_from(uint32_t source) {
+  grug::TravRequest r = make_request(std::vector<std::array<float, 3>>(16, {0.1f, 0.1f, 0.1f}));
+  r.source = source;
+  return r;
+}
+
+/// The hash-table line `warp_from` reads.
+uint64_t warp_line() {
+  const uint32_t cell = grug::hash_point(0.1f, 0.1f, 0.1f, grug::GridSize(7)).cell;
+  return (HASH_BASE + uint64_t{cell} * 2) & ~uint64_t{63};
+}
+
+grug::GrugUnitParams four_lanes(grug::GrugInstances instances) {
+  grug::GrugUnitParams params;
+  params.lanes = 4; // a 16-lane warp holds the pipeline for 4 cycles
+  params.instances = instances;
+  return params;
+}
+
+TEST(GrugUnit, PerCoreInstancesHaveTheirOwnCacheAndPipeline) {
+  Bench bench(four_lanes(grug::GrugInstances::PER_CORE));
+  bench.run([&](Stimulus& s) {
+    s.configure();
+    EXPECT_EQ(bench.unit.instances(), 0u); // created on each core's first request
+    grug::TravResponse rsp;
+    const uint64_t cold0 = s.trav(warp_from(0), rsp);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_MISSES_OFFSET), 1u);
+    // The line core 0 fetched is a miss again for core 1: its own cache.
+    const uint64_t cold1 = s.trav(warp_from(1), rsp);
+    EXPECT_EQ(cold1, cold0);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_MISSES_OFFSET), 2u);
+    EXPECT_EQ(bench.unit.instances(), 2u);
+    EXPECT_TRUE(bench.unit.cache(0).contains(warp_line()));
+    EXPECT_TRUE(bench.unit.cache(1).contains(warp_line()));
+    EXPECT_NE(&bench.unit.cache(0), &bench.unit.cache(1));
+    EXPECT_THROW(bench.unit.cache(2), std::out_of_range);
+    EXPECT_EQ(rsp.group[15], expected_group(0.1f, 0.1f, 0.1f, 7, 2));
+    // Warm, one core alone: 4 beats, then the pipeline and the hit.
+    const uint64_t alone = s.trav(warp_from(0), rsp);
+    EXPECT_EQ(alone, 16u / 4u - 1u + 2u + 5u + 1u);
+    // Two cores issuing in the same cycle proceed in parallel.
+    const uint64_t first = s.trav(warp_from(0), rsp, false);
+    const uint64_t second = s.trav(warp_from(1), rsp);
+    EXPECT_EQ(first, alone);
+    EXPECT_EQ(second, alone);
+    EXPECT_EQ(s.read(rdl::PERF_REQUESTS_OFFSET), 5u); // summed over the instances
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_HITS_OFFSET), 5u * 16u - 2u);
+  });
+  const nlohmann::json stats = bench.stats.to_json();
+  EXPECT_EQ(stats.at("bench.grug.instances").at("value"), 2.0);
+  EXPECT_EQ(stats.at("bench.grug.requests").at("value"), 5u);
+  EXPECT_EQ(stats.at("bench.grug.cache_misses").at("value"), 2u);
+}
+
+TEST(GrugUnit, SharedInstanceServesEveryCoreOnOnePipeline) {
+  Bench bench(four_lanes(grug::GrugInstances::SHARED));
+  bench.run([&](Stimulus& s) {
+    s.configure();
+    EXPECT_EQ(bench.unit.instances(), 1u);
+    grug::TravResponse rsp;
+    s.trav(warp_from(0), rsp);
+    // Core 1 hits the line core 0 fetched.
+    const uint64_t hit = s.trav(warp_from(1), rsp);
+    EXPECT_EQ(hit, 16u / 4u - 1u + 2u + 5u + 1u);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_MISSES_OFFSET), 1u);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_HITS_OFFSET), 2u * 16u - 1u);
+    EXPECT_EQ(&bench.unit.cache(0), &bench.unit.cache(1));
+    // Two cores issuing in the same cycle serialise: the second waits for the first's beats.
+    const uint64_t first = s.trav(warp_from(0), rsp, false);
+    const uint64_t second = s.trav(warp_from(1), rsp);
+    EXPECT_EQ(first, hit);
+    EXPECT_EQ(second, hit + 16u / 4u);
+    EXPECT_EQ(bench.unit.instances(), 1u);
+  });
+  EXPECT_EQ(bench.stats.to_json().at("bench.grug.instances").at("value"), 1.0);
+}
+
+TEST(GrugUnit, InvalidateAndSoftResetClearEveryInstance) {
+  Bench bench(four_lanes(grug::GrugInstances::PER_CORE));
+  bench.run([&](Stimulus& s) {
+    s.configure();
+    grug::TravResponse rsp;
+    const std::vector<uint32_t> sources{0, 1, 5}; // sparse core ids
+    for (uint32_t source : sources)
+      s.trav(warp_from(source), rsp);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_MISSES_OFFSET), 3u);
+    s.write(rdl::CACHE_CTRL_OFFSET, rdl::CACHE_CTRL_INVALIDATE_MASK);
+    for (uint32_t source : sources)
+      EXPECT_FALSE(bench.unit.cache(source).contains(warp_line())) << "core " << source;
+    for (uint32_t source : sources)
+      s.trav(warp_from(source), rsp);
+    EXPECT_EQ(s.read(rdl::PERF_CACHE_MISSES_OFFSET), 6u);
+    EXPECT_EQ(bench.unit.instances(), 3u);
+
+    // STATUS.BUSY follows every instance: a miss in flight on core 5's alone sets it.
+    s.write(rdl::CACHE_CTRL_OFFSET, rdl::CACHE_CTRL_INVALIDATE_MASK);
+    sc_time delay = sc_core::SC_ZERO_TIME;
+    s.trav_port->trav(warp_from(5), rsp, delay);
+    EXPECT_NE(s.read(rdl::STATUS_OFFSET) & rdl::STATUS_BUSY_MASK, 0u);
+    sc_core::wait(delay);
+    EXPECT_EQ(s.read(rdl::STATUS_OFFSET) & rdl::STATUS_BUSY_MASK, 0u);
+
+    // A soft reset invalidates every instance too.
+    EXPECT_TRUE(bench.unit.cache(5).contains(warp_line()));
+    s.write(rdl::CTRL_OFFSET, rdl::CTRL_ENABLE_MASK | rdl::CTRL_SOFT_RESET_MASK);
+    for (uint32_t source : sources)
+      EXPECT_FALSE(bench.unit.cache(source).contains(warp_line())) << "core " << source;
+  });
+}
+
+TEST(GrugUnit, PerCoreRefusesASourceBeyondTheInstanceLimit) {
+  Bench bench(four_lanes(grug::GrugInstances::PER_CORE));
+  bench.run([&](Stimulus& s) {
+    s.configure();
+    grug::TravResponse rsp;
+    try {
+      s.trav(warp_from(grug::GRUG_MAX_INSTANCES), rsp);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("source"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(bench.unit.instances(), 0u);
+    s.trav(warp_from(grug::GRUG_MAX_INSTANCES - 1), rsp);
+    EXPECT_EQ(bench.unit.instances(), 1u);
+  });
+}
+
+TEST(GrugUnit, InstancesKeyDefaultsToShared) {
+  EXPECT_EQ(grug::GrugUnitParams{}.instances, grug::GrugInstances::SHARED);
+  vp::Config defaults;
+  EXPECT_EQ(grug::GrugUnitParams::from_config(defaults, CYCLE).instances,
+            grug::GrugInstances::SHARED);
+  vp::Config per_core;
+  per_core.set_from_string("grug.instances=per_core");
+  EXPECT_EQ(grug::GrugUnitParams::from_config(per_core, CYCLE).instances,
+            grug::GrugInstances::PER_CORE);
+  EXPECT_NO_THROW(per_core.check_unused());
+  vp::Config bad;
+  bad.set_from_string("grug.instances=private");
+  try {
+    grug::GrugUnitParams::from_config(bad, CYCLE);
+    ADD_FAILURE() << "no exception";
+  } catch (const vp::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("grug.instances"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GrugUnit, MalformedRequestThrowsNamingTheField) {
   Bench bench;
   bench.run([&](Stimulus& s) {

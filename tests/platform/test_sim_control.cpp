@@ -211,7 +211,11 @@ TEST(SimControl, ConfigKeysSetStopAndLatency) {
     EXPECT_EQ(c.last_delay, sc_time(10, SC_NS));
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
+}
 
+// Apart from the simulation above: AddressSanitizer misreads a throw on the main stack once
+// SystemC has switched coroutine stacks (a false stack-use-after-scope in sigaltstack).
+TEST(SimControl, BadConfigValueNamesTheKey) {
   vp::Config bad;
   bad.set_from_string("sim_control.register_latency=-1");
   try {
