@@ -40,7 +40,7 @@ uint32_t fault_cause(cpu::Exception e) {
 
 SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory,
                          vp::StatGroup* stats_parent, const TimingParams& timing)
-    : m_params((params.validate(), params)), m_memory(memory),
+    : m_params((params.validate(), params)),
       m_dcache(0, 0xfffff000u,
                [this](uint32_t addr, uint32_t& word) { return m_mem.fetch(addr, word); }),
       m_mem(m_params, memory, m_dcache), m_stats(make_group(stats_parent)),

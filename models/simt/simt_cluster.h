@@ -103,7 +103,6 @@ private:
   std::string lane_name(const Warp& w, uint32_t lane) const;
 
   SimtParams m_params;
-  GlobalMemory& m_memory;
   cpu::DecodeCache m_dcache;
   LaneMemory m_mem;
   ReconvergenceTable m_table;
