@@ -1,8 +1,8 @@
 /// SIMT cluster speed in functional mode: runs the k_all test kernel (firmware/simt: nested
 /// if/else, loops, early returns, recursion, a jump-table switch, FP) on the default geometry
-/// (30 cores x 4 warps x 16 lanes) under both reconvergence policies, and timed (simt.timed),
-/// and prints simulated lane-instructions per host second; then the same C natively.
-/// Usage: bench_simt [KERNEL_ELF [THREADS]]
+/// (30 cores x 4 warps x 16 lanes) under both reconvergence policies, and timed (as
+/// platform.mode=timed), and prints simulated lane-instructions per host second; then the same C
+/// natively. Usage: bench_simt [KERNEL_ELF [THREADS]]
 
 #include "firmware/include/platform_map.h"
 #include "firmware/simt/kernel_funcs.h"

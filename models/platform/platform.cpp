@@ -53,7 +53,7 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
       irq_controller("irq_controller", IrqControllerParams::from_config(config, m_params.cycle),
                      &stats),
       grug("grug", grug::GrugUnitParams::from_config(config, m_params.cycle), &stats),
-      simt_params(simt::SimtDeviceParams::from_config(config, m_params.cycle)),
+      simt_params(simt::SimtDeviceParams::from_config(config, m_params.cycle, m_params.timed)),
       simt("simt", simt_params, &stats),
       host("host", host_params(config, m_params.cycle, simt_params), &stats) {
   if (dram.params().size > PLATFORM_DRAM_SIZE)

@@ -11,9 +11,11 @@ namespace simt {
 
 namespace rdl = simt_regs;
 
-SimtDeviceParams SimtDeviceParams::from_config(vp::Config& config, const sc_core::sc_time& cycle) {
+SimtDeviceParams SimtDeviceParams::from_config(vp::Config& config, const sc_core::sc_time& cycle,
+                                               bool timed) {
   SimtDeviceParams p;
   p.cluster = SimtParams::from_config(config);
+  p.cluster.timed = timed;
   p.timing = TimingParams::from_config(config, p.cluster.issue_cycles());
   p.cycle = cycle;
   p.quantum_instructions = config.get<uint64_t>(

@@ -3,9 +3,9 @@
 /// docs/registers/simt.md), the completion interrupt and the cluster's bus port. A START
 /// launches the kernel on the functional SimtCluster in this module's thread, a quantum of
 /// warp instructions at a time. Simulated time advances by the cores' issue slots (each core
-/// issues one warp instruction every ceil(warp_size / lanes) cycles), or with simt.timed by
-/// the CoreTiming cycles (latencies, scoreboard, latency hiding). Lanes reach memory through
-/// DMI pages of the bus target, else b_transport.
+/// issues one warp instruction every ceil(warp_size / lanes) cycles), or in timed mode
+/// (platform.mode=timed) by the CoreTiming cycles (latencies, scoreboard, latency hiding). Lanes
+/// reach memory through DMI pages of the bus target, else b_transport.
 
 #include "models/cpu/elf_image.h"
 #include "models/grug/trav_if.h"
@@ -35,7 +35,10 @@ struct SimtDeviceParams {
   uint32_t register_latency = 1;        ///< cycles per register access
 
   /// Declares and reads the simt.* keys; `cycle` is the platform clock.
-  static SimtDeviceParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
+  /// `timed` (the platform's platform.mode) selects the timed cores: issue port, per-class
+  /// latencies and a scoreboard (simt.latency.*, simt.memory_latency); else issue slots only.
+  static SimtDeviceParams from_config(vp::Config& config, const sc_core::sc_time& cycle,
+                                      bool timed = false);
 };
 
 class SimtDevice : public sc_core::sc_module, private GlobalMemory {

@@ -38,9 +38,6 @@ SimtParams SimtParams::from_config(vp::Config& c) {
       c, "simt.slice_instructions", p.slice_instructions,
       "functional mode: warp instructions a scheduled warp issues before the scheduler moves "
       "on (1: instruction-level round robin; larger keeps a warp's state in the host cache)");
-  p.timed = c.get<bool>("simt.timed", p.timed,
-                        "timed SIMT cores: issue port, per-class latencies and a scoreboard "
-                        "(simt.latency.*, simt.memory_latency); false: issue slots only");
   const std::string policy =
       c.get_enum("simt.reconvergence", "ipdom", {"ipdom", "minsp_pc"},
                  "reconvergence policy: ipdom (immediate post-dominator stack) or minsp_pc");

@@ -381,11 +381,11 @@ TEST(SimtParams, ConfigKeysAreCheckedAndNamed) {
 
 TEST(SimtParams, DeviceKeysIncludeTimingAndAreEchoed) {
   vp::Config c;
-  c.set_from_string("simt.timed=true");
   c.set_from_string("simt.latency.mul=5");
   c.set_from_string("simt.memory_latency=250");
   c.set_from_string("simt.cores=4");
-  const auto p = simt::SimtDeviceParams::from_config(c, sc_core::sc_time(1, sc_core::SC_NS));
+  const auto p =
+      simt::SimtDeviceParams::from_config(c, sc_core::sc_time(1, sc_core::SC_NS), /*timed=*/true);
   EXPECT_TRUE(p.cluster.timed);
   EXPECT_EQ(p.cluster.cores, 4u);
   EXPECT_EQ(p.timing.latency[static_cast<size_t>(cpu::TimingClass::MUL)], 5u);
