@@ -43,19 +43,10 @@ int run_elf_command(const ElfOptions& o) {
              "{:.1f} MIPS)\n",
              r.instructions, r.host_seconds, r.mips(), r.cpu_seconds, r.cpu_mips());
   if (!o.stats_file.empty()) {
-    nlohmann::json j = r.stats;
-    j["host.host_seconds"] = {{"type", "scalar"},
-                              {"value", r.host_seconds},
-                              {"unit", "s"},
-                              {"desc", "host wall-clock time of the simulation"}};
-    j["host.mips"] = {{"type", "scalar"},
-                      {"value", r.mips()},
-                      {"unit", "MIPS"},
-                      {"desc", "simulated instructions per host second / 1e6"}};
     std::ofstream out(o.stats_file);
     if (!out)
       throw std::runtime_error(fmt::format("--stats {}: cannot open for writing", o.stats_file));
-    out << j.dump(2) << '\n';
+    out << r.stats.dump(2) << '\n';
   }
   if (r.stop == host::HostCore::Stop::EXIT)
     return r.exit_code;

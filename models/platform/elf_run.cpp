@@ -48,6 +48,9 @@ ElfRunResult run_elf(ElfRunOptions& options) {
   r.host_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = static_cast<double>(c1 - c0) / CLOCKS_PER_SEC;
   r.uart_text = soc.uart.output();
+  vp::StatGroup& sim = stats.child("sim");
+  sim.scalar("host_seconds", "s", "host wall-clock time of the simulation").set(r.host_seconds);
+  sim.scalar("mips", "MIPS", "simulated instructions per host second / 1e6").set(r.mips());
   r.stats = stats.to_json();
   r.config = options.config.effective();
   return r;
