@@ -170,6 +170,58 @@ std::string Formula::value_text() const {
   return number_text(value());
 }
 
+// ---- Series ----
+
+Series::Series(std::string name, std::string unit, std::string desc, std::string x_unit)
+    : Stat(std::move(name), std::move(unit), std::move(desc)), m_x_unit(std::move(x_unit)) {}
+
+nlohmann::json Series::to_json() const {
+  auto j = entry(*this);
+  j["x_unit"] = m_x_unit;
+  j["count"] = m_points.size();
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& [x, y] : m_points)
+    points.push_back({finite_or_null(x), finite_or_null(y)});
+  j["points"] = std::move(points);
+  return j;
+}
+
+std::string Series::value_text() const {
+  if (m_points.empty())
+    return "0 points";
+  return fmt::format("{} points, last ({}, {})", m_points.size(),
+                     number_text(m_points.back().first), number_text(m_points.back().second));
+}
+
+// ---- Breakdown ----
+
+Breakdown::Breakdown(std::string name, std::string unit, std::string desc)
+    : Stat(std::move(name), std::move(unit), std::move(desc)) {}
+
+uint64_t Breakdown::total() const {
+  uint64_t t = 0;
+  for (const auto& [part, amount] : m_parts)
+    t += amount;
+  return t;
+}
+
+nlohmann::json Breakdown::to_json() const {
+  auto j = entry(*this);
+  nlohmann::json parts = nlohmann::json::object();
+  for (const auto& [part, amount] : m_parts)
+    parts[part] = amount;
+  j["value"] = std::move(parts);
+  j["total"] = total();
+  return j;
+}
+
+std::string Breakdown::value_text() const {
+  std::string text = fmt::format("{}", total());
+  for (const auto& [part, amount] : m_parts)
+    text += fmt::format(" {}={}", part, amount);
+  return text;
+}
+
 // ---- StatGroup ----
 
 StatGroup::StatGroup(std::string name) : m_name(std::move(name)) {
@@ -255,6 +307,15 @@ void StatGroup::formula(std::string name, std::string unit, std::string desc,
   if (!f)
     throw StatError(fmt::format("formula '{}': no function given", join_path(m_path, name)));
   add_stat<Formula>(std::move(name), std::move(unit), std::move(desc), std::move(f));
+}
+
+Series& StatGroup::series(std::string name, std::string unit, std::string desc,
+                          std::string x_unit) {
+  return add_stat<Series>(std::move(name), std::move(unit), std::move(desc), std::move(x_unit));
+}
+
+Breakdown& StatGroup::breakdown(std::string name, std::string unit, std::string desc) {
+  return add_stat<Breakdown>(std::move(name), std::move(unit), std::move(desc));
 }
 
 StatGroup& StatGroup::child(std::string name) {

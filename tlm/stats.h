@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -155,6 +156,43 @@ private:
   std::function<double()> m_function;
 };
 
+/// Points (x, y) in the order added, e.g. rays completed over simulated cycles. `unit` is y's,
+/// `x_unit` x's. JSON: "points": [[x, y], ...] and "count".
+class Series final : public Stat {
+public:
+  Series(std::string name, std::string unit, std::string desc, std::string x_unit);
+  void add(double x, double y) { m_points.emplace_back(x, y); }
+  const std::vector<std::pair<double, double>>& points() const { return m_points; }
+  const std::string& x_unit() const { return m_x_unit; }
+
+  const char* type() const override { return "series"; }
+  void reset() override { m_points.clear(); }
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  std::string m_x_unit;
+  std::vector<std::pair<double, double>> m_points;
+};
+
+/// One quantity split into named parts (bytes read per memory region, instructions per
+/// function group). JSON: "value": {part: amount, ...} (parts sorted by name) and "total".
+class Breakdown final : public Stat {
+public:
+  Breakdown(std::string name, std::string unit, std::string desc);
+  void add(const std::string& part, uint64_t amount) { m_parts[part] += amount; }
+  const std::map<std::string, uint64_t>& parts() const { return m_parts; }
+  uint64_t total() const;
+
+  const char* type() const override { return "breakdown"; }
+  void reset() override { m_parts.clear(); }
+  nlohmann::json to_json() const override;
+  std::string value_text() const override;
+
+private:
+  std::map<std::string, uint64_t> m_parts;
+};
+
 /// A named set of stats and child groups. A group's full path is "parent.path().name" (a root
 /// group with an empty name adds no prefix). Names are non-empty and contain no '.' or
 /// whitespace; a stat or child name used twice in one group is a StatError naming the full path.
@@ -175,6 +213,8 @@ public:
   Histogram& histogram(std::string name, std::string unit, std::string desc, double bucket_width,
                        size_t buckets, double lower);
   void formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
+  Series& series(std::string name, std::string unit, std::string desc, std::string x_unit);
+  Breakdown& breakdown(std::string name, std::string unit, std::string desc);
   /// A child group owned by this group (for per-instance groups made in a loop).
   StatGroup& child(std::string name);
 

@@ -123,11 +123,12 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
   }
   m_stat_requests = &m_stats->counter("requests", "count", "warp-wide grug.trav requests");
   m_stat_rays = &m_stats->counter("rays", "count", "rays (active lanes) hashed");
-  m_stat_hits = &m_stats->counter("cache_hits", "count", "hash-table cache lookups that hit");
-  m_stat_misses = &m_stats->counter("cache_misses", "count",
-                                    "hash-table cache lookups that missed and fetched a line");
-  m_stat_merged = &m_stats->counter("mshr_merges", "count",
-                                    "lookups of a line already being fetched (waited for it)");
+  vp::StatGroup& cache = m_stats->child("cache");
+  m_stat_hits = &cache.counter("hits", "count", "hash-table cache lookups that hit");
+  m_stat_misses =
+      &cache.counter("misses", "count", "hash-table cache lookups that missed and fetched a line");
+  m_stat_merged = &cache.counter("mshr_merges", "count",
+                                 "lookups of a line already being fetched (waited for it)");
   m_stat_stall_cycles =
       &m_stats->counter("stall_cycles", "cycles", "cycles the pipeline stalled on cache misses");
   m_stat_errors = &m_stats->counter("errors", "count", "lanes that raised an ERROR flag");
@@ -135,7 +136,7 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
       &m_stats->counter("bus_errors", "count", "line fetches answered with a bus error");
   m_stat_latency = &m_stats->histogram("latency", "cycles",
                                        "request latency, issue to last lane's result", 4, 64);
-  m_stats->formula("cache_hit_rate", "ratio", "cache hits / lookups", [this] {
+  cache.formula("hit_rate", "ratio", "cache hits / lookups", [this] {
     const double lookups = static_cast<double>(m_stat_hits->value() + m_stat_misses->value());
     return lookups > 0 ? static_cast<double>(m_stat_hits->value()) / lookups : 0.0;
   });

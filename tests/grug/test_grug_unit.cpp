@@ -595,7 +595,7 @@ TEST(GrugUnit, PerCoreInstancesHaveTheirOwnCacheAndPipeline) {
   const nlohmann::json stats = bench.stats.to_json();
   EXPECT_EQ(stats.at("bench.grug.instances").at("value"), 2.0);
   EXPECT_EQ(stats.at("bench.grug.requests").at("value"), 5u);
-  EXPECT_EQ(stats.at("bench.grug.cache_misses").at("value"), 2u);
+  EXPECT_EQ(stats.at("bench.grug.cache.misses").at("value"), 2u);
 }
 
 TEST(GrugUnit, SharedInstanceServesEveryCoreOnOnePipeline) {

@@ -382,3 +382,39 @@ TEST(Stats, StandaloneHistogramValidatesShape) {
   EXPECT_EQ(h.buckets(), (std::vector<uint64_t>{0, 0, 1}));
   EXPECT_EQ(h.path(), "h");
 }
+
+TEST(Stats, SeriesKeepsPointsInOrder) {
+  vp::StatGroup g("run");
+  vp::Series& s = g.series("rays_done", "ray", "Rays completed", "cycle");
+  EXPECT_EQ(s.value_text(), "0 points");
+  s.add(100, 1);
+  s.add(250, 2);
+  s.add(std::numeric_limits<double>::infinity(), 3);
+  const json j = g.to_json()["run.rays_done"];
+  EXPECT_EQ(j["type"], "series");
+  EXPECT_EQ(j["unit"], "ray");
+  EXPECT_EQ(j["x_unit"], "cycle");
+  EXPECT_EQ(j["count"], 3);
+  EXPECT_EQ(j["points"][0], json::array({100.0, 1.0}));
+  EXPECT_EQ(j["points"][1], json::array({250.0, 2.0}));
+  EXPECT_TRUE(j["points"][2][0].is_null());
+  g.reset();
+  EXPECT_TRUE(s.points().empty());
+}
+
+TEST(Stats, BreakdownSumsPartsByName) {
+  vp::StatGroup g("memory");
+  vp::Breakdown& b = g.breakdown("bytes_by_region", "byte", "Bytes read per region");
+  b.add("triangles", 48);
+  b.add("kd_nodes", 8);
+  b.add("triangles", 96);
+  EXPECT_EQ(b.total(), 152u);
+  EXPECT_EQ(b.value_text(), "152 kd_nodes=8 triangles=144");
+  const json j = g.to_json()["memory.bytes_by_region"];
+  EXPECT_EQ(j["type"], "breakdown");
+  EXPECT_EQ(j["value"], json({{"kd_nodes", 8}, {"triangles", 144}}));
+  EXPECT_EQ(j["total"], 152);
+  EXPECT_THROW(g.breakdown("bytes_by_region", "byte", "again"), vp::StatError);
+  g.reset();
+  EXPECT_EQ(b.total(), 0u);
+}
