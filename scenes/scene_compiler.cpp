@@ -3,6 +3,8 @@
 #include "scenes/scene_error.h"
 #include "scenes/wald_triangle.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -43,7 +45,11 @@ CompiledScene SceneCompiler::compile(Scene loaded, const KdBuildParams& params) 
 }
 
 MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStructure& grug,
-                                        const Camera& camera) {
+                                        const Camera& camera, uint32_t run_kernel) {
+  if (run_kernel != GRUG_RUN_KERNEL_KDTREE && run_kernel != GRUG_RUN_KERNEL_GRUG)
+    throw SceneError(fmt::format("run kernel {} is neither kd-tree ({}) nor GrUG ({})", run_kernel,
+                                 GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG));
+  const uint64_t pixels = uint64_t{camera.width()} * camera.height();
   MemoryImage img;
   img.add_zero("boot", sizeof(GrugBootDescriptor));
   img.add("triangles", bytes_of(cs.wald));
@@ -53,7 +59,9 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   img.add("grug_groups", bytes_of(grug.groups));
   img.add("grug_nodes", bytes_of(grug.subtrees.nodes));
   img.add("grug_indices", bytes_of(grug.subtrees.indices));
-  img.add_zero("framebuffer", uint64_t{camera.width()} * camera.height() * sizeof(GrugHit));
+  img.add_zero("framebuffer", pixels * sizeof(GrugHit));
+  img.add_zero("image", pixels * sizeof(uint32_t));
+  img.add_zero("ray_stats", pixels * sizeof(GrugRayStats));
 
   GrugBootDescriptor d{};
   d.magic = GRUG_BOOT_MAGIC;
@@ -68,6 +76,9 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   d.grug_nodes = region(img, "grug_nodes");
   d.grug_indices = region(img, "grug_indices");
   d.framebuffer = region(img, "framebuffer");
+  d.image = region(img, "image");
+  d.ray_stats = region(img, "ray_stats");
+  d.run_kernel = run_kernel;
   d.kd_root = cs.kd_root;
   d.group_count = static_cast<uint32_t>(grug.groups.size());
   d.grid_log2 = grug.grid_log2;

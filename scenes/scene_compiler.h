@@ -35,9 +35,11 @@ class SceneCompiler {
 public:
   static CompiledScene compile(Scene loaded, const KdBuildParams& params = {});
   /// Regions "boot", "triangles", "kd_nodes", "kd_indices", "grug_hash", "grug_groups",
-  /// "grug_nodes", "grug_indices", "framebuffer" from 0x9000_0000.
+  /// "grug_nodes", "grug_indices" and the frame outputs "framebuffer", "image", "ray_stats"
+  /// from 0x9000_0000; the boot descriptor asks the host program for `run_kernel`
+  /// (GRUG_RUN_KERNEL_*, grug_layout.h).
   static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
-                                  const Camera& camera);
+                                  const Camera& camera, uint32_t run_kernel = GRUG_RUN_KERNEL_GRUG);
 };
 
 } // namespace scene

@@ -11,6 +11,8 @@
      grug.nodes    GrugKdNode[], the group subtrees (GrugGroup.root indexes this array)
      grug.indices  uint32_t[], triangle ids of the group subtrees' leaves
      framebuffer   GrugHit[image_width * image_height], written by the kernels
+     image         uint32_t[image_width * image_height]: shaded pixels, 0xAABBGGRR (RGBA8)
+     ray_stats     GrugRayStats[image_width * image_height]: per-ray work counts
 
    Cell id (x-major, the three axis indices concatenated, as the paper's hash does):
      b = grid_log2, N = 1 << b, cell(p) = clamp(floor((p + 1) / 2 * N), 0, N - 1) per axis,
@@ -35,7 +37,7 @@
 #endif
 
 #define GRUG_BOOT_MAGIC 0x47555247u /* "GRUG" little-endian */
-#define GRUG_LAYOUT_VERSION 1u
+#define GRUG_LAYOUT_VERSION 2u
 #define GRUG_REGION_ALIGN 64u /* every region starts on a 64-byte boundary */
 
 #define GRUG_KD_LEAF 3u
@@ -44,6 +46,10 @@
 #define GRUG_KD_MAX_CHILD ((1u << 30) - 1u)
 
 #define GRUG_NO_HIT 0xFFFFFFFFu /* GrugHit.tri_id of a ray that hit nothing */
+
+/* GrugBootDescriptor.run_kernel: which frame kernel the host program launches. */
+#define GRUG_RUN_KERNEL_KDTREE 0u /* stack-based kd-tree traversal from the root (baseline) */
+#define GRUG_RUN_KERNEL_GRUG 1u   /* the paper's Algorithm 1 with the GrUG instruction */
 
 typedef struct GrugKdNode {
   uint32_t data; /* inner: split position (float bits); leaf: first index offset */
@@ -76,6 +82,15 @@ typedef struct GrugHit {
   float t;
   uint32_t tri_id; /* GRUG_NO_HIT on a miss */
 } GrugHit;
+
+/* Work of one primary ray, written by the frame kernels (the native reference tracers count
+   the same quantities, so they compare ray by ray). */
+typedef struct GrugRayStats {
+  uint32_t inner_steps; /* kd-tree inner nodes visited (down-traversal steps) */
+  uint32_t leaves;      /* kd-tree leaves visited */
+  uint32_t tests;       /* ray-triangle tests */
+  uint32_t groups;      /* GrUG loop iterations (groups visited); 0 for the kd-tree kernel */
+} GrugRayStats;
 
 typedef struct GrugRegion {
   uint32_t base; /* physical address; 0 when the region is absent */
@@ -113,7 +128,10 @@ typedef struct GrugBootDescriptor {
   uint32_t image_height;
   float norm_center[3]; /* p_normalised = (p_scene - norm_center) * norm_scale */
   float norm_scale;
-  uint32_t reserved[6];
+  GrugRegion image;     /* shaded pixels (RGBA8), written by the frame kernels */
+  GrugRegion ray_stats; /* GrugRayStats per ray */
+  uint32_t run_kernel;  /* GRUG_RUN_KERNEL_*: the kernel the host program launches */
+  uint32_t reserved;
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
@@ -131,6 +149,9 @@ GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, scene_lo) == 96, "scene box");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, cam_origin) == 120, "camera");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image_width) == 168, "image size");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, norm_center) == 176, "normalisation");
+GRUG_STATIC_ASSERT(sizeof(GrugRayStats) == 16, "ray stats are 16 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image) == 192, "frame outputs");
+GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, run_kernel) == 208, "run choice");
 GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 216, "boot descriptor is 216 bytes");
 
 #endif

@@ -11,6 +11,13 @@
 #include "grug_layout.h"
 #include "wald_intersect.h"
 
+/* The triangle test kd_traverse calls: wald_intersect unless the includer names another
+   function with the same signature and result (the frame kernels name a non-inlined wrapper
+   so that intersection instructions are counted apart from traversal). */
+#ifndef KD_TRAVERSE_INTERSECT
+#define KD_TRAVERSE_INTERSECT wald_intersect
+#endif
+
 /* Deeper than any tree the builder makes (depth <= 60); a push beyond it is dropped. */
 #define KD_TRAVERSE_STACK 64
 
@@ -106,7 +113,7 @@ static inline int kd_traverse(const GrugKdNode* nodes, const uint32_t* indices,
     for (uint32_t i = 0; i < count; ++i) {
       const GrugWaldTriangle* w = &tris[indices[base + i]];
       ++c->tests;
-      if (wald_intersect(w, o, d, t_lo, t_hi, &best)) {
+      if (KD_TRAVERSE_INTERSECT(w, o, d, t_lo, t_hi, &best)) {
         hit->t = best;
         hit->tri_id = w->tri_id;
         found = 1;
