@@ -103,49 +103,25 @@ static inline void grug_inverse(const float d[3], float inv_d[3]) {
 /* The ray's interval [*t_enter, *t_exit) of floats t >= 0 whose projection lies in the
    half-open box [lo, hi) on every axis; nonzero when it is not empty. An axis with d == 0
    (either sign) keeps p = o: inside for every t or for none. For the scene box [-1, 1)^3,
-   t_enter is the first tmin and t_exit is tabsmax.
-   t_enter is the largest of the axes' exact near-face crossings and t_exit the smallest of
-   the far-face ones. Only the axis with the largest (smallest) slab estimate is searched; an
-   other axis costs one projection at the current value, and a search only when it changes
-   the result: crossings are monotone in t, so the outcome equals searching every axis. */
+   t_enter is the first tmin and t_exit is tabsmax. */
 static inline int grug_clip(const float o[3], const float d[3], const float inv_d[3],
                             const float lo[3], const float hi[3], float* t_enter, float* t_exit) {
-  float near_face[3] = {0.0f, 0.0f, 0.0f};
-  float far_face[3] = {0.0f, 0.0f, 0.0f};
-  float near_est[3] = {0.0f, 0.0f, 0.0f};
-  float far_est[3] = {0.0f, 0.0f, 0.0f};
-  int in = -1;
-  int out = -1;
+  float t0 = 0.0f;
+  float t1 = __builtin_inff();
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0.0f) {
       if (!(lo[a] <= o[a] && o[a] < hi[a]))
         return 0;
       continue;
     }
-    near_face[a] = d[a] > 0.0f ? lo[a] : hi[a];
-    far_face[a] = d[a] > 0.0f ? hi[a] : lo[a];
-    near_est[a] = (near_face[a] - o[a]) * inv_d[a];
-    far_est[a] = (far_face[a] - o[a]) * inv_d[a];
-    if (in < 0 || near_est[a] > near_est[in])
-      in = a;
-    if (out < 0 || far_est[a] < far_est[out])
-      out = a;
-  }
-  float t0 = 0.0f;
-  float t1 = __builtin_inff();
-  if (in >= 0) {
-    t0 = grug_first_crossing(o[in], d[in], near_face[in], near_est[in]);
-    t1 = grug_first_crossing(o[out], d[out], far_face[out], far_est[out]);
-    for (int a = 0; a < 3; ++a) {
-      if (d[a] == 0.0f)
-        continue;
-      /* Not yet inside this slab at t0: it is entered later. */
-      if (a != in && !grug_crossed(o[a], d[a], near_face[a], grug_traverse_bits(t0)))
-        t0 = grug_first_crossing(o[a], d[a], near_face[a], near_est[a]);
-      /* Already past this slab's far face at t1: it is left earlier. */
-      if (a != out && grug_crossed(o[a], d[a], far_face[a], grug_traverse_bits(t1)))
-        t1 = grug_first_crossing(o[a], d[a], far_face[a], far_est[a]);
-    }
+    const float near_face = d[a] > 0.0f ? lo[a] : hi[a];
+    const float far_face = d[a] > 0.0f ? hi[a] : lo[a];
+    const float enter = grug_first_crossing(o[a], d[a], near_face, (near_face - o[a]) * inv_d[a]);
+    const float leave = grug_first_crossing(o[a], d[a], far_face, (far_face - o[a]) * inv_d[a]);
+    if (enter > t0)
+      t0 = enter;
+    if (leave < t1)
+      t1 = leave;
   }
   *t_enter = t0;
   *t_exit = t1;

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <random>
 
 namespace {
@@ -198,53 +197,6 @@ TEST(GrugTraverse, ClipAndZeroDirections) {
   EXPECT_EQ(t1, 4.0f);
   // A tmin the group's box does not hold (inconsistent data) is still exceeded.
   EXPECT_EQ(grug_group_tmax(o, e, inv_d, &g, 3.0f), next_up(3.0f));
-}
-
-/// grug_clip by definition: every axis's near and far crossing searched exactly.
-bool clip_every_axis(const float o[3], const float d[3], const float inv_d[3], const float lo[3],
-                     const float hi[3], float& t0, float& t1) {
-  t0 = 0.0f;
-  t1 = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0.0f) {
-      if (!(lo[a] <= o[a] && o[a] < hi[a]))
-        return false;
-      continue;
-    }
-    const float near_face = d[a] > 0.0f ? lo[a] : hi[a];
-    const float far_face = d[a] > 0.0f ? hi[a] : lo[a];
-    t0 = std::max(t0, grug_first_crossing(o[a], d[a], near_face, (near_face - o[a]) * inv_d[a]));
-    t1 = std::min(t1, grug_first_crossing(o[a], d[a], far_face, (far_face - o[a]) * inv_d[a]));
-  }
-  return t0 < t1;
-}
-
-TEST(GrugTraverse, ClipSearchingOneAxisEqualsSearchingEveryAxis) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> pos(-3.0f, 3.0f);
-  std::uniform_real_distribution<float> dir(-1.0f, 1.0f);
-  std::uniform_int_distribution<int> pick(0, 9);
-  const float lo[3] = {-1.0f, -1.0f, -1.0f};
-  const float hi[3] = {1.0f, 1.0f, 1.0f};
-  int inside = 0;
-  for (int i = 0; i < 200000; ++i) {
-    float o[3], d[3], inv_d[3];
-    for (int k = 0; k < 3; ++k) {
-      o[k] = pick(rng) == 0 ? std::round(pos(rng)) : pos(rng); // on a face now and then
-      d[k] = pick(rng) == 0 ? 0.0f : dir(rng);                 // axis-parallel now and then
-    }
-    grug_inverse(d, inv_d);
-    float a0 = -1, a1 = -1, b0 = -1, b1 = -1;
-    const bool a = grug_clip(o, d, inv_d, lo, hi, &a0, &a1) != 0;
-    const bool b = clip_every_axis(o, d, inv_d, lo, hi, b0, b1);
-    ASSERT_EQ(a, b) << "ray " << i;
-    if (a) {
-      ++inside;
-      ASSERT_EQ(std::memcmp(&a0, &b0, 4), 0) << "ray " << i << " enter " << a0 << " vs " << b0;
-      ASSERT_EQ(std::memcmp(&a1, &b1, 4), 0) << "ray " << i << " exit " << a1 << " vs " << b1;
-    }
-  }
-  EXPECT_GT(inside, 20000);
 }
 
 } // namespace
