@@ -1,27 +1,133 @@
-/// SIMT cluster speed in functional mode: runs the k_all test kernel (firmware/simt: nested
-/// if/else, loops, early returns, recursion, a jump-table switch, FP) on the default geometry
-/// (30 cores x 4 warps x 16 lanes) under both reconvergence policies, and timed (as
-/// platform.mode=timed), and prints simulated lane-instructions per host second; then the same C
-/// natively. Usage: bench_simt [KERNEL_ELF [THREADS]]
+/// SIMT cluster speed. Two kernels on the default geometry (30 cores x 4 warps x 16 lanes):
+/// k_rays (firmware/simt/bench_kernels.c: one pseudo-random ray per thread through a split
+/// tree with a small stack and triangle tests per leaf) and k_all (the test kernels' mix of
+/// nested if/else, loops, early returns, recursion, a jump-table switch and FP). Prints
+/// simulated lane-instructions per host second in functional mode (both reconvergence
+/// policies, SimtCluster on flat DMI memory) and timed mode (SimtDevice behind a vp::Router
+/// and a banked vp::Memory, transactions timed at the cores' cycles), SIMT efficiency, and
+/// the ratio to the same C compiled natively; every lane's result is checked against it.
+/// --reference also runs the timed kernels with a quantum of one cycle (all cores in
+/// lockstep) and prints the cycles and mean load latency of the default quantum against it.
+///
+/// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
+///                   [--ref-threads N] [--kernel rays|all]
 
 #include "firmware/include/platform_map.h"
+#include "firmware/simt/bench_funcs.h"
 #include "firmware/simt/kernel_funcs.h"
+#include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_cluster.h"
+#include "models/simt/simt_device.h"
+#include "tlm/memory.h"
+#include "tlm/router.h"
 
 #include <fmt/format.h>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace {
 
-/// DRAM and the stack region as flat host memory with DMI.
-class BenchMemory final : public simt::GlobalMemory {
+namespace rdl = simt::simt_regs;
+using Clock = std::chrono::steady_clock;
+using Writer = std::function<void(uint32_t addr, const void* data, uint32_t size)>;
+
+constexpr uint32_t ARGS = 0x80100000u, IN = 0x80200000u, NODES = 0x80200000u, TRIS = 0x80210000u,
+                   OUT = 0x80400000u;
+constexpr uint32_t BENCH_SEED = 7;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+uint32_t k_all_input(uint32_t t) {
+  return (t * 2654435761u) % 5000u;
+}
+
+/// One benchmark kernel: its image, how to lay out its data, and the native computation.
+struct Kernel {
+  std::string name;
+  std::shared_ptr<const cpu::ElfImage> elf;
+  std::string entry;
+  uint32_t results; // words per thread at OUT
+  std::function<void(const Writer&, uint32_t threads)> setup;
+  std::function<void(uint32_t threads, std::vector<uint32_t>& out)> native;
+};
+
+struct Options {
+  uint32_t threads = 30720;
+  uint32_t width = 192;
+  uint64_t quantum = simt::SimtDeviceParams{}.quantum_cycles;
+  bool reference = false;
+  uint32_t ref_threads = 7680;
+  std::string only;
+};
+
+std::vector<Kernel> make_kernels(const Options& o) {
+  const auto load = [](const std::string& path) {
+    return std::make_shared<const cpu::ElfImage>(cpu::ElfImage::load_file(path));
+  };
+  auto tree = std::make_shared<std::vector<BtNode>>(BT_NODES);
+  auto tris = std::make_shared<std::vector<BtTri>>(BT_TRIS);
+  bt_build(tree->data(), tris->data(), BENCH_SEED);
+  const uint32_t width = o.width;
+  const auto ray_args = [width](uint32_t threads) {
+    // One pixel per thread: width x ceil(threads / width), 4x4 pixel tiles per warp.
+    const uint32_t height = (threads + width - 1) / width;
+    return BtArgs{NODES,     TRIS, OUT, threads, BT_RAYS_CAMERA, width, (height + 3) / 4 * 4,
+                  BENCH_SEED};
+  };
+  std::vector<Kernel> ks;
+  ks.push_back({"k_rays", load(GRUG_BINARY_DIR "/firmware/simt/simt_bench_kernels.elf"),
+                "k_rays_entry", BT_RESULTS,
+                [=](const Writer& w, uint32_t threads) {
+                  const BtArgs a = ray_args(threads);
+                  w(ARGS, &a, sizeof a);
+                  w(NODES, tree->data(), uint32_t(tree->size() * sizeof(BtNode)));
+                  w(TRIS, tris->data(), uint32_t(tris->size() * sizeof(BtTri)));
+                },
+                [=](uint32_t threads, std::vector<uint32_t>& out) {
+                  const BtArgs a = ray_args(threads);
+                  out.assign(size_t{threads} * BT_RESULTS, 0);
+                  for (uint32_t t = 0; t < threads; ++t)
+                    bt_thread(&a, tree->data(), tris->data(), t, &out[size_t{t} * BT_RESULTS]);
+                }});
+  ks.push_back({"k_all", load(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"),
+                "k_all_entry", KERNEL_RESULTS,
+                [](const Writer& w, uint32_t threads) {
+                  const KernelArgs a{IN, OUT, threads, 0};
+                  w(ARGS, &a, sizeof a);
+                  for (uint32_t t = 0; t < threads; ++t) {
+                    const uint32_t v = k_all_input(t);
+                    w(IN + 4 * t, &v, 4);
+                  }
+                },
+                [](uint32_t threads, std::vector<uint32_t>& out) {
+                  out.assign(size_t{threads} * KERNEL_RESULTS, 0);
+                  for (uint32_t t = 0; t < threads; ++t)
+                    kernel_compute(t, k_all_input(t), &out[size_t{t} * KERNEL_RESULTS]);
+                }});
+  if (!o.only.empty())
+    ks.erase(std::remove_if(ks.begin(), ks.end(),
+                            [&](const Kernel& k) { return k.name != "k_" + o.only; }),
+             ks.end());
+  return ks;
+}
+
+/// DRAM and the stack region as flat host memory with DMI (functional runs).
+class FlatMemory final : public simt::GlobalMemory {
 public:
-  BenchMemory(uint32_t dram, uint32_t stacks) : m_dram(dram), m_stack(stacks) {}
+  FlatMemory(uint32_t dram, uint32_t stacks) : m_dram(dram), m_stack(stacks) {}
   uint8_t* dmi_page(uint32_t a) override { return locate(a, 1u << PAGE_BITS); }
   cpu::MemStatus access(uint32_t a, void* d, unsigned n, bool w,
                         simt::AccessError& error) override {
@@ -41,78 +147,293 @@ public:
       return m_stack.data() + (a - PLATFORM_SIMT_STACK_BASE);
     return nullptr;
   }
-  void put(uint32_t a, uint32_t v) { std::memcpy(locate(a, 4), &v, 4); }
 
 private:
   std::vector<uint8_t> m_dram;
   std::vector<uint8_t> m_stack;
 };
 
-constexpr uint32_t ARGS = 0x80100000u, IN = 0x80200000u, OUT = 0x80400000u;
+/// Compares every result word with the native one; prints the first difference.
+bool check(const Kernel& k, const std::vector<uint32_t>& expect,
+           const std::function<uint32_t(uint32_t)>& read, const std::string& run) {
+  for (size_t i = 0; i < expect.size(); ++i) {
+    const uint32_t got = read(OUT + 4 * static_cast<uint32_t>(i));
+    if (got != expect[i]) {
+      fmt::print(stderr, "bench_simt: {} {}: thread {} word {} is {:#x}, native {:#x}\n", k.name,
+                 run, i / k.results, i % k.results, got, expect[i]);
+      return false;
+    }
+  }
+  return true;
+}
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+struct Figures {
+  uint64_t warp = 0, lane = 0, cycles = 0;
+  double efficiency = 0, seconds = 0, load_latency = 0;
+};
+
+void print_row(const std::string& kernel, const std::string& mode, const Figures& f,
+               double native_s) {
+  fmt::print("{:7} {:19}: {:9} warp insns {:10} lane insns  eff {:.3f}  {:8} cycles  "
+             "{:.3f} s  {:6.1f} M lane-insn/s  {:6.0f}x native\n",
+             kernel, mode, f.warp, f.lane, f.efficiency, f.cycles, f.seconds,
+             double(f.lane) / f.seconds / 1e6, f.seconds / native_s);
+}
+
+/// The host side of the timed runs: launches kernels through a device's registers.
+struct Driver : sc_core::sc_module {
+  tlm_utils::simple_initiator_socket<Driver> out{"out"};
+  std::function<void(Driver&)> script;
+
+  SC_HAS_PROCESS(Driver);
+  explicit Driver(const sc_core::sc_module_name& n) : sc_module(n) { SC_THREAD(run); }
+  void run() { script(*this); }
+  void write(uint64_t addr, uint32_t v) { transport(addr, v, true); }
+  uint32_t read(uint64_t addr) {
+    uint32_t v = 0;
+    transport(addr, v, false);
+    return v;
+  }
+  void transport(uint64_t addr, uint32_t& v, bool is_write) {
+    tlm::tlm_generic_payload gp;
+    gp.set_command(is_write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+    gp.set_address(addr);
+    gp.set_data_ptr(reinterpret_cast<unsigned char*>(&v));
+    gp.set_data_length(4);
+    gp.set_streaming_width(4);
+    gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    out->b_transport(gp, delay);
+    sc_core::wait(delay);
+    if (gp.is_response_error())
+      throw std::runtime_error(fmt::format("driver: access at {:#x} failed", addr));
+  }
+};
+
+/// The timed platform slice: a bus, the banked global memory and one SIMT device per quantum.
+struct TimedRig {
+  static constexpr uint64_t REGS = 0x10000000u;
+  static constexpr uint64_t DRAM_SIZE = 0x10000000u; // up to the top of the stack region
+  vp::Router bus;
+  vp::Memory mem;
+  std::vector<std::unique_ptr<simt::SimtDevice>> devs;
+  std::vector<std::unique_ptr<sc_core::sc_signal<bool>>> irqs;
+  Driver host{"host"};
+
+  static vp::Memory::Params mem_params() {
+    vp::Memory::Params p;
+    p.size = DRAM_SIZE;
+    return p;
+  }
+  explicit TimedRig(const std::vector<uint64_t>& quanta)
+      : bus("bus", vp::Router::Params{}), mem("memory", mem_params()) {
+    bus.map("dram", PLATFORM_DRAM_BASE, DRAM_SIZE, mem.in);
+    host.out.bind(bus.initiator_socket("host"));
+    for (size_t i = 0; i < quanta.size(); ++i) {
+      simt::SimtDeviceParams p;
+      p.cluster.timed = true;
+      p.quantum_cycles = quanta[i];
+      devs.push_back(std::make_unique<simt::SimtDevice>(fmt::format("simt{}", i).c_str(), p));
+      irqs.push_back(std::make_unique<sc_core::sc_signal<bool>>(fmt::format("irq{}", i).c_str()));
+      bus.map(fmt::format("simt{}_regs", i), REGS + 0x1000 * i, 0x1000, devs[i]->in);
+      devs[i]->bus.bind(bus.initiator_socket(fmt::format("simt{}", i)));
+      devs[i]->irq.bind(*irqs[i]);
+    }
+  }
+  /// Runs `k` on device `i`; returns false on a fault or a wrong result.
+  bool run(size_t i, const Kernel& k, uint32_t threads, const std::vector<uint32_t>& expect,
+           Figures& f) {
+    mem.reset();
+    k.elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t n) {
+      mem.write(a - PLATFORM_DRAM_BASE, d, n);
+    });
+    k.setup(
+        [this](uint32_t a, const void* d, uint32_t n) { mem.write(a - PLATFORM_DRAM_BASE, d, n); },
+        threads);
+    simt::SimtDevice& dev = *devs[i];
+    dev.load_image(k.elf);
+    const uint64_t regs = REGS + 0x1000 * i;
+    host.write(regs + rdl::ENTRY_PC_OFFSET, *k.elf->symbol_address(k.entry));
+    host.write(regs + rdl::ARG_PTR_OFFSET, ARGS);
+    host.write(regs + rdl::THREAD_COUNT_OFFSET, threads);
+    host.write(regs + rdl::IRQ_ENABLE_OFFSET,
+               rdl::IRQ_ENABLE_DONE_MASK | rdl::IRQ_ENABLE_FAULT_MASK);
+    const auto t0 = Clock::now();
+    host.write(regs + rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
+    if (!irqs[i]->read())
+      sc_core::wait(irqs[i]->posedge_event());
+    f.seconds = seconds_since(t0);
+    const uint32_t status = host.read(regs + rdl::STATUS_OFFSET);
+    host.write(regs + rdl::IRQ_STATUS_OFFSET,
+               rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
+    const auto& s = dev.cluster().kernel();
+    f.warp = s.warp_instructions;
+    f.lane = s.lane_instructions;
+    f.efficiency = s.efficiency(dev.cluster().params().warp_size);
+    f.cycles = dev.cluster().kernel_cycles();
+    f.load_latency = s.mean_load_latency();
+    if (status != rdl::STATUS_DONE_MASK) {
+      fmt::print(stderr, "bench_simt: {} did not complete (STATUS {:#x})\n", k.name, status);
+      return false;
+    }
+    return check(
+        k, expect,
+        [this](uint32_t a) {
+          uint32_t v;
+          mem.read(a - PLATFORM_DRAM_BASE, &v, 4);
+          return v;
+        },
+        "timed");
+  }
+};
+
+bool parse(int argc, char* argv[], Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const auto number = [&](uint64_t& v) {
+      const char* s = value();
+      char* end = nullptr;
+      if (!s || (v = std::strtoull(s, &end, 0), *end) || v == 0) {
+        fmt::print(stderr, "bench_simt: {} needs a positive number\n", a);
+        return false;
+      }
+      return true;
+    };
+    uint64_t v = 0;
+    if (a == "--threads" || a == "--width" || a == "--quantum" || a == "--ref-threads") {
+      if (!number(v))
+        return false;
+      if (a == "--width" && v % 4) {
+        fmt::print(stderr, "bench_simt: --width must be a multiple of 4\n");
+        return false;
+      }
+      if (a == "--quantum")
+        o.quantum = v;
+      else
+        (a == "--threads" ? o.threads
+         : a == "--width" ? o.width
+                          : o.ref_threads) = static_cast<uint32_t>(v);
+    } else if (a == "--reference") {
+      o.reference = true;
+    } else if (a == "--kernel") {
+      const char* s = value();
+      if (!s || (std::string(s) != "rays" && std::string(s) != "all")) {
+        fmt::print(stderr, "bench_simt: --kernel takes rays or all\n");
+        return false;
+      }
+      o.only = s;
+    } else {
+      fmt::print(stderr,
+                 "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference] "
+                 "[--ref-threads N] [--kernel rays|all]\n");
+      return false;
+    }
+  }
+  return true;
 }
 
 } // namespace
 
-int main(int argc, char* argv[]) {
-  const std::string path =
-      argc > 1 ? argv[1] : GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf";
-  const uint32_t threads =
-      argc > 2 ? static_cast<uint32_t>(std::strtoul(argv[2], nullptr, 0)) : 30720;
-  std::shared_ptr<const cpu::ElfImage> elf;
+int sc_main(int argc, char* argv[]) {
+  Options o;
+  if (!parse(argc, argv, o))
+    return EXIT_FAILURE;
+  std::vector<Kernel> kernels;
   try {
-    elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(path));
+    kernels = make_kernels(o);
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_simt: {}\n", e.what());
     return EXIT_FAILURE;
   }
-  uint64_t native_check = 0;
-  struct Mode {
-    simt::Reconvergence policy;
-    bool timed;
-    const char* name;
-  };
-  for (const Mode mode : {Mode{simt::Reconvergence::IPDOM, false, "functional ipdom"},
-                          Mode{simt::Reconvergence::MINSP_PC, false, "functional minsp_pc"},
-                          Mode{simt::Reconvergence::IPDOM, true, "timed ipdom"}}) {
-    simt::SimtParams p;
-    p.reconvergence = mode.policy;
-    p.timed = mode.timed;
-    BenchMemory mem(16u << 20, p.thread_slots() * p.stack_bytes);
-    elf->write_segments(
-        [&](uint32_t a, const uint8_t* d, uint32_t n) { std::memcpy(mem.locate(a, n), d, n); });
-    mem.put(ARGS, IN);
-    mem.put(ARGS + 4, OUT);
-    mem.put(ARGS + 8, threads);
-    for (uint32_t t = 0; t < threads; ++t)
-      mem.put(IN + 4 * t, (t * 2654435761u) % 5000u);
-    simt::SimtCluster cluster(p, mem, nullptr);
-    cluster.load_image(elf);
-    const auto t0 = std::chrono::steady_clock::now();
-    cluster.launch(*elf->symbol_address("k_all_entry"), ARGS, threads);
-    cluster.run_to_completion();
-    const double s = seconds_since(t0);
-    const auto& k = cluster.kernel();
-    if (cluster.state() != simt::SimtCluster::State::DONE) {
-      fmt::print(stderr, "bench_simt: kernel did not complete\n");
-      return EXIT_FAILURE;
+  bool ok = true;
+  std::vector<double> native_s(kernels.size());
+  std::vector<std::vector<uint32_t>> expect(kernels.size());
+  for (size_t i = 0; i < kernels.size(); ++i) {
+    const auto t0 = Clock::now();
+    kernels[i].native(o.threads, expect[i]);
+    native_s[i] = seconds_since(t0);
+    fmt::print("{:7} native             : {} threads in {:.4f} s\n", kernels[i].name, o.threads,
+               native_s[i]);
+  }
+
+  // Functional: the cluster on flat DMI memory, as fast as it goes.
+  for (size_t i = 0; i < kernels.size(); ++i) {
+    const Kernel& k = kernels[i];
+    for (const auto policy : {simt::Reconvergence::IPDOM, simt::Reconvergence::MINSP_PC}) {
+      simt::SimtParams p;
+      p.reconvergence = policy;
+      FlatMemory mem(16u << 20, p.thread_slots() * p.stack_bytes);
+      const Writer w = [&](uint32_t a, const void* d, uint32_t n) {
+        std::memcpy(mem.locate(a, n), d, n);
+      };
+      k.elf->write_segments([&](uint32_t a, const uint8_t* d, uint32_t n) { w(a, d, n); });
+      k.setup(w, o.threads);
+      simt::SimtCluster cluster(p, mem, nullptr);
+      cluster.load_image(k.elf);
+      const auto t0 = Clock::now();
+      cluster.launch(*k.elf->symbol_address(k.entry), ARGS, o.threads);
+      cluster.run_to_completion();
+      Figures f;
+      f.seconds = seconds_since(t0);
+      const auto& s = cluster.kernel();
+      f.warp = s.warp_instructions;
+      f.lane = s.lane_instructions;
+      f.efficiency = s.efficiency(p.warp_size);
+      f.cycles = cluster.kernel_cycles();
+      const bool done = cluster.state() == simt::SimtCluster::State::DONE;
+      if (!done)
+        fmt::print(stderr, "bench_simt: {} did not complete\n", k.name);
+      const std::string mode =
+          policy == simt::Reconvergence::IPDOM ? "functional ipdom" : "functional minsp_pc";
+      ok &= done && check(
+                        k, expect[i],
+                        [&](uint32_t a) {
+                          uint32_t v;
+                          std::memcpy(&v, mem.locate(a, 4), 4);
+                          return v;
+                        },
+                        mode);
+      print_row(k.name, mode, f, native_s[i]);
     }
-    fmt::print("simt {:19}: {} threads, {} warp insns, {} lane insns, efficiency {:.3f}, "
-               "{} cycles, {:.3f} s, {:.1f} M lane-instructions/s\n",
-               mode.name, threads, k.warp_instructions, k.lane_instructions,
-               k.efficiency(p.warp_size), cluster.kernel_cycles(), s,
-               double(k.lane_instructions) / s / 1e6);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  for (uint32_t t = 0; t < threads; ++t) {
-    uint32_t r[KERNEL_RESULTS];
-    kernel_compute(t, (t * 2654435761u) % 5000u, r);
-    for (uint32_t v : r)
-      native_check += v;
-  }
-  fmt::print("native: {:.4f} s for the same threads (checksum {})\n", seconds_since(t0),
-             native_check);
-  return EXIT_SUCCESS;
+
+  // Timed: SimtDevices on a bus and banked memory; the default quantum and the reference.
+  std::vector<uint64_t> quanta{o.quantum};
+  if (o.reference)
+    quanta.push_back(1);
+  TimedRig rig(quanta);
+  rig.host.script = [&](Driver&) {
+    for (size_t i = 0; i < kernels.size(); ++i) {
+      const Kernel& k = kernels[i];
+      Figures f;
+      ok &= rig.run(0, k, o.threads, expect[i], f);
+      print_row(k.name, fmt::format("timed q={}", o.quantum), f, native_s[i]);
+      fmt::print("{:7} {:19}: mean load latency {:.1f} cycles\n", k.name, "", f.load_latency);
+      if (!o.reference)
+        continue;
+      std::vector<uint32_t> ref_expect;
+      k.native(o.ref_threads, ref_expect);
+      Figures q, r;
+      ok &= rig.run(0, k, o.ref_threads, ref_expect, q);
+      ok &= rig.run(1, k, o.ref_threads, ref_expect, r);
+      const double ref_native = native_s[i] * o.ref_threads / o.threads;
+      print_row(k.name, fmt::format("timed q={}", o.quantum), q, ref_native);
+      print_row(k.name, "timed q=1 (ref)", r, ref_native);
+      fmt::print("{:7} {:19}: {} threads: cycles {} vs {} ({:+.2f} %), mean load latency "
+                 "{:.2f} vs {:.2f} cycles ({:+.2f} %)\n",
+                 k.name, "reference", o.ref_threads, q.cycles, r.cycles,
+                 100.0 * (double(q.cycles) - double(r.cycles)) / double(r.cycles), q.load_latency,
+                 r.load_latency, 100.0 * (q.load_latency - r.load_latency) / r.load_latency);
+    }
+    sc_core::sc_stop();
+  };
+  sc_core::sc_start();
+  return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+/// The banner of SystemC is printed before sc_main runs; hide it.
+int main(int argc, char* argv[]) {
+  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+  return sc_core::sc_elab_and_sim(argc, argv);
 }

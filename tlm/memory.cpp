@@ -277,6 +277,20 @@ void Memory::count_region_bytes(uint64_t addr, uint64_t size, bool is_write) {
     *(is_write ? m_unlabelled_written : m_unlabelled_read) += size - labelled;
 }
 
+void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
+  if (bytes == 0 || addr >= m_params.size || bytes > m_params.size - addr)
+    return;
+  count_region_bytes(addr, bytes, !is_read);
+  const uint64_t chunk = m_params.interleave_bytes;
+  for (uint64_t a = addr, end = addr + bytes; a < end;) {
+    const uint64_t next = std::min(end, (a / chunk + 1) * chunk);
+    const ModuleStats& ms = m_module_stats[module_of(a)];
+    ++*ms.accesses;
+    *(is_read ? ms.bytes_read : ms.bytes_written) += next - a;
+    a = next;
+  }
+}
+
 uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write) {
   const uint64_t now = sc_core::sc_time_stamp().value() / m_cycle_ticks;
   const uint64_t first_chunk = addr >> m_interleave_bits;

@@ -124,6 +124,11 @@ public:
   void write(uint64_t addr, const void* data, uint64_t size);
   void read(uint64_t addr, void* data, uint64_t size) const;
 
+  /// Traffic that bypassed b_transport (an initiator's DMI accesses, reported once per
+  /// transaction it stands for): counts `bytes` at `addr` in the region byte stats and in
+  /// moduleN.accesses / bytes_read / bytes_written, without timing. Out-of-range: ignored.
+  void account(uint64_t addr, uint64_t bytes, bool is_read);
+
   size_t pages_allocated() const { return m_pages_allocated; }
   const ReservationTimeline& timeline(size_t module) const { return m_timelines.at(module); }
   size_t module_of(uint64_t addr) const {

@@ -13,3 +13,4 @@ function(grug_simt_kernel name)
 endfunction()
 
 grug_simt_kernel(simt_test_kernels test_kernels.c)
+grug_simt_kernel(simt_bench_kernels bench_kernels.c)

@@ -1,7 +1,8 @@
 #pragma once
 /// Instruction semantics: exec() runs one predecoded instruction on one hart's (or lane's)
 /// architectural state. It reads s.pc, never writes it, and returns the next pc or the trap
-/// to take, so a SIMT lane runs the same Decoded on each active lane's HartState.
+/// to take. exec_each() is the same semantics with the lane loop inside each operation: a
+/// SIMT warp dispatches once per warp instruction and runs the body on every active lane.
 
 #include "models/cpu/csr.h"
 #include "models/cpu/fpu.h"
@@ -113,333 +114,434 @@ inline int32_t sx(uint32_t v) {
       f[d.rd] = fp::arith_rounded(fp::Arith::KIND, ab, bb, cb, rm, s.fflags);                      \
   } while (0)
 
-/// Executes `d` at s.pc on `s`. Never writes s.pc; the caller commits next_pc (or takes
-/// the trap) and counts the instruction as retired unless it trapped.
-template <typename M>
-__attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartState& s, M& mem) {
-  const uint32_t pc = s.pc;
-  uint32_t npc = pc + 4;
-  Event ev = Event::NONE;
-  uint32_t* x = s.x;
-  uint32_t* f = s.f;
+// clang-format off
+/// One lane's execution of the instruction being dispatched: the body runs with the lane's
+/// state `s` (registers x, f) and memory `mem`; it may set `npc` and `ev` or return a trap.
+#define GRUG_LANE(...)                                                                             \
+  return each([&](HartState& s, auto& mem) __attribute__((always_inline)) -> ExecResult {          \
+    uint32_t npc = pc + 4;                                                                         \
+    Event ev = Event::NONE;                                                                        \
+    uint32_t* x = s.x;                                                                             \
+    uint32_t* f = s.f;                                                                             \
+    (void)mem;                                                                                     \
+    (void)x;                                                                                       \
+    (void)f;                                                                                       \
+    __VA_ARGS__                                                                                    \
+    return {npc, ev, Exception::INSN_MISALIGNED, 0};                                               \
+  })
+// clang-format on
+
+/// The semantics of every instruction, written once: dispatches on `d` (at `pc`) once and hands
+/// the lane body to `each`, which runs it as `f(HartState&, Mem&) -> ExecResult` on every hart
+/// that executes `d` -- one hart (exec() below), or the active lanes of a warp -- and returns
+/// the result its caller wants. Bodies never write s.pc.
+template <typename Each>
+__attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uint32_t pc,
+                                                           Each&& each) {
   const uint32_t imm = static_cast<uint32_t>(d.imm);
   using detail::sx;
 
+  // One GRUG_LANE body per operation, laid out like statements.
+  // clang-format off
   switch (d.op) {
   // RV32I
   case Op::LUI:
-    x[d.rd] = imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = imm;
+    );
   case Op::AUIPC:
-    x[d.rd] = pc + imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = pc + imm;
+    );
   case Op::JAL:
-    npc = pc + imm;
-    if (npc & 2)
-      return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
-    x[d.rd] = pc + 4;
-    break;
+    GRUG_LANE(
+      npc = pc + imm;
+      if (npc & 2)
+        return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
+      x[d.rd] = pc + 4;
+    );
   case Op::JALR:
-    npc = (x[d.rs1] + imm) & ~1u;
-    if (npc & 2)
-      return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
-    x[d.rd] = pc + 4;
-    break;
+    GRUG_LANE(
+      npc = (x[d.rs1] + imm) & ~1u;
+      if (npc & 2)
+        return detail::trap(pc, Exception::INSN_MISALIGNED, npc);
+      x[d.rd] = pc + 4;
+    );
   case Op::BEQ:
-    GRUG_BRANCH(x[d.rs1] == x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(x[d.rs1] == x[d.rs2]);
+    );
   case Op::BNE:
-    GRUG_BRANCH(x[d.rs1] != x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(x[d.rs1] != x[d.rs2]);
+    );
   case Op::BLT:
-    GRUG_BRANCH(sx(x[d.rs1]) < sx(x[d.rs2]));
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(sx(x[d.rs1]) < sx(x[d.rs2]));
+    );
   case Op::BGE:
-    GRUG_BRANCH(sx(x[d.rs1]) >= sx(x[d.rs2]));
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(sx(x[d.rs1]) >= sx(x[d.rs2]));
+    );
   case Op::BLTU:
-    GRUG_BRANCH(x[d.rs1] < x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(x[d.rs1] < x[d.rs2]);
+    );
   case Op::BGEU:
-    GRUG_BRANCH(x[d.rs1] >= x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_BRANCH(x[d.rs1] >= x[d.rs2]);
+    );
   case Op::LB:
-    GRUG_LOAD(uint8_t, int8_t);
-    break;
+    GRUG_LANE(
+      GRUG_LOAD(uint8_t, int8_t);
+    );
   case Op::LH:
-    GRUG_LOAD(uint16_t, int16_t);
-    break;
+    GRUG_LANE(
+      GRUG_LOAD(uint16_t, int16_t);
+    );
   case Op::LW:
-    GRUG_LOAD(uint32_t, uint32_t);
-    break;
+    GRUG_LANE(
+      GRUG_LOAD(uint32_t, uint32_t);
+    );
   case Op::LBU:
-    GRUG_LOAD(uint8_t, uint8_t);
-    break;
+    GRUG_LANE(
+      GRUG_LOAD(uint8_t, uint8_t);
+    );
   case Op::LHU:
-    GRUG_LOAD(uint16_t, uint16_t);
-    break;
+    GRUG_LANE(
+      GRUG_LOAD(uint16_t, uint16_t);
+    );
   case Op::SB:
-    GRUG_STORE(uint8_t, x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_STORE(uint8_t, x[d.rs2]);
+    );
   case Op::SH:
-    GRUG_STORE(uint16_t, x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_STORE(uint16_t, x[d.rs2]);
+    );
   case Op::SW:
-    GRUG_STORE(uint32_t, x[d.rs2]);
-    break;
+    GRUG_LANE(
+      GRUG_STORE(uint32_t, x[d.rs2]);
+    );
   case Op::ADDI:
-    x[d.rd] = x[d.rs1] + imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] + imm;
+    );
   case Op::SLTI:
-    x[d.rd] = sx(x[d.rs1]) < d.imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = sx(x[d.rs1]) < d.imm;
+    );
   case Op::SLTIU:
-    x[d.rd] = x[d.rs1] < imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] < imm;
+    );
   case Op::XORI:
-    x[d.rd] = x[d.rs1] ^ imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] ^ imm;
+    );
   case Op::ORI:
-    x[d.rd] = x[d.rs1] | imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] | imm;
+    );
   case Op::ANDI:
-    x[d.rd] = x[d.rs1] & imm;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] & imm;
+    );
   case Op::SLLI:
-    x[d.rd] = x[d.rs1] << d.rs2;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] << d.rs2;
+    );
   case Op::SRLI:
-    x[d.rd] = x[d.rs1] >> d.rs2;
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] >> d.rs2;
+    );
   case Op::SRAI:
-    x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> d.rs2);
-    break;
+    GRUG_LANE(
+      x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> d.rs2);
+    );
   case Op::ADD:
-    x[d.rd] = x[d.rs1] + x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] + x[d.rs2];
+    );
   case Op::SUB:
-    x[d.rd] = x[d.rs1] - x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] - x[d.rs2];
+    );
   case Op::SLL:
-    x[d.rd] = x[d.rs1] << (x[d.rs2] & 31);
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] << (x[d.rs2] & 31);
+    );
   case Op::SLT:
-    x[d.rd] = sx(x[d.rs1]) < sx(x[d.rs2]);
-    break;
+    GRUG_LANE(
+      x[d.rd] = sx(x[d.rs1]) < sx(x[d.rs2]);
+    );
   case Op::SLTU:
-    x[d.rd] = x[d.rs1] < x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] < x[d.rs2];
+    );
   case Op::XOR:
-    x[d.rd] = x[d.rs1] ^ x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] ^ x[d.rs2];
+    );
   case Op::SRL:
-    x[d.rd] = x[d.rs1] >> (x[d.rs2] & 31);
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] >> (x[d.rs2] & 31);
+    );
   case Op::SRA:
-    x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> (x[d.rs2] & 31));
-    break;
+    GRUG_LANE(
+      x[d.rd] = static_cast<uint32_t>(sx(x[d.rs1]) >> (x[d.rs2] & 31));
+    );
   case Op::OR:
-    x[d.rd] = x[d.rs1] | x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] | x[d.rs2];
+    );
   case Op::AND:
-    x[d.rd] = x[d.rs1] & x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] & x[d.rs2];
+    );
   case Op::FENCE:
-    break;
-  case Op::FENCE_I:
-    break; // the predecode cache is kept coherent on every store
+    GRUG_LANE(
+    );
+  case Op::FENCE_I: // the predecode cache is kept coherent on every store
+    GRUG_LANE(
+    );
   case Op::ECALL:
-    return detail::trap(pc, Exception::ECALL_M, 0);
+    GRUG_LANE(
+      return detail::trap(pc, Exception::ECALL_M, 0);
+    );
   case Op::EBREAK:
-    return detail::trap(pc, Exception::BREAKPOINT, pc);
+    GRUG_LANE(
+      return detail::trap(pc, Exception::BREAKPOINT, pc);
+    );
   case Op::MRET:
-    npc = s.mepc;
-    s.mstatus = (s.mstatus & ~mstatus::MIE) | ((s.mstatus & mstatus::MPIE) ? mstatus::MIE : 0) |
-                mstatus::MPIE;
-    s.in_trap = false;
-    ev = Event::CSR_WRITE;
-    break;
+    GRUG_LANE(
+      npc = s.mepc;
+      s.mstatus = (s.mstatus & ~mstatus::MIE) | ((s.mstatus & mstatus::MPIE) ? mstatus::MIE : 0) |
+                  mstatus::MPIE;
+      s.in_trap = false;
+      ev = Event::CSR_WRITE;
+    );
   case Op::WFI:
-    ev = Event::WFI;
-    break;
+    GRUG_LANE(
+      ev = Event::WFI;
+    );
   case Op::CSRRW:
   case Op::CSRRS:
   case Op::CSRRC:
   case Op::CSRRWI:
   case Op::CSRRSI:
-  case Op::CSRRCI: {
-    uint32_t old;
-    if (!csr_instruction(s, d, old))
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
-    x[d.rd] = old;
-    ev = Event::CSR_WRITE;
-    break;
-  }
+  case Op::CSRRCI:
+    GRUG_LANE(
+      uint32_t old;
+      if (!csr_instruction(s, d, old))
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+      x[d.rd] = old;
+      ev = Event::CSR_WRITE;
+    );
   // M
   case Op::MUL:
-    x[d.rd] = x[d.rs1] * x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs1] * x[d.rs2];
+    );
   case Op::MULH:
-    x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{sx(x[d.rs2])}) >> 32);
-    break;
+    GRUG_LANE(
+      x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{sx(x[d.rs2])}) >> 32);
+    );
   case Op::MULHSU:
-    x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{x[d.rs2]}) >> 32);
-    break;
+    GRUG_LANE(
+      x[d.rd] = static_cast<uint32_t>((int64_t{sx(x[d.rs1])} * int64_t{x[d.rs2]}) >> 32);
+    );
   case Op::MULHU:
-    x[d.rd] = static_cast<uint32_t>((uint64_t{x[d.rs1]} * x[d.rs2]) >> 32);
-    break;
-  case Op::DIV: {
-    const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
-    x[d.rd] = b == 0                        ? ~0u
-              : (a == INT32_MIN && b == -1) ? static_cast<uint32_t>(a)
-                                            : static_cast<uint32_t>(a / b);
-    break;
-  }
+    GRUG_LANE(
+      x[d.rd] = static_cast<uint32_t>((uint64_t{x[d.rs1]} * x[d.rs2]) >> 32);
+    );
+  case Op::DIV:
+    GRUG_LANE(
+      const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
+      x[d.rd] = b == 0                        ? ~0u
+                : (a == INT32_MIN && b == -1) ? static_cast<uint32_t>(a)
+                                              : static_cast<uint32_t>(a / b);
+    );
   case Op::DIVU:
-    x[d.rd] = x[d.rs2] == 0 ? ~0u : x[d.rs1] / x[d.rs2];
-    break;
-  case Op::REM: {
-    const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
-    x[d.rd] = b == 0                        ? static_cast<uint32_t>(a)
-              : (a == INT32_MIN && b == -1) ? 0u
-                                            : static_cast<uint32_t>(a % b);
-    break;
-  }
+    GRUG_LANE(
+      x[d.rd] = x[d.rs2] == 0 ? ~0u : x[d.rs1] / x[d.rs2];
+    );
+  case Op::REM:
+    GRUG_LANE(
+      const int32_t a = sx(x[d.rs1]), b = sx(x[d.rs2]);
+      x[d.rd] = b == 0                        ? static_cast<uint32_t>(a)
+                : (a == INT32_MIN && b == -1) ? 0u
+                                              : static_cast<uint32_t>(a % b);
+    );
   case Op::REMU:
-    x[d.rd] = x[d.rs2] == 0 ? x[d.rs1] : x[d.rs1] % x[d.rs2];
-    break;
+    GRUG_LANE(
+      x[d.rd] = x[d.rs2] == 0 ? x[d.rs1] : x[d.rs1] % x[d.rs2];
+    );
   // F
-  case Op::FLW: {
-    if (!(s.mstatus & mstatus::FS))
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
-    const uint32_t a = x[d.rs1] + imm;
-    if (a & 3)
-      return detail::trap(pc, Exception::LOAD_MISALIGNED, a);
-    uint32_t v;
-    const MemStatus st = mem.load(a, v);
-    if (st != MemStatus::OK) {
-      if (st == MemStatus::FAULT)
-        return detail::trap(pc, Exception::LOAD_ACCESS, a);
-      ev = Event::SYNC;
-    }
-    s.mstatus |= mstatus::FS_DIRTY;
-    f[d.rd] = v;
-    break;
-  }
+  case Op::FLW:
+    GRUG_LANE(
+      if (!(s.mstatus & mstatus::FS))
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+      const uint32_t a = x[d.rs1] + imm;
+      if (a & 3)
+        return detail::trap(pc, Exception::LOAD_MISALIGNED, a);
+      uint32_t v;
+      const MemStatus st = mem.load(a, v);
+      if (st != MemStatus::OK) {
+        if (st == MemStatus::FAULT)
+          return detail::trap(pc, Exception::LOAD_ACCESS, a);
+        ev = Event::SYNC;
+      }
+      s.mstatus |= mstatus::FS_DIRTY;
+      f[d.rd] = v;
+    );
   case Op::FSW:
-    if (!(s.mstatus & mstatus::FS))
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
-    GRUG_STORE(uint32_t, f[d.rs2]);
-    break;
+    GRUG_LANE(
+      if (!(s.mstatus & mstatus::FS))
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+      GRUG_STORE(uint32_t, f[d.rs2]);
+    );
   case Op::FMADD_S:
-    GRUG_FP_FMA(MADD, false, false);
-    break;
+    GRUG_LANE(
+      GRUG_FP_FMA(MADD, false, false);
+    );
   case Op::FMSUB_S:
-    GRUG_FP_FMA(MSUB, false, true);
-    break;
+    GRUG_LANE(
+      GRUG_FP_FMA(MSUB, false, true);
+    );
   case Op::FNMSUB_S:
-    GRUG_FP_FMA(NMSUB, true, false);
-    break;
+    GRUG_LANE(
+      GRUG_FP_FMA(NMSUB, true, false);
+    );
   case Op::FNMADD_S:
-    GRUG_FP_FMA(NMADD, true, true);
-    break;
+    GRUG_LANE(
+      GRUG_FP_FMA(NMADD, true, true);
+    );
   case Op::FADD_S:
-    GRUG_FP_ARITH(ADD, fa + fb);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ARITH(ADD, fa + fb);
+    );
   case Op::FSUB_S:
-    GRUG_FP_ARITH(SUB, fa - fb);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ARITH(SUB, fa - fb);
+    );
   case Op::FMUL_S:
-    GRUG_FP_ARITH(MUL, fa * fb);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ARITH(MUL, fa * fb);
+    );
   case Op::FDIV_S:
-    GRUG_FP_ARITH(DIV, fa / fb);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ARITH(DIV, fa / fb);
+    );
   case Op::FSQRT_S:
-    GRUG_FP_ARITH(SQRT, ((void)fb, fp::host_sqrt(fa)));
-    break;
+    GRUG_LANE(
+      GRUG_FP_ARITH(SQRT, ((void)fb, fp::host_sqrt(fa)));
+    );
   case Op::FSGNJ_S:
-    GRUG_FP_ON();
-    f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (f[d.rs2] & 0x80000000u);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (f[d.rs2] & 0x80000000u);
+    );
   case Op::FSGNJN_S:
-    GRUG_FP_ON();
-    f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (~f[d.rs2] & 0x80000000u);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (~f[d.rs2] & 0x80000000u);
+    );
   case Op::FSGNJX_S:
-    GRUG_FP_ON();
-    f[d.rd] = f[d.rs1] ^ (f[d.rs2] & 0x80000000u);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = f[d.rs1] ^ (f[d.rs2] & 0x80000000u);
+    );
   case Op::FMIN_S:
-    GRUG_FP_ON();
-    f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], false, s.fflags);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], false, s.fflags);
+    );
   case Op::FMAX_S:
-    GRUG_FP_ON();
-    f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], true, s.fflags);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], true, s.fflags);
+    );
   case Op::FCVT_W_S:
-  case Op::FCVT_WU_S: {
-    GRUG_FP_ON();
-    GRUG_FP_RM(rm);
-    x[d.rd] = fp::to_int(f[d.rs1], rm, d.op == Op::FCVT_WU_S, s.fflags);
-    break;
-  }
+  case Op::FCVT_WU_S:
+    GRUG_LANE(
+      GRUG_FP_ON();
+      GRUG_FP_RM(rm);
+      x[d.rd] = fp::to_int(f[d.rs1], rm, d.op == Op::FCVT_WU_S, s.fflags);
+    );
   case Op::FMV_X_W:
-    if (!(s.mstatus & mstatus::FS))
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
-    x[d.rd] = f[d.rs1];
-    break;
+    GRUG_LANE(
+      if (!(s.mstatus & mstatus::FS))
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+      x[d.rd] = f[d.rs1];
+    );
   case Op::FEQ_S:
-    GRUG_FP_ON();
-    x[d.rd] = fp::feq(f[d.rs1], f[d.rs2], s.fflags);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      x[d.rd] = fp::feq(f[d.rs1], f[d.rs2], s.fflags);
+    );
   case Op::FLT_S:
-    GRUG_FP_ON();
-    x[d.rd] = fp::flt(f[d.rs1], f[d.rs2], s.fflags);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      x[d.rd] = fp::flt(f[d.rs1], f[d.rs2], s.fflags);
+    );
   case Op::FLE_S:
-    GRUG_FP_ON();
-    x[d.rd] = fp::fle(f[d.rs1], f[d.rs2], s.fflags);
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      x[d.rd] = fp::fle(f[d.rs1], f[d.rs2], s.fflags);
+    );
   case Op::FCLASS_S:
-    if (!(s.mstatus & mstatus::FS))
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
-    x[d.rd] = fp::fclass(f[d.rs1]);
-    break;
+    GRUG_LANE(
+      if (!(s.mstatus & mstatus::FS))
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+      x[d.rd] = fp::fclass(f[d.rs1]);
+    );
   case Op::FCVT_S_W:
-  case Op::FCVT_S_WU: {
-    GRUG_FP_ON();
-    GRUG_FP_RM(rm);
-    const uint32_t v = x[d.rs1];
-    if (rm == fp::RNE) {
-      if (d.op == Op::FCVT_S_W)
-        f[d.rd] = fp::rne_from_int(s, sx(v));
-      else
-        f[d.rd] = fp::rne_from_int(s, v);
-    } else {
-      f[d.rd] = fp::arith_rounded(d.op == Op::FCVT_S_W ? fp::Arith::CVT_S_W : fp::Arith::CVT_S_WU,
-                                  v, 0, 0, rm, s.fflags);
-    }
-    break;
-  }
+  case Op::FCVT_S_WU:
+    GRUG_LANE(
+      GRUG_FP_ON();
+      GRUG_FP_RM(rm);
+      const uint32_t v = x[d.rs1];
+      if (rm == fp::RNE) {
+        if (d.op == Op::FCVT_S_W)
+          f[d.rd] = fp::rne_from_int(s, sx(v));
+        else
+          f[d.rd] = fp::rne_from_int(s, v);
+      } else {
+        f[d.rd] = fp::arith_rounded(d.op == Op::FCVT_S_W ? fp::Arith::CVT_S_W : fp::Arith::CVT_S_WU,
+                                    v, 0, 0, rm, s.fflags);
+      }
+    );
   case Op::FMV_W_X:
-    GRUG_FP_ON();
-    f[d.rd] = x[d.rs1];
-    break;
+    GRUG_LANE(
+      GRUG_FP_ON();
+      f[d.rd] = x[d.rs1];
+    );
   case Op::CUSTOM0:
-    ev = Event::ACCEL;
-    break;
+    GRUG_LANE(
+      ev = Event::ACCEL;
+    );
   case Op::ILLEGAL:
   case Op::COUNT:
   default:
-    if (d.flags & DECODED_FETCH_FAULT)
-      return detail::trap(pc, Exception::INSN_ACCESS, pc);
-    return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_LANE(
+      if (d.flags & DECODED_FETCH_FAULT)
+        return detail::trap(pc, Exception::INSN_ACCESS, pc);
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    );
   }
-  return {npc, ev, Exception::INSN_MISALIGNED, 0};
+  // clang-format on
 }
 
+/// Executes `d` at s.pc on `s`. Never writes s.pc; the caller commits next_pc (or takes
+/// the trap) and counts the instruction as retired unless it trapped.
+template <typename M>
+__attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartState& s, M& mem) {
+  return exec_each(
+      d, s.pc, [&](auto&& lane) __attribute__((always_inline)) { return lane(s, mem); });
+}
+
+#undef GRUG_LANE
 #undef GRUG_LOAD
 #undef GRUG_STORE
 #undef GRUG_BRANCH

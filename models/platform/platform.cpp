@@ -69,6 +69,8 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   bus.map("simt_regs", PLATFORM_SIMT_CONTROL_BASE, PLATFORM_MMIO_BLOCK_SIZE, simt.in);
   bus.map("grug_regs", PLATFORM_GRUG_REGS_BASE, PLATFORM_MMIO_BLOCK_SIZE, grug.in);
   bus.map("dram", PLATFORM_DRAM_BASE, dram.params().size, dram.in);
+  // Functional mode: the lanes' DMI traffic still counts in memory.regions.* / module<i>.*.
+  simt.account_dmi_to(dram, PLATFORM_DRAM_BASE);
 
   // Initiators.
   host.bus.bind(bus.initiator_socket("host"));

@@ -20,6 +20,7 @@ struct AccelRequest {
   uint32_t core;
   uint32_t warp;
   uint32_t first_slot;        ///< hardware thread slot of lane 0 (core, warp, lane flattened)
+  uint64_t cycle = 0;         ///< issue cycle since the launch (timed mode; functional: 0)
   uint64_t result_cycles = 0; ///< out: cycles until every lane's result (0: the latency table's)
 };
 

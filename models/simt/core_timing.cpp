@@ -3,6 +3,7 @@
 #include "models/grug/grug_isa.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <string>
 
@@ -69,41 +70,63 @@ RegUse reg_use(const cpu::Decoded& d) {
       return u;
     }
   }
-  for (const char* p = cpu::insn_info(d.op).operands; p && *p; ++p) {
-    switch (*p) {
-    case 'D':
-      if (d.rd != cpu::X_SINK) {
-        u.dst = d.rd;
-        u.has_dst = true;
+  // The operand template of the decode table, reduced once per operation to register roles.
+  struct Roles {
+    char src[3];
+    uint8_t nsrc;
+    char dst;
+  };
+  static const auto roles = [] {
+    std::array<Roles, static_cast<size_t>(cpu::Op::COUNT) + 1> t{};
+    for (size_t i = 0; i < t.size(); ++i) {
+      Roles& r = t[i];
+      for (const char* p = cpu::insn_info(static_cast<cpu::Op>(i)).operands; p && *p; ++p) {
+        switch (*p) {
+        case 'D':
+        case 'd':
+          r.dst = *p;
+          break;
+        case 'S':
+        case 'o':
+        case 'p':
+        case 'T':
+        case 's':
+        case 't':
+        case 'r':
+          if (r.nsrc < 3)
+            r.src[r.nsrc++] = *p;
+          break;
+        default:
+          break;
+        }
       }
-      break;
-    case 'd':
-      u.dst = static_cast<uint8_t>(32 + d.rd);
-      u.has_dst = true;
-      break;
-    case 'S':
-    case 'o':
-    case 'p':
-      if (u.nsrc < 3)
-        u.src[u.nsrc++] = d.rs1;
-      break;
+    }
+    return t;
+  }();
+  const Roles& r = roles[static_cast<size_t>(d.op)];
+  if (r.dst == 'D' && d.rd != cpu::X_SINK) {
+    u.dst = d.rd;
+    u.has_dst = true;
+  } else if (r.dst == 'd') {
+    u.dst = static_cast<uint8_t>(32 + d.rd);
+    u.has_dst = true;
+  }
+  for (unsigned k = 0; k < r.nsrc; ++k) {
+    switch (r.src[k]) {
     case 'T':
-      if (u.nsrc < 3)
-        u.src[u.nsrc++] = d.rs2;
+      u.src[u.nsrc++] = d.rs2;
       break;
     case 's':
-      if (u.nsrc < 3)
-        u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs1);
+      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs1);
       break;
     case 't':
-      if (u.nsrc < 3)
-        u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs2);
+      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs2);
       break;
     case 'r':
-      if (u.nsrc < 3)
-        u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs3);
+      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs3);
       break;
-    default:
+    default: // 'S', 'o', 'p': x rs1
+      u.src[u.nsrc++] = d.rs1;
       break;
     }
   }
@@ -120,25 +143,43 @@ void CoreTiming::start_warp(uint32_t warp, uint64_t at) {
   w.next = at;
 }
 
-uint64_t CoreTiming::issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,
-                           uint64_t result_cycles) {
-  WarpState& w = m_warps[warp];
+uint64_t CoreTiming::earliest(uint32_t warp, const cpu::Decoded& d) const {
+  const WarpState& w = m_warps[warp];
   const RegUse u = reg_use(d);
-  uint64_t earliest = w.next;
+  uint64_t t = w.next;
   for (unsigned i = 0; i < u.nsrc; ++i)
-    earliest = std::max(earliest, w.ready[u.src[i]]);
+    t = std::max(t, w.ready[u.src[i]]);
+  return t;
+}
+
+vp::ReservationTimeline::Grant CoreTiming::reserve(uint32_t warp, uint64_t earliest) {
   const vp::ReservationTimeline::Grant g = m_port.reserve(earliest, m_params.issue_cycles);
-  w.next = g.end;
+  m_warps[warp].next = g.end;
+  return g;
+}
+
+uint64_t CoreTiming::complete(uint32_t warp, const cpu::Decoded& d,
+                              const vp::ReservationTimeline::Grant& g, unsigned transactions,
+                              uint64_t mem_done, uint64_t result_cycles) {
+  WarpState& w = m_warps[warp];
   const cpu::TimingClass tc = cpu::insn_info(d.op).timing;
-  uint64_t latency = m_params.latency[idx(tc)];
+  uint64_t done = g.end - 1 + m_params.latency[idx(tc)];
   if (tc == TC::LOAD || tc == TC::FLOAD)
-    latency = m_params.memory_latency + (transactions ? transactions - 1 : 0);
+    done = mem_done ? std::max(mem_done, g.end)
+                    : g.end - 1 + m_params.memory_latency + (transactions ? transactions - 1 : 0);
   if (result_cycles)
-    latency = result_cycles;
-  const uint64_t done = g.end - 1 + latency;
+    done = g.end - 1 + result_cycles;
+  const RegUse u = reg_use(d);
   if (u.has_dst)
     w.ready[u.dst] = done;
-  m_finish = std::max({m_finish, done, g.end});
+  m_finish = std::max({m_finish, done, g.end, mem_done});
+  return done;
+}
+
+uint64_t CoreTiming::issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,
+                           uint64_t result_cycles) {
+  const vp::ReservationTimeline::Grant g = reserve(warp, earliest(warp, d));
+  complete(warp, d, g, transactions, 0, result_cycles);
   return g.first;
 }
 

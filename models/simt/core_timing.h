@@ -42,8 +42,19 @@ public:
 
   /// A warp starts (new threads) no earlier than cycle `at`: its scoreboard is clear.
   void start_warp(uint32_t warp, uint64_t at);
-  /// Charges warp instruction `d` of `warp` with `transactions` coalesced memory transactions;
-  /// returns the cycle it starts issuing.
+  /// The earliest cycle `warp` may issue `d`: in order after its previous instruction, with
+  /// its source registers ready (the issue port aside).
+  uint64_t earliest(uint32_t warp, const cpu::Decoded& d) const;
+  /// Reserves the issue port for one warp instruction of `warp` at or after `earliest`.
+  vp::ReservationTimeline::Grant reserve(uint32_t warp, uint64_t earliest);
+  /// Writes the result time of `d` issued in `grant`: the latency table's, a load's
+  /// `load_done` when not 0 (the memory's answer), else the memory latency plus one cycle per
+  /// extra transaction; `result_cycles` when not 0 (an accelerator). `mem_done` (a store's
+  /// last write) only extends finish_cycle(). Returns the cycle the result is ready.
+  uint64_t complete(uint32_t warp, const cpu::Decoded& d, const vp::ReservationTimeline::Grant& g,
+                    unsigned transactions, uint64_t mem_done = 0, uint64_t result_cycles = 0);
+  /// earliest() + reserve() + complete() of warp instruction `d` of `warp` with `transactions`
+  /// coalesced memory transactions (table latency); returns the cycle it starts issuing.
   /// `result_cycles`, when not 0, replaces the table latency (an accelerator's answer time).
   uint64_t issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,
                  uint64_t result_cycles = 0);
@@ -52,6 +63,11 @@ public:
   /// When `warp` can issue its next instruction at the earliest (in-order).
   uint64_t warp_next(uint32_t warp) const { return m_warps[warp].next; }
   uint64_t busy_cycles() const { return m_port.busy_cycles(); }
+  /// Issue in time order: no later reservation starts before `cycle` (the port forgets the
+  /// busy intervals before it).
+  void forget_before(uint64_t cycle) { m_port.prune(cycle); }
+  /// One past the last reserved issue cycle (issue in time order: the port's next free cycle).
+  uint64_t port_end() const { return m_port.last_end(); }
 
 private:
   struct WarpState {

@@ -45,13 +45,21 @@ bool GrugAccel::execute(AccelRequest& r, std::string& error) {
       std::memcpy(&tmin, &r.lanes[l].f[insn.rs1], sizeof tmin);
     m_request.tmin[l] = tmin;
   }
-  sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+  // The request's time: the issuing core's cycle (timed), else now.
+  sc_core::sc_time offset = sc_core::SC_ZERO_TIME;
+  if (m_timed) {
+    const sc_core::sc_time at = m_kernel_start + m_cycle * static_cast<double>(r.cycle);
+    if (at > sc_core::sc_time_stamp())
+      offset = at - sc_core::sc_time_stamp();
+  }
+  sc_core::sc_time delay = offset;
   try {
     m_unit.trav(m_request, m_response, delay);
   } catch (const std::invalid_argument& e) {
     error = fmt::format("GrUG unit rejected the request: {}", e.what());
     return false;
   }
+  delay = delay > offset ? delay - offset : sc_core::SC_ZERO_TIME;
   m_trav_time += delay;
   ++m_trav_requests;
   r.result_cycles = static_cast<uint64_t>(delay / m_cycle + 0.5);

@@ -24,6 +24,12 @@ public:
             const sc_core::sc_time& cycle = sc_core::sc_time(1, sc_core::SC_NS));
 
   bool execute(AccelRequest& request, std::string& error) override;
+  /// Timed mode: a request issued at kernel cycle c reaches the unit at kernel_start + c
+  /// cycles (functional mode: at the current simulated time).
+  void set_kernel_start(const sc_core::sc_time& start, bool timed) {
+    m_kernel_start = start;
+    m_timed = timed;
+  }
 
   /// Ray registers of a hardware thread slot (reset: zero).
   const grug::RayRegisters& ray(uint32_t slot) const { return m_rays.at(slot); }
@@ -39,6 +45,8 @@ private:
   grug::TravRequest m_request;
   grug::TravResponse m_response;
   sc_core::sc_time m_trav_time;
+  sc_core::sc_time m_kernel_start;
+  bool m_timed = false;
   uint64_t m_trav_requests = 0;
 };
 

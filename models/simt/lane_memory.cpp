@@ -6,26 +6,130 @@
 
 namespace simt {
 
+cpu::MemStatus GlobalMemory::transaction(uint32_t addr, uint8_t* data, const uint8_t* byte_enable,
+                                         unsigned size, bool is_write, uint64_t cycle,
+                                         uint64_t& done, AccessError& error) {
+  done = cycle;
+  for (unsigned off = 0; off < size;) {
+    const uint32_t a = addr + off;
+    unsigned n = (a & 3) == 0 && size - off >= 4 ? 4 : (a & 1) == 0 && size - off >= 2 ? 2 : 1;
+    bool enabled = true;
+    if (byte_enable && is_write) {
+      n = 1;
+      enabled = byte_enable[off] != 0;
+    }
+    if (enabled && access(a, data + off, n, is_write, error) != cpu::MemStatus::OK)
+      return cpu::MemStatus::FAULT;
+    off += n;
+  }
+  return cpu::MemStatus::OK;
+}
+
 LaneMemory::LaneMemory(const SimtParams& params, GlobalMemory& memory, cpu::DecodeCache& dcache)
     : m_memory(memory), m_dcache(dcache), m_stack_base(params.stack_base),
       m_stack_region(params.stack_region), m_stack_bytes(params.stack_bytes),
       m_stack_low(params.stack_region - params.stack_bytes), m_slots(params.thread_slots()),
       m_seg_shift(static_cast<unsigned>(__builtin_ctz(params.segment_bytes))),
+      m_seg_bytes(params.segment_bytes),
       m_pages(size_t{1} << (32 - GlobalMemory::PAGE_BITS), nullptr),
-      m_tried(size_t{1} << (32 - GlobalMemory::PAGE_BITS), 0) {}
+      m_tried(size_t{1} << (32 - GlobalMemory::PAGE_BITS), 0),
+      m_seg_data(size_t{MAX_SEGMENTS} * params.segment_bytes),
+      m_seg_enable(size_t{MAX_SEGMENTS} * params.segment_bytes), m_seg_ok(MAX_SEGMENTS) {}
 
 bool LaneMemory::fetch(uint32_t addr, uint32_t& word) {
   if (uint8_t* p = page(addr)) {
     std::memcpy(&word, p + (addr & PAGE_MASK), 4);
     return true;
   }
-  AccessError error;
-  return m_memory.access(addr, &word, 4, false, error) == cpu::MemStatus::OK;
+  return m_memory.fetch_word(addr, word);
 }
 
 void LaneMemory::invalidate() {
   std::fill(m_pages.begin(), m_pages.end(), nullptr);
   std::fill(m_tried.begin(), m_tried.end(), 0);
+}
+
+void LaneMemory::account_segments() {
+  for (unsigned i = 0; i < m_seg_count; ++i) {
+    const Segment& s = m_segs[i];
+    if (m_is_store)
+      m_memory.account((s.seg << m_seg_shift) + s.lo, s.hi - s.lo, false);
+    else
+      m_memory.account(s.seg << m_seg_shift, m_seg_bytes, true);
+  }
+}
+
+cpu::MemStatus LaneMemory::bus_load(uint32_t paddr, void* data, unsigned size) {
+  ++m_lane_accesses;
+  const uint32_t seg = paddr >> m_seg_shift;
+  const uint32_t off = paddr & (m_seg_bytes - 1);
+  Segment* s = find(seg);
+  if (!s) {
+    // A new segment (at most one per lane: accesses are aligned and never cross one).
+    const unsigned i = m_seg_count++;
+    s = &m_segs[i];
+    *s = {seg, off, off + size, 0};
+    uint64_t done = 0;
+    AccessError error;
+    m_seg_ok[i] =
+        m_memory.transaction(seg << m_seg_shift, &m_seg_data[size_t{i} * m_seg_bytes], nullptr,
+                             m_seg_bytes, false, m_cycle + i, done, error) == cpu::MemStatus::OK;
+    if (m_seg_ok[i])
+      m_done = std::max(m_done, done);
+  }
+  const auto i = static_cast<unsigned>(s - m_segs);
+  if (m_seg_ok[i]) {
+    std::memcpy(data, &m_seg_data[size_t{i} * m_seg_bytes + off], size);
+    return cpu::MemStatus::OK;
+  }
+  // The target refused the whole segment (registers, the end of a region): this lane's
+  // access on its own.
+  m_error = AccessError{};
+  uint64_t done = 0;
+  if (m_memory.transaction(paddr, static_cast<uint8_t*>(data), nullptr, size, false, m_cycle + i,
+                           done, m_error) != cpu::MemStatus::OK)
+    return cpu::MemStatus::FAULT;
+  m_done = std::max(m_done, done);
+  return cpu::MemStatus::OK;
+}
+
+cpu::MemStatus LaneMemory::bus_store(uint32_t slot, uint32_t paddr, const void* data,
+                                     unsigned size) {
+  ++m_lane_accesses;
+  const uint32_t seg = paddr >> m_seg_shift;
+  const uint32_t off = paddr & (m_seg_bytes - 1);
+  Segment* s = find(seg);
+  if (!s) {
+    s = &m_segs[m_seg_count++];
+    *s = {seg, off, off + size, slot};
+    std::memset(&m_seg_enable[size_t(s - m_segs) * m_seg_bytes], 0, m_seg_bytes);
+  } else {
+    s->lo = std::min(s->lo, off);
+    s->hi = std::max(s->hi, off + size);
+  }
+  const size_t base = size_t(s - m_segs) * m_seg_bytes + off;
+  std::memcpy(&m_seg_data[base], data, size);
+  std::memset(&m_seg_enable[base], 0xff, size);
+  return cpu::MemStatus::OK;
+}
+
+void LaneMemory::write_segments() {
+  for (unsigned i = 0; i < m_seg_count; ++i) {
+    const Segment& s = m_segs[i];
+    const size_t base = size_t{i} * m_seg_bytes;
+    const uint8_t* enable = &m_seg_enable[base + s.lo];
+    const bool holes = std::find(enable, enable + (s.hi - s.lo), 0) != enable + (s.hi - s.lo);
+    uint64_t done = 0;
+    m_error = AccessError{};
+    if (m_memory.transaction((s.seg << m_seg_shift) + s.lo, &m_seg_data[base + s.lo],
+                             holes ? enable : nullptr, s.hi - s.lo, true, m_cycle + i, done,
+                             m_error) != cpu::MemStatus::OK) {
+      m_store_failed = true;
+      m_failed_slot = s.slot;
+      return;
+    }
+    m_done = std::max(m_done, done);
+  }
 }
 
 cpu::MemStatus LaneMemory::slow(uint32_t addr, void* data, unsigned size, bool is_write) {

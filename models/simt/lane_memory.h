@@ -1,7 +1,13 @@
 #pragma once
 /// The lanes' memory path: per-lane stack translation (the private virtual stack range maps
 /// lane-interleaved into local memory), the per-warp-instruction coalescer (one transaction
-/// per distinct segment), DMI pages and the slow path, and decode-cache coherence on stores.
+/// per distinct segment), and decode-cache coherence on stores. Two data paths:
+///  - direct (functional mode, or timed without a timed memory): DMI pages, else the slow
+///    path; each transaction's bytes are reported to GlobalMemory::account();
+///  - bus (timed mode with GlobalMemory::timed_transactions()): a load transaction reads its
+///    whole segment, a store transaction writes the span its lanes wrote (byte enables for the
+///    holes), each one GlobalMemory::transaction() at the issuing core's cycle (plus one cycle
+///    per earlier transaction of the instruction: the coalescer issues one per cycle).
 
 #include "firmware/include/simt.h"
 #include "models/cpu/decode_cache.h"
@@ -9,6 +15,7 @@
 #include "models/simt/global_memory.h"
 #include "models/simt/simt_params.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -45,7 +52,9 @@ public:
       uint32_t p;
       if (!m.translate(slot, a, p))
         return m.stack_fault(slot, a);
-      m.record(p);
+      if (__builtin_expect(m.m_bus, 0))
+        return m.bus_load(p, &v, sizeof(T));
+      m.record(p, sizeof(T));
       if (uint8_t* page = m.page(p)) {
         std::memcpy(&v, page + (p & PAGE_MASK), sizeof(T));
         return cpu::MemStatus::OK;
@@ -57,8 +66,10 @@ public:
       uint32_t p;
       if (!m.translate(slot, a, p))
         return m.stack_fault(slot, a);
-      m.record(p);
       m.m_dcache.on_store(p, sizeof(T));
+      if (__builtin_expect(m.m_bus, 0))
+        return m.bus_store(slot, p, &v, sizeof(T));
+      m.record(p, sizeof(T));
       if (uint8_t* page = m.page(p)) {
         std::memcpy(page + (p & PAGE_MASK), &v, sizeof(T));
         return cpu::MemStatus::OK;
@@ -67,10 +78,34 @@ public:
     }
   };
 
-  /// Starts a warp instruction: forgets the segments seen.
-  void begin_insn() { m_seg_count = 0; }
-  /// Ends it: returns the transactions the coalescer issues (distinct segments).
-  unsigned end_insn() const { return m_seg_count; }
+  /// Sends transactions through GlobalMemory::transaction() (timed mode with a timed memory).
+  void set_bus(bool bus) { m_bus = bus; }
+  bool bus() const { return m_bus; }
+  /// Starts a warp instruction of kind `is_store` issued at kernel cycle `cycle`.
+  void begin_insn(bool is_store, uint64_t cycle = 0) {
+    m_seg_count = 0;
+    m_is_store = is_store;
+    m_store_failed = false;
+    m_cycle = cycle;
+    m_done = cycle;
+  }
+  /// Ends it: writes the buffered stores (bus path) or reports the bytes moved (direct path);
+  /// returns the transactions the coalescer issued (distinct segments). When a store
+  /// transaction failed, store_failed() is true and failed_slot() the first slot that wrote it.
+  unsigned end_insn() {
+    if (m_seg_count) {
+      if (!m_bus)
+        account_segments();
+      else if (m_is_store)
+        write_segments();
+    }
+    return m_seg_count;
+  }
+  bool store_failed() const { return m_store_failed; }
+  uint32_t failed_slot() const { return m_failed_slot; }
+  /// Bus path: the cycle the last transaction of the instruction completed (its issue cycle
+  /// when it had none).
+  uint64_t done_cycle() const { return m_done; }
   /// Reads an instruction word for the decode cache (no translation, not coalesced).
   bool fetch(uint32_t addr, uint32_t& word);
   /// Why the last access failed.
@@ -79,9 +114,19 @@ public:
   /// Forgets every DMI page (after an invalidation).
   void invalidate();
   uint64_t lane_accesses() const { return m_lane_accesses; }
+  uint32_t segment_bytes() const { return m_seg_bytes; }
 
 private:
   static constexpr uint32_t PAGE_MASK = (1u << GlobalMemory::PAGE_BITS) - 1;
+  static constexpr unsigned MAX_SEGMENTS = 32;
+
+  /// A distinct segment of the current instruction: for stores the span written.
+  struct Segment {
+    uint32_t seg;
+    uint32_t lo; // byte offsets within the segment, [lo, hi)
+    uint32_t hi;
+    uint32_t slot; // first thread slot that touched it
+  };
 
   uint8_t* page(uint32_t addr) {
     const uint32_t n = addr >> GlobalMemory::PAGE_BITS;
@@ -93,22 +138,37 @@ private:
     m_pages[n] = m_memory.dmi_page(n << GlobalMemory::PAGE_BITS);
     return m_pages[n];
   }
-  /// Adds the access's segment to the distinct segments of this warp instruction.
-  void record(uint32_t paddr) {
+  /// Adds the access to the distinct segments of this warp instruction.
+  void record(uint32_t paddr, uint32_t size) {
     ++m_lane_accesses;
     const uint32_t seg = paddr >> m_seg_shift;
-    if (m_seg_count && m_segs[m_seg_count - 1] == seg)
-      return; // the common coalesced case: same segment as the previous lane
-    for (unsigned i = 0; i + 1 < m_seg_count; ++i)
-      if (m_segs[i] == seg)
+    const uint32_t lo = paddr & (m_seg_bytes - 1);
+    Segment* s = find(seg);
+    if (!s) {
+      if (m_seg_count == MAX_SEGMENTS)
         return;
-    if (m_seg_count < MAX_SEGMENTS)
-      m_segs[m_seg_count++] = seg;
+      s = &m_segs[m_seg_count++];
+      *s = {seg, lo, lo + size, 0};
+      return;
+    }
+    s->lo = std::min(s->lo, lo);
+    s->hi = std::max(s->hi, lo + size);
   }
+  Segment* find(uint32_t seg) {
+    if (m_seg_count && m_segs[m_seg_count - 1].seg == seg)
+      return &m_segs[m_seg_count - 1]; // the common coalesced case: the previous lane's
+    for (unsigned i = 0; i + 1 < m_seg_count; ++i)
+      if (m_segs[i].seg == seg)
+        return &m_segs[i];
+    return nullptr;
+  }
+  void account_segments();
+  void write_segments();
+  cpu::MemStatus bus_load(uint32_t paddr, void* data, unsigned size);
+  cpu::MemStatus bus_store(uint32_t slot, uint32_t paddr, const void* data, unsigned size);
   cpu::MemStatus slow(uint32_t addr, void* data, unsigned size, bool is_write);
   cpu::MemStatus stack_fault(uint32_t slot, uint32_t vaddr);
 
-  static constexpr unsigned MAX_SEGMENTS = 32;
   GlobalMemory& m_memory;
   cpu::DecodeCache& m_dcache;
   uint32_t m_stack_base;
@@ -117,12 +177,24 @@ private:
   uint32_t m_stack_low; // region offset where the stacks start
   uint32_t m_slots;
   unsigned m_seg_shift;
+  uint32_t m_seg_bytes;
+  bool m_bus = false;
+  bool m_is_store = false;
+  bool m_store_failed = false;
+  uint32_t m_failed_slot = 0;
+  uint64_t m_cycle = 0;
+  uint64_t m_done = 0;
   std::vector<uint8_t*> m_pages;
   std::vector<uint8_t> m_tried;
-  uint32_t m_segs[MAX_SEGMENTS] = {};
+  Segment m_segs[MAX_SEGMENTS] = {};
   unsigned m_seg_count = 0;
+  std::vector<uint8_t> m_seg_data;   // bus path: MAX_SEGMENTS x segment_bytes
+  std::vector<uint8_t> m_seg_enable; // bus path, stores: bytes written (0xff) per segment
+  std::vector<uint8_t> m_seg_ok;     // bus path, loads: the segment read succeeded
   uint64_t m_lane_accesses = 0;
   AccessError m_error;
+
+  friend struct Lane;
 };
 
 } // namespace simt

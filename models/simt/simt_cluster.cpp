@@ -7,14 +7,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 namespace simt {
 
 namespace {
 
-std::unique_ptr<vp::StatGroup> make_group(vp::StatGroup* parent) {
-  return parent ? std::make_unique<vp::StatGroup>(*parent, "simt")
-                : std::make_unique<vp::StatGroup>("simt");
+/// A stat name from a symbol: no '.' or whitespace.
+std::string stat_name(std::string name) {
+  for (char& c : name)
+    if (c == '.' || std::isspace(static_cast<unsigned char>(c)))
+      c = '_';
+  return name;
 }
 
 uint32_t fault_cause(cpu::Exception e) {
@@ -38,14 +42,15 @@ uint32_t fault_cause(cpu::Exception e) {
 
 } // namespace
 
-SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory,
-                         vp::StatGroup* stats_parent, const TimingParams& timing)
+SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::StatGroup* stats,
+                         const TimingParams& timing)
     : m_params((params.validate(), params)),
       m_dcache(0, 0xfffff000u,
                [this](uint32_t addr, uint32_t& word) { return m_mem.fetch(addr, word); }),
-      m_mem(m_params, memory, m_dcache), m_stats(make_group(stats_parent)),
-      m_mem_stats(m_stats->child("mem")),
-      m_stat_kernels(m_stats->counter("kernels", "launches", "kernel launches")),
+      m_mem(m_params, memory, m_dcache), m_memory(memory),
+      m_own_stats(stats ? nullptr : std::make_unique<vp::StatGroup>("simt")),
+      m_stats(stats ? stats : m_own_stats.get()), m_mem_stats(m_stats->child("mem")),
+      m_stat_launches(m_stats->counter("launches", "launches", "kernel launches")),
       m_stat_warp_insns(
           m_stats->counter("warp_instructions", "instructions", "warp instructions issued")),
       m_stat_lane_insns(m_stats->counter("lane_instructions", "instructions",
@@ -57,7 +62,12 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory,
                                               "segment per warp instruction)")),
       m_stat_divergences(m_stats->counter("divergences", "branches",
                                           "warp instructions after which lanes diverged")),
-      m_stat_faults(m_stats->counter("faults", "kernels", "kernels stopped by a fault")) {
+      m_stat_faults(m_stats->counter("faults", "kernels", "kernels stopped by a fault")),
+      m_stat_loads(m_mem_stats.counter("load_instructions", "instructions",
+                                       "timed mode: warp load instructions")),
+      m_stat_load_latency(m_mem_stats.counter("load_latency_cycles", "cycles",
+                                              "timed mode: issue-to-data cycles of the warp "
+                                              "loads, summed")) {
   m_stats->formula("efficiency", "ratio",
                    "SIMT efficiency: active lanes per issued warp instruction / warp size", [this] {
                      const double w = double(m_stat_warp_insns.value());
@@ -67,6 +77,11 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory,
                       [this] {
                         const double a = double(m_stat_accesses.value());
                         return a ? double(m_stat_transactions.value()) / a : 0.0;
+                      });
+  m_mem_stats.formula("mean_load_latency", "cycles",
+                      "timed mode: mean issue-to-data cycles of a warp load", [this] {
+                        const double n = double(m_stat_loads.value());
+                        return n ? double(m_stat_load_latency.value()) / n : 0.0;
                       });
   for (uint32_t c = 0; c < m_params.cores; ++c)
     m_cores.push_back(std::make_unique<SimtCore>(c, m_params));
@@ -103,7 +118,7 @@ void SimtCluster::rebuild_profile() {
   if (!m_fn_stats)
     m_fn_stats = &m_stats->child("functions");
   for (size_t i = 0; i <= fns.size(); ++i) {
-    const std::string name = i < fns.size() ? fns[i].name : std::string("unknown");
+    const std::string name = i < fns.size() ? stat_name(fns[i].name) : std::string("unknown");
     auto it = m_fn_counters.find(name);
     if (it == m_fn_counters.end()) {
       vp::StatGroup& g = m_fn_stats->child(name);
@@ -121,6 +136,32 @@ void SimtCluster::rebuild_profile() {
   }
 }
 
+SimtCluster::KernelStats& SimtCluster::kernel_stats(uint32_t entry) {
+  const cpu::ElfImage::Symbol* sym = m_image ? m_image->symbol_at(entry) : nullptr;
+  const std::string name =
+      sym && sym->addr == entry ? stat_name(sym->name) : fmt::format("entry_{:08x}", entry);
+  auto it = m_kernel_stats.find(name);
+  if (it != m_kernel_stats.end())
+    return it->second;
+  if (!m_kernel_stats_group)
+    m_kernel_stats_group = &m_stats->child("kernels");
+  vp::StatGroup& g = m_kernel_stats_group->child(name);
+  KernelStats k{};
+  k.launches = &g.counter("launches", "launches", "launches of this kernel entry");
+  k.threads = &g.counter("threads", "threads", "threads launched");
+  k.warp_instructions = &g.counter("warp_instructions", "instructions", "warp instructions issued");
+  k.lane_instructions =
+      &g.counter("lane_instructions", "instructions", "instructions executed by active lanes");
+  k.cycles = &g.counter("cycles", "cycles",
+                        "simulated cycles of the launches (functional: the issue-slot estimate)");
+  const vp::Counter* w = k.warp_instructions;
+  const vp::Counter* l = k.lane_instructions;
+  g.formula("efficiency", "ratio", "active lanes per warp instruction / warp size", [w, l, this] {
+    return w->value() ? double(l->value()) / (double(w->value()) * m_params.warp_size) : 0.0;
+  });
+  return m_kernel_stats.emplace(name, k).first->second;
+}
+
 void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   abort();
   m_fault.reset();
@@ -131,11 +172,21 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   m_threads = threads;
   m_groups = (threads + m_params.warp_size - 1) / m_params.warp_size;
   m_next_group = 0;
+  m_completions.clear();
+  m_completions.reserve(threads);
+  m_mem.set_bus(m_params.timed && m_memory.timed_transactions());
   m_timing.clear();
-  if (m_params.timed)
+  m_window_end = TIMED_WINDOW;
+  if (m_params.timed) {
     for (uint32_t c = 0; c < m_params.cores; ++c)
       m_timing.emplace_back(m_timing_params, m_params.warps_per_core);
-  ++m_stat_kernels;
+    m_next_issue.assign(size_t{m_params.cores} * m_params.warps_per_core, NOT_READY);
+    m_rr.assign(m_params.cores, m_params.warps_per_core - 1);
+  }
+  ++m_stat_launches;
+  m_kstats = &kernel_stats(entry);
+  ++*m_kstats->launches;
+  *m_kstats->threads += threads;
   m_state = State::RUNNING;
   if (entry & 3) {
     Fault f;
@@ -153,6 +204,7 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
     return;
   }
   // Deal groups to warps: launch warp g runs on core g % cores.
+  m_live_warps = 0;
   for (uint32_t slot = 0; slot < m_params.warps_per_core; ++slot)
     for (uint32_t c = 0; c < m_params.cores; ++c)
       deal(m_cores[c]->warp(slot));
@@ -167,12 +219,21 @@ void SimtCluster::deal(Warp& warp) {
   const uint32_t n = std::min(m_params.warp_size, m_threads - first);
   const uint32_t mask = n == 32 ? 0xffffffffu : (1u << n) - 1;
   warp.launch(m_entry, m_arg, SIMT_STACK_VBASE + SIMT_STACK_VSIZE, first, mask);
+  ++m_live_warps;
+}
+
+void SimtCluster::retire(Warp& w) {
+  --m_live_warps;
+  if (!m_timing.empty()) // the slot's next threads start when the last ones left
+    m_timing[w.core()].start_warp(w.index(), m_timing[w.core()].warp_next(w.index()));
+  deal(w);
 }
 
 void SimtCluster::abort() {
   for (auto& c : m_cores)
     for (uint32_t w = 0; w < c->num_warps(); ++w)
       c->warp(w).stop();
+  m_live_warps = 0;
   if (m_state == State::RUNNING)
     m_state = State::IDLE;
 }
@@ -180,6 +241,28 @@ void SimtCluster::abort() {
 uint64_t SimtCluster::run(uint64_t budget) {
   if (m_state != State::RUNNING)
     return 0;
+  if (!m_params.timed)
+    return run_functional(budget);
+  uint64_t issued = 0;
+  while (m_state == State::RUNNING && issued < budget) {
+    bool window_done = false;
+    issued += run_timed(m_window_end, budget - issued, window_done);
+    if (window_done)
+      m_window_end += TIMED_WINDOW;
+  }
+  return issued;
+}
+
+uint64_t SimtCluster::run_until(uint64_t until) {
+  if (m_state != State::RUNNING)
+    return 0;
+  if (!m_params.timed)
+    return run_functional(~uint64_t{0});
+  bool window_done = false;
+  return run_timed(until, ~uint64_t{0}, window_done);
+}
+
+uint64_t SimtCluster::run_functional(uint64_t budget) {
   const WarpEnv env{m_dcache,
                     m_mem,
                     m_table,
@@ -192,9 +275,8 @@ uint64_t SimtCluster::run(uint64_t budget) {
   uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
   const uint64_t limit = m_params.max_instructions;
   const auto nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
-  bool any = true;
-  while (issued < budget && m_state == State::RUNNING && any) {
-    any = false;
+  const uint64_t cores = m_params.cores, issue_cycles = m_params.issue_cycles();
+  while (issued < budget && m_state == State::RUNNING && m_live_warps) {
     for (auto& core : m_cores) {
       Warp* w = core->schedule();
       if (!w)
@@ -202,8 +284,6 @@ uint64_t SimtCluster::run(uint64_t budget) {
       // The picked warp issues up to a slice of instructions (1: instruction-level round robin).
       for (uint32_t k = 0; k < m_params.slice_instructions && issued < budget; ++k) {
         if (limit && m_kernel.warp_instructions + issued >= limit) {
-          m_kernel.warp_instructions += issued;
-          issued = 0;
           stop_at_limit(*w);
           break;
         }
@@ -213,9 +293,6 @@ uint64_t SimtCluster::run(uint64_t budget) {
           break;
         }
         if (r.kind == StepResult::Kind::ISSUED) {
-          any = true;
-          if (!m_timing.empty())
-            m_timing[w->core()].issue(w->index(), *r.insn, r.transactions, r.accel_cycles);
           const auto active = static_cast<uint32_t>(__builtin_popcount(r.mask));
           ++issued;
           lanes += active;
@@ -226,12 +303,16 @@ uint64_t SimtCluster::run(uint64_t budget) {
           const uint32_t fi = f < 0 ? nfunc : static_cast<uint32_t>(f);
           ++m_fn_warp[fi];
           m_fn_lane[fi] += active;
+          if (r.exited) {
+            // The issue-slot estimate of the kernel's cycles at this instruction.
+            const uint64_t at =
+                (m_kernel.warp_instructions + issued + cores - 1) / cores * issue_cycles;
+            m_completions.insert(m_completions.end(),
+                                 static_cast<size_t>(__builtin_popcount(r.exited)), at);
+          }
         }
         if (w->done()) {
-          if (!m_timing.empty()) // the slot's next threads start when the last ones left
-            m_timing[w->core()].start_warp(w->index(), m_timing[w->core()].warp_next(w->index()));
-          deal(*w);
-          any = true;
+          retire(*w);
           break;
         }
       }
@@ -239,6 +320,103 @@ uint64_t SimtCluster::run(uint64_t budget) {
         break;
     }
   }
+  account(issued, lanes, transactions, divergences, accesses0);
+  return issued;
+}
+
+uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_done) {
+  const WarpEnv env{m_dcache,
+                    m_mem,
+                    m_table,
+                    m_accel,
+                    m_params.reconvergence,
+                    m_threads,
+                    m_params.cores,
+                    m_params.warps_per_core};
+  const uint64_t accesses0 = m_mem.lane_accesses();
+  uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
+  const uint64_t limit = m_params.max_instructions;
+  const auto nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
+  const uint32_t nwarps = m_params.warps_per_core;
+  window_done = true;
+  for (uint32_t c = 0; c < m_params.cores && m_state == State::RUNNING; ++c) {
+    SimtCore& core = *m_cores[c];
+    CoreTiming& timing = m_timing[c];
+    uint64_t* next = &m_next_issue[size_t{c} * nwarps];
+    for (;;) {
+      if (issued >= budget) {
+        window_done = false;
+        break;
+      }
+      // The warp that can issue first (ties: round robin after the last one picked).
+      uint32_t pick = nwarps;
+      uint64_t best = NOT_READY;
+      for (uint32_t k = 1; k <= nwarps; ++k) {
+        const uint32_t wi = (m_rr[c] + k) % nwarps;
+        Warp& w = core.warp(wi);
+        if (w.done())
+          continue;
+        if (next[wi] == NOT_READY) {
+          uint32_t pc = 0, mask = 0;
+          const cpu::Decoded* d = nullptr;
+          next[wi] = w.peek(env, pc, mask, d) && d ? timing.earliest(wi, *d) : timing.warp_next(wi);
+        }
+        if (next[wi] < best) {
+          best = next[wi];
+          pick = wi;
+        }
+      }
+      if (pick == nwarps)
+        break; // the core has no live warp
+      const uint64_t start = std::max(best, timing.port_end());
+      if (start >= until)
+        break;
+      Warp& w = core.warp(pick);
+      if (limit && m_kernel.warp_instructions + issued >= limit) {
+        stop_at_limit(w);
+        break;
+      }
+      m_rr[c] = pick;
+      next[pick] = NOT_READY;
+      timing.forget_before(start); // this core issues in cycle order
+      const vp::ReservationTimeline::Grant g = timing.reserve(pick, start);
+      const StepResult r = w.step(env, g.end - 1);
+      if (r.kind == StepResult::Kind::FAULT) {
+        stop_with_fault(w, r);
+        break;
+      }
+      if (r.kind == StepResult::Kind::ISSUED) {
+        const uint64_t ready =
+            timing.complete(pick, *r.insn, g, r.transactions, r.mem_done, r.accel_cycles);
+        const cpu::TimingClass tc = cpu::insn_info(r.op).timing;
+        if (tc == cpu::TimingClass::LOAD || tc == cpu::TimingClass::FLOAD) {
+          ++m_kernel.loads;
+          m_kernel.load_latency_cycles += ready - (g.end - 1);
+        }
+        const auto active = static_cast<uint32_t>(__builtin_popcount(r.mask));
+        ++issued;
+        lanes += active;
+        transactions += r.transactions;
+        divergences += r.diverged;
+        const uint32_t off = (r.pc - m_prof_base) / 4;
+        const int32_t f = off < m_prof_func.size() ? m_prof_func[off] : -1;
+        const uint32_t fi = f < 0 ? nfunc : static_cast<uint32_t>(f);
+        ++m_fn_warp[fi];
+        m_fn_lane[fi] += active;
+        if (r.exited)
+          m_completions.insert(m_completions.end(),
+                               static_cast<size_t>(__builtin_popcount(r.exited)), g.first);
+      }
+      if (w.done())
+        retire(w);
+    }
+  }
+  account(issued, lanes, transactions, divergences, accesses0);
+  return issued;
+}
+
+void SimtCluster::account(uint64_t issued, uint64_t lanes, uint64_t transactions,
+                          uint64_t divergences, uint64_t accesses0) {
   m_kernel.warp_instructions += issued;
   m_kernel.lane_instructions += lanes;
   m_kernel.transactions += transactions;
@@ -249,17 +427,31 @@ uint64_t SimtCluster::run(uint64_t budget) {
   m_stat_transactions += transactions;
   m_stat_divergences += divergences;
   m_stat_accesses += m_mem.lane_accesses() - accesses0;
+  if (m_kstats) {
+    *m_kstats->warp_instructions += issued;
+    *m_kstats->lane_instructions += lanes;
+  }
   flush_profile();
-  if (m_state == State::RUNNING && !any)
+  if (m_state == State::RUNNING && m_live_warps == 0 && m_next_group >= m_groups)
     m_state = State::DONE;
-  if (m_state == State::DONE)
+  if (m_state != State::RUNNING && m_kstats) {
+    // The kernel ended (done or fault): its cycles and timed-load totals.
+    *m_kstats->cycles += kernel_cycles();
+    m_stat_loads += m_kernel.loads;
+    m_stat_load_latency += m_kernel.load_latency_cycles;
+    m_kstats = nullptr;
+  }
+  if (m_state == State::DONE && issued)
     vp::log_info(
         "simt", "kernel at {:#010x} done: {} threads, {} warp instructions, efficiency {:.3f}",
         m_entry, m_threads, m_kernel.warp_instructions, m_kernel.efficiency(m_params.warp_size));
-  return issued;
 }
 
 uint64_t SimtCluster::kernel_cycles() const {
+  if (!m_params.timed) {
+    const uint64_t cores = m_params.cores;
+    return (m_kernel.warp_instructions + cores - 1) / cores * m_params.issue_cycles();
+  }
   uint64_t c = 0;
   for (const CoreTiming& t : m_timing)
     c = std::max(c, t.finish_cycle());

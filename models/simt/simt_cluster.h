@@ -3,7 +3,9 @@
 /// cache, the lanes' memory path and the reconvergence table of the loaded kernel image.
 /// A launch deals threads to warps (warp g of the launch to core g % cores), refills a warp
 /// whose threads all exited with the next undealt group, and ends when every thread exited
-/// or one lane faulted. SIMT efficiency is counted per kernel and per function. No timing.
+/// or one lane faulted. SIMT efficiency is counted per kernel, per function and per kernel
+/// entry symbol. Functional mode runs each core's warps in slices; timed mode (params.timed)
+/// runs every core in cycle order (its warp that can issue first) through a CoreTiming.
 
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/elf_image.h"
@@ -46,6 +48,9 @@ public:
     uint64_t lane_accesses = 0;
     uint64_t transactions = 0;
     uint64_t divergences = 0;
+    uint64_t loads = 0;               ///< timed mode: warp load instructions
+    uint64_t load_latency_cycles = 0; ///< timed mode: their issue-to-data cycles, summed
+    double mean_load_latency() const { return loads ? double(load_latency_cycles) / loads : 0.0; }
     /// Active lanes per issued warp instruction over the warp size (1.0: no lane idle).
     double efficiency(uint32_t warp_size) const {
       return warp_instructions ? double(lane_instructions) / double(warp_instructions * warp_size)
@@ -59,7 +64,8 @@ public:
     uint64_t lane_instructions = 0;
   };
 
-  SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::StatGroup* stats_parent,
+  /// Stats go into `stats` (the device's group) when given, else into an own root "simt".
+  SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::StatGroup* stats,
               const TimingParams& timing = TimingParams());
 
   /// Analyses the kernel image (basic blocks, post-dominators) and takes its symbols; the
@@ -69,10 +75,15 @@ public:
   void set_accelerator(AccelPort* accel) { m_accel = accel; }
   /// Starts `threads` threads at `entry` with a0 = arg. A misaligned entry is a fault.
   void launch(uint32_t entry, uint32_t arg, uint32_t threads);
-  /// Executes up to `budget` warp instructions; returns how many issued.
+  /// Executes up to `budget` warp instructions; returns how many issued. Timed mode: in
+  /// windows of TIMED_WINDOW cycles (every core reaches a window's end before the next).
   uint64_t run(uint64_t budget);
+  /// Timed mode: every core issues the warp instructions that start before kernel cycle
+  /// `until` (one quantum), in cycle order per core; returns how many issued.
+  uint64_t run_until(uint64_t until);
   /// Runs until the kernel completes or faults.
   void run_to_completion();
+  static constexpr uint64_t TIMED_WINDOW = 256;
   /// Stops a running kernel without a fault (a reset).
   void abort();
 
@@ -81,8 +92,12 @@ public:
   const std::optional<Fault>& fault() const { return m_fault; }
   const KernelSummary& kernel() const { return m_kernel; }
   /// Timed mode: cycles since the launch until every result issued so far is written (the
-  /// slowest core). Functional mode: 0.
+  /// slowest core). Functional mode: the issue-slot estimate, each core issuing one warp
+  /// instruction per issue_cycles(): ceil(warp instructions / cores) x issue_cycles().
   uint64_t kernel_cycles() const;
+  /// Kernel cycle of every thread exit since the launch, in exit order (timed: the issuing
+  /// core's cycle; functional: the issue-slot estimate at that instruction).
+  const std::vector<uint64_t>& completions() const { return m_completions; }
   std::vector<FunctionProfile> function_profile() const;
   const SimtParams& params() const { return m_params; }
   SimtCore& core(uint32_t index) { return *m_cores[index]; }
@@ -94,6 +109,23 @@ public:
   vp::StatGroup& stats() { return *m_stats; }
 
 private:
+  /// Per-kernel statistics (simt.kernels.<entry symbol>.*).
+  struct KernelStats {
+    vp::Counter* launches;
+    vp::Counter* threads;
+    vp::Counter* warp_instructions;
+    vp::Counter* lane_instructions;
+    vp::Counter* cycles;
+  };
+
+  uint64_t run_functional(uint64_t budget);
+  uint64_t run_timed(uint64_t until, uint64_t budget, bool& window_done);
+  /// A warp whose threads all exited takes the next group, or leaves the kernel.
+  void retire(Warp& warp);
+  /// Adds the counts of one run() to the kernel, stats and profile; ends a finished kernel.
+  void account(uint64_t issued, uint64_t lanes, uint64_t transactions, uint64_t divergences,
+               uint64_t accesses0);
+  KernelStats& kernel_stats(uint32_t entry);
   void deal(Warp& warp);
   void stop_with_fault(Warp& warp, const StepResult& r);
   void stop_at_limit(Warp& warp);
@@ -105,12 +137,22 @@ private:
   SimtParams m_params;
   cpu::DecodeCache m_dcache;
   LaneMemory m_mem;
+  GlobalMemory& m_memory;
   ReconvergenceTable m_table;
   std::shared_ptr<const cpu::ElfImage> m_image;
   AccelPort* m_accel = nullptr;
   std::vector<std::unique_ptr<SimtCore>> m_cores;
   TimingParams m_timing_params;
   std::vector<CoreTiming> m_timing; // per core, timed mode only
+  // Timed mode, per core x warp slot: the cycle the warp's next instruction could issue
+  // (NOT_READY: to be computed).
+  std::vector<uint64_t> m_next_issue;
+  std::vector<uint32_t> m_rr; // per core: the warp slot picked last (ties go round robin)
+  static constexpr uint64_t NOT_READY = ~uint64_t{0};
+  uint64_t m_window_end = 0;
+  uint32_t m_live_warps = 0; // warp slots with live threads
+  std::vector<uint64_t> m_completions;
+  KernelStats* m_kstats = nullptr;
 
   State m_state = State::IDLE;
   std::optional<Fault> m_fault;
@@ -129,17 +171,22 @@ private:
   std::vector<uint64_t> m_fn_warp_flushed;
   std::vector<uint64_t> m_fn_lane_flushed;
 
-  std::unique_ptr<vp::StatGroup> m_stats;
+  std::unique_ptr<vp::StatGroup> m_own_stats;
+  vp::StatGroup* m_stats;
   vp::StatGroup& m_mem_stats;
+  vp::StatGroup* m_kernel_stats_group = nullptr;
+  std::map<std::string, KernelStats> m_kernel_stats; // by entry symbol
   vp::StatGroup* m_fn_stats = nullptr;
   std::map<std::string, std::pair<vp::Counter*, vp::Counter*>> m_fn_counters; // by name
-  vp::Counter& m_stat_kernels;
+  vp::Counter& m_stat_launches;
   vp::Counter& m_stat_warp_insns;
   vp::Counter& m_stat_lane_insns;
   vp::Counter& m_stat_accesses;
   vp::Counter& m_stat_transactions;
   vp::Counter& m_stat_divergences;
   vp::Counter& m_stat_faults;
+  vp::Counter& m_stat_loads;
+  vp::Counter& m_stat_load_latency;
   std::vector<vp::Counter*> m_stat_fn_warp;
   std::vector<vp::Counter*> m_stat_fn_lane;
 };

@@ -23,6 +23,12 @@ SimtDeviceParams SimtDeviceParams::from_config(vp::Config& config, const sc_core
       "warp instructions the cluster runs between synchronisations with simulated time");
   if (p.quantum_instructions == 0)
     throw vp::ConfigError("simt.quantum_instructions: must be at least 1");
+  p.quantum_cycles = config.get<uint64_t>(
+      "simt.quantum_cycles", p.quantum_cycles,
+      "timed mode: kernel cycles every core runs between synchronisations with simulated time "
+      "(1: all cores in lockstep, cycle by cycle, the reference)");
+  if (p.quantum_cycles == 0)
+    throw vp::ConfigError("simt.quantum_cycles: must be at least 1");
   p.register_latency = config.get<uint32_t>("simt.register_latency", p.register_latency,
                                             "cycles per SIMT control register access");
   return p;
@@ -98,30 +104,34 @@ void SimtDevice::drive_irq() {
 
 void SimtDevice::run() {
   const SimtParams& c = m_params.cluster;
-  const uint64_t issue_cycles = c.issue_cycles();
   for (;;) {
     if (!m_launch_pending)
       sc_core::wait(m_start);
     m_launch_pending = false;
+    m_kernel_start = sc_core::sc_time_stamp();
+    if (m_grug)
+      m_grug->set_kernel_start(m_kernel_start, c.timed);
     m_cluster->launch(regs.reg(rdl::ENTRY_PC_INDEX).get(), regs.reg(rdl::ARG_PTR_INDEX).get(),
                       regs.reg(rdl::THREAD_COUNT_INDEX).get());
-    uint64_t waited = 0; // timed mode: kernel cycles already spent in simulated time
+    uint64_t waited = 0; // kernel cycles already spent in simulated time
     while (m_cluster->busy()) {
-      const uint64_t issued = m_cluster->run(m_params.quantum_instructions);
-      uint64_t cycles;
+      uint64_t to;
       if (c.timed) {
-        const uint64_t now = m_cluster->kernel_cycles();
-        cycles = now - std::min(now, waited);
-        waited = std::max(now, waited);
+        // Every core runs to the quantum's end; then simulated time catches up with them.
+        const uint64_t target = waited + m_params.quantum_cycles;
+        m_cluster->run_until(target);
+        to = m_cluster->busy() ? target : std::max(waited, m_cluster->kernel_cycles());
       } else {
-        // The cores issue in parallel: a quantum takes its per-core share of issue slots.
-        cycles = std::max<uint64_t>(1, (issued + c.cores - 1) / c.cores) * issue_cycles;
+        const uint64_t issued = m_cluster->run(m_params.quantum_instructions);
+        to = std::max(waited, m_cluster->kernel_cycles());
+        if (to == waited && !issued && m_cluster->busy())
+          ++to; // no progress: let time pass
       }
-      *m_stat_cycles += cycles;
-      if (cycles)
-        sc_core::wait(m_params.cycle * static_cast<double>(cycles));
-      else if (!issued)
-        sc_core::wait(m_params.cycle); // no progress: let time pass
+      if (to > waited) {
+        *m_stat_cycles += to - waited;
+        sc_core::wait(m_params.cycle * static_cast<double>(to - waited));
+        waited = to;
+      }
     }
     finish();
   }
@@ -182,6 +192,52 @@ cpu::MemStatus SimtDevice::access(uint32_t addr, void* data, unsigned size, bool
     return cpu::MemStatus::FAULT;
   }
   return cpu::MemStatus::OK;
+}
+
+bool SimtDevice::fetch_word(uint32_t addr, uint32_t& word) {
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(addr);
+  gp.set_data_ptr(reinterpret_cast<unsigned char*>(&word));
+  gp.set_data_length(4);
+  gp.set_streaming_width(4);
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  return bus->transport_dbg(gp) == 4 && !gp.is_response_error();
+}
+
+cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8_t* byte_enable,
+                                       unsigned size, bool is_write, uint64_t cycle, uint64_t& done,
+                                       AccessError& error) {
+  tlm::tlm_generic_payload& gp = m_tx; // reused: constructing a payload allocates
+  gp.set_command(is_write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  gp.set_address(addr);
+  gp.set_data_ptr(data);
+  gp.set_data_length(size);
+  gp.set_streaming_width(size);
+  gp.set_byte_enable_ptr(const_cast<uint8_t*>(byte_enable));
+  gp.set_byte_enable_length(byte_enable ? size : 0);
+  gp.set_dmi_allowed(false);
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  // The request leaves at the issuing core's cycle (never before now).
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  const sc_core::sc_time at = m_kernel_start + m_params.cycle * static_cast<double>(cycle);
+  sc_core::sc_time delay = at > now ? at - now : sc_core::SC_ZERO_TIME;
+  bus->b_transport(gp, delay);
+  if (gp.is_response_error()) {
+    error.bus_error = gp.get_response_status() != tlm::TLM_ADDRESS_ERROR_RESPONSE;
+    error.text = fmt::format("{:#010x}: {}", addr, gp.get_response_string());
+    return cpu::MemStatus::FAULT;
+  }
+  const uint64_t ticks = m_params.cycle.value();
+  const uint64_t end = (now + delay - m_kernel_start).value();
+  done = std::max(cycle, (end + ticks - 1) / ticks);
+  return cpu::MemStatus::OK;
+}
+
+void SimtDevice::account(uint32_t addr, uint32_t bytes, bool is_read) {
+  if (m_dmi_account && addr >= m_dmi_account_base &&
+      addr - m_dmi_account_base < m_dmi_account->params().size)
+    m_dmi_account->account(addr - m_dmi_account_base, bytes, is_read);
 }
 
 void SimtDevice::end_of_elaboration() {

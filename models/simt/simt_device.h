@@ -1,11 +1,14 @@
 #pragma once
 /// The SIMT cluster as a platform device: the launch registers (models/simt/simt_regs.rdl,
 /// docs/registers/simt.md), the completion interrupt and the cluster's bus port. A START
-/// launches the kernel on the functional SimtCluster in this module's thread, a quantum of
-/// warp instructions at a time. Simulated time advances by the cores' issue slots (each core
-/// issues one warp instruction every ceil(warp_size / lanes) cycles), or in timed mode
-/// (platform.mode=timed) by the CoreTiming cycles (latencies, scoreboard, latency hiding). Lanes
-/// reach memory through DMI pages of the bus target, else b_transport.
+/// launches the kernel on the SimtCluster in this module's thread. Functional mode: a quantum
+/// of warp instructions at a time; simulated time advances by the cores' issue slots (each
+/// core issues one warp instruction every ceil(warp_size / lanes) cycles); lanes reach memory
+/// through DMI pages of the bus target (else b_transport). Timed mode (platform.mode=timed):
+/// a quantum of simt.quantum_cycles kernel cycles at a time, every core in cycle order
+/// (CoreTiming: latencies, scoreboard, latency hiding); each coalesced transaction is a timed
+/// b_transport at the issuing core's cycle, a grug.trav reaches the unit at that cycle too. A
+/// quantum of 1 advances all cores in lockstep, cycle by cycle (the reference).
 
 #include "models/cpu/elf_image.h"
 #include "models/grug/trav_if.h"
@@ -14,6 +17,7 @@
 #include "models/simt/simt_cluster.h"
 #include "models/simt/simt_params.h"
 #include "tlm/config.h"
+#include "tlm/memory.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
 
@@ -31,7 +35,8 @@ struct SimtDeviceParams {
   SimtParams cluster;
   TimingParams timing; ///< used when cluster.timed
   sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
-  uint64_t quantum_instructions = 4096; ///< warp instructions between synchronisations
+  uint64_t quantum_instructions = 4096; ///< functional: warp instructions between synchronisations
+  uint64_t quantum_cycles = 256;        ///< timed: kernel cycles between synchronisations
   uint32_t register_latency = 1;        ///< cycles per register access
 
   /// Declares and reads the simt.* keys; `cycle` is the platform clock.
@@ -51,6 +56,10 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   vp::Counter* m_stat_cycles;
   std::unique_ptr<SimtCluster> m_cluster;
   std::unique_ptr<GrugAccel> m_grug; // when trav_out is bound
+  sc_core::sc_time m_kernel_start;   // simulated time of the running kernel's cycle 0
+  tlm::tlm_generic_payload m_tx;     // timed lane transactions
+  vp::Memory* m_dmi_account = nullptr;
+  uint64_t m_dmi_account_base = 0;
 
   void run();
   void write_ctrl(uint32_t old_value, uint32_t new_value);
@@ -63,6 +72,12 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   uint8_t* dmi_page(uint32_t page_addr) override;
   cpu::MemStatus access(uint32_t addr, void* data, unsigned size, bool is_write,
                         AccessError& error) override;
+  bool fetch_word(uint32_t addr, uint32_t& word) override;
+  bool timed_transactions() const override { return m_params.cluster.timed; }
+  cpu::MemStatus transaction(uint32_t addr, uint8_t* data, const uint8_t* byte_enable,
+                             unsigned size, bool is_write, uint64_t cycle, uint64_t& done,
+                             AccessError& error) override;
+  void account(uint32_t addr, uint32_t bytes, bool is_read) override;
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
   void end_of_elaboration() override;
 
@@ -84,6 +99,13 @@ public:
   /// The kernel image (already in memory): its CFG gives the reconvergence points, its
   /// symbols the fault reports and per-function statistics.
   void load_image(std::shared_ptr<const cpu::ElfImage> image);
+  /// Functional mode: the lanes' DMI traffic to bus addresses [base, base + memory size) is
+  /// reported to `memory` (vp::Memory::account), so its region and module byte counts cover
+  /// every mode. The platform passes its global memory and the bus base it is mapped at.
+  void account_dmi_to(vp::Memory& memory, uint64_t base) {
+    m_dmi_account = &memory;
+    m_dmi_account_base = base;
+  }
   /// Another accelerator instead of trav_out's GrUG unit.
   void set_accelerator(AccelPort* accel) { m_cluster->set_accelerator(accel); }
   GrugAccel* grug() { return m_grug.get(); }

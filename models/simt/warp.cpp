@@ -4,6 +4,7 @@
 #include "models/cpu/exec.h"
 
 #include <algorithm>
+#include <array>
 
 namespace simt {
 
@@ -139,61 +140,129 @@ bool Warp::select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask,
   return true;
 }
 
-StepResult Warp::step(const WarpEnv& env) {
+namespace {
+
+/// What the warp loop needs to know about an operation beyond its semantics.
+enum : uint8_t { OP_LOAD = 1, OP_STORE = 2, OP_CONTROL = 4 };
+
+const uint8_t* op_flags() {
+  static const auto table = [] {
+    std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT) + 1> t{};
+    for (size_t i = 0; i < t.size(); ++i) {
+      switch (cpu::insn_info(static_cast<cpu::Op>(i)).timing) {
+      case cpu::TimingClass::LOAD:
+      case cpu::TimingClass::FLOAD:
+        t[i] = OP_LOAD;
+        break;
+      case cpu::TimingClass::STORE:
+      case cpu::TimingClass::FSTORE:
+        t[i] = OP_STORE;
+        break;
+      case cpu::TimingClass::BRANCH:
+      case cpu::TimingClass::JUMP:
+      case cpu::TimingClass::SYSTEM:
+        t[i] = OP_CONTROL; // the next pc may differ from pc + 4 (and between lanes)
+        break;
+      default:
+        break;
+      }
+    }
+    return t;
+  }();
+  return table.data();
+}
+
+/// Runs a lane body of cpu::exec_each on every active lane in lane order; stops at the first
+/// lane that traps. Next pcs go to npc[lane].
+struct LaneLoop {
+  cpu::HartState* lanes;
+  uint32_t mask;
+  LaneMemory& mem;
+  uint32_t first_slot;
+  uint32_t* npc;
+  unsigned trap_lane = 0;
+
+  template <typename Body>
+  __attribute__((always_inline)) cpu::ExecResult operator()(Body&& body) {
+    cpu::ExecResult r{};
+    for (uint32_t m = mask; m; m &= m - 1) {
+      const unsigned l = lowest(m);
+      LaneMemory::Lane lm{mem, first_slot + l};
+      r = body(lanes[l], lm);
+      if (r.event == cpu::Event::TRAP) {
+        trap_lane = l;
+        return r;
+      }
+      ++lanes[l].instret;
+      npc[l] = r.next_pc;
+    }
+    return r;
+  }
+};
+
+} // namespace
+
+StepResult Warp::fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause,
+                       uint32_t tval, std::string detail) {
+  r.kind = StepResult::Kind::FAULT;
+  r.lane = lane;
+  r.cause = cause;
+  r.tval = tval;
+  m_fault_detail = std::move(detail);
+  m_lanes[lane].pc = pc;
+  return r;
+}
+
+StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
   StepResult r;
   m_env = &env;
   uint32_t pc = 0, mask = 0;
   const cpu::Decoded* d = nullptr;
   const bool ipdom = env.policy == Reconvergence::IPDOM;
-  if (!(ipdom ? select_ipdom(env, pc, mask, d) : select_minsp_pc(env, pc, mask, d))) {
+  if (!peek(env, pc, mask, d)) {
     m_live = 0;
     return r;
   }
   r.kind = StepResult::Kind::ISSUED;
   r.pc = pc;
   r.mask = mask;
-  const auto fault = [&](unsigned lane, cpu::Exception cause, uint32_t tval, std::string detail) {
-    r.kind = StepResult::Kind::FAULT;
-    r.lane = lane;
-    r.cause = cause;
-    r.tval = tval;
-    m_fault_detail = std::move(detail);
-    m_lanes[lane].pc = pc;
-    return r;
-  };
   if (!d || (d->flags & cpu::DECODED_FETCH_FAULT))
-    return fault(lowest(mask), cpu::Exception::INSN_ACCESS, pc,
+    return fault(r, pc, lowest(mask), cpu::Exception::INSN_ACCESS, pc,
                  "instruction fetch outside the decoded code range");
   r.op = d->op;
   r.insn = d;
+  const uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
 
-  // One decoded instruction, executed for every active lane.
+  // One dispatch of the decoded instruction, its lane body run on every active lane.
   uint32_t npc[32];
-  bool accel = false;
   m_exec_mask = mask;
-  env.mem.begin_insn();
-  for (uint32_t m = mask; m; m &= m - 1) {
-    const unsigned l = lowest(m);
-    cpu::HartState& s = m_lanes[l];
-    s.pc = pc;
-    LaneMemory::Lane lm{env.mem, m_first_slot + l};
-    const cpu::ExecResult e = cpu::exec(*d, s, lm);
-    if (e.event == cpu::Event::TRAP) {
-      const bool access =
-          e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
-      r.bus_error = access && env.mem.bus_error();
-      return fault(l, e.cause, e.tval, access ? env.mem.error() : std::string());
-    }
-    accel |= e.event == cpu::Event::ACCEL;
-    ++s.instret;
-    npc[l] = e.next_pc;
+  if (flags & (OP_LOAD | OP_STORE))
+    env.mem.begin_insn(flags & OP_STORE, cycle);
+  LaneLoop loop{m_lanes.data(), mask, env.mem, m_first_slot, npc};
+  const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
+  if (e.event == cpu::Event::TRAP) {
+    const bool access =
+        e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
+    r.bus_error = access && env.mem.bus_error();
+    return fault(r, pc, loop.trap_lane, e.cause, e.tval, access ? env.mem.error() : std::string());
   }
-  r.transactions = env.mem.end_insn();
-  if (accel) {
+  if (flags & (OP_LOAD | OP_STORE)) {
+    r.transactions = env.mem.end_insn();
+    r.mem_done = env.mem.bus() ? env.mem.done_cycle() : 0;
+    if (env.mem.store_failed()) {
+      const unsigned lane = env.mem.failed_slot() - m_first_slot;
+      r.bus_error = env.mem.bus_error();
+      const cpu::HartState& s = m_lanes[lane];
+      return fault(r, pc, lane, cpu::Exception::STORE_ACCESS, s.x[d->rs1] + uint32_t(d->imm),
+                   env.mem.error());
+    }
+  }
+  if (e.event == cpu::Event::ACCEL) {
     std::string error = "no accelerator attached to the core";
-    AccelRequest req{d, pc, mask, m_lanes.data(), m_warp_size, m_core, m_warp, m_first_slot, 0};
+    AccelRequest req{d,      pc,     mask,         m_lanes.data(), m_warp_size,
+                     m_core, m_warp, m_first_slot, cycle,          0};
     if (!env.accel || !env.accel->execute(req, error))
-      return fault(lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
+      return fault(r, pc, lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
     r.accel_cycles = req.result_cycles;
   }
 
@@ -202,20 +271,26 @@ StepResult Warp::step(const WarpEnv& env) {
   m_exit_pending = 0;
   if (exited) {
     m_live &= ~exited;
-    for (Entry& e : m_stack)
-      e.mask &= ~exited;
+    for (Entry& en : m_stack)
+      en.mask &= ~exited;
+    r.exited = exited;
   }
   const uint32_t go_on = mask & ~exited;
+  if (!go_on)
+    return r;
+  if (ipdom) {
+    if (!(flags & OP_CONTROL))
+      m_stack.back().pc = pc + 4; // uniform: the common case
+    else
+      advance_ipdom(env, *d, pc, go_on, npc, r);
+    return r;
+  }
+  // MinSP-PC: every lane keeps its own pc.
+  const uint32_t first = npc[lowest(go_on)];
   for (uint32_t m = go_on; m; m &= m - 1) {
     const unsigned l = lowest(m);
     m_lanes[l].pc = npc[l];
-  }
-  if (ipdom && go_on)
-    advance_ipdom(env, *d, pc, go_on, npc, r);
-  else if (go_on) {
-    const uint32_t first = npc[lowest(go_on)];
-    for (uint32_t m = go_on; m; m &= m - 1)
-      r.diverged |= npc[lowest(m)] != first;
+    r.diverged |= npc[l] != first;
   }
   return r;
 }

@@ -37,7 +37,9 @@ struct StepResult {
   uint32_t mask = 0;         ///< lanes that executed the instruction
   unsigned transactions = 0; ///< coalesced memory transactions
   bool diverged = false;     ///< the lanes left with different next pcs
+  uint32_t exited = 0;       ///< lanes whose thread exited with this instruction
   uint64_t accel_cycles = 0; ///< the accelerator's result latency (custom-0), 0: the table's
+  uint64_t mem_done = 0;     ///< bus path: kernel cycle the last memory transaction completed
   const cpu::Decoded* insn = nullptr; ///< the instruction (ISSUED), for the timing model
   cpu::Op op = cpu::Op::ILLEGAL;      ///< the instruction (its timing class for a timing model)
   // Valid for FAULT:
@@ -71,8 +73,15 @@ public:
   /// sp = stack_top; the other lanes stay idle.
   void launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t first_thread,
               uint32_t mask);
-  /// Executes one warp instruction for the lanes the policy selects.
-  StepResult step(const WarpEnv& env);
+  /// The warp instruction the policy selects next (its pc, lanes and decoded instruction,
+  /// nullptr outside the decoded range) without executing it; false when no lane is live.
+  bool peek(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d) {
+    return env.policy == Reconvergence::IPDOM ? select_ipdom(env, pc, mask, d)
+                                              : select_minsp_pc(env, pc, mask, d);
+  }
+  /// Executes one warp instruction for the lanes the policy selects; `cycle` is its issue
+  /// cycle (timed mode: the memory transactions and accelerator requests happen then).
+  StepResult step(const WarpEnv& env, uint64_t cycle = 0);
   bool done() const { return m_live == 0; }
   void stop() {
     m_live = 0;
@@ -98,6 +107,8 @@ private:
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
+  StepResult fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
+                   std::string detail);
 
   uint32_t m_core;
   uint32_t m_warp;

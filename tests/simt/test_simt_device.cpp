@@ -6,10 +6,14 @@
 #include "models/simt/simt_device.h"
 #include "tests/tlm/register_test_harness.h"
 #include "tlm/memory.h"
+#include "tlm/router.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -116,8 +120,8 @@ TEST(SimtDevice, LaunchThroughRegistersCompletesWithInterrupt) {
       ASSERT_EQ(b.get(OUT + 4 * (t * KERNEL_RESULTS + i)), expect[i]) << t << " " << i;
   }
   const auto stats = b.dev.stats().to_json();
-  ASSERT_TRUE(stats.contains("simt.simt.warp_instructions")) << stats.dump(1);
-  EXPECT_GT(stats.at("simt.simt.warp_instructions").at("value").get<uint64_t>(), 0u);
+  ASSERT_TRUE(stats.contains("simt.warp_instructions")) << stats.dump(1);
+  EXPECT_GT(stats.at("simt.warp_instructions").at("value").get<uint64_t>(), 0u);
   EXPECT_GT(stats.at("simt.busy_cycles").at("value").get<uint64_t>(), 0u);
 }
 
@@ -174,3 +178,131 @@ TEST(SimtDevice, FaultIsReportedInRegistersAndInterrupts) {
 }
 
 } // namespace
+
+namespace {
+
+/// Timed slice of the platform: a bus, the banked memory and `quanta.size()` SIMT devices of
+/// 2 cores x 2 warps that contend for it, each with its own quantum.
+struct TimedRig {
+  vp::Router bus;
+  vp::Memory mem;
+  std::vector<std::unique_ptr<simt::SimtDevice>> devs;
+  std::vector<std::unique_ptr<sc_core::sc_signal<bool>>> irqs;
+  vp_test::RegisterInitiator host{"host"};
+  std::shared_ptr<const cpu::ElfImage> elf;
+
+  static vp::Memory::Params mem_params() {
+    vp::Memory::Params p;
+    p.size = 0x10000000u;
+    p.modules = 2; // few modules: contention between the cores
+    return p;
+  }
+  explicit TimedRig(const std::vector<uint64_t>& quanta)
+      : bus("bus", vp::Router::Params{}), mem("mem", mem_params()) {
+    bus.map("dram", PLATFORM_DRAM_BASE, mem.params().size, mem.in);
+    host.out.bind(bus.initiator_socket("host"));
+    for (size_t i = 0; i < quanta.size(); ++i) {
+      auto p = Bench::dev_params(true);
+      p.quantum_cycles = quanta[i];
+      devs.push_back(std::make_unique<simt::SimtDevice>(("simt" + std::to_string(i)).c_str(), p));
+      irqs.push_back(
+          std::make_unique<sc_core::sc_signal<bool>>(("irq" + std::to_string(i)).c_str()));
+      bus.map("regs" + std::to_string(i), 0x10000000u + 0x1000u * i, 0x1000, devs[i]->in);
+      devs[i]->bus.bind(bus.initiator_socket("simt" + std::to_string(i)));
+      devs[i]->irq.bind(*irqs[i]);
+    }
+    elf = std::make_shared<cpu::ElfImage>(
+        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"));
+    for (auto& d : devs)
+      d->load_image(elf);
+  }
+  void put(uint32_t addr, uint32_t v) { mem.write(addr - PLATFORM_DRAM_BASE, &v, 4); }
+  uint32_t get(uint32_t addr) {
+    uint32_t v;
+    mem.read(addr - PLATFORM_DRAM_BASE, &v, 4);
+    return v;
+  }
+  /// Runs k_all on device i from a fresh memory; returns its cycles and mean load latency.
+  std::pair<uint64_t, double> run(vp_test::RegisterInitiator& h, size_t i, uint32_t n) {
+    mem.reset();
+    elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t size) {
+      mem.write(a - PLATFORM_DRAM_BASE, d, size);
+    });
+    put(ARGS, IN);
+    put(ARGS + 4, OUT);
+    put(ARGS + 8, n);
+    for (uint32_t t = 0; t < n; ++t)
+      put(IN + 4 * t, input(t));
+    const uint32_t regs = 0x10000000u + 0x1000u * static_cast<uint32_t>(i);
+    h.write(regs + rdl::ENTRY_PC_OFFSET, *elf->symbol_address("k_all_entry"));
+    h.write(regs + rdl::ARG_PTR_OFFSET, ARGS);
+    h.write(regs + rdl::THREAD_COUNT_OFFSET, n);
+    h.write(regs + rdl::IRQ_ENABLE_OFFSET, rdl::IRQ_ENABLE_DONE_MASK);
+    h.write(regs + rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
+    if (!irqs[i]->read())
+      sc_core::wait(irqs[i]->posedge_event());
+    h.write(regs + rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK);
+    for (uint32_t t = 0; t < n; ++t) {
+      uint32_t expect[KERNEL_RESULTS];
+      kernel_compute(t, input(t), expect);
+      for (uint32_t k = 0; k < KERNEL_RESULTS; ++k)
+        EXPECT_EQ(get(OUT + 4 * (t * KERNEL_RESULTS + k)), expect[k]) << t << " " << k;
+    }
+    const auto& c = devs[i]->cluster();
+    return {c.kernel_cycles(), c.kernel().mean_load_latency()};
+  }
+};
+
+} // namespace
+
+// Timed lane memory goes through the bus and the banked memory: with a quantum of one cycle
+// every core advances in lockstep (the reference, deterministic); the default quantum stays
+// close to it under contention (measured: +5.3 % cycles, +0.9 % mean load latency; docs/simt.md).
+TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
+  TimedRig rig({1, 1, simt::SimtDeviceParams{}.quantum_cycles});
+  std::pair<uint64_t, double> ref1, ref2, def;
+  rig.host.script = [&](vp_test::RegisterInitiator& h) {
+    ref1 = rig.run(h, 0, 64);
+    ref2 = rig.run(h, 1, 64);
+    def = rig.run(h, 2, 64);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(ref1.first, ref2.first);
+  EXPECT_EQ(ref1.second, ref2.second);
+  // Contention: loads wait longer than an unloaded segment read (bus 3 + memory 100 + 7).
+  EXPECT_GT(ref1.second, 110.0);
+  EXPECT_NEAR(double(def.first), double(ref1.first), 0.08 * double(ref1.first));
+  EXPECT_NEAR(def.second, ref1.second, 0.03 * ref1.second);
+  std::printf("k_all 64 threads: q=1 %llu cycles, load latency %.2f; q=%llu %llu cycles, %.2f\n",
+              static_cast<unsigned long long>(ref1.first), ref1.second,
+              static_cast<unsigned long long>(simt::SimtDeviceParams{}.quantum_cycles),
+              static_cast<unsigned long long>(def.first), def.second);
+  // Every transaction reached the memory: its module statistics saw the lanes' bytes.
+  const auto stats = rig.mem.stats().to_json();
+  EXPECT_GT(stats["mem.module0.bytes_read"]["value"].get<uint64_t>(), 0u);
+}
+
+// Functional mode: the lanes' DMI traffic is reported to the memory once per coalesced
+// transaction, so its region and module byte counts are those of the kernel's accesses.
+TEST(SimtDevice, DmiTrafficIsAccountedInTheMemoryStats) {
+  Bench b;
+  b.dev.account_dmi_to(b.mem, 0);
+  b.mem.label_region("out", OUT, 0x1000);
+  b.put(ARGS + 4, OUT);
+  b.put(ARGS + 8, 32);
+  b.host.script = [&](vp_test::RegisterInitiator& h) {
+    b.launch_and_wait(h, "k_join", 32, rdl::IRQ_ENABLE_DONE_MASK);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(b.get(OUT), k_diverge_then_join(0));
+  const auto stats = b.mem.stats().to_json();
+  // k_join stores 2 x 32 words into OUT: one 64-byte span per warp store, nothing read there.
+  EXPECT_EQ(stats["mem.regions.out.bytes_written"]["value"].get<uint64_t>(), 256u);
+  EXPECT_EQ(stats["mem.regions.out.bytes_read"]["value"].get<uint64_t>(), 0u);
+  uint64_t module_bytes = 0;
+  for (uint32_t m = 0; m < b.mem.params().modules; ++m)
+    module_bytes +=
+        stats["mem.module" + std::to_string(m) + ".bytes_written"]["value"].get<uint64_t>();
+  EXPECT_GE(module_bytes, 256u);                               // plus the stacks
+  EXPECT_EQ(stats["mem.writes"]["value"].get<uint64_t>(), 0u); // no b_transport: DMI
+}

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -107,8 +108,24 @@ void expect_all_lanes_match_native(simt::Reconvergence policy) {
   std::printf("k_all: %llu warp instructions, efficiency %.3f, %llu transactions\n",
               static_cast<unsigned long long>(k.warp_instructions), k.efficiency(16),
               static_cast<unsigned long long>(k.transactions));
-  EXPECT_EQ(rig.cluster.stats().to_json()["simt.lane_instructions"]["value"].get<uint64_t>(),
+  const auto stats = rig.cluster.stats().to_json();
+  EXPECT_EQ(stats["simt.lane_instructions"]["value"].get<uint64_t>(), k.lane_instructions);
+  // Per kernel entry symbol.
+  EXPECT_EQ(stats["simt.launches"]["value"].get<uint64_t>(), 1u);
+  EXPECT_EQ(stats["simt.kernels.k_all_entry.launches"]["value"].get<uint64_t>(), 1u);
+  EXPECT_EQ(stats["simt.kernels.k_all_entry.threads"]["value"].get<uint64_t>(), n);
+  EXPECT_EQ(stats["simt.kernels.k_all_entry.lane_instructions"]["value"].get<uint64_t>(),
             k.lane_instructions);
+  EXPECT_EQ(stats["simt.kernels.k_all_entry.cycles"]["value"].get<uint64_t>(),
+            rig.cluster.kernel_cycles());
+  EXPECT_DOUBLE_EQ(stats["simt.kernels.k_all_entry.efficiency"]["value"].get<double>(),
+                   k.efficiency(16));
+  // One completion per thread, in exit order, within the kernel's cycles.
+  const auto& done = rig.cluster.completions();
+  ASSERT_EQ(done.size(), n);
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  EXPECT_GT(done.front(), 0u);
+  EXPECT_LE(done.back(), rig.cluster.kernel_cycles());
 }
 
 TEST(SimtKernels, AllLanesMatchNativeUnderIpdom) {
@@ -240,14 +257,14 @@ TEST(SimtKernels, SameOffsetStackAccessesOfAWarpCoalesce) {
   EXPECT_EQ(p1, p0 + 4);
   EXPECT_FALSE(lm.translate(0, top - 4096 - 4, p0)); // below the 4 KiB stack
   // One warp instruction: 16 lanes store the same stack offset -> one 64-byte segment.
-  lm.begin_insn();
+  lm.begin_insn(/*is_store=*/true);
   for (uint32_t l = 0; l < 16; ++l) {
     simt::LaneMemory::Lane lane{lm, 16 + l};
     EXPECT_EQ(lane.store<uint32_t>(top - 16, l), cpu::MemStatus::OK);
   }
   EXPECT_EQ(lm.end_insn(), 1u);
   // Strided global accesses: one transaction per distinct segment.
-  lm.begin_insn();
+  lm.begin_insn(/*is_store=*/false);
   for (uint32_t l = 0; l < 16; ++l) {
     simt::LaneMemory::Lane lane{lm, l};
     uint32_t v;
