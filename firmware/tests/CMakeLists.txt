@@ -17,3 +17,9 @@ target_link_libraries(test_grug_driver PRIVATE grug_drivers)
 grug_firmware_program(test_grug_driver_fake test_grug_driver_fake.c)
 target_link_libraries(test_grug_driver_fake PRIVATE grug_drivers)
 grug_firmware_program(test_grug_port test_grug_port.c)
+# SIMT launch and interrupt-controller drivers: the host program and its kernels in one ELF on
+# the real SIMT cluster, and a register block in RAM for what the cluster cannot produce.
+grug_firmware_program(test_simt_driver test_simt_driver.c grug_irq_vector.S)
+target_link_libraries(test_simt_driver PRIVATE grug_drivers)
+grug_firmware_program(test_simt_driver_fake test_simt_driver_fake.c)
+target_link_libraries(test_simt_driver_fake PRIVATE grug_drivers)

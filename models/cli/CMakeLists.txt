@@ -5,6 +5,7 @@ add_executable(grugsim
   cmd_run.cpp
   cmd_scene.cpp
   cmd_elf.cpp
+  cmd_kernel.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene)

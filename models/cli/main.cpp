@@ -11,9 +11,10 @@
 #include <exception>
 
 namespace cli {
-void add_scene_command(CLI::App& app, Action& action); // cmd_scene.cpp
-void add_elf_command(CLI::App& app, Action& action);   // cmd_elf.cpp
-void add_run_command(CLI::App& app, Action& action);   // cmd_run.cpp
+void add_scene_command(CLI::App& app, Action& action);  // cmd_scene.cpp
+void add_elf_command(CLI::App& app, Action& action);    // cmd_elf.cpp
+void add_kernel_command(CLI::App& app, Action& action); // cmd_kernel.cpp
+void add_run_command(CLI::App& app, Action& action);    // cmd_run.cpp
 } // namespace cli
 
 int sc_main(int argc, char* argv[]) {
@@ -26,6 +27,7 @@ int sc_main(int argc, char* argv[]) {
       cli::add_run_command,
       cli::add_scene_command,
       cli::add_elf_command,
+      cli::add_kernel_command,
   };
   for (auto factory : commands)
     factory(app, action);

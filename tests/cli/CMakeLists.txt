@@ -29,3 +29,8 @@ set_tests_properties(grugsim_run.bad_scene PROPERTIES PASS_REGULAR_EXPRESSION "S
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
+
+# `grugsim kernel` on the SIMT test kernels: results, stats, fault report, input errors.
+grug_add_gtest(test_cmd_kernel SOURCES test_cmd_kernel.cpp LIBS nlohmann_json::nlohmann_json)
+target_include_directories(test_cmd_kernel PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_cmd_kernel grugsim)

@@ -1,0 +1,374 @@
+/// `grugsim kernel ELF --threads N`: runs a SIMT kernel image (firmware/simt/link.ld, linked
+/// at 0x80000000) on the platform's SIMT cluster with no host program. A built-in launcher
+/// on the bus programs the launch registers like the host driver does (ENTRY_PC, ARG_PTR,
+/// THREAD_COUNT, IRQ_ENABLE, CTRL.START), sleeps until the completion interrupt and reads
+/// STATUS / FAULT_INFO. Exits 0 on completion, 255 with the fault report on a fault; the
+/// statistics and the memory dumps are written either way.
+
+#include "firmware/include/platform_map.h"
+#include "models/cli/command.h"
+#include "models/cpu/elf_image.h"
+#include "models/platform/platform.h"
+#include "models/simt/generated/simt_regs.h"
+#include "tlm/config.h"
+#include "tlm/stats.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+namespace {
+
+namespace rdl = simt::simt_regs;
+
+constexpr int FAULT_STATUS = 255;
+
+struct KernelOptions {
+  std::string file;
+  std::string entry; ///< symbol or address; empty: the ELF entry
+  uint32_t threads = 0;
+  std::string arg = "0";
+  std::vector<std::string> loads; ///< ADDR=FILE
+  std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
+  std::vector<std::string> config_files;
+  std::vector<std::string> flag_sets; ///< from --mode, --max-instructions
+  std::vector<std::string> sets;      ///< --set, applied last
+  std::string stats_file;
+};
+
+/// A byte range of global memory named by a command-line option.
+struct MemoryRange {
+  uint64_t address = 0;
+  uint64_t size = 0;
+  std::string file;
+};
+
+/// A number in C syntax (0x.. hex, else decimal) that fits 32 bits, or nothing.
+std::optional<uint64_t> parse_number(const std::string& text, uint64_t max) {
+  if (text.empty() || text[0] == '-' || text[0] == '+')
+    return std::nullopt;
+  try {
+    size_t used = 0;
+    const uint64_t v = std::stoull(text, &used, 0);
+    if (used != text.size() || v > max)
+      return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// An address given as a number or an ELF symbol; the error names the option and the input.
+uint32_t resolve_address(const cpu::ElfImage& elf, const std::string& option,
+                         const std::string& text) {
+  if (const auto v = parse_number(text, UINT32_MAX))
+    return static_cast<uint32_t>(*v);
+  if (const auto a = elf.symbol_address(text))
+    return *a;
+  std::vector<std::string> entries;
+  for (const cpu::ElfImage::Symbol& s : elf.symbols())
+    if (s.name.size() > 6 && s.name.compare(s.name.size() - 6, 6, "_entry") == 0)
+      entries.push_back(s.name);
+  std::sort(entries.begin(), entries.end());
+  throw std::runtime_error(fmt::format(
+      "{} '{}': not a number and no such symbol in {}{}", option, text, elf.name(),
+      entries.empty() ? std::string()
+                      : fmt::format(" (kernel entries: {})", fmt::join(entries, ", "))));
+}
+
+/// Checks that [address, address + size) lies in global memory.
+void check_in_memory(const std::string& option, const std::string& spec, uint64_t address,
+                     uint64_t size, uint64_t memory_size) {
+  const uint64_t end = uint64_t{PLATFORM_DRAM_BASE} + memory_size;
+  if (address < PLATFORM_DRAM_BASE || address >= end || size > end - address)
+    throw std::runtime_error(
+        fmt::format("{} {}: [{:#x}, {:#x}) is not inside global memory [{:#x}, {:#x})", option,
+                    spec, address, address + size, uint64_t{PLATFORM_DRAM_BASE}, end));
+}
+
+/// --load ADDR=FILE: the file's bytes, to be written at ADDR.
+MemoryRange parse_load(const std::string& spec, std::vector<uint8_t>& bytes) {
+  const size_t eq = spec.find('=');
+  const auto address =
+      eq == std::string::npos ? std::nullopt : parse_number(spec.substr(0, eq), UINT32_MAX);
+  if (!address || eq + 1 >= spec.size())
+    throw std::runtime_error(fmt::format("--load {}: expected ADDR=FILE (ADDR a number)", spec));
+  MemoryRange r;
+  r.address = *address;
+  r.file = spec.substr(eq + 1);
+  std::ifstream in(r.file, std::ios::binary);
+  if (!in)
+    throw std::runtime_error(fmt::format("--load {}: cannot open '{}' for reading", spec, r.file));
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (bytes.empty())
+    throw std::runtime_error(fmt::format("--load {}: '{}' is empty", spec, r.file));
+  r.size = bytes.size();
+  return r;
+}
+
+/// --dump ADDR:BYTES=FILE.
+MemoryRange parse_dump(const std::string& spec) {
+  const size_t colon = spec.find(':');
+  const size_t eq = spec.find('=', colon == std::string::npos ? 0 : colon);
+  std::optional<uint64_t> address, size;
+  if (colon != std::string::npos && eq != std::string::npos) {
+    address = parse_number(spec.substr(0, colon), UINT32_MAX);
+    size = parse_number(spec.substr(colon + 1, eq - colon - 1), UINT32_MAX);
+  }
+  if (!address || !size || *size == 0 || eq + 1 >= spec.size())
+    throw std::runtime_error(
+        fmt::format("--dump {}: expected ADDR:BYTES=FILE (numbers, BYTES at least 1)", spec));
+  return MemoryRange{*address, *size, spec.substr(eq + 1)};
+}
+
+/// The launcher: the host side of the launch registers, as an LT initiator on the bus.
+class KernelLauncher : public sc_core::sc_module {
+public:
+  struct Launch {
+    uint32_t entry = 0;
+    uint32_t arg = 0;
+    uint32_t threads = 0;
+  };
+  struct Outcome {
+    bool finished = false;
+    uint32_t status = 0;
+    uint32_t fault_info = 0;
+    uint32_t fault_pc = 0;
+    uint64_t cycles = 0; ///< START to the completion interrupt
+  };
+
+  tlm_utils::simple_initiator_socket<KernelLauncher> bus{"bus"};
+
+  SC_HAS_PROCESS(KernelLauncher);
+  KernelLauncher(const sc_core::sc_module_name& name, platform::Platform& soc, const Launch& launch)
+      : sc_module(name), m_soc(soc), m_launch(launch) {
+    SC_THREAD(run);
+  }
+  const Outcome& outcome() const { return m_outcome; }
+
+private:
+  platform::Platform& m_soc;
+  Launch m_launch;
+  Outcome m_outcome;
+
+  uint32_t access(bool write, uint32_t offset, uint32_t value) {
+    tlm::tlm_generic_payload tx;
+    tx.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+    tx.set_address(PLATFORM_SIMT_CONTROL_BASE + offset);
+    tx.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
+    tx.set_data_length(4);
+    tx.set_streaming_width(4);
+    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    bus->b_transport(tx, delay);
+    if (tx.is_response_error())
+      throw std::runtime_error(fmt::format("kernel launcher: {} of SIMT register {:#x}: {}",
+                                           write ? "write" : "read", offset,
+                                           tx.get_response_string()));
+    wait(delay);
+    return value;
+  }
+  uint32_t read(uint32_t offset) { return access(false, offset, 0); }
+  void write(uint32_t offset, uint32_t value) { access(true, offset, value); }
+
+  void run() {
+    const uint32_t id = read(rdl::ID_OFFSET);
+    if (id != rdl::ID_RESET)
+      throw std::runtime_error(
+          fmt::format("kernel launcher: SIMT ID register reads {:#010x}, expected {:#010x}", id,
+                      rdl::ID_RESET));
+    write(rdl::ENTRY_PC_OFFSET, m_launch.entry);
+    write(rdl::ARG_PTR_OFFSET, m_launch.arg);
+    write(rdl::THREAD_COUNT_OFFSET, m_launch.threads);
+    write(rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
+    write(rdl::IRQ_ENABLE_OFFSET, rdl::IRQ_ENABLE_DONE_MASK | rdl::IRQ_ENABLE_FAULT_MASK);
+    write(rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
+    const sc_core::sc_time start = sc_core::sc_time_stamp();
+    // The device's completion line (DONE or FAULT enabled above).
+    sc_core::sc_signal_inout_if<bool>& irq = *m_soc.simt.irq[0];
+    while (!irq.read())
+      wait(irq.posedge_event());
+    const sc_core::sc_time end = sc_core::sc_time_stamp();
+    m_outcome.status = read(rdl::STATUS_OFFSET);
+    m_outcome.fault_info = read(rdl::FAULT_INFO_OFFSET);
+    m_outcome.fault_pc = read(rdl::FAULT_PC_OFFSET);
+    write(rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
+    m_outcome.cycles = static_cast<uint64_t>((end - start) / m_soc.params().cycle + 0.5);
+    m_outcome.finished = true;
+    sc_core::sc_stop();
+  }
+};
+
+void write_dump(platform::Platform& soc, const MemoryRange& d, const std::string& spec) {
+  std::vector<uint8_t> bytes(d.size);
+  soc.dram.read(d.address - PLATFORM_DRAM_BASE, bytes.data(), bytes.size());
+  std::ofstream out(d.file, std::ios::binary);
+  if (!out || !out.write(reinterpret_cast<const char*>(bytes.data()),
+                         static_cast<std::streamsize>(bytes.size())))
+    throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", spec, d.file));
+}
+
+int run_kernel_command(const KernelOptions& o) {
+  vp::Config config;
+  for (const auto& file : o.config_files)
+    config.load_json_file(file);
+  for (const auto& set : o.flag_sets)
+    config.set_from_string(set);
+  for (const auto& set : o.sets)
+    config.set_from_string(set);
+
+  auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(o.file));
+  KernelLauncher::Launch launch;
+  launch.entry = o.entry.empty() ? elf->entry() : resolve_address(*elf, "--entry", o.entry);
+  launch.arg = resolve_address(*elf, "--arg", o.arg);
+  launch.threads = o.threads;
+
+  vp::StatGroup stats("");
+  platform::Platform soc("platform", config, stats);
+  config.check_unused();
+  const uint64_t memory_size = soc.dram.params().size;
+
+  // Inputs are checked before anything runs, so a bad one costs no simulation.
+  std::vector<std::pair<MemoryRange, std::vector<uint8_t>>> loads;
+  for (const auto& spec : o.loads) {
+    std::vector<uint8_t> bytes;
+    MemoryRange r = parse_load(spec, bytes);
+    check_in_memory("--load", spec, r.address, r.size, memory_size);
+    loads.emplace_back(std::move(r), std::move(bytes));
+  }
+  std::vector<MemoryRange> dumps;
+  for (const auto& spec : o.dumps) {
+    dumps.push_back(parse_dump(spec));
+    check_in_memory("--dump", spec, dumps.back().address, dumps.back().size, memory_size);
+  }
+
+  // The kernel image, labelled as one region for the per-region byte statistics; then the
+  // --load files (labelled when they do not overlap a labelled range).
+  elf->check_fits({{PLATFORM_DRAM_BASE, memory_size}});
+  uint64_t lo = UINT64_MAX, hi = 0;
+  elf->write_segments([&](uint32_t addr, const uint8_t* data, uint32_t size) {
+    soc.dram.write(addr - PLATFORM_DRAM_BASE, data, size);
+    lo = std::min<uint64_t>(lo, addr);
+    hi = std::max<uint64_t>(hi, uint64_t{addr} + size);
+  });
+  std::vector<std::pair<uint64_t, uint64_t>> labelled;
+  if (hi > lo) {
+    soc.load_region("kernel", lo, nullptr, hi - lo);
+    labelled.emplace_back(lo, hi);
+  }
+  for (size_t i = 0; i < loads.size(); ++i) {
+    const MemoryRange& r = loads[i].first;
+    soc.dram.write(r.address - PLATFORM_DRAM_BASE, loads[i].second.data(), r.size);
+    const bool overlaps = std::any_of(labelled.begin(), labelled.end(), [&](const auto& l) {
+      return r.address < l.second && l.first < r.address + r.size;
+    });
+    if (!overlaps) {
+      soc.load_region(fmt::format("load{}", i), r.address, nullptr, r.size);
+      labelled.emplace_back(r.address, r.address + r.size);
+    }
+  }
+  soc.simt.load_image(elf);
+  // No host program: the host core stops before its first instruction.
+  soc.host.request_exit(0);
+  KernelLauncher launcher("launcher", soc, launch);
+  launcher.bus.bind(soc.bus.initiator_socket("launcher"));
+
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  const auto t0 = std::chrono::steady_clock::now();
+  sc_core::sc_start();
+  const double host_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const KernelLauncher::Outcome& out = launcher.outcome();
+  const simt::SimtCluster& cluster = soc.simt.cluster();
+  const simt::SimtCluster::KernelSummary& k = cluster.kernel();
+  const double efficiency = k.efficiency(cluster.params().warp_size);
+  const double lane_rate = host_s > 0 ? static_cast<double>(k.lane_instructions) / host_s : 0.0;
+
+  vp::StatGroup& sim = stats.child("sim");
+  sim.counter("cycles", "cycles", "simulated cycles from CTRL.START to the completion interrupt") +=
+      out.cycles;
+  sim.scalar("host_seconds", "s", "host wall-clock time of the simulation").set(host_s);
+  sim.scalar("lane_instructions_per_second", "1/s", "simulated lane instructions per host second")
+      .set(lane_rate);
+  if (!o.stats_file.empty())
+    stats.write_json(o.stats_file);
+  for (size_t i = 0; i < dumps.size(); ++i)
+    write_dump(soc, dumps[i], o.dumps[i]);
+
+  std::fflush(stdout);
+  fmt::print(stderr,
+             "grugsim kernel: {} at {:#010x}, {} threads: {} warp instructions, {} lane "
+             "instructions, SIMT efficiency {:.3f}, {} cycles, {:.3f} s host time, {:.1f} M "
+             "lane-instructions/s\n",
+             elf->symbolize(launch.entry), launch.entry, launch.threads, k.warp_instructions,
+             k.lane_instructions, efficiency, out.cycles, host_s, lane_rate / 1e6);
+  if (!out.finished)
+    throw std::runtime_error(
+        "the kernel did not complete: the simulation ran out of events before the interrupt");
+  if (out.status & rdl::STATUS_FAULT_MASK) {
+    const auto& fault = cluster.fault();
+    fmt::print(stderr, "grugsim kernel: {}\n",
+               fault ? fault->report.to_string()
+                     : fmt::format("fault: FAULT_INFO {:#010x} at {:#010x}", out.fault_info,
+                                   out.fault_pc));
+    return FAULT_STATUS;
+  }
+  if (!(out.status & rdl::STATUS_DONE_MASK))
+    throw std::runtime_error(
+        fmt::format("the kernel ended with STATUS {:#x}: neither DONE nor FAULT", out.status));
+  return 0;
+}
+
+} // namespace
+
+void add_kernel_command(CLI::App& app, Action& action) {
+  auto opts = std::make_shared<KernelOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "kernel", "Run a SIMT kernel image (linked at 0x80000000) on the SIMT cluster through its "
+                "launch registers; exit 0 on completion, 255 with the fault report");
+  cmd->add_option("file", opts->file, "Kernel ELF (firmware/simt/link.ld)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--entry", opts->entry,
+                  "Kernel entry: a symbol (k_all_entry) or an address (default: the ELF entry)");
+  cmd->add_option("--threads", opts->threads, "Threads to launch (THREAD_COUNT)")
+      ->required()
+      ->check(CLI::Range(1u, UINT32_MAX));
+  cmd->add_option("--arg", opts->arg, "ARG_PTR (a0 of every thread): a symbol or an address");
+  cmd->add_option("--load", opts->loads,
+                  "Copy FILE into memory at ADDR before the launch: ADDR=FILE");
+  cmd->add_option("--dump", opts->dumps,
+                  "Write BYTES of memory at ADDR to FILE after the run: "
+                  "ADDR:BYTES=FILE");
+  cmd->add_option_function<std::string>(
+      "--mode", [opts](const std::string& v) { opts->flag_sets.push_back("platform.mode=" + v); },
+      "functional or timed (config key platform.mode)");
+  cmd->add_option_function<uint64_t>(
+      "--max-instructions",
+      [opts](uint64_t n) { opts->flag_sets.push_back(fmt::format("simt.max_instructions={}", n)); },
+      "Warp instructions before a runaway fault (config key simt.max_instructions; 0: no limit)");
+  cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", opts->sets, "Set a config key: --set simt.cores=4 (repeatable)");
+  cmd->add_option("--stats", opts->stats_file, "Write statistics as JSON to FILE");
+  cmd->callback([opts, &action] { action = [opts] { return run_kernel_command(*opts); }; });
+}
+
+} // namespace cli

@@ -1,0 +1,240 @@
+/// `grugsim kernel`, end to end: the built grugsim runs the SIMT test kernels
+/// (firmware/simt/test_kernels.c) with their inputs loaded from files; the dumped results are
+/// compared with the same C compiled natively (kernel_funcs.h), and the exit status, the
+/// report on stderr and the stats keys are checked. Each TEST is its own process.
+
+#include "firmware/simt/kernel_funcs.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr uint32_t ARGS = 0x80100000u;
+constexpr uint32_t IN = 0x80101000u;
+constexpr uint32_t OUT = 0x80200000u;
+
+const std::string GRUGSIM = std::string(GRUG_BINARY_DIR) + "/grugsim";
+const std::string KERNELS = std::string(GRUG_BINARY_DIR) + "/firmware/simt/simt_test_kernels.elf";
+
+uint32_t input(uint32_t t) {
+  return (t * 2654435761u) % 3000u;
+}
+
+struct CliRun {
+  int status = -1;
+  std::string err; ///< stderr
+  fs::path dir;    ///< the test's own folder
+};
+
+/// A fresh folder for the current test.
+fs::path test_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(GRUG_BINARY_DIR) / "tests" / "cli" / "kernel" / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_words(const fs::path& path, const std::vector<uint32_t>& words) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(words.data()),
+          static_cast<std::streamsize>(words.size() * sizeof(uint32_t)));
+}
+
+std::vector<uint32_t> read_words(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(f)),
+                                std::istreambuf_iterator<char>());
+  std::vector<uint32_t> words(bytes.size() / 4);
+  std::copy(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(words.size() * 4),
+            reinterpret_cast<char*>(words.data()));
+  return words;
+}
+
+CliRun grugsim(const fs::path& dir, const std::string& args) {
+  CliRun r;
+  r.dir = dir;
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = "'" + GRUGSIM + "' kernel " + args + " >'" +
+                          (dir / "stdout.txt").string() + "' 2>'" + err.string() + "'";
+  const int raw = std::system(cmd.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream f(err);
+  r.err.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return r;
+}
+
+/// k_all on `n` threads with KernelArgs and the inputs loaded from files, the results dumped.
+CliRun run_k_all(uint32_t n, const std::string& extra) {
+  const fs::path dir = test_dir();
+  std::vector<uint32_t> in(n);
+  for (uint32_t t = 0; t < n; ++t)
+    in[t] = input(t);
+  write_words(dir / "in.bin", in);
+  write_words(dir / "args.bin", {IN, OUT, n, 0});
+  const std::string args = "'" + KERNELS + "' --entry k_all_entry --threads " + std::to_string(n) +
+                           " --arg " + std::to_string(ARGS) + " --load " + std::to_string(ARGS) +
+                           "='" + (dir / "args.bin").string() + "' --load " + std::to_string(IN) +
+                           "='" + (dir / "in.bin").string() + "' --dump " + std::to_string(OUT) +
+                           ":" + std::to_string(n * KERNEL_RESULTS * 4) + "='" +
+                           (dir / "out.bin").string() + "' --stats '" +
+                           (dir / "stats.json").string() + "' " + extra;
+  return grugsim(dir, args);
+}
+
+void expect_k_all_results(const CliRun& r, uint32_t n) {
+  const std::vector<uint32_t> out = read_words(r.dir / "out.bin");
+  ASSERT_EQ(out.size(), n * KERNEL_RESULTS);
+  for (uint32_t t = 0; t < n; ++t) {
+    uint32_t expect[KERNEL_RESULTS];
+    kernel_compute(t, input(t), expect);
+    for (uint32_t i = 0; i < KERNEL_RESULTS; ++i)
+      ASSERT_EQ(out[t * KERNEL_RESULTS + i], expect[i]) << "thread " << t << " result " << i;
+  }
+}
+
+nlohmann::json read_stats(const CliRun& r) {
+  std::ifstream f(r.dir / "stats.json");
+  EXPECT_TRUE(f.good()) << "no stats.json";
+  return f.good() ? nlohmann::json::parse(f) : nlohmann::json::object();
+}
+
+double value(const nlohmann::json& stats, const std::string& key) {
+  EXPECT_TRUE(stats.contains(key)) << key;
+  return stats.contains(key) ? stats.at(key).at("value").get<double>() : -1.0;
+}
+
+/// The first key ending in `suffix` under simt. (simt.simt.* is becoming simt.*).
+double simt_value(const nlohmann::json& stats, const std::string& suffix) {
+  for (const std::string& key : {"simt." + suffix, "simt.simt." + suffix})
+    if (stats.contains(key))
+      return stats.at(key).at("value").get<double>();
+  ADD_FAILURE() << "no simt stat " << suffix;
+  return -1.0;
+}
+
+/// Kernel launches: simt.launches (simt.simt.kernels before the rename).
+double simt_launches(const nlohmann::json& stats) {
+  for (const char* key : {"simt.launches", "simt.simt.kernels"})
+    if (stats.contains(key) && stats.at(key).contains("value"))
+      return stats.at(key).at("value").get<double>();
+  ADD_FAILURE() << "no simt launch count";
+  return -1.0;
+}
+
+void expect_summary(const CliRun& r, const nlohmann::json& stats, uint32_t n) {
+  EXPECT_GT(value(stats, "sim.cycles"), 0.0);
+  EXPECT_GE(value(stats, "sim.host_seconds"), 0.0);
+  EXPECT_GE(value(stats, "sim.lane_instructions_per_second"), 0.0);
+  EXPECT_GT(value(stats, "simt.busy_cycles"), 0.0);
+  const double warp = simt_value(stats, "warp_instructions");
+  const double lane = simt_value(stats, "lane_instructions");
+  EXPECT_GT(warp, 0.0);
+  EXPECT_GT(lane, warp); // more than one lane active on average
+  EXPECT_EQ(simt_launches(stats), 1.0);
+  EXPECT_EQ(value(stats, "host.instructions"), 0.0); // no host program ran
+  const std::regex summary(
+      "grugsim kernel: k_all_entry(\\+0x0)? at 0x[0-9a-f]{8}, " + std::to_string(n) +
+      " threads: ([0-9]+) warp instructions, ([0-9]+) lane instructions, SIMT efficiency "
+      "0\\.[0-9]{3}, ([0-9]+) cycles, [0-9.]+ s host time, [0-9.]+ M lane-instructions/s");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, summary)) << r.err;
+  EXPECT_EQ(std::stod(m[2]), warp);
+  EXPECT_EQ(std::stod(m[3]), lane);
+  EXPECT_EQ(std::stod(m[4]), value(stats, "sim.cycles"));
+}
+
+TEST(GrugsimKernel, RunsKAllAndDumpsItsResults) {
+  const uint32_t n = 100;
+  const CliRun r = run_k_all(n, "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_k_all_results(r, n);
+  expect_summary(r, read_stats(r), n);
+}
+
+TEST(GrugsimKernel, TimedModeGivesTheSameResults) {
+  const uint32_t n = 64;
+  const CliRun r = run_k_all(n, "--mode timed --set simt.cores=2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_k_all_results(r, n);
+  const nlohmann::json stats = read_stats(r);
+  expect_summary(r, stats, n);
+  // The device's busy time is the kernel's, seen by the launcher within its register accesses.
+  EXPECT_NEAR(value(stats, "simt.busy_cycles"), value(stats, "sim.cycles"), 4.0);
+}
+
+TEST(GrugsimKernel, FaultIsReportedAndStatsStillWritten) {
+  const fs::path dir = test_dir();
+  const CliRun r = grugsim(dir, "'" + KERNELS + "' --entry k_illegal_entry --threads 32 --stats '" +
+                                    (dir / "stats.json").string() + "'");
+  EXPECT_EQ(r.status, 255) << r.err;
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex("grugsim kernel: fault: simt core 0 warp 0 lane 5 \\(thread 5\\): illegal "
+                        "instruction at 0x[0-9a-f]{8} \\(k_illegal\\+0x[0-9a-f]+\\): 0x00000000")))
+      << r.err;
+  EXPECT_EQ(simt_value(read_stats(r), "faults"), 1.0);
+}
+
+TEST(GrugsimKernel, RunawayStopsAtTheInstructionLimit) {
+  const fs::path dir = test_dir();
+  write_words(dir / "args.bin", {0, OUT, 0, 0});
+  const CliRun r =
+      grugsim(dir, "'" + KERNELS + "' --entry k_runaway_entry --threads 16 --arg " +
+                       std::to_string(ARGS) + " --load " + std::to_string(ARGS) + "='" +
+                       (dir / "args.bin").string() + "' --max-instructions 1000");
+  EXPECT_EQ(r.status, 255) << r.err;
+  EXPECT_NE(r.err.find("instruction limit reached"), std::string::npos) << r.err;
+}
+
+TEST(GrugsimKernel, UnknownSymbolNamesItAndTheEntries) {
+  const CliRun r = grugsim(test_dir(), "'" + KERNELS + "' --entry k_nope --threads 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--entry 'k_nope': not a number and no such symbol in"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("k_all_entry"), std::string::npos) << r.err;
+}
+
+TEST(GrugsimKernel, BadElfNamesTheFile) {
+  const fs::path dir = test_dir();
+  write_words(dir / "not_an_elf.bin", {1, 2, 3, 4});
+  const CliRun r = grugsim(dir, "'" + (dir / "not_an_elf.bin").string() + "' --threads 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not_an_elf.bin"), std::string::npos) << r.err;
+}
+
+TEST(GrugsimKernel, BadLoadNamesTheInput) {
+  const fs::path dir = test_dir();
+  CliRun r = grugsim(dir, "'" + KERNELS + "' --threads 1 --load 0x80100000='" +
+                              (dir / "missing.bin").string() + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--load 0x80100000="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.bin"), std::string::npos) << r.err;
+  write_words(dir / "four.bin", {7});
+  r = grugsim(dir,
+              "'" + KERNELS + "' --threads 1 --load 0x1000='" + (dir / "four.bin").string() + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("is not inside global memory"), std::string::npos) << r.err;
+  r = grugsim(dir, "'" + KERNELS + "' --threads 1 --load nonsense");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--load nonsense: expected ADDR=FILE"), std::string::npos) << r.err;
+  r = grugsim(dir, "'" + KERNELS + "' --threads 1 --dump 0x80000000=x.bin");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--dump 0x80000000=x.bin: expected ADDR:BYTES=FILE"), std::string::npos)
+      << r.err;
+}
+
+} // namespace
