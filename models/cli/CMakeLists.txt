@@ -8,7 +8,7 @@ add_executable(grugsim
   cmd_kernel.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
-target_link_libraries(grugsim PRIVATE grug_scene)
+target_link_libraries(grugsim PRIVATE grug_scene grug_frame)
 target_link_libraries(grugsim PRIVATE grug_platform PkgConfig::GRUG_OIIO)
 # grugsim sits at the top of the build folder, beside firmware/.
 set_target_properties(grugsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,14 +1,14 @@
 /// `grugsim run`: the main job. Compiles the scene, builds the platform with the paper's
-/// configuration and loads the scene's memory image into its global memory, traces one
-/// primary ray per pixel with the chosen algorithm, checks every ray against Embree, and
-/// writes image.png, stats.json, config.json and agreement.json into the output folder.
-///
-/// Today the rays are traced by the native reference tracer of the chosen algorithm (the
-/// arithmetic the firmware kernels share, firmware/include/); running those kernels on the
-/// SIMT cluster is the next step (docs/architecture.md, "Status").
+/// configuration, loads the scene's memory image and the frame firmware (firmware/frame/: the
+/// host program and the SIMT kernels), and simulates until the host program exits. The
+/// kernels' per-ray results are then checked ray by ray against the native reference tracer
+/// of the same algorithm (same triangle, same t bit for bit, same work counts) and against
+/// Embree; image.png, stats.json, config.json, agreement.json and reference.json go to the
+/// output folder (docs/frame.md).
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
+#include "models/frame/frame_run.h"
 #include "models/platform/platform.h"
 #include "scenes/agreement.h"
 #include "scenes/embree_tracer.h"
@@ -22,7 +22,6 @@
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
-#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -31,8 +30,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -62,6 +63,9 @@ struct RunSettings {
   uint32_t grid;
   uint32_t width, height;
   double agree_threshold;
+  std::string firmware;
+  bool reference;
+  uint32_t series_points;
 
   static RunSettings from_config(vp::Config& c) {
     RunSettings s;
@@ -77,9 +81,9 @@ struct RunSettings {
           fmt::format("config key 'run.grid': expected 128, 256 or 512, got {}", s.grid));
     s.width = c.get<uint32_t>("run.width", 512, "image width in pixels (one ray per pixel)");
     s.height = c.get<uint32_t>("run.height", 512, "image height in pixels");
-    if (s.width == 0 || s.height == 0 || s.width > 16384 || s.height > 16384)
+    if (s.width == 0 || s.height == 0 || s.width > 4096 || s.height > 4096)
       throw vp::ConfigError(fmt::format(
-          "config keys 'run.width'/'run.height': {}x{} is not in 1..16384", s.width, s.height));
+          "config keys 'run.width'/'run.height': {}x{} is not in 1..4096", s.width, s.height));
     s.agree_threshold = c.get<double>(
         "run.agree_threshold", 0.9999,
         "smallest fraction of rays that must agree with Embree; below it the exit status is 1");
@@ -87,39 +91,54 @@ struct RunSettings {
       throw vp::ConfigError(
           fmt::format("config key 'run.agree_threshold': expected a fraction in [0, 1], got {}",
                       s.agree_threshold));
+    s.firmware = c.get<std::string>("run.firmware", "",
+                                    "frame firmware ELF (host program + kernels); empty: "
+                                    "firmware/frame/frame.elf beside the executable");
+    s.reference = c.get<bool>("run.reference", true,
+                              "compare every ray with the native reference tracer of the same "
+                              "algorithm (a mismatch makes the exit status 1)");
+    s.series_points = c.get<uint32_t>("run.series_points", 512,
+                                      "points of the rays-completed-over-cycles series");
     return s;
   }
 };
 
-/// The default scene beside the executable (build/<preset>/scenes/), else in the source tree
-/// the executable was built from.
-std::string default_scene_path() {
+/// A file of the build beside the executable (build/<preset>/...).
+std::string beside_executable(const fs::path& relative, const char* what, const char* flag) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path beside = exe.parent_path() / "scenes" / DEFAULT_SCENE;
+    const fs::path beside = exe.parent_path() / relative;
     if (fs::exists(beside))
       return beside.string();
   }
-  throw std::runtime_error(fmt::format("the built-in default scene '{}' is not beside the "
-                                       "executable (scenes/); give one with --scene FILE",
-                                       DEFAULT_SCENE));
+  throw std::runtime_error(fmt::format("the built-in {} '{}' is not beside the executable; give "
+                                       "one with {}",
+                                       what, relative.string(), flag));
 }
 
-/// Terminal progress line: rays done and ETA; silent when stderr is not a terminal.
+/// Terminal progress line: rays done, simulated cycles and ETA; silent when stderr is not a
+/// terminal.
 class Progress {
 public:
   Progress(std::string what, uint64_t total)
       : m_what(std::move(what)), m_total(total), m_tty(isatty(fileno(stderr)) != 0),
         m_start(std::chrono::steady_clock::now()) {}
-  void update(uint64_t done) {
-    if (!m_tty || (done != m_total && done % 4096 != 0))
+  void update(uint64_t done, uint64_t cycles) {
+    if (!m_tty)
       return;
     const double s = seconds();
-    const double eta = done ? s * static_cast<double>(m_total - done) / done : 0.0;
-    fmt::print(stderr, "\r  {:<22} {:>3.0f}%  {} / {} rays  ETA {:.1f} s   ", m_what,
-               100.0 * done / m_total, done, m_total, eta);
-    if (done == m_total)
+    const double eta = done ? s * static_cast<double>(m_total - std::min(done, m_total)) / done : 0;
+    constexpr int BAR = 24;
+    const int filled = m_total ? static_cast<int>(BAR * std::min(done, m_total) / m_total) : BAR;
+    fmt::print(stderr, "\r  {:<14} [{}{}] {:>3.0f}%  {}/{} rays  {:.3f} Mcycles  ETA {:.0f} s   ",
+               m_what, std::string(filled, '#'), std::string(BAR - filled, '.'),
+               m_total ? 100.0 * std::min(done, m_total) / m_total : 100.0, done, m_total,
+               cycles / 1e6, eta);
+    m_shown = true;
+  }
+  void finish() {
+    if (m_shown)
       fmt::print(stderr, "\n");
   }
   double seconds() const {
@@ -130,33 +149,16 @@ private:
   std::string m_what;
   uint64_t m_total;
   bool m_tty;
+  bool m_shown = false;
   std::chrono::steady_clock::time_point m_start;
 };
 
-/// Headlight shading of the hit triangle (|cos| between its normal and the ray), a dark
-/// gradient where the ray misses; 8-bit sRGB-ish grey.
-void shade(const std::vector<scene::Triangle>& tris, const std::vector<scene::Ray>& rays,
-           const std::vector<scene::Hit>& hits, uint32_t width, std::vector<uint8_t>& rgb) {
-  rgb.assign(rays.size() * 3, 0);
-  for (size_t i = 0; i < rays.size(); ++i) {
-    float v;
-    if (hits[i].hit()) {
-      const scene::Triangle& t = tris[hits[i].tri];
-      const glm::vec3 n = glm::cross(t[1] - t[0], t[2] - t[0]);
-      const glm::vec3 d(rays[i].d[0], rays[i].d[1], rays[i].d[2]);
-      const float len = glm::length(n) * glm::length(d);
-      const float c = len > 0.0f ? std::fabs(glm::dot(n, d)) / len : 0.0f;
-      v = 0.08f + 0.62f * c;
-    } else {
-      v = 0.05f + 0.10f * static_cast<float>(i / width) / static_cast<float>(rays.size() / width);
-    }
-    const auto byte = static_cast<uint8_t>(std::lround(255.0f * std::pow(v, 1.0f / 2.2f)));
-    rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = byte;
-  }
-}
-
 void write_png(const fs::path& path, uint32_t width, uint32_t height,
-               const std::vector<uint8_t>& rgb) {
+               const std::vector<uint32_t>& rgba) {
+  std::vector<uint8_t> rgb(size_t{width} * height * 3);
+  for (size_t i = 0; i < rgb.size() / 3; ++i)
+    for (int c = 0; c < 3; ++c)
+      rgb[3 * i + c] = static_cast<uint8_t>(rgba[i] >> (8 * c));
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out)
     throw std::runtime_error(fmt::format("{}: cannot create a PNG writer", path.string()));
@@ -174,6 +176,54 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
   f << j.dump(2) << '\n';
 }
 
+uint32_t float_bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+/// Ray-by-ray comparison of the kernels' results with the native reference tracer.
+struct ReferenceCheck {
+  uint64_t rays = 0;
+  uint64_t matched = 0;
+  std::map<std::string, uint64_t> causes;
+  nlohmann::json examples = nlohmann::json::array();
+
+  void compare(uint32_t ray, const GrugHit& sim, const GrugRayStats& sim_work,
+               const scene::Hit& ref, const scene::TraceCounters& ref_work) {
+    ++rays;
+    std::string cause;
+    if (sim.tri_id != ref.tri)
+      cause = "triangle";
+    else if (ref.hit() && float_bits(sim.t) != float_bits(ref.t))
+      cause = "t";
+    else if (sim_work.inner_steps != ref_work.inner_steps || sim_work.leaves != ref_work.leaves ||
+             sim_work.tests != ref_work.tests || sim_work.groups != ref_work.groups)
+      cause = "work counts";
+    if (cause.empty()) {
+      ++matched;
+      return;
+    }
+    ++causes[cause];
+    if (examples.size() < 20)
+      examples.push_back({{"ray", ray},
+                          {"cause", cause},
+                          {"simulated",
+                           {{"tri", sim.tri_id},
+                            {"t", sim.t},
+                            {"inner_steps", sim_work.inner_steps},
+                            {"tests", sim_work.tests},
+                            {"groups", sim_work.groups}}},
+                          {"reference",
+                           {{"tri", ref.tri},
+                            {"t", ref.t},
+                            {"inner_steps", ref_work.inner_steps},
+                            {"tests", ref_work.tests},
+                            {"groups", ref_work.groups}}}});
+  }
+  double fraction() const { return rays ? static_cast<double>(matched) / rays : 1.0; }
+};
+
 int run(RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   vp::Config config;
@@ -185,7 +235,15 @@ int run(RunOptions& o) {
     config.set_from_string(set);
 
   const RunSettings s = RunSettings::from_config(config);
-  const std::string scene_path = s.scene.empty() ? default_scene_path() : s.scene;
+  const std::string scene_path =
+      s.scene.empty()
+          ? beside_executable(fs::path("scenes") / DEFAULT_SCENE, "default scene", "--scene FILE")
+          : s.scene;
+  const std::string firmware_path =
+      s.firmware.empty() ? beside_executable(fs::path("firmware") / "frame" / "frame.elf",
+                                             "frame firmware", "--set run.firmware=FILE")
+                         : s.firmware;
+  auto firmware = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(firmware_path));
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
   config.check_unused();
@@ -194,76 +252,101 @@ int run(RunOptions& o) {
   const fs::path out(o.out_dir);
   config.write_effective((out / "config.json").string());
 
-  // Scene compiler: normalise, kd-tree, GrUG for the chosen grid, memory image.
-  fmt::print("grugsim run: {} kernel on {}, {}x{} rays\n", s.kernel, scene_path, s.width, s.height);
+  // Scene compiler: normalise, kd-tree, GrUG for the chosen grid (GrUG kernel only), image.
+  const bool grug_kernel = s.kernel == "grug";
+  fmt::print("grugsim run: {} kernel on {}, {}x{} rays, {} mode\n", s.kernel, scene_path, s.width,
+             s.height, soc.params().timed ? "timed" : "functional");
   scene::CompiledScene cs = scene::SceneCompiler::compile(scene::GltfLoader::load_file(scene_path));
   scene::CameraSpec spec;
   std::string camera_source;
   const scene::Camera camera = o.camera.resolve(cs, s.width, s.height, spec, camera_source);
-  scene::GrugParams gp;
-  gp.grid = s.grid;
-  const scene::GrugStructure grug =
-      scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
-  const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, grug, camera);
-  for (const scene::MemoryRegion& r : image.regions())
-    soc.load_region(r.name, r.base, r.data ? r.data->data() : nullptr, r.size);
+  scene::GrugStructure grug;
+  if (grug_kernel) {
+    scene::GrugParams gp;
+    gp.grid = s.grid;
+    grug = scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
+  } else {
+    grug.hash = std::make_shared<std::vector<uint8_t>>();
+  }
+  const scene::MemoryImage image = scene::SceneCompiler::memory_image(
+      cs, grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE);
 
   vp::StatGroup& st_scene = stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += cs.scene.triangles.size();
   st_scene.counter("kdtree_depth", "levels", "depth of the baseline kd-tree") += cs.kd_stats.depth;
-  st_scene.counter("grug_groups", "count", "GrUG groups at the chosen grid") += grug.groups.size();
-  st_scene.counter("grug_depth", "levels", "deepest GrUG group subtree") +=
+  st_scene.counter("grug_groups", "count", "GrUG groups at the chosen grid (GrUG kernel)") +=
+      grug.groups.size();
+  st_scene.counter("grug_depth", "levels", "deepest GrUG group subtree (GrUG kernel)") +=
       grug.subtree_stats.depth;
   st_scene.counter("image_bytes", "byte", "bytes of the scene's memory image") +=
       image.end() - scene::MemoryImage::DEFAULT_BASE;
 
-  // Trace: the reference tracer of the chosen algorithm, then Embree on every ray.
+  // The frame on the platform.
+  const uint64_t n = uint64_t{s.width} * s.height;
+  Progress progress(s.kernel + " frame", n);
+  const frame::FrameOutputs fo = frame::run_frame(
+      soc, image, firmware, [&](uint64_t done, uint64_t cycles) { progress.update(done, cycles); });
+  progress.finish();
+  const bool completed = fo.exited && fo.exit_code == 0;
+  if (!completed)
+    fmt::print(stderr, "grugsim run: the frame did not complete: {}\n",
+               fo.fault ? fo.fault->to_string()
+                        : fmt::format("the host program exited with code {}", fo.exit_code));
+
+  // Every ray: the native reference tracer of the same algorithm, and Embree.
   const std::vector<scene::Ray> rays = camera.primary_rays();
-  std::vector<scene::Hit> hits(rays.size());
-  scene::TraceCounters counters;
-  Progress progress(s.kernel + " trace", rays.size());
-  if (s.kernel == "grug") {
-    const scene::GrugTracer tracer(grug, cs.wald);
+  ReferenceCheck ref;
+  const auto t_ref = std::chrono::steady_clock::now();
+  if (s.reference) {
+    const scene::KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
+    std::optional<scene::GrugTracer> gt;
+    if (grug_kernel)
+      gt.emplace(grug, cs.wald);
     for (size_t i = 0; i < rays.size(); ++i) {
-      hits[i] = tracer.trace(rays[i], counters);
-      progress.update(i + 1);
-    }
-  } else {
-    const scene::KdTracer tracer(cs.kd.nodes, cs.kd.indices, cs.wald);
-    for (size_t i = 0; i < rays.size(); ++i) {
-      hits[i] = tracer.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], counters);
-      progress.update(i + 1);
+      scene::TraceCounters c;
+      const scene::Hit h =
+          grug_kernel ? gt->trace(rays[i], c)
+                      : kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], c);
+      ref.compare(static_cast<uint32_t>(i), fo.hits[i], fo.ray_stats[i], h, c);
     }
   }
-  const double trace_s = progress.seconds();
-
+  const double ref_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ref).count();
   const scene::EmbreeTracer embree(cs.scene.triangles);
   scene::Agreement agree(s.kernel, cs.scene.triangles);
   uint64_t hit_rays = 0;
+  scene::TraceCounters work;
   for (size_t i = 0; i < rays.size(); ++i) {
-    agree.compare(static_cast<uint32_t>(i), rays[i], hits[i], embree.trace(rays[i]), &embree);
-    hit_rays += hits[i].hit();
+    const scene::Hit ours{fo.hits[i].t, fo.hits[i].tri_id};
+    agree.compare(static_cast<uint32_t>(i), rays[i], ours, embree.trace(rays[i]), &embree);
+    hit_rays += ours.hit();
+    work.inner_steps += fo.ray_stats[i].inner_steps;
+    work.leaves += fo.ray_stats[i].leaves;
+    work.tests += fo.ray_stats[i].tests;
+    work.groups += fo.ray_stats[i].groups;
   }
 
-  std::vector<uint8_t> rgb;
-  shade(cs.scene.triangles, rays, hits, s.width, rgb);
-  write_png(out / "image.png", s.width, s.height, rgb);
+  // Outputs: everything computed so far is written, also after a fault.
+  write_png(out / "image.png", s.width, s.height, fo.pixels);
   nlohmann::json report = agree.to_json();
   report["scene"] = scene_path;
   report["kernel"] = s.kernel;
-  report["tracer"] = "native reference tracer (firmware arithmetic)";
+  report["tracer"] = "frame firmware on the SIMT cluster";
   write_json(out / "agreement.json", report);
+  nlohmann::json refj = {
+      {"kernel", s.kernel},      {"checked", s.reference},           {"rays", ref.rays},
+      {"matched", ref.matched},  {"match_fraction", ref.fraction()}, {"causes", ref.causes},
+      {"examples", ref.examples}};
+  write_json(out / "reference.json", refj);
 
+  frame::add_frame_stats(soc, fo, stats, s.series_points);
   vp::StatGroup& st_trav = stats.child("traversal");
   st_trav.counter("down_steps", "step", "kd-tree inner-node visits (down-traversal steps)") +=
-      counters.inner_steps;
-  st_trav.counter("leaves", "count", "kd-tree leaves visited") += counters.leaves;
-  st_trav.counter("intersection_tests", "count", "ray-triangle tests") += counters.tests;
+      work.inner_steps;
+  st_trav.counter("leaves", "count", "kd-tree leaves visited") += work.leaves;
+  st_trav.counter("intersection_tests", "count", "ray-triangle tests") += work.tests;
   st_trav.counter("grug_iterations", "count", "GrUG loop iterations (groups visited)") +=
-      counters.groups;
-  vp::StatGroup& st_rays = stats.child("rays");
-  st_rays.counter("total", "ray", "primary rays traced") += rays.size();
-  st_rays.counter("hit", "ray", "rays that hit a triangle") += hit_rays;
+      work.groups;
   vp::StatGroup& st_embree = stats.child("embree");
   st_embree.scalar("agree_fraction", "fraction", "rays whose answer agrees with Embree")
       .set(agree.fraction());
@@ -271,34 +354,71 @@ int run(RunOptions& o) {
       agree.rays() - agree.agreed();
   st_embree.counter("ties", "ray", "rays agreeing through a tie (coplanar or shared edge)") +=
       agree.ties();
-  vp::StatGroup& st_sim = stats.child("sim");
-  const double host_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  st_sim.scalar("host_seconds", "s", "host wall-clock time of the whole run").set(host_s);
-  st_sim.scalar("trace_seconds", "s", "host wall-clock time of tracing").set(trace_s);
+  vp::StatGroup& st_ref = stats.child("reference");
+  st_ref
+      .scalar("match_fraction", "fraction",
+              "rays whose triangle, t (bit for bit) and work counts equal the native "
+              "reference tracer's (1 when not checked)")
+      .set(ref.fraction());
+  st_ref.counter("mismatches", "ray", "rays that differ from the native reference tracer") +=
+      ref.rays - ref.matched;
+  st_ref.scalar("host_seconds", "s", "host time of the native reference trace").set(ref_s);
+  vp::StatGroup& st_run = stats.child("run");
+  st_run.scalar("host_seconds", "s", "host wall-clock time of the whole run")
+      .set(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   stats.write_json((out / "stats.json").string());
 
   // Summary.
-  const bool pass = agree.fraction() >= s.agree_threshold;
-  fmt::print("\n  {:<28} {}\n", "scene", scene_path);
-  fmt::print("  {:<28} {}\n", "triangles", cs.scene.triangles.size());
-  fmt::print("  {:<28} {} ({} camera)\n", "kernel", s.kernel, camera_source);
-  if (s.kernel == "grug")
-    fmt::print("  {:<28} {} ({} groups, subtree depth {})\n", "grid", s.grid, grug.groups.size(),
+  const auto stat = [&](const std::string& key) -> double {
+    const vp::Stat* st = stats.find(key);
+    if (const auto* c = dynamic_cast<const vp::Counter*>(st))
+      return static_cast<double>(c->value());
+    if (const auto* f = dynamic_cast<const vp::Formula*>(st))
+      return f->value();
+    if (const auto* sc = dynamic_cast<const vp::Scalar*>(st))
+      return sc->value();
+    return 0.0;
+  };
+  const bool pass = completed && agree.fraction() >= s.agree_threshold &&
+                    (!s.reference || ref.matched == ref.rays);
+  const auto* lanes = dynamic_cast<const vp::Breakdown*>(stats.find("firmware.lane_instructions"));
+  fmt::print("\n  {:<30} {}\n", "scene", scene_path);
+  fmt::print("  {:<30} {}\n", "triangles", cs.scene.triangles.size());
+  fmt::print("  {:<30} {} ({} camera), {} mode\n", "kernel", s.kernel, camera_source,
+             soc.params().timed ? "timed" : "functional");
+  if (grug_kernel)
+    fmt::print("  {:<30} {} ({} groups, subtree depth {})\n", "grid", s.grid, grug.groups.size(),
                grug.subtree_stats.depth);
-  fmt::print("  {:<28} {} of {}\n", "rays hit", hit_rays, rays.size());
-  fmt::print("  {:<28} {:.2f}\n", "down-traversal steps / ray",
-             static_cast<double>(counters.inner_steps) / rays.size());
-  fmt::print("  {:<28} {:.2f}\n", "intersection tests / ray",
-             static_cast<double>(counters.tests) / rays.size());
-  fmt::print("  {:<28} {:.4f}% ({} disagree, {} ties){}\n", "agreement with Embree",
+  fmt::print("  {:<30} {} of {}\n", "rays hit", hit_rays, rays.size());
+  fmt::print("  {:<30} {}\n", "simulated cycles", fo.cycles);
+  fmt::print("  {:<30} {:.0f} ({:.3f} efficiency)\n", "SIMT lane instructions",
+             stat("simt.lane_instructions"), stat("simt.efficiency"));
+  if (lanes)
+    for (const auto& [group, count] : lanes->parts())
+      fmt::print("  {:<30} {:.1f}\n", fmt::format("  {} / ray", group),
+                 static_cast<double>(count) / rays.size());
+  fmt::print("  {:<30} {:.2f}\n", "down-traversal steps / ray",
+             static_cast<double>(work.inner_steps) / rays.size());
+  fmt::print("  {:<30} {:.2f}\n", "intersection tests / ray",
+             static_cast<double>(work.tests) / rays.size());
+  if (grug_kernel)
+    fmt::print("  {:<30} {:.0f} requests, {:.4f} cache hit rate\n", "GrUG unit",
+               stat("grug.requests"), stat("grug.cache.hit_rate"));
+  fmt::print("  {:<30} {:.4f}% ({} disagree, {} ties){}\n", "agreement with Embree",
              100.0 * agree.fraction(), agree.rays() - agree.agreed(), agree.ties(),
-             pass ? "" : fmt::format("  BELOW THE THRESHOLD {}", s.agree_threshold));
-  fmt::print("  {:<28} {:.2f} s\n", "host time", host_s);
-  fmt::print("  {:<28} {}/{{image.png, stats.json, config.json, agreement.json}}\n", "wrote",
-             o.out_dir);
-  fmt::print("  note: rays are traced by the native reference tracer; the SIMT firmware "
-             "kernels are not wired yet\n");
+             agree.fraction() >= s.agree_threshold
+                 ? ""
+                 : fmt::format("  BELOW THE THRESHOLD {}", s.agree_threshold));
+  if (s.reference)
+    fmt::print("  {:<30} {:.4f}% ({} differ)\n", "match with native reference",
+               100.0 * ref.fraction(), ref.rays - ref.matched);
+  fmt::print("  {:<30} {:.2f} s ({:.1f} M lane instructions/s)\n", "host time of the simulation",
+             fo.host_seconds, stat("sim.lane_instructions_per_second") / 1e6);
+  fmt::print("  {:<30} {}/{{image.png, stats.json, config.json, agreement.json, "
+             "reference.json}}\n",
+             "wrote", o.out_dir);
+  if (!completed)
+    return 2;
   return pass ? 0 : 1;
 }
 

@@ -1,0 +1,158 @@
+/* The frame kernels (docs/frame.md): one thread per pixel of the boot descriptor's camera.
+   Each generates its primary ray, traces it -- the kd-tree baseline from the root, or the
+   paper's Algorithm 1 with the GrUG instruction -- and writes the hit (framebuffer), its
+   work counts (ray_stats) and a shaded pixel (image).
+
+   The algorithms are the shared headers the native reference tracers also compile
+   (kd_traverse.h, wald_intersect.h, grug_traverse.h), so both give the same triangle and t
+   bit for bit. The statistics group instructions by the function they execute in, by name
+   prefix (models/frame/frame_run.h): trav_/kd_ traversal, isect_/wald_ intersection,
+   grugsw_/grug_ the GrUG software part (the scene-box entry, the post-GrUG box read and
+   tmax); the rest (ray generation, shading, stores) is "other". The wrappers below are never
+   inlined, so no instruction is counted in a group it does not belong to. */
+#include "frame_kernels.h"
+
+#include "grug_insn.h"
+#include "grug_layout.h"
+#include "grug_traverse.h"
+#include "simt.h"
+#include "wald_intersect.h"
+
+#define NOINLINE __attribute__((noinline))
+
+NOINLINE int isect_wald(const GrugWaldTriangle* w, const float o[3], const float d[3], float t_lo,
+                        float t_hi, float* t_best);
+#define KD_TRAVERSE_INTERSECT isect_wald
+#include "kd_traverse.h"
+
+NOINLINE int isect_wald(const GrugWaldTriangle* w, const float o[3], const float d[3], float t_lo,
+                        float t_hi, float* t_best) {
+  return wald_intersect(w, o, d, t_lo, t_hi, t_best);
+}
+
+NOINLINE static int trav_clip(const float o[3], const float d[3], const float inv_d[3],
+                              const float lo[3], const float hi[3], float* t0, float* t1) {
+  return kd_clip_box(o, d, inv_d, lo, hi, t0, t1);
+}
+
+NOINLINE static int trav_kd(const GrugKdNode* nodes, const uint32_t* indices,
+                            const GrugWaldTriangle* tris, uint32_t root, const float o[3],
+                            const float d[3], const float inv_d[3], float t0, float t1, float t_lo,
+                            float t_hi, GrugHit* hit, KdTraverseCounts* c) {
+  return kd_traverse(nodes, indices, tris, root, o, d, inv_d, t0, t1, t_lo, t_hi, hit, c);
+}
+
+NOINLINE static int grugsw_clip(const float o[3], const float d[3], const float inv_d[3],
+                                float* t_enter, float* t_exit) {
+  static const float SCENE_LO[3] = {-1.0f, -1.0f, -1.0f};
+  static const float SCENE_HI[3] = {1.0f, 1.0f, 1.0f};
+  return grug_clip(o, d, inv_d, SCENE_LO, SCENE_HI, t_enter, t_exit);
+}
+
+/* The software part after each grug.trav: read the returned group's box, compute tmax. */
+NOINLINE static float grugsw_tmax(const float o[3], const float d[3], const float inv_d[3],
+                                  const GrugGroup* group, float tmin) {
+  return grug_group_tmax(o, d, inv_d, group, tmin);
+}
+
+/* The primary ray of pixel (x, y), evaluated exactly as scene::Camera::primary_ray
+   (grug_layout.h: ((corner + fx * du) + fy * dv) per component, no fused operation). */
+static void raygen(const GrugBootDescriptor* bd, uint32_t x, uint32_t y, float o[3], float d[3]) {
+  const float fx = (float)x + 0.5f;
+  const float fy = (float)y + 0.5f;
+  for (int k = 0; k < 3; ++k) {
+    o[k] = bd->cam_origin[k];
+    const float a = bd->cam_corner[k] + fx * bd->cam_du[k];
+    d[k] = a + fy * bd->cam_dv[k];
+  }
+}
+
+/* Headlight shading: |cos| between the hit triangle's normal and the ray, a dark vertical
+   gradient on a miss; grey, gamma 2 (a square root), as RGBA8 0xAABBGGRR. */
+static uint32_t shade(const GrugBootDescriptor* bd, const GrugHit* hit, const float d[3],
+                      uint32_t y) {
+  float v;
+  if (hit->tri_id != GRUG_NO_HIT) {
+    /* Wald's record keeps the normal divided by its k component: n[k] = 1, n_u, n_v. */
+    const GrugWaldTriangle* w = &((const GrugWaldTriangle*)bd->triangles.base)[hit->tri_id];
+    const uint32_t k = w->k;
+    const uint32_t u = k == 2u ? 0u : k + 1u;
+    const uint32_t vv = k == 0u ? 2u : k - 1u;
+    const float nd = d[k] + w->n_u * d[u] + w->n_v * d[vv];
+    const float nn = 1.0f + w->n_u * w->n_u + w->n_v * w->n_v;
+    const float dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const float c = __builtin_fabsf(nd) / __builtin_sqrtf(nn * dd);
+    v = 0.08f + 0.62f * (c < 1.0f ? c : 1.0f);
+  } else {
+    v = 0.05f + 0.10f * (float)y / (float)bd->image_height;
+  }
+  const uint32_t g = (uint32_t)(255.0f * __builtin_sqrtf(v) + 0.5f);
+  return 0xFF000000u | g << 16 | g << 8 | g;
+}
+
+static void write_results(const GrugBootDescriptor* bd, uint32_t pixel, const GrugHit* hit,
+                          const KdTraverseCounts* c, uint32_t groups, const float d[3],
+                          uint32_t y) {
+  ((GrugHit*)bd->framebuffer.base)[pixel] = *hit;
+  GrugRayStats* rs = &((GrugRayStats*)bd->ray_stats.base)[pixel];
+  rs->inner_steps = c->inner_steps;
+  rs->leaves = c->leaves;
+  rs->tests = c->tests;
+  rs->groups = groups;
+  ((uint32_t*)bd->image.base)[pixel] = shade(bd, hit, d, y);
+}
+
+SIMT_KERNEL(frame_kdtree);
+void frame_kdtree(void* arg) {
+  const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
+  const uint32_t pixel = simt_thread_id();
+  const uint32_t x = pixel % bd->image_width;
+  const uint32_t y = pixel / bd->image_width;
+  float o[3], d[3], inv_d[3];
+  raygen(bd, x, y, o, d);
+  grug_inverse(d, inv_d);
+  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
+  KdTraverseCounts c = {0, 0, 0};
+  float t0, t1;
+  if (trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
+    trav_kd((const GrugKdNode*)bd->kd_nodes.base, (const uint32_t*)bd->kd_indices.base,
+            (const GrugWaldTriangle*)bd->triangles.base, bd->kd_root, o, d, inv_d, t0, t1, 0.0f,
+            __builtin_inff(), &hit, &c);
+  write_results(bd, pixel, &hit, &c, 0, d, y);
+}
+
+SIMT_KERNEL(frame_grug);
+void frame_grug(void* arg) {
+  const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
+  const uint32_t pixel = simt_thread_id();
+  const uint32_t x = pixel % bd->image_width;
+  const uint32_t y = pixel / bd->image_width;
+  float o[3], d[3], inv_d[3];
+  raygen(bd, x, y, o, d);
+  grug_inverse(d, inv_d);
+  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
+  KdTraverseCounts c = {0, 0, 0};
+  uint32_t groups = 0;
+  float tmin, tabsmax;
+  if (grugsw_clip(o, d, inv_d, &tmin, &tabsmax)) {
+    const GrugKdNode* nodes = (const GrugKdNode*)bd->grug_nodes.base;
+    const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
+    const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
+    grug_set_origin(o[0], o[1], o[2]);
+    grug_set_direction(d[0], d[1], d[2]);
+    /* Algorithm 1: the unit names the group at tmin; tmax is where the ray leaves its box. */
+    while (tmin < tabsmax) {
+      const uint32_t address = grug_trav(tmin);
+      if (address == GRUG_INSN_NO_GROUP)
+        break; /* the unit could not answer (disabled, NaN/inf, bus error): ERROR says why */
+      const GrugGroup* group = (const GrugGroup*)address;
+      const float tmax = grugsw_tmax(o, d, inv_d, group, tmin);
+      ++groups;
+      if (group->tri_count > 0 &&
+          trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, tmin, tmax, &hit, &c))
+        break;
+      tmin = tmax;
+    }
+  }
+  write_results(bd, pixel, &hit, &c, groups, d, y);
+}

@@ -1,0 +1,60 @@
+#pragma once
+/// One frame on the platform (docs/frame.md): the scene's memory image in global memory, the
+/// frame firmware (host program + SIMT kernels, firmware/frame/) on the host core, SystemC run
+/// until the host program exits, and the kernels' outputs read back: per-ray hits and work
+/// counts and the shaded pixels. What `grugsim run`, bench_frame and tests/frame share.
+
+#include "firmware/include/grug_layout.h"
+#include "models/cpu/elf_image.h"
+#include "models/cpu/fault_report.h"
+#include "models/platform/platform.h"
+#include "scenes/memory_image.h"
+#include "tlm/stats.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace frame {
+
+/// Called between simulation slices: rays completed so far and the simulated cycle.
+using ProgressFn = std::function<void(uint64_t rays_done, uint64_t cycle)>;
+
+struct FrameOutputs {
+  bool exited = false;                   ///< the host program ended through sim-control or tohost
+  int exit_code = -1;                    ///< its exit code (0: the kernel completed)
+  std::optional<cpu::FaultReport> fault; ///< why the run stopped when it did not exit
+  std::string uart_text;
+  uint64_t cycles = 0;                 ///< simulated cycles until the host program exited
+  double host_seconds = 0;             ///< wall clock of the simulation
+  double cpu_seconds = 0;              ///< process CPU time of the simulation
+  std::vector<GrugHit> hits;           ///< framebuffer region, one per pixel
+  std::vector<GrugRayStats> ray_stats; ///< ray_stats region
+  std::vector<uint32_t> pixels;        ///< image region, RGBA8
+  std::vector<uint64_t> completions;   ///< kernel cycle of the k-th ray's completion
+};
+
+/// The instruction group of a SIMT firmware function, by name prefix: "trav_"/"kd_" traversal,
+/// "isect_"/"wald_" intersection, "grugsw_"/"grug_" grug_software (the GrUG software part: the
+/// scene-box entry, the box read and tmax), anything else "other" (docs/frame.md).
+std::string function_group(const std::string& function);
+
+/// Loads `image` (regions of size 0 skipped) and `firmware` into `soc`, runs the simulation
+/// until the host program stops, calling `progress` every `slice_cycles` simulated cycles, and
+/// reads the outputs back. A fault, an exit with an error code or a deadlock is not an
+/// exception: it is in the result, and the outputs hold what the kernels wrote until then.
+FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
+                       std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
+                       uint64_t slice_cycles = 200000);
+
+/// Adds the frame's derived statistics under `stats`: the per-group instruction breakdowns
+/// (`firmware.lane_instructions`, `firmware.warp_instructions`), `memory.bytes_by_region` and
+/// `memory.bytes_by_module` (bytes read) to the memory's group, `rays.total`, `rays.hit`, the
+/// completion series `rays.completed` (at most `series_points` points) and `sim.cycles`.
+void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatGroup& stats,
+                     uint32_t series_points = 512);
+
+} // namespace frame

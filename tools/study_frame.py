@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Frame study (docs/frame.md): `grugsim run` on every scene in scenes/ and, when present,
+../shared/scenes/, with the kd-tree kernel and the GrUG kernel at grids 128, 256 and 512, at
+512x512 by default. Prints per run the agreement with Embree, the match with the native
+reference tracer, instructions per ray by group, down-traversal steps per ray, simulated
+cycles and host time; then the bunny comparison with the paper (2.15x fewer traversal
+instructions at grid 512, 32.5x fewer down-traversal steps). Exit status 1 when a run fails
+its checks (below 99.99 % agreement, any reference mismatch, or a run that did not complete).
+
+    tools/study_frame.py [--build build/release] [--size 512] [--mode functional]
+                         [--scenes a.glb b.glb ...] [--grids 128 256 512] [--out DIR]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def scenes_default():
+    found = []
+    for folder in (os.path.join(ROOT, "scenes"), os.path.join(ROOT, "..", "shared", "scenes")):
+        if os.path.isdir(folder):
+            found += sorted(os.path.join(folder, f) for f in os.listdir(folder)
+                            if f.endswith((".glb", ".gltf")))
+    names, unique = set(), []
+    for path in found:  # the repo's copy first; the shared folder adds the larger ones
+        if os.path.basename(path) not in names:
+            names.add(os.path.basename(path))
+            unique.append(path)
+    return unique
+
+
+def run(args, scene, kernel, grid):
+    name = f"{os.path.splitext(os.path.basename(scene))[0]}_{kernel}{grid if kernel == 'grug' else ''}"
+    out = os.path.join(args.out, name)
+    cmd = [os.path.join(args.build, "grugsim"), "run", "--scene", scene, "--kernel", kernel,
+           "--grid", str(grid), "--width", str(args.size), "--height", str(args.size),
+           "--mode", args.mode, "--out", out]
+    t0 = time.time()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.time() - t0
+    try:
+        with open(os.path.join(out, "stats.json")) as f:
+            stats = json.load(f)
+    except (OSError, ValueError):
+        stats = {}
+    return name, p.returncode, stats, wall, p.stderr.strip().splitlines()[-1:] if p.returncode else []
+
+
+def val(stats, key, default=0.0):
+    entry = stats.get(key)
+    return entry.get("value", default) if entry else default
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--size", type=int, default=512)
+    ap.add_argument("--mode", default="functional", choices=["functional", "timed"])
+    ap.add_argument("--scenes", nargs="*", default=None)
+    ap.add_argument("--grids", nargs="*", type=int, default=[128, 256, 512])
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "study_frame"))
+    args = ap.parse_args()
+    scenes = args.scenes or scenes_default()
+    os.makedirs(args.out, exist_ok=True)
+
+    header = (f"{'run':<26} {'exit':>4} {'embree %':>9} {'ref %':>8} {'trav/ray':>9} "
+              f"{'isect/ray':>9} {'grugsw/ray':>10} {'all/ray':>8} {'steps/ray':>9} "
+              f"{'Mcycles':>8} {'sim s':>6}")
+    print(header)
+    print("-" * len(header))
+    failed = 0
+    results = {}
+    for scene in scenes:
+        for kernel, grid in [("kdtree", 512)] + [("grug", g) for g in args.grids]:
+            name, code, s, wall, err = run(args, scene, kernel, grid)
+            rays = max(val(s, "rays.total", 1), 1)
+            lanes = (s.get("firmware.lane_instructions") or {}).get("value", {})
+            agree, match = val(s, "embree.agree_fraction"), val(s, "reference.match_fraction")
+            bad = code != 0 or agree < 0.9999 or match < 1.0
+            failed += bad
+            results[name] = {"stats": s, "rays": rays, "lanes": lanes}
+            print(f"{name:<26} {code:>4} {100 * agree:>9.4f} {100 * match:>8.4f} "
+                  f"{lanes.get('traversal', 0) / rays:>9.1f} {lanes.get('intersection', 0) / rays:>9.1f} "
+                  f"{lanes.get('grug_software', 0) / rays:>10.1f} "
+                  f"{sum(lanes.values()) / rays:>8.1f} {val(s, 'traversal.down_steps') / rays:>9.2f} "
+                  f"{val(s, 'sim.cycles') / 1e6:>8.2f} {val(s, 'sim.host_seconds'):>6.1f}"
+                  + (f"  FAILED {' '.join(err)}" if bad else ""), flush=True)
+
+    kd, gr = results.get("stanford_bunny_kdtree"), results.get("stanford_bunny_grug512")
+    if kd and gr:
+        def ratio(a, b):
+            return a / b if b else float("inf")
+        t_kd, t_gr = kd["lanes"].get("traversal", 0), gr["lanes"].get("traversal", 0)
+        sw = gr["lanes"].get("grug_software", 0)
+        steps_kd, steps_gr = val(kd["stats"], "traversal.down_steps"), val(gr["stats"], "traversal.down_steps")
+        print("\nStanford bunny, GrUG grid 512 against the kd-tree (paper: 2.15x fewer traversal "
+              "instructions, 32.5x fewer traversal steps)")
+        print(f"  traversal instructions:             {ratio(t_kd, t_gr):6.2f}x fewer")
+        print(f"  traversal + GrUG software part:     {ratio(t_kd, t_gr + sw):6.2f}x fewer")
+        print(f"  down-traversal steps:               {ratio(steps_kd, steps_gr):6.2f}x fewer")
+    print(f"\n{failed} run(s) failed their checks" if failed else "\nevery run passed its checks")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
