@@ -44,8 +44,10 @@ main:
     RI(32, xori, 0xfffff800, 0, -2048)
     RI(33, andi, 0x0000fff0, 0x0000fff0, 0xff0 - 0x1000)
     RI(34, addi, 0x7ffff800, 0x80000000, -2048)
-    /* Loads sign- or zero-extend. */
-    la   a3, scratch
+    /* Loads sign- or zero-extend. The scratch word is on the stack: private to the thread
+       when the test runs on SIMT lanes (tests/simt/test_simt_isa.cpp). */
+    addi sp, sp, -16
+    mv   a3, sp
     li   a4, 0x80ff7f01
     sw   a4, 0(a3)
     lb   a0, 3(a3);  TEST(35, 0xffffff80)
@@ -94,6 +96,3 @@ fail:
     mv   a0, s11
     call exit
 
-    .data
-    .align 2
-scratch: .word 0
