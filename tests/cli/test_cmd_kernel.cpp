@@ -11,11 +11,11 @@
 #include <sys/wait.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -147,15 +147,31 @@ void expect_summary(const CliRun& r, const nlohmann::json& stats, uint32_t n) {
   EXPECT_GT(lane, warp); // more than one lane active on average
   EXPECT_EQ(simt_launches(stats), 1.0);
   EXPECT_EQ(value(stats, "host.instructions"), 0.0); // no host program ran
-  const std::regex summary(
-      "grugsim kernel: k_all_entry(\\+0x0)? at 0x[0-9a-f]{8}, " + std::to_string(n) +
-      " threads: ([0-9]+) warp instructions, ([0-9]+) lane instructions, SIMT efficiency "
-      "0\\.[0-9]{3}, ([0-9]+) cycles, [0-9.]+ s host time, [0-9.]+ M lane-instructions/s");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.err, m, summary)) << r.err;
-  EXPECT_EQ(std::stod(m[2]), warp);
-  EXPECT_EQ(std::stod(m[3]), lane);
-  EXPECT_EQ(std::stod(m[4]), value(stats, "sim.cycles"));
+  // "grugsim kernel: k_all_entry[+0x0] at 0x........, N threads: W warp instructions, L lane
+  // instructions, SIMT efficiency 0.xxx, C cycles, S s host time, R M lane-instructions/s"
+  // (parsed by hand: std::regex trips GCC 12's -Wmaybe-uninitialized under the asan preset).
+  const size_t at = r.err.find("grugsim kernel: k_all_entry");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const size_t addr = r.err.find(" at 0x", at);
+  ASSERT_NE(addr, std::string::npos) << r.err;
+  unsigned threads = 0;
+  unsigned long long w = 0, l = 0, c = 0;
+  double efficiency = -1, seconds = -1, rate = -1;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + addr,
+                        " at 0x%*x, %u threads: %llu warp instructions, %llu lane instructions, "
+                        "SIMT efficiency %lf, %llu cycles, %lf s host time, %lf M "
+                        "lane-instructions/s",
+                        &threads, &w, &l, &efficiency, &c, &seconds, &rate),
+            7)
+      << r.err;
+  EXPECT_EQ(threads, n);
+  EXPECT_EQ(static_cast<double>(w), warp);
+  EXPECT_EQ(static_cast<double>(l), lane);
+  EXPECT_EQ(static_cast<double>(c), value(stats, "sim.cycles"));
+  EXPECT_GT(efficiency, 0.0);
+  EXPECT_LE(efficiency, 1.0);
+  EXPECT_GE(seconds, 0.0);
+  EXPECT_GE(rate, 0.0);
 }
 
 TEST(GrugsimKernel, RunsKAllAndDumpsItsResults) {
@@ -182,10 +198,12 @@ TEST(GrugsimKernel, FaultIsReportedAndStatsStillWritten) {
   const CliRun r = grugsim(dir, "'" + KERNELS + "' --entry k_illegal_entry --threads 32 --stats '" +
                                     (dir / "stats.json").string() + "'");
   EXPECT_EQ(r.status, 255) << r.err;
-  EXPECT_TRUE(std::regex_search(
-      r.err, std::regex("grugsim kernel: fault: simt core 0 warp 0 lane 5 \\(thread 5\\): illegal "
-                        "instruction at 0x[0-9a-f]{8} \\(k_illegal\\+0x[0-9a-f]+\\): 0x00000000")))
-      << r.err;
+  const size_t at = r.err.find(
+      "grugsim kernel: fault: simt core 0 warp 0 lane 5 (thread 5): illegal instruction at 0x");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+  EXPECT_NE(line.find(" (k_illegal+0x"), std::string::npos) << line;
+  EXPECT_NE(line.find("): 0x00000000"), std::string::npos) << line;
   EXPECT_EQ(simt_value(read_stats(r), "faults"), 1.0);
 }
 
