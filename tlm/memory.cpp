@@ -47,6 +47,7 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
   m_cycle_ticks = params.cycle.value();
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   m_interleave_bits = log2_exact(params.interleave_bytes);
+  m_module_mask = params.modules > 1 && is_power_of_two(params.modules) ? params.modules - 1 : 0;
   m_pages.resize(static_cast<size_t>(ceil_div(params.size, PAGE_SIZE)));
   m_timelines.assign(params.modules, ReservationTimeline(params.max_intervals));
   m_module_bytes.assign(params.modules, 0);
@@ -281,9 +282,8 @@ void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
   if (bytes == 0 || addr >= m_params.size || bytes > m_params.size - addr)
     return;
   count_region_bytes(addr, bytes, !is_read);
-  const uint64_t chunk = m_params.interleave_bytes;
   for (uint64_t a = addr, end = addr + bytes; a < end;) {
-    const uint64_t next = std::min(end, (a / chunk + 1) * chunk);
+    const uint64_t next = std::min(end, ((a >> m_interleave_bits) + 1) << m_interleave_bits);
     const ModuleStats& ms = m_module_stats[module_of(a)];
     ++*ms.accesses;
     *(is_read ? ms.bytes_read : ms.bytes_written) += next - a;
@@ -312,14 +312,14 @@ uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_
   };
   uint64_t done = 0;
   if (first_chunk == last_chunk) {
-    done = reserve(static_cast<size_t>(first_chunk % modules), size);
+    done = reserve(chunk_module(first_chunk), size);
   } else {
     // Bytes per module, then one reservation per touched module (modules work in parallel).
     const uint64_t chunk = m_params.interleave_bytes;
     for (uint64_t c = first_chunk; c <= last_chunk; ++c) {
       const uint64_t lo = std::max(addr, c * chunk);
       const uint64_t hi = std::min(addr + size, (c + 1) * chunk);
-      m_module_bytes[static_cast<size_t>(c % modules)] += hi - lo;
+      m_module_bytes[chunk_module(c)] += hi - lo;
     }
     for (size_t m = 0; m < modules; ++m) {
       if (m_module_bytes[m] == 0)

@@ -66,6 +66,10 @@ private:
   void copy_in(uint64_t addr, const uint8_t* src, uint64_t size);
   void copy_out(uint64_t addr, uint8_t* dst, uint64_t size) const;
   void masked_access(tlm::tlm_generic_payload& tx);
+  /// The module of interleave chunk `chunk` (no division for a power-of-two module count).
+  size_t chunk_module(uint64_t chunk) const {
+    return static_cast<size_t>(m_module_mask ? chunk & m_module_mask : chunk % m_params.modules);
+  }
   /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`.
   uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write);
   void count_region_bytes(uint64_t addr, uint64_t size, bool is_write);
@@ -77,6 +81,7 @@ private:
   uint64_t m_last_done = 0; // latest completion cycle so far
   bool m_dmi_granted = false;
   unsigned m_interleave_bits;
+  uint64_t m_module_mask = 0; // modules - 1 when modules is a power of two above 1, else 0
   std::vector<std::unique_ptr<uint8_t[]>> m_pages;
   size_t m_pages_allocated = 0;
   std::vector<ReservationTimeline> m_timelines;
@@ -131,9 +136,7 @@ public:
 
   size_t pages_allocated() const { return m_pages_allocated; }
   const ReservationTimeline& timeline(size_t module) const { return m_timelines.at(module); }
-  size_t module_of(uint64_t addr) const {
-    return static_cast<size_t>((addr >> m_interleave_bits) % m_params.modules);
-  }
+  size_t module_of(uint64_t addr) const { return chunk_module(addr >> m_interleave_bits); }
   StatGroup& stats() { return *m_stats; }
 
   /// Records every module reservation on one track per module; nullptr turns it off.

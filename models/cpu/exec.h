@@ -11,6 +11,7 @@
 #include "models/cpu/memory_if.h"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace cpu {
 
@@ -67,13 +68,12 @@ inline int32_t sx(uint32_t v) {
     }                                                                                              \
   } while (0)
 
+/// The outcome selects the next pc without a host branch (lanes of a warp disagree).
 #define GRUG_BRANCH(COND)                                                                          \
   do {                                                                                             \
-    if (COND) {                                                                                    \
-      npc = pc + static_cast<uint32_t>(d.imm);                                                     \
-      if (npc & 2)                                                                                 \
-        return detail::trap(pc, Exception::INSN_MISALIGNED, npc);                                  \
-    }                                                                                              \
+    npc = (COND) ? pc + static_cast<uint32_t>(d.imm) : npc;                                        \
+    if (npc & 2)                                                                                   \
+      return detail::trap(pc, Exception::INSN_MISALIGNED, npc);                                    \
   } while (0)
 
 /// FP instructions are illegal while mstatus.FS is Off; those that write FP state set Dirty.
@@ -96,7 +96,7 @@ inline int32_t sx(uint32_t v) {
     GRUG_FP_RM(rm);                                                                                \
     const uint32_t ab = f[d.rs1], bb = f[d.rs2];                                                   \
     if (rm == fp::RNE) {                                                                           \
-      f[d.rd] = fp::rne(s, ab, bb, [](float fa, float fb) { return RNE_EXPR; });                   \
+      f[d.rd] = fp::rne<EXACT>(s, ab, bb, [](float fa, float fb) { return RNE_EXPR; });            \
     } else {                                                                                       \
       f[d.rd] = fp::arith_rounded(fp::Arith::KIND, ab, bb, 0, rm, s.fflags);                       \
     }                                                                                              \
@@ -108,8 +108,8 @@ inline int32_t sx(uint32_t v) {
     GRUG_FP_RM(rm);                                                                                \
     const uint32_t ab = f[d.rs1], bb = f[d.rs2], cb = f[d.rs3];                                    \
     if (rm == fp::RNE)                                                                             \
-      f[d.rd] = fp::fma_rne(s, ab ^ (NEG_PRODUCT ? 0x80000000u : 0), bb,                           \
-                            cb ^ (NEG_ADDEND ? 0x80000000u : 0));                                  \
+      f[d.rd] = fp::fma_rne<EXACT>(s, ab ^ (NEG_PRODUCT ? 0x80000000u : 0), bb,                    \
+                                   cb ^ (NEG_ADDEND ? 0x80000000u : 0));                           \
     else                                                                                           \
       f[d.rd] = fp::arith_rounded(fp::Arith::KIND, ab, bb, cb, rm, s.fflags);                      \
   } while (0)
@@ -129,12 +129,30 @@ inline int32_t sx(uint32_t v) {
     __VA_ARGS__                                                                                    \
     return {npc, ev, Exception::INSN_MISALIGNED, 0};                                               \
   })
+
+/// The lane body of an RNE-capable F operation on the host FPU whose only effects are f[d.rd],
+/// fflags and mstatus.FS: `each.host_fp(body)` runs `body(s, mem, exact)`, where `exact` is
+/// std::true_type (flags accrued per operation) or std::false_type (host flags left to the
+/// caller, allowed only when the lane cannot trap and rounds RNE).
+#define GRUG_LANE_FP(...)                                                                          \
+  return each.host_fp([&](HartState& s, auto& mem, auto exact) __attribute__((always_inline))     \
+                          -> ExecResult {                                                          \
+    constexpr bool EXACT = decltype(exact)::value;                                                 \
+    (void)exact;                                                                                   \
+    uint32_t* x = s.x;                                                                             \
+    uint32_t* f = s.f;                                                                             \
+    (void)mem;                                                                                     \
+    (void)x;                                                                                       \
+    __VA_ARGS__                                                                                    \
+    return {pc + 4, Event::NONE, Exception::INSN_MISALIGNED, 0};                                   \
+  })
 // clang-format on
 
 /// The semantics of every instruction, written once: dispatches on `d` (at `pc`) once and hands
 /// the lane body to `each`, which runs it as `f(HartState&, Mem&) -> ExecResult` on every hart
 /// that executes `d` -- one hart (exec() below), or the active lanes of a warp -- and returns
-/// the result its caller wants. Bodies never write s.pc.
+/// the result its caller wants; the F operations that round on the host FPU go to
+/// `each.host_fp(f)` instead (GRUG_LANE_FP). Bodies never write s.pc.
 template <typename Each>
 __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uint32_t pc,
                                                            Each&& each) {
@@ -402,39 +420,39 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uin
       GRUG_STORE(uint32_t, f[d.rs2]);
     );
   case Op::FMADD_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_FMA(MADD, false, false);
     );
   case Op::FMSUB_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_FMA(MSUB, false, true);
     );
   case Op::FNMSUB_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_FMA(NMSUB, true, false);
     );
   case Op::FNMADD_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_FMA(NMADD, true, true);
     );
   case Op::FADD_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ARITH(ADD, fa + fb);
     );
   case Op::FSUB_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ARITH(SUB, fa - fb);
     );
   case Op::FMUL_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ARITH(MUL, fa * fb);
     );
   case Op::FDIV_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ARITH(DIV, fa / fb);
     );
   case Op::FSQRT_S:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ARITH(SQRT, ((void)fb, fp::host_sqrt(fa)));
     );
   case Op::FSGNJ_S:
@@ -498,15 +516,15 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uin
     );
   case Op::FCVT_S_W:
   case Op::FCVT_S_WU:
-    GRUG_LANE(
+    GRUG_LANE_FP(
       GRUG_FP_ON();
       GRUG_FP_RM(rm);
       const uint32_t v = x[d.rs1];
       if (rm == fp::RNE) {
         if (d.op == Op::FCVT_S_W)
-          f[d.rd] = fp::rne_from_int(s, sx(v));
+          f[d.rd] = fp::rne_from_int<EXACT>(s, sx(v));
         else
-          f[d.rd] = fp::rne_from_int(s, v);
+          f[d.rd] = fp::rne_from_int<EXACT>(s, v);
       } else {
         f[d.rd] = fp::arith_rounded(d.op == Op::FCVT_S_W ? fp::Arith::CVT_S_W : fp::Arith::CVT_S_WU,
                                     v, 0, 0, rm, s.fflags);
@@ -535,13 +553,30 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uin
 
 /// Executes `d` at s.pc on `s`. Never writes s.pc; the caller commits next_pc (or takes
 /// the trap) and counts the instruction as retired unless it trapped.
+namespace detail {
+/// exec_each's `each` for one hart: every body runs once, F flags accrued per operation.
+template <typename M>
+struct OneHart {
+  HartState& s;
+  M& mem;
+  template <typename Body>
+  __attribute__((always_inline)) ExecResult operator()(Body&& body) {
+    return body(s, mem);
+  }
+  template <typename Body>
+  __attribute__((always_inline)) ExecResult host_fp(Body&& body) {
+    return body(s, mem, std::true_type{});
+  }
+};
+} // namespace detail
+
 template <typename M>
 __attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartState& s, M& mem) {
-  return exec_each(
-      d, s.pc, [&](auto&& lane) __attribute__((always_inline)) { return lane(s, mem); });
+  return exec_each(d, s.pc, detail::OneHart<M>{s, mem});
 }
 
 #undef GRUG_LANE
+#undef GRUG_LANE_FP
 #undef GRUG_LOAD
 #undef GRUG_STORE
 #undef GRUG_BRANCH

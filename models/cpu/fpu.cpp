@@ -92,18 +92,6 @@ struct HostRounding {
 };
 #endif
 
-bool is_inf(uint32_t b) {
-  return (b & 0x7fffffffu) == INF;
-}
-bool is_zero(uint32_t b) {
-  return (b & 0x7fffffffu) == 0;
-}
-
-/// Invalid for inf * 0 (+ anything, a quiet NaN addend included).
-uint32_t fma_extra_invalid(uint32_t a, uint32_t b) {
-  return ((is_inf(a) && is_zero(b)) || (is_zero(a) && is_inf(b))) ? NV : 0;
-}
-
 void fma_operands(Arith op, uint32_t& a, uint32_t& c) {
   if (op == Arith::NMSUB || op == Arith::NMADD)
     a ^= 0x80000000u;
@@ -261,23 +249,6 @@ uint32_t arith_rounded(Arith op, uint32_t a, uint32_t b, uint32_t c, unsigned rm
   if (r == 0)
     return std::signbit(r) ? 0x80000000u : 0u;
   return round_to_single(r, flags & NX, RMM, fflags);
-}
-
-uint32_t fma_rne(HartState& s, uint32_t a, uint32_t b, uint32_t c) {
-  fp_enter(s);
-  float fa = as_float(a), fb = as_float(b), fc = as_float(c);
-  GRUG_FP_BARRIER(fa);
-  GRUG_FP_BARRIER(fb);
-  GRUG_FP_BARRIER(fc);
-  float r = std::fma(fa, fb, fc);
-  GRUG_FP_BARRIER(r);
-  fp_leave(s);
-  const uint32_t bits = as_bits(r);
-  if (is_nan(bits)) {
-    s.fflags |= fma_extra_invalid(a, b);
-    return CANONICAL_NAN;
-  }
-  return bits;
 }
 
 uint32_t to_int(uint32_t a, unsigned rm, bool is_unsigned, uint32_t& fflags) {

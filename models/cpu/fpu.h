@@ -4,10 +4,13 @@
 /// accrued into HartState::fflags. RTZ/RDN/RUP set the host rounding mode around one
 /// operation; RMM is exact software rounding from an RTZ double result (fpu.cpp).
 /// Invariant kept by fp_enter(): host sticky flags are a subset of the hart's fflags, so
-/// the simulator's own float math can never leak into a guest's flags.
+/// the simulator's own float math can never leak into a guest's flags. The RNE operations
+/// take EXACT = false to leave the flags to the caller: a group of them (a warp instruction's
+/// lanes) between flags_begin() and host_flags() shares one pair of status-register reads.
 
 #include "models/cpu/hart_state.h"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -47,7 +50,7 @@ inline uint32_t canonical(uint32_t b) {
 
 #if defined(__SSE2__)
 /// MXCSR flag bits (IE DE ZE OE UE PE) -> RISC-V fflags; DE (denormal operand) is not IEEE.
-inline uint32_t host_to_fflags(uint32_t mxcsr) {
+__attribute__((always_inline)) inline uint32_t host_to_fflags(uint32_t mxcsr) {
   return ((mxcsr & 0x01) << 4) | ((mxcsr & 0x04) << 1) | ((mxcsr & 0x08) >> 1) |
          ((mxcsr & 0x10) >> 3) | ((mxcsr & 0x20) >> 5);
 }
@@ -59,6 +62,16 @@ inline void fp_enter(const HartState& s) {
 inline void fp_leave(HartState& s) {
   s.fflags |= host_to_fflags(_mm_getcsr());
 }
+/// Clears the host flags unless they are a subset of `fflags`.
+__attribute__((always_inline)) inline void flags_begin(uint32_t fflags) {
+  const uint32_t c = _mm_getcsr();
+  if (host_to_fflags(c) & ~fflags)
+    _mm_setcsr(c & ~0x3fu);
+}
+/// The host's sticky flags as fflags bits.
+__attribute__((always_inline)) inline uint32_t host_flags() {
+  return host_to_fflags(_mm_getcsr());
+}
 #else
 inline uint32_t host_to_fflags(int e) {
   return ((e & FE_INVALID) ? NV : 0) | ((e & FE_DIVBYZERO) ? DZ : 0) |
@@ -69,6 +82,12 @@ inline void fp_enter(const HartState&) {
 }
 inline void fp_leave(HartState& s) {
   s.fflags |= host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT));
+}
+__attribute__((always_inline)) inline void flags_begin(uint32_t) {
+  std::feclearexcept(FE_ALL_EXCEPT);
+}
+__attribute__((always_inline)) inline uint32_t host_flags() {
+  return host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT));
 }
 #endif
 
@@ -96,26 +115,31 @@ uint32_t arith_rounded(Arith op, uint32_t a, uint32_t b, uint32_t c, unsigned rm
 uint32_t round_to_single(double truncated, bool sticky, unsigned rm, uint32_t& fflags);
 
 /// Default-rounding (RNE) arithmetic on the host FPU: op(a, b) between reading and accruing
-/// the host flags. The barriers keep the operation between the two status-register accesses.
-template <typename F>
+/// the host flags (EXACT), or with the host flags left to the caller. The barriers keep the
+/// operation between the two status-register accesses.
+template <bool EXACT = true, typename F>
 inline uint32_t rne(HartState& s, uint32_t a_bits, uint32_t b_bits, F&& op) {
-  fp_enter(s);
+  if constexpr (EXACT)
+    fp_enter(s);
   float a = as_float(a_bits), b = as_float(b_bits);
   GRUG_FP_BARRIER(a);
   GRUG_FP_BARRIER(b);
   float r = op(a, b);
   GRUG_FP_BARRIER(r);
-  fp_leave(s);
+  if constexpr (EXACT)
+    fp_leave(s);
   return canonical(as_bits(r));
 }
 /// Integer to single in RNE on the host FPU.
-template <typename I>
+template <bool EXACT = true, typename I>
 inline uint32_t rne_from_int(HartState& s, I v) {
-  fp_enter(s);
+  if constexpr (EXACT)
+    fp_enter(s);
   asm volatile("" : "+r"(v));
   float r = static_cast<float>(v);
   GRUG_FP_BARRIER(r);
-  fp_leave(s);
+  if constexpr (EXACT)
+    fp_leave(s);
   return as_bits(r);
 }
 
@@ -127,8 +151,33 @@ inline float host_sqrt(float a) {
 #endif
 }
 
-/// fma(a, b, c) with one rounding; NV also for inf*0 + qNaN (RISC-V requires it).
-uint32_t fma_rne(HartState& s, uint32_t a, uint32_t b, uint32_t c);
+/// NV for inf * 0 (+ anything, a quiet NaN addend included).
+inline uint32_t fma_extra_invalid(uint32_t a, uint32_t b) {
+  const uint32_t ma = a & 0x7fffffffu, mb = b & 0x7fffffffu;
+  return ((ma == 0x7f800000u && mb == 0) || (ma == 0 && mb == 0x7f800000u)) ? NV : 0;
+}
+
+/// fma(a, b, c) with one rounding; NV also for inf*0 + qNaN (RISC-V requires it). EXACT as
+/// for rne().
+template <bool EXACT = true>
+inline uint32_t fma_rne(HartState& s, uint32_t a, uint32_t b, uint32_t c) {
+  if constexpr (EXACT)
+    fp_enter(s);
+  float fa = as_float(a), fb = as_float(b), fc = as_float(c);
+  GRUG_FP_BARRIER(fa);
+  GRUG_FP_BARRIER(fb);
+  GRUG_FP_BARRIER(fc);
+  float r = std::fma(fa, fb, fc);
+  GRUG_FP_BARRIER(r);
+  if constexpr (EXACT)
+    fp_leave(s);
+  const uint32_t bits = as_bits(r);
+  if (is_nan(bits)) {
+    s.fflags |= fma_extra_invalid(a, b);
+    return CANONICAL_NAN;
+  }
+  return bits;
+}
 
 /// fcvt.w.s / fcvt.wu.s: round with `rm` (0..4), saturate, NV on NaN/out of range, else NX
 /// when inexact. Integer-only code: no host flags involved.

@@ -51,8 +51,12 @@ TimingParams TimingParams::from_config(vp::Config& config, uint32_t issue_cycles
   return p;
 }
 
-RegUse reg_use(const cpu::Decoded& d) {
-  RegUse u{{0, 0, 0}, 0, 0, false};
+namespace {
+
+/// reg_use() written in place: a small struct assembled byte by byte and returned in a
+/// register costs a store-forwarding stall per call.
+void fill_reg_use(const cpu::Decoded& d, RegUse& u) {
+  u = RegUse{{0, 0, 0}, 0, 0, false};
   if (d.op == cpu::Op::CUSTOM0) {
     // The GrUG instructions name f sources (docs/isa.md); the table's template is generic.
     const grug::DecodedInsn g = grug::decode_insn(d.raw);
@@ -60,44 +64,60 @@ RegUse reg_use(const cpu::Decoded& d) {
       u.src[u.nsrc++] = static_cast<uint8_t>(32 + g.rs1);
       u.dst = g.rd;
       u.has_dst = g.rd != 0;
-      return u;
+      return;
     }
     if (g.kind == grug::InsnKind::SET_ORIGIN || g.kind == grug::InsnKind::SET_DIRECTION) {
       u.src[0] = static_cast<uint8_t>(32 + g.rs1);
       u.src[1] = static_cast<uint8_t>(32 + g.rs2);
       u.src[2] = static_cast<uint8_t>(32 + g.rs3);
       u.nsrc = 3;
-      return u;
+      return;
     }
   }
-  // The operand template of the decode table, reduced once per operation to register roles.
+  // The operand template of the decode table, reduced once per operation to register roles:
+  // source k is register field[k] (rs1, rs2, rs3) of bank[k] (0: x, 32: f).
   struct Roles {
-    char src[3];
+    uint8_t field[3];
+    uint8_t bank[3];
     uint8_t nsrc;
     char dst;
   };
   static const auto roles = [] {
-    std::array<Roles, static_cast<size_t>(cpu::Op::COUNT) + 1> t{};
+    std::array<Roles, static_cast<size_t>(cpu::Op::COUNT)> t{}; // ILLEGAL included
     for (size_t i = 0; i < t.size(); ++i) {
       Roles& r = t[i];
       for (const char* p = cpu::insn_info(static_cast<cpu::Op>(i)).operands; p && *p; ++p) {
+        uint8_t field = 0, bank = 0;
         switch (*p) {
         case 'D':
         case 'd':
           r.dst = *p;
-          break;
-        case 'S':
+          continue;
+        case 'S': // x rs1 (also the base of 'o' and 'p' addresses)
         case 'o':
         case 'p':
+          break;
         case 'T':
+          field = 1;
+          break;
         case 's':
+          bank = 32;
+          break;
         case 't':
+          field = 1;
+          bank = 32;
+          break;
         case 'r':
-          if (r.nsrc < 3)
-            r.src[r.nsrc++] = *p;
+          field = 2;
+          bank = 32;
           break;
         default:
-          break;
+          continue;
+        }
+        if (r.nsrc < 3) {
+          r.field[r.nsrc] = field;
+          r.bank[r.nsrc] = bank;
+          ++r.nsrc;
         }
       }
     }
@@ -111,27 +131,28 @@ RegUse reg_use(const cpu::Decoded& d) {
     u.dst = static_cast<uint8_t>(32 + d.rd);
     u.has_dst = true;
   }
-  for (unsigned k = 0; k < r.nsrc; ++k) {
-    switch (r.src[k]) {
-    case 'T':
-      u.src[u.nsrc++] = d.rs2;
-      break;
-    case 's':
-      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs1);
-      break;
-    case 't':
-      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs2);
-      break;
-    case 'r':
-      u.src[u.nsrc++] = static_cast<uint8_t>(32 + d.rs3);
-      break;
-    default: // 'S', 'o', 'p': x rs1
-      u.src[u.nsrc++] = d.rs1;
-      break;
-    }
-  }
+  const uint8_t regs[3] = {d.rs1, d.rs2, d.rs3};
+  for (unsigned k = 0; k < 3; ++k) // unused entries stay 0
+    u.src[k] = k < r.nsrc ? static_cast<uint8_t>(regs[r.field[k]] + r.bank[k]) : 0;
+  u.nsrc = r.nsrc;
   // Stores read their data register too ("t, p" for fsw, "T, p" for sw): covered above.
+}
+
+} // namespace
+
+RegUse reg_use(const cpu::Decoded& d) {
+  RegUse u;
+  fill_reg_use(d, u);
   return u;
+}
+
+const RegUse& CoreTiming::use(const WarpState& w, const cpu::Decoded& d) const {
+  if (w.use_raw != d.raw || w.use_op != d.op) {
+    fill_reg_use(d, w.use);
+    w.use_raw = d.raw;
+    w.use_op = d.op;
+  }
+  return w.use;
 }
 
 CoreTiming::CoreTiming(const TimingParams& params, uint32_t warps)
@@ -145,7 +166,7 @@ void CoreTiming::start_warp(uint32_t warp, uint64_t at) {
 
 uint64_t CoreTiming::earliest(uint32_t warp, const cpu::Decoded& d) const {
   const WarpState& w = m_warps[warp];
-  const RegUse u = reg_use(d);
+  const RegUse& u = use(w, d);
   uint64_t t = w.next;
   for (unsigned i = 0; i < u.nsrc; ++i)
     t = std::max(t, w.ready[u.src[i]]);
@@ -161,15 +182,21 @@ vp::ReservationTimeline::Grant CoreTiming::reserve(uint32_t warp, uint64_t earli
 uint64_t CoreTiming::complete(uint32_t warp, const cpu::Decoded& d,
                               const vp::ReservationTimeline::Grant& g, unsigned transactions,
                               uint64_t mem_done, uint64_t result_cycles) {
+  static const auto classes = [] {
+    std::array<TC, static_cast<size_t>(cpu::Op::COUNT)> t{}; // ILLEGAL included
+    for (size_t i = 0; i < t.size(); ++i)
+      t[i] = cpu::insn_info(static_cast<cpu::Op>(i)).timing;
+    return t;
+  }();
   WarpState& w = m_warps[warp];
-  const cpu::TimingClass tc = cpu::insn_info(d.op).timing;
+  const TC tc = classes[static_cast<size_t>(d.op)];
   uint64_t done = g.end - 1 + m_params.latency[idx(tc)];
   if (tc == TC::LOAD || tc == TC::FLOAD)
     done = mem_done ? std::max(mem_done, g.end)
                     : g.end - 1 + m_params.memory_latency + (transactions ? transactions - 1 : 0);
   if (result_cycles)
     done = g.end - 1 + result_cycles;
-  const RegUse u = reg_use(d);
+  const RegUse& u = use(w, d);
   if (u.has_dst)
     w.ready[u.dst] = done;
   m_finish = std::max({m_finish, done, g.end, mem_done});

@@ -73,7 +73,13 @@ private:
   struct WarpState {
     uint64_t next = 0;
     uint64_t ready[64] = {};
+    // reg_use() of the last instruction seen (a pure function of the word and its decode)
+    mutable uint32_t use_raw = 0;
+    mutable cpu::Op use_op = cpu::Op::COUNT;
+    mutable RegUse use{};
   };
+  /// reg_use(d), remembered per warp: earliest() and complete() see the same instruction.
+  const RegUse& use(const WarpState& w, const cpu::Decoded& d) const;
   const TimingParams& m_params;
   vp::ReservationTimeline m_port;
   std::vector<WarpState> m_warps;

@@ -272,44 +272,41 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
                     m_params.cores,
                     m_params.warps_per_core};
   const uint64_t accesses0 = m_mem.lane_accesses();
-  uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
   const uint64_t limit = m_params.max_instructions;
-  const auto nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
   const uint64_t cores = m_params.cores, issue_cycles = m_params.issue_cycles();
-  while (issued < budget && m_state == State::RUNNING && m_live_warps) {
+  RunTally t;
+  t.prof_func = m_prof_func.data();
+  t.prof_words = static_cast<uint32_t>(m_prof_func.size());
+  t.prof_base = m_prof_base;
+  t.nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
+  t.fn_warp = m_fn_warp.data();
+  t.fn_lane = m_fn_lane.data();
+  while (t.issued < budget && m_state == State::RUNNING && m_live_warps) {
     for (auto& core : m_cores) {
       Warp* w = core->schedule();
       if (!w)
         continue;
       // The picked warp issues up to a slice of instructions (1: instruction-level round robin).
-      for (uint32_t k = 0; k < m_params.slice_instructions && issued < budget; ++k) {
-        if (limit && m_kernel.warp_instructions + issued >= limit) {
+      for (uint64_t k = 0; k < m_params.slice_instructions && t.issued < budget;) {
+        if (limit && m_kernel.warp_instructions + t.issued >= limit) {
           stop_at_limit(*w);
           break;
         }
-        const StepResult r = w->step(env);
+        uint64_t n = std::min<uint64_t>(m_params.slice_instructions - k, budget - t.issued);
+        if (limit)
+          n = std::min(n, limit - (m_kernel.warp_instructions + t.issued));
+        const uint64_t before = t.issued;
+        const StepResult r = w->run(env, static_cast<uint32_t>(n), t);
+        k += std::max<uint64_t>(t.issued - before, 1);
         if (r.kind == StepResult::Kind::FAULT) {
           stop_with_fault(*w, r);
           break;
         }
-        if (r.kind == StepResult::Kind::ISSUED) {
-          const auto active = static_cast<uint32_t>(__builtin_popcount(r.mask));
-          ++issued;
-          lanes += active;
-          transactions += r.transactions;
-          divergences += r.diverged;
-          const uint32_t off = (r.pc - m_prof_base) / 4;
-          const int32_t f = off < m_prof_func.size() ? m_prof_func[off] : -1;
-          const uint32_t fi = f < 0 ? nfunc : static_cast<uint32_t>(f);
-          ++m_fn_warp[fi];
-          m_fn_lane[fi] += active;
-          if (r.exited) {
-            // The issue-slot estimate of the kernel's cycles at this instruction.
-            const uint64_t at =
-                (m_kernel.warp_instructions + issued + cores - 1) / cores * issue_cycles;
-            m_completions.insert(m_completions.end(),
-                                 static_cast<size_t>(__builtin_popcount(r.exited)), at);
-          }
+        if (r.kind == StepResult::Kind::ISSUED && r.exited) {
+          // The issue-slot estimate of the kernel's cycles at this instruction.
+          const uint64_t at =
+              (m_kernel.warp_instructions + t.issued + cores - 1) / cores * issue_cycles;
+          m_completions.insert(m_completions.end(), size_t{lanes_in(r.exited)}, at);
         }
         if (w->done()) {
           retire(*w);
@@ -320,8 +317,8 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
         break;
     }
   }
-  account(issued, lanes, transactions, divergences, accesses0);
-  return issued;
+  account(t.issued, t.lanes, t.transactions, t.divergences, accesses0);
+  return t.issued;
 }
 
 uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_done) {
@@ -351,8 +348,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       // The warp that can issue first (ties: round robin after the last one picked).
       uint32_t pick = nwarps;
       uint64_t best = NOT_READY;
-      for (uint32_t k = 1; k <= nwarps; ++k) {
-        const uint32_t wi = (m_rr[c] + k) % nwarps;
+      for (uint32_t k = 1, wi = m_rr[c]; k <= nwarps; ++k) {
+        wi = wi + 1 == nwarps ? 0 : wi + 1; // (m_rr[c] + k) % nwarps
         Warp& w = core.warp(wi);
         if (w.done())
           continue;
@@ -393,7 +390,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
           ++m_kernel.loads;
           m_kernel.load_latency_cycles += ready - (g.end - 1);
         }
-        const auto active = static_cast<uint32_t>(__builtin_popcount(r.mask));
+        const auto active = lanes_in(r.mask);
         ++issued;
         lanes += active;
         transactions += r.transactions;
@@ -404,8 +401,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
         ++m_fn_warp[fi];
         m_fn_lane[fi] += active;
         if (r.exited)
-          m_completions.insert(m_completions.end(),
-                               static_cast<size_t>(__builtin_popcount(r.exited)), g.first);
+          m_completions.insert(m_completions.end(), size_t{lanes_in(r.exited)}, g.first);
       }
       if (w.done())
         retire(w);

@@ -220,7 +220,8 @@ cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   // The request leaves at the issuing core's cycle (never before now).
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  const sc_core::sc_time at = m_kernel_start + m_params.cycle * static_cast<double>(cycle);
+  const sc_core::sc_time at =
+      sc_core::sc_time::from_value(m_kernel_start.value() + m_params.cycle.value() * cycle);
   sc_core::sc_time delay = at > now ? at - now : sc_core::SC_ZERO_TIME;
   bus->b_transport(gp, delay);
   if (gp.is_response_error()) {

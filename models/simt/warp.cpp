@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <type_traits>
 
 namespace simt {
 
@@ -145,9 +146,9 @@ namespace {
 /// What the warp loop needs to know about an operation beyond its semantics.
 enum : uint8_t { OP_LOAD = 1, OP_STORE = 2, OP_CONTROL = 4 };
 
-const uint8_t* op_flags() {
+__attribute__((always_inline)) inline const uint8_t* op_flags() {
   static const auto table = [] {
-    std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT) + 1> t{};
+    std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> t{}; // one per row, ILLEGAL included
     for (size_t i = 0; i < t.size(); ++i) {
       switch (cpu::insn_info(static_cast<cpu::Op>(i)).timing) {
       case cpu::TimingClass::LOAD:
@@ -175,12 +176,55 @@ const uint8_t* op_flags() {
 /// Runs a lane body of cpu::exec_each on every active lane in lane order; stops at the first
 /// lane that traps. Next pcs go to npc[lane].
 struct LaneLoop {
+  const cpu::Decoded& d;
   cpu::HartState* lanes;
   uint32_t mask;
   LaneMemory& mem;
   uint32_t first_slot;
   uint32_t* npc;
   unsigned trap_lane = 0;
+
+  /// An F operation rounded on the host FPU. When no lane can trap (FS on) and every lane
+  /// rounds RNE, the lanes run with one read of the host flags for the instruction: if no
+  /// lane raised a flag that some lane lacks, every lane's fflags are already exact; else the
+  /// lanes' destinations are restored and the instruction runs again with per-lane flags.
+  template <typename Body>
+  __attribute__((always_inline)) cpu::ExecResult host_fp(Body&& body) {
+    uint32_t common = 0x1f, frm = 0;
+    bool fp_on = true;
+    for (uint32_t m = mask; m; m &= m - 1) {
+      const cpu::HartState& s = lanes[lowest(m)];
+      common &= s.fflags;
+      frm |= s.frm;
+      fp_on &= (s.mstatus & cpu::mstatus::FS) != 0;
+    }
+    const bool rne = d.rm == cpu::fp::DYN ? frm == cpu::fp::RNE : d.rm == cpu::fp::RNE;
+    if (!fp_on || !rne) {
+      return (*this)([&](cpu::HartState & s, auto& lm)
+                         __attribute__((always_inline)) { return body(s, lm, std::true_type{}); });
+    }
+    uint32_t old[32];
+    cpu::ExecResult r{};
+    cpu::fp::flags_begin(common);
+    for (uint32_t m = mask; m; m &= m - 1) {
+      const unsigned l = lowest(m);
+      LaneMemory::Lane lm{mem, first_slot + l};
+      old[l] = lanes[l].f[d.rd];
+      r = body(lanes[l], lm, std::false_type{});
+      ++lanes[l].instret;
+      npc[l] = r.next_pc;
+    }
+    if (__builtin_expect(cpu::fp::host_flags() & ~common, 0)) {
+      for (uint32_t m = mask; m; m &= m - 1)
+        lanes[lowest(m)].f[d.rd] = old[lowest(m)];
+      for (uint32_t m = mask; m; m &= m - 1) {
+        const unsigned l = lowest(m);
+        LaneMemory::Lane lm{mem, first_slot + l};
+        body(lanes[l], lm, std::true_type{});
+      }
+    }
+    return r;
+  }
 
   template <typename Body>
   __attribute__((always_inline)) cpu::ExecResult operator()(Body&& body) {
@@ -202,33 +246,34 @@ struct LaneLoop {
 
 } // namespace
 
-StepResult Warp::fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause,
-                       uint32_t tval, std::string detail) {
+void Warp::fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
+                 std::string detail) {
   r.kind = StepResult::Kind::FAULT;
   r.lane = lane;
   r.cause = cause;
   r.tval = tval;
   m_fault_detail = std::move(detail);
   m_lanes[lane].pc = pc;
-  return r;
 }
 
-StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
-  StepResult r;
+__attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, uint64_t cycle,
+                                                           StepResult& r) {
   m_env = &env;
   uint32_t pc = 0, mask = 0;
   const cpu::Decoded* d = nullptr;
   const bool ipdom = env.policy == Reconvergence::IPDOM;
   if (!peek(env, pc, mask, d)) {
     m_live = 0;
-    return r;
+    return;
   }
   r.kind = StepResult::Kind::ISSUED;
   r.pc = pc;
   r.mask = mask;
-  if (!d || (d->flags & cpu::DECODED_FETCH_FAULT))
-    return fault(r, pc, lowest(mask), cpu::Exception::INSN_ACCESS, pc,
-                 "instruction fetch outside the decoded code range");
+  if (!d || (d->flags & cpu::DECODED_FETCH_FAULT)) {
+    fault(r, pc, lowest(mask), cpu::Exception::INSN_ACCESS, pc,
+          "instruction fetch outside the decoded code range");
+    return;
+  }
   r.op = d->op;
   r.insn = d;
   const uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
@@ -238,13 +283,14 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
   m_exec_mask = mask;
   if (flags & (OP_LOAD | OP_STORE))
     env.mem.begin_insn(flags & OP_STORE, cycle);
-  LaneLoop loop{m_lanes.data(), mask, env.mem, m_first_slot, npc};
+  LaneLoop loop{*d, m_lanes.data(), mask, env.mem, m_first_slot, npc};
   const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
   if (e.event == cpu::Event::TRAP) {
     const bool access =
         e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
     r.bus_error = access && env.mem.bus_error();
-    return fault(r, pc, loop.trap_lane, e.cause, e.tval, access ? env.mem.error() : std::string());
+    fault(r, pc, loop.trap_lane, e.cause, e.tval, access ? env.mem.error() : std::string());
+    return;
   }
   if (flags & (OP_LOAD | OP_STORE)) {
     r.transactions = env.mem.end_insn();
@@ -253,16 +299,19 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
       const unsigned lane = env.mem.failed_slot() - m_first_slot;
       r.bus_error = env.mem.bus_error();
       const cpu::HartState& s = m_lanes[lane];
-      return fault(r, pc, lane, cpu::Exception::STORE_ACCESS, s.x[d->rs1] + uint32_t(d->imm),
-                   env.mem.error());
+      fault(r, pc, lane, cpu::Exception::STORE_ACCESS, s.x[d->rs1] + uint32_t(d->imm),
+            env.mem.error());
+      return;
     }
   }
   if (e.event == cpu::Event::ACCEL) {
     std::string error = "no accelerator attached to the core";
     AccelRequest req{d,      pc,     mask,         m_lanes.data(), m_warp_size,
                      m_core, m_warp, m_first_slot, cycle,          0};
-    if (!env.accel || !env.accel->execute(req, error))
-      return fault(r, pc, lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
+    if (!env.accel || !env.accel->execute(req, error)) {
+      fault(r, pc, lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
+      return;
+    }
     r.accel_cycles = req.result_cycles;
   }
 
@@ -277,13 +326,13 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
   }
   const uint32_t go_on = mask & ~exited;
   if (!go_on)
-    return r;
+    return;
   if (ipdom) {
     if (!(flags & OP_CONTROL))
       m_stack.back().pc = pc + 4; // uniform: the common case
     else
       advance_ipdom(env, *d, pc, go_on, npc, r);
-    return r;
+    return;
   }
   // MinSP-PC: every lane keeps its own pc.
   const uint32_t first = npc[lowest(go_on)];
@@ -291,6 +340,34 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
     const unsigned l = lowest(m);
     m_lanes[l].pc = npc[l];
     r.diverged |= npc[l] != first;
+  }
+}
+
+StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
+  StepResult r;
+  step_into(env, cycle, r);
+  return r;
+}
+
+StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
+  StepResult r;
+  for (uint32_t k = 0; k < n; ++k) {
+    r = StepResult{};
+    step_into(env, 0, r);
+    if (r.kind != StepResult::Kind::ISSUED)
+      return r;
+    const uint32_t active = lanes_in(r.mask);
+    ++t.issued;
+    t.lanes += active;
+    t.transactions += r.transactions;
+    t.divergences += r.diverged;
+    const uint32_t off = (r.pc - t.prof_base) / 4;
+    const int32_t f = off < t.prof_words ? t.prof_func[off] : -1;
+    const uint32_t fi = f < 0 ? t.nfunc : static_cast<uint32_t>(f);
+    ++t.fn_warp[fi];
+    t.fn_lane[fi] += active;
+    if (r.exited || m_live == 0)
+      return r;
   }
   return r;
 }

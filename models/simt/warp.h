@@ -17,6 +17,14 @@
 
 namespace simt {
 
+/// Lanes in `mask` (portable: the default x86-64 target has no popcnt instruction, and the
+/// builtin would be a library call per warp instruction).
+inline uint32_t lanes_in(uint32_t mask) {
+  mask = mask - ((mask >> 1) & 0x55555555u);
+  mask = (mask & 0x33333333u) + ((mask >> 2) & 0x33333333u);
+  return (((mask + (mask >> 4)) & 0x0f0f0f0fu) * 0x01010101u) >> 24;
+}
+
 /// What a warp instruction needs from its core and cluster.
 struct WarpEnv {
   cpu::DecodeCache& dcache;
@@ -47,6 +55,22 @@ struct StepResult {
   cpu::Exception cause = cpu::Exception::ILLEGAL_INSN;
   uint32_t tval = 0;
   bool bus_error = false; ///< an access fault the bus answered with an error
+};
+
+/// Functional mode: what Warp::run() adds up over the instructions it issues, and the
+/// per-function profile it counts them in (code word (pc - prof_base) / 4 belongs to function
+/// prof_func[word], -1 or beyond prof_words: none, counted at index nfunc).
+struct RunTally {
+  uint64_t issued = 0;
+  uint64_t lanes = 0;
+  uint64_t transactions = 0;
+  uint64_t divergences = 0;
+  const int32_t* prof_func = nullptr;
+  uint32_t prof_words = 0;
+  uint32_t prof_base = 0;
+  uint32_t nfunc = 0;
+  uint64_t* fn_warp = nullptr;
+  uint64_t* fn_lane = nullptr;
 };
 
 class Warp final : public cpu::CsrExtension {
@@ -82,6 +106,10 @@ public:
   /// Executes one warp instruction for the lanes the policy selects; `cycle` is its issue
   /// cycle (timed mode: the memory transactions and accelerator requests happen then).
   StepResult step(const WarpEnv& env, uint64_t cycle = 0);
+  /// Functional mode: up to `n` step()s in one call, the issued ones counted in `tally`; stops
+  /// after an instruction that faulted (not counted), let threads exit, or found no live
+  /// lane. Returns the last step's result.
+  StepResult run(const WarpEnv& env, uint32_t n, RunTally& tally);
   bool done() const { return m_live == 0; }
   void stop() {
     m_live = 0;
@@ -103,12 +131,14 @@ public:
   bool write_csr(cpu::HartState& s, uint32_t csr, uint32_t value) override;
 
 private:
+  void step_into(const WarpEnv& env, uint64_t cycle, StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
-  StepResult fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
-                   std::string detail);
+  /// Turns `r` into the FAULT of `lane` at `pc`.
+  void fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
+             std::string detail);
 
   uint32_t m_core;
   uint32_t m_warp;

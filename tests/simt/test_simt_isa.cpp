@@ -39,8 +39,8 @@ void run_on_every_lane(const std::string& image, simt::Reconvergence policy, boo
   ASSERT_EQ(cluster.state(), simt::SimtCluster::State::DONE)
       << (cluster.fault() ? cluster.fault()->report.to_string() : "");
   for (uint32_t t = 0; t < threads; ++t)
-    EXPECT_EQ(mem.read32(RESULTS + 4 * t), 0u) << image << ": thread " << t
-                                               << " failed the check with this number";
+    EXPECT_EQ(mem.read32(RESULTS + 4 * t), 0u)
+        << image << ": thread " << t << " failed the check with this number";
   EXPECT_EQ(mem.read32(RESULTS + 4 * threads), SENTINEL);
   EXPECT_GT(cluster.kernel().lane_instructions, 100u * threads);
 }
