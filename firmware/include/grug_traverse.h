@@ -103,25 +103,90 @@ static inline void grug_inverse(const float d[3], float inv_d[3]) {
 /* The ray's interval [*t_enter, *t_exit) of floats t >= 0 whose projection lies in the
    half-open box [lo, hi) on every axis; nonzero when it is not empty. An axis with d == 0
    (either sign) keeps p = o: inside for every t or for none. For the scene box [-1, 1)^3,
-   t_enter is the first tmin and t_exit is tabsmax. */
+   t_enter is the first tmin and t_exit is tabsmax.
+   t_enter is the largest of the axes' exact near-face crossings (and 0), t_exit the smallest
+   of the far-face ones. Only the axis with the largest (smallest) slab estimate is searched;
+   each other axis costs one projection at the current value, and a search only when it
+   changes the result: crossings are monotone in t, so the outcome equals searching every
+   axis (tests/grug: ClipSearchingOneAxisEqualsSearchingEveryAxis). Straight-line per axis,
+   as grug_group_tmax. */
 static inline int grug_clip(const float o[3], const float d[3], const float inv_d[3],
                             const float lo[3], const float hi[3], float* t_enter, float* t_exit) {
+  const float o0 = o[0], o1 = o[1], o2 = o[2];
+  const float d0 = d[0], d1 = d[1], d2 = d[2];
+  if ((d0 == 0.0f && !(lo[0] <= o0 && o0 < hi[0])) ||
+      (d1 == 0.0f && !(lo[1] <= o1 && o1 < hi[1])) || (d2 == 0.0f && !(lo[2] <= o2 && o2 < hi[2])))
+    return 0;
+  const float n0 = d0 > 0.0f ? lo[0] : hi[0], x0 = d0 > 0.0f ? hi[0] : lo[0];
+  const float n1 = d1 > 0.0f ? lo[1] : hi[1], x1 = d1 > 0.0f ? hi[1] : lo[1];
+  const float n2 = d2 > 0.0f ? lo[2] : hi[2], x2 = d2 > 0.0f ? hi[2] : lo[2];
+  const float ne0 = (n0 - o0) * inv_d[0], xe0 = (x0 - o0) * inv_d[0];
+  const float ne1 = (n1 - o1) * inv_d[1], xe1 = (x1 - o1) * inv_d[1];
+  const float ne2 = (n2 - o2) * inv_d[2], xe2 = (x2 - o2) * inv_d[2];
+  int in = -1, out = -1;
+  float in_best = 0.0f, out_best = 0.0f;
+  if (d0 != 0.0f) {
+    in = out = 0;
+    in_best = ne0;
+    out_best = xe0;
+  }
+  if (d1 != 0.0f) {
+    if (in < 0 || ne1 > in_best) {
+      in = 1;
+      in_best = ne1;
+    }
+    if (out < 0 || xe1 < out_best) {
+      out = 1;
+      out_best = xe1;
+    }
+  }
+  if (d2 != 0.0f) {
+    if (in < 0 || ne2 > in_best) {
+      in = 2;
+      in_best = ne2;
+    }
+    if (out < 0 || xe2 < out_best) {
+      out = 2;
+      out_best = xe2;
+    }
+  }
   float t0 = 0.0f;
   float t1 = __builtin_inff();
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0.0f) {
-      if (!(lo[a] <= o[a] && o[a] < hi[a]))
-        return 0;
-      continue;
-    }
-    const float near_face = d[a] > 0.0f ? lo[a] : hi[a];
-    const float far_face = d[a] > 0.0f ? hi[a] : lo[a];
-    const float enter = grug_first_crossing(o[a], d[a], near_face, (near_face - o[a]) * inv_d[a]);
-    const float leave = grug_first_crossing(o[a], d[a], far_face, (far_face - o[a]) * inv_d[a]);
-    if (enter > t0)
-      t0 = enter;
-    if (leave < t1)
-      t1 = leave;
+  if (in >= 0) {
+    t0 = grug_first_crossing(in == 0   ? o0
+                             : in == 1 ? o1
+                                       : o2,
+                             in == 0   ? d0
+                             : in == 1 ? d1
+                                       : d2,
+                             in == 0   ? n0
+                             : in == 1 ? n1
+                                       : n2,
+                             in_best);
+    t1 = grug_first_crossing(out == 0   ? o0
+                             : out == 1 ? o1
+                                        : o2,
+                             out == 0   ? d0
+                             : out == 1 ? d1
+                                        : d2,
+                             out == 0   ? x0
+                             : out == 1 ? x1
+                                        : x2,
+                             out_best);
+    /* Not yet inside a slab at t0: it is entered later. Already past a far face at t1: it is
+       left earlier. */
+    if (in != 0 && d0 != 0.0f && !grug_crossed(o0, d0, n0, grug_traverse_bits(t0)))
+      t0 = grug_first_crossing(o0, d0, n0, ne0);
+    if (in != 1 && d1 != 0.0f && !grug_crossed(o1, d1, n1, grug_traverse_bits(t0)))
+      t0 = grug_first_crossing(o1, d1, n1, ne1);
+    if (in != 2 && d2 != 0.0f && !grug_crossed(o2, d2, n2, grug_traverse_bits(t0)))
+      t0 = grug_first_crossing(o2, d2, n2, ne2);
+    if (out != 0 && d0 != 0.0f && grug_crossed(o0, d0, x0, grug_traverse_bits(t1)))
+      t1 = grug_first_crossing(o0, d0, x0, xe0);
+    if (out != 1 && d1 != 0.0f && grug_crossed(o1, d1, x1, grug_traverse_bits(t1)))
+      t1 = grug_first_crossing(o1, d1, x1, xe1);
+    if (out != 2 && d2 != 0.0f && grug_crossed(o2, d2, x2, grug_traverse_bits(t1)))
+      t1 = grug_first_crossing(o2, d2, x2, xe2);
   }
   *t_enter = t0;
   *t_exit = t1;
@@ -136,24 +201,42 @@ static inline int grug_clip(const float o[3], const float d[3], const float inv_
    float otherwise (inconsistent scene data), so no input loops forever. +inf if d == 0. */
 static inline float grug_group_tmax(const float o[3], const float d[3], const float inv_d[3],
                                     const GrugGroup* g, float tmin) {
-  float face[3] = {0.0f, 0.0f, 0.0f};
-  float estimate[3] = {0.0f, 0.0f, 0.0f};
+  /* Straight-line per axis (no arrays indexed by the chosen axis: on RV32 those live on the
+     stack and cost more than the projections). */
+  const float o0 = o[0], o1 = o[1], o2 = o[2];
+  const float d0 = d[0], d1 = d[1], d2 = d[2];
+  const float f0 = d0 > 0.0f ? g->hi[0] : g->lo[0];
+  const float f1 = d1 > 0.0f ? g->hi[1] : g->lo[1];
+  const float f2 = d2 > 0.0f ? g->hi[2] : g->lo[2];
+  const float e0 = (f0 - o0) * inv_d[0];
+  const float e1 = (f1 - o1) * inv_d[1];
+  const float e2 = (f2 - o2) * inv_d[2];
   int first = -1;
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0.0f)
-      continue;
-    face[a] = d[a] > 0.0f ? g->hi[a] : g->lo[a];
-    estimate[a] = (face[a] - o[a]) * inv_d[a];
-    if (first < 0 || estimate[a] < estimate[first])
-      first = a;
+  float best = 0.0f;
+  if (d0 != 0.0f) {
+    first = 0;
+    best = e0;
+  }
+  if (d1 != 0.0f && (first < 0 || e1 < best)) {
+    first = 1;
+    best = e1;
+  }
+  if (d2 != 0.0f && (first < 0 || e2 < best)) {
+    first = 2;
+    best = e2;
   }
   float t = __builtin_inff();
   if (first >= 0) {
-    t = grug_first_crossing(o[first], d[first], face[first], estimate[first]);
-    for (int a = 0; a < 3; ++a) {
-      if (a != first && d[a] != 0.0f && grug_crossed(o[a], d[a], face[a], grug_traverse_bits(t)))
-        t = grug_first_crossing(o[a], d[a], face[a], estimate[a]);
-    }
+    const float so = first == 0 ? o0 : first == 1 ? o1 : o2;
+    const float sd = first == 0 ? d0 : first == 1 ? d1 : d2;
+    const float sf = first == 0 ? f0 : first == 1 ? f1 : f2;
+    t = grug_first_crossing(so, sd, sf, best);
+    if (first != 0 && d0 != 0.0f && grug_crossed(o0, d0, f0, grug_traverse_bits(t)))
+      t = grug_first_crossing(o0, d0, f0, e0);
+    if (first != 1 && d1 != 0.0f && grug_crossed(o1, d1, f1, grug_traverse_bits(t)))
+      t = grug_first_crossing(o1, d1, f1, e1);
+    if (first != 2 && d2 != 0.0f && grug_crossed(o2, d2, f2, grug_traverse_bits(t)))
+      t = grug_first_crossing(o2, d2, f2, e2);
   }
   if (!(t > tmin))
     t = grug_traverse_float((grug_traverse_bits(tmin) & 0x7FFFFFFFu) + 1u);

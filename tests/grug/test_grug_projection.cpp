@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 namespace {
@@ -197,6 +198,99 @@ TEST(GrugTraverse, ClipAndZeroDirections) {
   EXPECT_EQ(t1, 4.0f);
   // A tmin the group's box does not hold (inconsistent data) is still exceeded.
   EXPECT_EQ(grug_group_tmax(o, e, inv_d, &g, 3.0f), next_up(3.0f));
+}
+
+/// grug_clip by definition: every axis's near and far crossing searched exactly.
+bool clip_every_axis(const float o[3], const float d[3], const float inv_d[3], const float lo[3],
+                     const float hi[3], float& t0, float& t1) {
+  t0 = 0.0f;
+  t1 = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0f) {
+      if (!(lo[a] <= o[a] && o[a] < hi[a]))
+        return false;
+      continue;
+    }
+    const float near_face = d[a] > 0.0f ? lo[a] : hi[a];
+    const float far_face = d[a] > 0.0f ? hi[a] : lo[a];
+    t0 = std::max(t0, grug_first_crossing(o[a], d[a], near_face, (near_face - o[a]) * inv_d[a]));
+    t1 = std::min(t1, grug_first_crossing(o[a], d[a], far_face, (far_face - o[a]) * inv_d[a]));
+  }
+  return t0 < t1;
+}
+
+/// grug_group_tmax by definition: the smallest exact far-face crossing over every axis.
+float tmax_every_axis(const float o[3], const float d[3], const float inv_d[3], const GrugGroup& g,
+                      float tmin) {
+  float t = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (d[a] != 0.0f) {
+      const float face = d[a] > 0.0f ? g.hi[a] : g.lo[a];
+      t = std::min(t, grug_first_crossing(o[a], d[a], face, (face - o[a]) * inv_d[a]));
+    }
+  if (!(t > tmin))
+    t = std::nextafter(std::fabs(tmin), std::numeric_limits<float>::infinity());
+  return t;
+}
+
+struct RandomRay {
+  float o[3], d[3], inv_d[3];
+};
+
+/// Rays from [-3, 3)^3, now and then with an origin on a whole number (a face) or an
+/// axis-parallel direction.
+RandomRay random_ray(std::mt19937& rng) {
+  std::uniform_real_distribution<float> pos(-3.0f, 3.0f);
+  std::uniform_real_distribution<float> dir(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> pick(0, 9);
+  RandomRay r;
+  for (int k = 0; k < 3; ++k) {
+    r.o[k] = pick(rng) == 0 ? std::round(pos(rng)) : pos(rng);
+    r.d[k] = pick(rng) == 0 ? 0.0f : dir(rng);
+  }
+  grug_inverse(r.d, r.inv_d);
+  return r;
+}
+
+TEST(GrugTraverse, ClipSearchingOneAxisEqualsSearchingEveryAxis) {
+  std::mt19937 rng(7);
+  const float lo[3] = {-1.0f, -1.0f, -1.0f};
+  const float hi[3] = {1.0f, 1.0f, 1.0f};
+  int inside = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const RandomRay r = random_ray(rng);
+    float a0 = -1, a1 = -1, b0 = -1, b1 = -1;
+    const bool a = grug_clip(r.o, r.d, r.inv_d, lo, hi, &a0, &a1) != 0;
+    const bool b = clip_every_axis(r.o, r.d, r.inv_d, lo, hi, b0, b1);
+    ASSERT_EQ(a, b) << "ray " << i;
+    if (a) {
+      ++inside;
+      ASSERT_EQ(std::memcmp(&a0, &b0, 4), 0) << "ray " << i << " enter " << a0 << " vs " << b0;
+      ASSERT_EQ(std::memcmp(&a1, &b1, 4), 0) << "ray " << i << " exit " << a1 << " vs " << b1;
+    }
+  }
+  EXPECT_GT(inside, 20000);
+}
+
+TEST(GrugTraverse, GroupTmaxSearchingOneAxisEqualsSearchingEveryAxis) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> cell(0, 127);
+  std::uniform_int_distribution<int> extent(1, 16);
+  for (int i = 0; i < 200000; ++i) {
+    const RandomRay r = random_ray(rng);
+    GrugGroup g{};
+    for (int k = 0; k < 3; ++k) { // a cell-aligned box of the 128 grid
+      const int c = cell(rng);
+      g.lo[k] = -1.0f + static_cast<float>(c) / 64.0f;
+      g.hi[k] = std::min(1.0f, g.lo[k] + static_cast<float>(extent(rng)) / 64.0f);
+    }
+    float tmin = 0.0f, t_exit = 0.0f; // a tmin inside the box when the ray meets it, else 0
+    if (!grug_clip(r.o, r.d, r.inv_d, g.lo, g.hi, &tmin, &t_exit))
+      tmin = 0.0f;
+    const float a = grug_group_tmax(r.o, r.d, r.inv_d, &g, tmin);
+    const float b = tmax_every_axis(r.o, r.d, r.inv_d, g, tmin);
+    ASSERT_EQ(std::memcmp(&a, &b, 4), 0) << "ray " << i << ": " << a << " vs " << b;
+  }
 }
 
 } // namespace

@@ -20,8 +20,8 @@ using simt::test::SimtTestMemory;
 
 constexpr uint32_t CODE = PLATFORM_DRAM_BASE;
 constexpr uint32_t DATA = PLATFORM_DRAM_BASE + 0x10000u; // 4 words per thread
-constexpr uint32_t OUT = PLATFORM_DRAM_BASE + 0x20000u; // 4 KiB aligned: one lui
-constexpr uint32_t THREADS = 56; // 3.5 warps of 16
+constexpr uint32_t OUT = PLATFORM_DRAM_BASE + 0x20000u;  // 4 KiB aligned: one lui
+constexpr uint32_t THREADS = 56;                         // 3.5 warps of 16
 constexpr uint32_t OUT_WORDS = 8;
 
 // Register numbers (ABI names).
@@ -53,35 +53,35 @@ uint32_t fp_op(uint32_t f7, uint32_t rd, uint32_t rs1, uint32_t rs2) {
 /// fadd, fmul, fmadd, fsqrt, fcvt.s.w, fsub), then the results and fflags to OUT + 32 t.
 std::vector<uint32_t> program() {
   return {
-      0x00002eb7u,                         // lui t4, 0x2 (mstatus.FS = Initial)
-      csrrs(0, 0x300, T4),                 // csrs mstatus, t4
-      csrrs(T0, SIMT_CSR_THREAD_ID, 0),    // t0 = thread id
-      i_type(4, T0, 1, T1, 0x13),          // slli t1, t0, 4
-      r_type(0, A0, T1, 0, T1, 0x33),      // add t1, t1, a0
-      i_type(8, T1, 2, T2, 0x03),          // lw t2, 8(t1)
-      csrrw(0, 0x002, T2),                 // csrw frm, t2
-      i_type(0, T1, 2, FA0, 0x07),         // flw fa0, 0(t1)
-      i_type(4, T1, 2, FA1, 0x07),         // flw fa1, 4(t1)
-      fp_op(0x0c, FA0, FA0, FA1),          // fdiv.s fa0, fa0, fa1 (rd = rs1)
-      fp_op(0x00, FA3, FA0, FA1),          // fadd.s fa3, fa0, fa1
-      fp_op(0x08, FA4, FA3, FA3),          // fmul.s fa4, fa3, fa3
+      0x00002eb7u,                      // lui t4, 0x2 (mstatus.FS = Initial)
+      csrrs(0, 0x300, T4),              // csrs mstatus, t4
+      csrrs(T0, SIMT_CSR_THREAD_ID, 0), // t0 = thread id
+      i_type(4, T0, 1, T1, 0x13),       // slli t1, t0, 4
+      r_type(0, A0, T1, 0, T1, 0x33),   // add t1, t1, a0
+      i_type(8, T1, 2, T2, 0x03),       // lw t2, 8(t1)
+      csrrw(0, 0x002, T2),              // csrw frm, t2
+      i_type(0, T1, 2, FA0, 0x07),      // flw fa0, 0(t1)
+      i_type(4, T1, 2, FA1, 0x07),      // flw fa1, 4(t1)
+      fp_op(0x0c, FA0, FA0, FA1),       // fdiv.s fa0, fa0, fa1 (rd = rs1)
+      fp_op(0x00, FA3, FA0, FA1),       // fadd.s fa3, fa0, fa1
+      fp_op(0x08, FA4, FA3, FA3),       // fmul.s fa4, fa3, fa3
       FA1 << 27 | FA4 << 20 | FA0 << 15 | DYN << 12 | FA5 << 7 | 0x43, // fmadd.s fa5, fa0, fa4, fa1
-      fp_op(0x2c, FA6, FA3, 0),            // fsqrt.s fa6, fa3
-      r_type(0x68, 0, T0, DYN, FA7, 0x53), // fcvt.s.w fa7, t0
-      fp_op(0x04, FA2, FA0, FA4),          // fsub.s fa2, fa0, fa4
-      csrrs(T3, 0x001, 0),                 // frflags t3
-      i_type(5, T0, 1, T1, 0x13),          // slli t1, t0, 5
-      OUT | T4 << 7 | 0x37,                // lui t4, OUT >> 12
-      r_type(0, T4, T1, 0, T1, 0x33),      // add t1, t1, t4
-      s_type(0, FA2, T1, 2, 0x27),         // fsw fa2, 0(t1)
-      s_type(4, FA3, T1, 2, 0x27),         // fsw fa3, 4(t1)
-      s_type(8, FA4, T1, 2, 0x27),         // fsw fa4, 8(t1)
-      s_type(12, FA5, T1, 2, 0x27),        // fsw fa5, 12(t1)
-      s_type(16, FA6, T1, 2, 0x27),        // fsw fa6, 16(t1)
-      s_type(20, FA7, T1, 2, 0x27),        // fsw fa7, 20(t1)
-      s_type(24, T3, T1, 2, 0x23),         // sw t3, 24(t1)
-      s_type(28, FA0, T1, 2, 0x27),        // fsw fa0, 28(t1)
-      csrrw(0, SIMT_CSR_EXIT, 0),          // csrw exit, zero
+      fp_op(0x2c, FA6, FA3, 0),                                        // fsqrt.s fa6, fa3
+      r_type(0x68, 0, T0, DYN, FA7, 0x53),                             // fcvt.s.w fa7, t0
+      fp_op(0x04, FA2, FA0, FA4),                                      // fsub.s fa2, fa0, fa4
+      csrrs(T3, 0x001, 0),                                             // frflags t3
+      i_type(5, T0, 1, T1, 0x13),                                      // slli t1, t0, 5
+      OUT | T4 << 7 | 0x37,                                            // lui t4, OUT >> 12
+      r_type(0, T4, T1, 0, T1, 0x33),                                  // add t1, t1, t4
+      s_type(0, FA2, T1, 2, 0x27),                                     // fsw fa2, 0(t1)
+      s_type(4, FA3, T1, 2, 0x27),                                     // fsw fa3, 4(t1)
+      s_type(8, FA4, T1, 2, 0x27),                                     // fsw fa4, 8(t1)
+      s_type(12, FA5, T1, 2, 0x27),                                    // fsw fa5, 12(t1)
+      s_type(16, FA6, T1, 2, 0x27),                                    // fsw fa6, 16(t1)
+      s_type(20, FA7, T1, 2, 0x27),                                    // fsw fa7, 20(t1)
+      s_type(24, T3, T1, 2, 0x23),                                     // sw t3, 24(t1)
+      s_type(28, FA0, T1, 2, 0x27),                                    // fsw fa0, 28(t1)
+      csrrw(0, SIMT_CSR_EXIT, 0),                                      // csrw exit, zero
   };
 }
 
