@@ -45,6 +45,8 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
   if (const std::string why = problem(params); !why.empty())
     throw std::invalid_argument(fmt::format("memory '{}': {}", this->name(), why));
   m_cycle_ticks = params.cycle.value();
+  m_per_cycle = Divider(m_cycle_ticks);
+  m_per_beat = Divider(params.bytes_per_cycle);
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   m_interleave_bits = log2_exact(params.interleave_bytes);
   m_module_mask = params.modules > 1 && is_power_of_two(params.modules) ? params.modules - 1 : 0;
@@ -237,13 +239,20 @@ void Memory::masked_access(tlm::tlm_generic_payload& tx) {
   const unsigned be_len = tx.get_byte_enable_length();
   unsigned char* data = tx.get_data_ptr();
   const bool is_write = tx.is_write();
-  for (unsigned i = 0; i < len; ++i) {
-    if (be[i % be_len] != TLM_BYTE_ENABLED)
+  // One copy per run of enabled bytes.
+  for (unsigned i = 0; i < len;) {
+    if (be[i % be_len] != TLM_BYTE_ENABLED) {
+      ++i;
       continue;
+    }
+    unsigned end = i + 1;
+    while (end < len && be[end % be_len] == TLM_BYTE_ENABLED)
+      ++end;
     if (is_write)
-      copy_in(addr + i, data + i, 1);
+      copy_in(addr + i, data + i, end - i);
     else
-      copy_out(addr + i, data + i, 1);
+      copy_out(addr + i, data + i, end - i);
+    i = end;
   }
 }
 
@@ -291,8 +300,8 @@ void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
   }
 }
 
-uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write) {
-  const uint64_t now = sc_core::sc_time_stamp().value() / m_cycle_ticks;
+uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write,
+                          uint64_t now) {
   const uint64_t first_chunk = addr >> m_interleave_bits;
   const uint64_t last_chunk = (addr + size - 1) >> m_interleave_bits;
   const uint64_t modules = m_params.modules;
@@ -300,11 +309,11 @@ uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_
   auto reserve = [&](size_t m, uint64_t bytes) {
     ReservationTimeline& tl = m_timelines[m];
     tl.prune(now); // no request can start before the current simulation time
-    const auto grant = tl.reserve(start, ceil_div(bytes, m_params.bytes_per_cycle));
+    const auto grant = tl.reserve(start, m_per_beat.ceil_quotient(bytes));
     const ModuleStats& ms = m_module_stats[m];
     ++*ms.accesses;
     *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
-    ms.queue_cycles->sample(static_cast<double>(grant.first - start));
+    ms.queue_cycles->sample_integer(grant.first - start);
     if (m_trace)
       m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
                         (grant.end - grant.first) * m_cycle_ps, addr, bytes);
@@ -360,8 +369,8 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
 
   if (m_params.timed) {
     const uint64_t now = sc_core::sc_time_stamp().value();
-    const uint64_t start = ceil_div(now + delay.value(), m_cycle_ticks);
-    const uint64_t done = schedule(addr, len, start, is_write);
+    const uint64_t start = m_per_cycle.ceil_quotient(now + delay.value());
+    const uint64_t done = schedule(addr, len, start, is_write, m_per_cycle.quotient(now));
     delay = sc_core::sc_time::from_value(done * m_cycle_ticks - now);
   }
   tx.set_dmi_allowed(!m_params.timed);

@@ -10,6 +10,7 @@
 /// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
 
 #include "tlm/config.h"
+#include "tlm/divider.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
 
@@ -70,13 +71,16 @@ private:
   size_t chunk_module(uint64_t chunk) const {
     return static_cast<size_t>(m_module_mask ? chunk & m_module_mask : chunk % m_params.modules);
   }
-  /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`.
-  uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write);
+  /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`;
+  /// `now`: the current simulation cycle.
+  uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write, uint64_t now);
   void count_region_bytes(uint64_t addr, uint64_t size, bool is_write);
   bool reject(tlm::tlm_generic_payload& tx, tlm::tlm_response_status status, const char* why);
 
   Params m_params;
   uint64_t m_cycle_ticks = 1; // cycle in units of the SystemC time resolution
+  Divider m_per_cycle;        // by m_cycle_ticks
+  Divider m_per_beat;         // by bytes_per_cycle
   uint64_t m_cycle_ps = 1;
   uint64_t m_last_done = 0; // latest completion cycle so far
   bool m_dmi_granted = false;

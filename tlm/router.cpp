@@ -12,10 +12,6 @@ namespace vp {
 
 namespace {
 
-uint64_t ceil_div(uint64_t a, uint64_t b) {
-  return (a + b - 1) / b;
-}
-
 const char* command_name(tlm::tlm_command cmd) {
   switch (cmd) {
   case tlm::TLM_READ_COMMAND:
@@ -46,6 +42,8 @@ Router::Router(const sc_core::sc_module_name& name, const Params& params, StatGr
   if (const std::string why = problem(params); !why.empty())
     throw std::invalid_argument(fmt::format("router '{}': {}", this->name(), why));
   m_cycle_ticks = params.cycle.value();
+  m_per_cycle = Divider(m_cycle_ticks);
+  m_per_beat = Divider(params.width_bytes);
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   if (!params.crossbar)
     m_timelines.emplace_back(params.max_intervals);
@@ -186,6 +184,7 @@ void Router::map(const std::string& name, uint64_t base, uint64_t size, size_t p
   auto pos = std::lower_bound(m_regions.begin(), m_regions.end(), base,
                               [](const Region& a, uint64_t b) { return a.base < b; });
   m_regions.insert(pos, r);
+  m_last_region = m_regions.size();
 }
 
 void Router::set_trace(Trace* trace) {
@@ -203,12 +202,20 @@ void Router::reset() {
 }
 
 const Router::Region* Router::decode(uint64_t addr) const {
+  if (m_last_region < m_regions.size()) {
+    const Region& last = m_regions[m_last_region];
+    if (addr >= last.base && addr <= last.last)
+      return &last; // consecutive transactions mostly hit one region
+  }
   auto it = std::upper_bound(m_regions.begin(), m_regions.end(), addr,
                              [](uint64_t a, const Region& r) { return a < r.base; });
   if (it == m_regions.begin())
     return nullptr;
   --it;
-  return addr <= it->last ? &*it : nullptr;
+  if (addr > it->last)
+    return nullptr;
+  m_last_region = static_cast<size_t>(it - m_regions.begin());
+  return &*it;
 }
 
 void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
@@ -235,12 +242,11 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
 
   if (m_params.timed) {
     const uint64_t now = sc_core::sc_time_stamp().value();
-    const uint64_t request = ceil_div(now + delay.value(), m_cycle_ticks);
+    const uint64_t request = m_per_cycle.ceil_quotient(now + delay.value());
     ReservationTimeline& tl = m_timelines[m_params.crossbar ? r->port : 0];
-    tl.prune(now / m_cycle_ticks); // no request can start before the current simulation time
-    const auto grant =
-        tl.reserve(request, std::max<uint64_t>(1, ceil_div(len, m_params.width_bytes)));
-    st.queue_cycles->sample(static_cast<double>(grant.first - request));
+    tl.prune(m_per_cycle.quotient(now)); // no request can start before the current simulation time
+    const auto grant = tl.reserve(request, std::max<uint64_t>(1, m_per_beat.ceil_quotient(len)));
+    st.queue_cycles->sample_integer(grant.first - request);
     if (m_trace)
       m_trace->complete(m_tracks[static_cast<size_t>(id)], r->name, grant.first * m_cycle_ps,
                         (grant.end - grant.first) * m_cycle_ps, addr, len);

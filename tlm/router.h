@@ -11,6 +11,7 @@
 /// process order makes the same on every run.
 
 #include "tlm/config.h"
+#include "tlm/divider.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
 
@@ -78,8 +79,11 @@ private:
 
   Params m_params;
   uint64_t m_cycle_ticks = 1;
+  Divider m_per_cycle; // by m_cycle_ticks
+  Divider m_per_beat;  // by width_bytes
   uint64_t m_cycle_ps = 1;
-  std::vector<Region> m_regions; // sorted by base, disjoint
+  std::vector<Region> m_regions;    // sorted by base, disjoint
+  mutable size_t m_last_region = 0; // decode()'s last hit (size(): none)
   std::vector<std::unique_ptr<TargetSocket>> m_initiators;
   std::vector<std::string> m_initiator_names;
   std::vector<InitiatorStats> m_initiator_stats;

@@ -79,6 +79,16 @@ Histogram::Histogram(std::string name, std::string unit, std::string desc, doubl
       m_width(bucket_width) {
   check_shape(this->name(), bucket_width, buckets, lower);
   m_buckets.assign(buckets, 0);
+  const double limit = static_cast<double>(INTEGER_LIMIT);
+  if (lower >= 0.0 && lower < limit && std::floor(lower) == lower && bucket_width >= 1.0 &&
+      bucket_width <= limit) {
+    const auto width = static_cast<uint64_t>(bucket_width);
+    if (static_cast<double>(width) == bucket_width && (width & (width - 1)) == 0) {
+      m_integer_shape = true;
+      m_lower_integer = static_cast<uint64_t>(lower);
+      m_width_shift = static_cast<unsigned>(__builtin_ctzll(width));
+    }
+  }
 }
 
 void Histogram::sample(double v, uint64_t count) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -107,6 +108,28 @@ public:
             size_t buckets, double lower = 0.0);
 
   void sample(double v, uint64_t count = 1);
+  /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
+  /// same buckets, sum, min and max.
+  void sample_integer(uint64_t v) {
+    if (!m_integer_shape || v >= INTEGER_LIMIT) {
+      sample(static_cast<double>(v));
+      return;
+    }
+    const double d = static_cast<double>(v);
+    m_min = m_count == 0 ? d : std::min(m_min, d);
+    m_max = m_count == 0 ? d : std::max(m_max, d);
+    ++m_count;
+    m_sum += d;
+    if (v < m_lower_integer) {
+      ++m_underflow;
+      return;
+    }
+    const uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
+    if (bucket >= m_buckets.size())
+      ++m_overflow;
+    else
+      ++m_buckets[bucket];
+  }
   /// Samples taken, NaN excluded (= sum of buckets + underflow + overflow).
   uint64_t count() const { return m_count; }
   double sum() const { return m_sum; }
@@ -128,8 +151,14 @@ public:
   std::string value_text() const override;
 
 private:
+  /// Whole numbers below this convert to double exactly, with exact differences.
+  static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;
   double m_width;
+  // sample_integer(): lower a whole number in [0, 2^52), width a power of two in [1, 2^52]
+  bool m_integer_shape = false;
+  uint64_t m_lower_integer = 0;
+  unsigned m_width_shift = 0;
   std::vector<uint64_t> m_buckets;
   uint64_t m_underflow = 0;
   uint64_t m_overflow = 0;

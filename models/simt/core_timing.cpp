@@ -146,17 +146,21 @@ RegUse reg_use(const cpu::Decoded& d) {
   return u;
 }
 
-const RegUse& CoreTiming::use(const WarpState& w, const cpu::Decoded& d) const {
-  if (w.use_raw != d.raw || w.use_op != d.op) {
-    fill_reg_use(d, w.use);
-    w.use_raw = d.raw;
-    w.use_op = d.op;
+CoreTiming::UseTable::UseTable() : m_entries(size_t{1} << BITS) {}
+
+const RegUse& CoreTiming::UseTable::get(const cpu::Decoded& d) {
+  Entry& e = m_entries[(d.raw * 0x9e3779b1u) >> (32 - BITS)];
+  if (e.raw != d.raw || e.op != d.op) {
+    fill_reg_use(d, e.use);
+    e.raw = d.raw;
+    e.op = d.op;
   }
-  return w.use;
+  return e.use;
 }
 
-CoreTiming::CoreTiming(const TimingParams& params, uint32_t warps)
-    : m_params(params), m_warps(warps) {}
+CoreTiming::CoreTiming(const TimingParams& params, uint32_t warps, std::shared_ptr<UseTable> uses)
+    : m_params(params), m_warps(warps),
+      m_uses(uses ? std::move(uses) : std::make_shared<UseTable>()) {}
 
 void CoreTiming::start_warp(uint32_t warp, uint64_t at) {
   WarpState& w = m_warps[warp];
@@ -166,7 +170,7 @@ void CoreTiming::start_warp(uint32_t warp, uint64_t at) {
 
 uint64_t CoreTiming::earliest(uint32_t warp, const cpu::Decoded& d) const {
   const WarpState& w = m_warps[warp];
-  const RegUse& u = use(w, d);
+  const RegUse& u = use(d);
   uint64_t t = w.next;
   for (unsigned i = 0; i < u.nsrc; ++i)
     t = std::max(t, w.ready[u.src[i]]);
@@ -196,7 +200,7 @@ uint64_t CoreTiming::complete(uint32_t warp, const cpu::Decoded& d,
                     : g.end - 1 + m_params.memory_latency + (transactions ? transactions - 1 : 0);
   if (result_cycles)
     done = g.end - 1 + result_cycles;
-  const RegUse& u = use(w, d);
+  const RegUse& u = use(d);
   if (u.has_dst)
     w.ready[u.dst] = done;
   m_finish = std::max({m_finish, done, g.end, mem_done});

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace simt {
@@ -38,7 +39,25 @@ RegUse reg_use(const cpu::Decoded& d);
 
 class CoreTiming {
 public:
-  CoreTiming(const TimingParams& params, uint32_t warps);
+  /// reg_use() of instruction words, in a direct-mapped table: a kernel's working set of
+  /// distinct words is small, and the cores of a cluster run the same ones (share one).
+  class UseTable {
+  public:
+    UseTable();
+    const RegUse& get(const cpu::Decoded& d);
+
+  private:
+    struct Entry {
+      uint32_t raw = 0;
+      cpu::Op op = cpu::Op::COUNT; // COUNT: empty
+      RegUse use{};
+    };
+    static constexpr unsigned BITS = 10;
+    std::vector<Entry> m_entries;
+  };
+
+  /// `uses`: a table shared with other cores (nullptr: an own one).
+  CoreTiming(const TimingParams& params, uint32_t warps, std::shared_ptr<UseTable> uses = nullptr);
 
   /// A warp starts (new threads) no earlier than cycle `at`: its scoreboard is clear.
   void start_warp(uint32_t warp, uint64_t at);
@@ -73,16 +92,12 @@ private:
   struct WarpState {
     uint64_t next = 0;
     uint64_t ready[64] = {};
-    // reg_use() of the last instruction seen (a pure function of the word and its decode)
-    mutable uint32_t use_raw = 0;
-    mutable cpu::Op use_op = cpu::Op::COUNT;
-    mutable RegUse use{};
   };
-  /// reg_use(d), remembered per warp: earliest() and complete() see the same instruction.
-  const RegUse& use(const WarpState& w, const cpu::Decoded& d) const;
+  const RegUse& use(const cpu::Decoded& d) const { return m_uses->get(d); }
   const TimingParams& m_params;
   vp::ReservationTimeline m_port;
   std::vector<WarpState> m_warps;
+  std::shared_ptr<UseTable> m_uses;
   uint64_t m_finish = 0;
 };
 

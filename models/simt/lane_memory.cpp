@@ -6,6 +6,20 @@
 
 namespace simt {
 
+namespace {
+
+/// memcpy of a lane access (1, 2 or 4 bytes) without a library call.
+inline void copy_access(void* dst, const void* src, unsigned size) {
+  if (size == 4)
+    std::memcpy(dst, src, 4);
+  else if (size == 2)
+    std::memcpy(dst, src, 2);
+  else
+    std::memcpy(dst, src, size);
+}
+
+} // namespace
+
 cpu::MemStatus GlobalMemory::transaction(uint32_t addr, uint8_t* data, const uint8_t* byte_enable,
                                          unsigned size, bool is_write, uint64_t cycle,
                                          uint64_t& done, AccessError& error) {
@@ -79,7 +93,7 @@ cpu::MemStatus LaneMemory::bus_load(uint32_t paddr, void* data, unsigned size) {
   }
   const auto i = static_cast<unsigned>(s - m_segs);
   if (m_seg_ok[i]) {
-    std::memcpy(data, &m_seg_data[size_t{i} * m_seg_bytes + off], size);
+    copy_access(data, &m_seg_data[size_t{i} * m_seg_bytes + off], size);
     return cpu::MemStatus::OK;
   }
   // The target refused the whole segment (registers, the end of a region): this lane's
@@ -108,8 +122,9 @@ cpu::MemStatus LaneMemory::bus_store(uint32_t slot, uint32_t paddr, const void* 
     s->hi = std::max(s->hi, off + size);
   }
   const size_t base = size_t(s - m_segs) * m_seg_bytes + off;
-  std::memcpy(&m_seg_data[base], data, size);
-  std::memset(&m_seg_enable[base], 0xff, size);
+  copy_access(&m_seg_data[base], data, size);
+  static constexpr uint8_t ENABLED[4] = {0xff, 0xff, 0xff, 0xff};
+  copy_access(&m_seg_enable[base], ENABLED, size);
   return cpu::MemStatus::OK;
 }
 

@@ -178,10 +178,12 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   m_timing.clear();
   m_window_end = TIMED_WINDOW;
   if (m_params.timed) {
+    const auto uses = std::make_shared<CoreTiming::UseTable>(); // every core runs the kernel
     for (uint32_t c = 0; c < m_params.cores; ++c)
-      m_timing.emplace_back(m_timing_params, m_params.warps_per_core);
+      m_timing.emplace_back(m_timing_params, m_params.warps_per_core, uses);
     m_next_issue.assign(size_t{m_params.cores} * m_params.warps_per_core, NOT_READY);
     m_rr.assign(m_params.cores, m_params.warps_per_core - 1);
+    m_settle_all.assign(m_params.cores, 1);
   }
   ++m_stat_launches;
   m_kstats = &kernel_stats(entry);
@@ -345,23 +347,34 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
         window_done = false;
         break;
       }
+      // Only the warp picked last (every warp after a launch) has no issue cycle yet: a
+      // warp's cycle depends on its own state alone.
+      const auto settle = [&](uint32_t wi) {
+        if (next[wi] != NOT_READY)
+          return;
+        Warp& w = core.warp(wi);
+        uint32_t pc = 0, mask = 0;
+        const cpu::Decoded* d = nullptr;
+        next[wi] = w.done()                        ? NO_THREADS
+                   : w.peek(env, pc, mask, d) && d ? timing.earliest(wi, *d)
+                                                   : timing.warp_next(wi);
+      };
+      if (m_settle_all[c]) {
+        for (uint32_t wi = 0; wi < nwarps; ++wi)
+          settle(wi);
+        m_settle_all[c] = 0;
+      } else {
+        settle(m_rr[c]);
+      }
       // The warp that can issue first (ties: round robin after the last one picked).
       uint32_t pick = nwarps;
-      uint64_t best = NOT_READY;
+      uint64_t best = NO_THREADS;
       for (uint32_t k = 1, wi = m_rr[c]; k <= nwarps; ++k) {
         wi = wi + 1 == nwarps ? 0 : wi + 1; // (m_rr[c] + k) % nwarps
-        Warp& w = core.warp(wi);
-        if (w.done())
-          continue;
-        if (next[wi] == NOT_READY) {
-          uint32_t pc = 0, mask = 0;
-          const cpu::Decoded* d = nullptr;
-          next[wi] = w.peek(env, pc, mask, d) && d ? timing.earliest(wi, *d) : timing.warp_next(wi);
-        }
-        if (next[wi] < best) {
-          best = next[wi];
-          pick = wi;
-        }
+        const uint64_t v = next[wi];
+        const bool earlier = v < best; // select, not branch: the winner is unpredictable
+        best = earlier ? v : best;
+        pick = earlier ? wi : pick;
       }
       if (pick == nwarps)
         break; // the core has no live warp

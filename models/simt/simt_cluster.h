@@ -145,10 +145,12 @@ private:
   TimingParams m_timing_params;
   std::vector<CoreTiming> m_timing; // per core, timed mode only
   // Timed mode, per core x warp slot: the cycle the warp's next instruction could issue
-  // (NOT_READY: to be computed).
+  // (NOT_READY: to be computed; NO_THREADS: none left in this launch).
   std::vector<uint64_t> m_next_issue;
-  std::vector<uint32_t> m_rr; // per core: the warp slot picked last (ties go round robin)
+  std::vector<uint32_t> m_rr;        // per core: the warp slot picked last (ties go round robin)
+  std::vector<uint8_t> m_settle_all; // per core: every slot is NOT_READY (a new launch)
   static constexpr uint64_t NOT_READY = ~uint64_t{0};
+  static constexpr uint64_t NO_THREADS = NOT_READY - 1; // the slot has no live warp
   uint64_t m_window_end = 0;
   uint32_t m_live_warps = 0; // warp slots with live threads
   std::vector<uint64_t> m_completions;

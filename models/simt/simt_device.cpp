@@ -39,6 +39,7 @@ SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDevicePara
     : sc_core::sc_module(name), m_params(params),
       regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
       in(regs.in), bus("bus"), trav_out("trav_out") {
+  m_per_cycle = vp::Divider(params.cycle.value());
   if (stats_parent) {
     m_stats = &stats_parent->child(basename());
   } else {
@@ -229,9 +230,8 @@ cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8
     error.text = fmt::format("{:#010x}: {}", addr, gp.get_response_string());
     return cpu::MemStatus::FAULT;
   }
-  const uint64_t ticks = m_params.cycle.value();
   const uint64_t end = (now + delay - m_kernel_start).value();
-  done = std::max(cycle, (end + ticks - 1) / ticks);
+  done = std::max(cycle, m_per_cycle.ceil_quotient(end));
   return cpu::MemStatus::OK;
 }
 

@@ -32,6 +32,7 @@ void Warp::launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t fir
   m_first_thread = first_thread;
   m_live = mask;
   m_exit_pending = 0;
+  m_selected = false;
   for (uint32_t l = 0; l < m_warp_size; ++l) {
     cpu::HartState& s = m_lanes[l];
     s.reset(entry, first_thread + l);
@@ -266,6 +267,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
     m_live = 0;
     return;
   }
+  m_selected = false; // executed now
   r.kind = StepResult::Kind::ISSUED;
   r.pc = pc;
   r.mask = mask;

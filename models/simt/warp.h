@@ -99,9 +99,21 @@ public:
               uint32_t mask);
   /// The warp instruction the policy selects next (its pc, lanes and decoded instruction,
   /// nullptr outside the decoded range) without executing it; false when no lane is live.
+  /// The selection is kept for the next step() (lanes() must not change in between).
   bool peek(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d) {
-    return env.policy == Reconvergence::IPDOM ? select_ipdom(env, pc, mask, d)
-                                              : select_minsp_pc(env, pc, mask, d);
+    if (m_selected) {
+      pc = m_selected_pc;
+      mask = m_selected_mask;
+      d = env.dcache.lookup(pc);
+      return true;
+    }
+    if (!(env.policy == Reconvergence::IPDOM ? select_ipdom(env, pc, mask, d)
+                                             : select_minsp_pc(env, pc, mask, d)))
+      return false;
+    m_selected = true;
+    m_selected_pc = pc;
+    m_selected_mask = mask;
+    return true;
   }
   /// Executes one warp instruction for the lanes the policy selects; `cycle` is its issue
   /// cycle (timed mode: the memory transactions and accelerator requests happen then).
@@ -114,6 +126,7 @@ public:
   void stop() {
     m_live = 0;
     m_stack.clear();
+    m_selected = false;
   }
 
   uint32_t live_mask() const { return m_live; }
@@ -148,6 +161,9 @@ private:
   uint32_t m_live = 0;         // lanes whose thread has not exited
   uint32_t m_exec_mask = 0;    // lanes of the instruction executing now
   uint32_t m_exit_pending = 0; // lanes that wrote the exit CSR in this instruction
+  bool m_selected = false;     // peek() chose the next instruction: m_selected_pc/mask
+  uint32_t m_selected_pc = 0;
+  uint32_t m_selected_mask = 0;
   const WarpEnv* m_env = nullptr;
   std::vector<cpu::HartState> m_lanes;
   std::vector<Entry> m_stack;

@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <random>
+#include <vector>
 
 namespace {
 
@@ -124,6 +127,48 @@ TEST(CoreTiming, TimedKernelCyclesFollowTheMemoryLatency) {
     EXPECT_GE(cycles[k], cluster.kernel().warp_instructions * 2 / sp.cores);
   }
   EXPECT_GT(cycles[1], cycles[0]);
+}
+
+// The shared reg_use() table under collisions: thousands of distinct instruction words on two
+// cores that share one table give the operand-ready cycles of a scoreboard that calls
+// reg_use() directly.
+TEST(CoreTiming, SharedRegisterUseTableMatchesDirectRegUse) {
+  TimingParams p = params();
+  for (size_t c = 0; c < p.latency.size(); ++c)
+    p.latency[c] = static_cast<uint32_t>(40 + 13 * c); // results outlive many issues
+  const auto uses = std::make_shared<CoreTiming::UseTable>();
+  CoreTiming a(p, 2, uses), b(p, 2, uses);
+  struct Reference {
+    uint64_t next[2] = {};
+    uint64_t ready[2][64] = {};
+  } ref[2];
+  std::mt19937 rng(11);
+  std::vector<cpu::Decoded> code;
+  while (code.size() < 6000) {
+    const cpu::Decoded d = cpu::decode(rng());
+    const auto tc = cpu::insn_info(d.op).timing;
+    if (d.op != cpu::Op::ILLEGAL && d.op != cpu::Op::CUSTOM0 && tc != cpu::TimingClass::LOAD &&
+        tc != cpu::TimingClass::FLOAD)
+      code.push_back(d);
+  }
+  for (size_t i = 0; i < code.size(); ++i) {
+    const cpu::Decoded& d = code[i];
+    const unsigned core = i % 2, warp = (i / 2) % 2;
+    CoreTiming& t = core ? b : a;
+    Reference& r = ref[core];
+    const simt::RegUse u = simt::reg_use(d);
+    uint64_t earliest = r.next[warp];
+    for (unsigned k = 0; k < u.nsrc; ++k)
+      earliest = std::max(earliest, r.ready[warp][u.src[k]]);
+    ASSERT_EQ(t.earliest(warp, d), earliest) << i;
+    const auto g = t.reserve(warp, earliest); // the port may fill (split) earlier free slots
+    ASSERT_GE(g.first, earliest) << i;
+    t.complete(warp, d, g, 0);
+    r.next[warp] = g.end;
+    if (u.has_dst)
+      r.ready[warp][u.dst] =
+          g.end - 1 + p.latency[static_cast<size_t>(cpu::insn_info(d.op).timing)];
+  }
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 grug_add_gtest(test_log SOURCES test_log.cpp LIBS grug_tlm)
 grug_add_gtest(test_config SOURCES test_config.cpp LIBS grug_tlm)
 grug_add_gtest(test_stats SOURCES test_stats.cpp LIBS grug_tlm)
+grug_add_gtest(test_divider SOURCES test_divider.cpp LIBS grug_tlm LABELS quick)
 grug_add_gtest(test_register_bank SOURCES test_register_bank.cpp LIBS grug_tlm SYSTEMC)
 grug_add_gtest(test_reservation SOURCES test_reservation.cpp LIBS grug_tlm SYSTEMC)
 grug_add_gtest(test_memory SOURCES test_memory.cpp LIBS grug_tlm SYSTEMC)
