@@ -3,6 +3,8 @@
    table in this program's memory, the error flags (range, NaN/infinity, bus error, invalid
    configuration), the interrupt through mtvec and the interrupt controller, W1C, counters and
    cache invalidation. Exits 0, or the number of the first failing check. */
+#define CHECK_PROGRAM "test_grug_driver"
+#include "check.h"
 #include "generated/irq_controller_regs.h"
 #include "grug_driver.h"
 #include "grug_insn.h"
@@ -38,16 +40,6 @@ static GrugGroup groups[8];
 static GrugDevice dev;
 
 static volatile uint32_t irq_count, irq_flags, handler_calls, handler_flags;
-static int check_number;
-
-static void check(int ok, const char* what, int line) {
-  ++check_number;
-  if (!ok) {
-    printf("test_grug_driver: check %d failed at line %d: %s\n", check_number, line, what);
-    exit(check_number);
-  }
-}
-#define CHECK(condition) check((condition) ? 1 : 0, #condition, __LINE__)
 
 static void record_error(void* context, uint32_t flags) {
   (void)context;

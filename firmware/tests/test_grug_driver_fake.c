@@ -2,6 +2,8 @@
    in RAM: a wrong ID or version (init writes nothing), a unit that stays busy (bounded polls
    return GRUG_ERR_TIMEOUT, the cache is not touched), a unit that does not accept ENABLE.
    Exits 0, or the number of the first failing check. */
+#define CHECK_PROGRAM "test_grug_driver_fake"
+#include "check.h"
 #include "grug_driver.h"
 
 #include <stdint.h>
@@ -11,16 +13,6 @@
 #define UNTOUCHED 0xA5A5A5A5u
 
 static grug_regs_t fake;
-static int check_number;
-
-static void check(int ok, const char* what, int line) {
-  ++check_number;
-  if (!ok) {
-    printf("test_grug_driver_fake: check %d failed at line %d: %s\n", check_number, line, what);
-    exit(check_number);
-  }
-}
-#define CHECK(condition) check((condition) ? 1 : 0, #condition, __LINE__)
 
 static void reset_fake(uint32_t id, uint32_t major, uint32_t minor) {
   volatile uint32_t* word = (volatile uint32_t*)&fake;

@@ -6,6 +6,8 @@
    interrupt (the bounded wait times out, the kernel goes on), polling without the interrupt,
    and a GrUG error interrupt taken by its handler during a wait. Prints what the test bench
    checks (tests/platform/test_simt_driver.cpp); exits 0, or the number of the failing check. */
+#define CHECK_PROGRAM "test_simt_driver"
+#include "check.h"
 #include "grug_driver.h"
 #include "grug_insn.h"
 #include "grug_layout.h"
@@ -118,16 +120,6 @@ static SimtDevice dev;
 static IrqController irqc;
 static GrugDevice grug;
 static volatile uint32_t grug_irqs, grug_irqs_in_wait, in_wait;
-static int check_number;
-
-static void check(int ok, const char* what, int line) {
-  ++check_number;
-  if (!ok) {
-    printf("test_simt_driver: check %d failed at line %d: %s\n", check_number, line, what);
-    exit(check_number);
-  }
-}
-#define CHECK(condition) check((condition) ? 1 : 0, #condition, __LINE__)
 
 static uint32_t addr(const void* p) {
   return (uint32_t)(uintptr_t)p;

@@ -3,6 +3,8 @@
    launch sequence as register writes, a kernel that never ends (the bounded wait times out
    without an interrupt), and a launch that ends with neither DONE nor FAULT (a device reset).
    Exits 0, or the number of the first failing check. */
+#define CHECK_PROGRAM "test_simt_driver_fake"
+#include "check.h"
 #include "simt_driver.h"
 
 #include <stdint.h>
@@ -12,16 +14,6 @@
 #define UNTOUCHED 0xA5A5A5A5u
 
 static simt_regs_t fake;
-static int check_number;
-
-static void check(int ok, const char* what, int line) {
-  ++check_number;
-  if (!ok) {
-    printf("test_simt_driver_fake: check %d failed at line %d: %s\n", check_number, line, what);
-    exit(check_number);
-  }
-}
-#define CHECK(condition) check((condition) ? 1 : 0, #condition, __LINE__)
 
 static void reset_fake(uint32_t id, uint32_t major, uint32_t minor) {
   volatile uint32_t* word = (volatile uint32_t*)&fake;

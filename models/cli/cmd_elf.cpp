@@ -30,10 +30,7 @@ struct ElfOptions {
 int run_elf_command(const ElfOptions& o) {
   platform::ElfRunOptions opts;
   opts.elf_path = o.file;
-  for (const auto& file : o.config_files)
-    opts.config.load_json_file(file);
-  for (const auto& set : o.sets)
-    opts.config.set_from_string(set);
+  apply_config(opts.config, o.config_files, {}, o.sets);
   if (o.max_instructions)
     opts.config.set_from_string(fmt::format("host.max_instructions={}", o.max_instructions));
   const platform::ElfRunResult r = platform::run_elf(opts);

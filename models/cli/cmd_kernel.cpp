@@ -226,12 +226,7 @@ void write_dump(platform::Platform& soc, const MemoryRange& d, const std::string
 
 int run_kernel_command(const KernelOptions& o) {
   vp::Config config;
-  for (const auto& file : o.config_files)
-    config.load_json_file(file);
-  for (const auto& set : o.flag_sets)
-    config.set_from_string(set);
-  for (const auto& set : o.sets)
-    config.set_from_string(set);
+  apply_config(config, o.config_files, o.flag_sets, o.sets);
 
   auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(o.file));
   KernelLauncher::Launch launch;

@@ -227,12 +227,7 @@ struct ReferenceCheck {
 int run(RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   vp::Config config;
-  for (const auto& file : o.config_files)
-    config.load_json_file(file);
-  for (const auto& set : o.flag_sets)
-    config.set_from_string(set);
-  for (const auto& set : o.sets)
-    config.set_from_string(set);
+  apply_config(config, o.config_files, o.flag_sets, o.sets);
 
   const RunSettings s = RunSettings::from_config(config);
   const std::string scene_path =

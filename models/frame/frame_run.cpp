@@ -1,7 +1,7 @@
 #include "models/frame/frame_run.h"
 
 #include "firmware/include/platform_map.h"
-#include "tlm/log.h"
+#include "models/platform/elf_run.h"
 
 #include <fmt/format.h>
 
@@ -76,16 +76,8 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
   out.exited = core.stop_reason() == host::HostCore::Stop::EXIT;
   out.exit_code = out.exited ? core.exit_code() : -1;
   out.fault = core.fault_report();
-  if (deadlock && !out.fault) {
-    cpu::FaultReport f;
-    f.kind = "deadlock";
-    f.core = core.core_name();
-    f.pc = core.hart().pc;
-    f.where = firmware->symbolize(f.pc);
-    f.detail = "no more simulation events while the host program waits for an interrupt (wfi)";
-    vp::log_error(core.name(), "{}", f.to_string());
-    out.fault = f;
-  }
+  if (deadlock && !out.fault)
+    out.fault = platform::deadlock_report(core, *firmware);
 
   GrugBootDescriptor bd{};
   soc.dram.read(PLATFORM_BOOT_DESCRIPTOR - PLATFORM_DRAM_BASE, &bd, sizeof bd);

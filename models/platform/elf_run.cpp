@@ -10,6 +10,17 @@
 
 namespace platform {
 
+cpu::FaultReport deadlock_report(host::HostCore& core, const cpu::ElfImage& elf) {
+  cpu::FaultReport f;
+  f.kind = "deadlock";
+  f.core = core.core_name();
+  f.pc = core.hart().pc;
+  f.where = elf.symbolize(f.pc);
+  f.detail = "no more simulation events while the hart waits for an interrupt (wfi)";
+  vp::log_error(core.name(), "{}", f.to_string());
+  return f;
+}
+
 ElfRunResult run_elf(ElfRunOptions& options) {
   auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(options.elf_path));
 
@@ -32,18 +43,8 @@ ElfRunResult run_elf(ElfRunOptions& options) {
   r.stop = core.stop_reason();
   r.exit_code = core.exit_code();
   r.fault = core.fault_report();
-  if (r.stop == host::HostCore::Stop::RUNNING) {
-    // The simulation ran out of events with the hart still running: asleep in wfi with
-    // no interrupt source left.
-    cpu::FaultReport f;
-    f.kind = "deadlock";
-    f.core = core.core_name();
-    f.pc = core.hart().pc;
-    f.where = elf->symbolize(f.pc);
-    f.detail = "no more simulation events while the hart waits for an interrupt (wfi)";
-    vp::log_error(core.name(), "{}", f.to_string());
-    r.fault = f;
-  }
+  if (r.stop == host::HostCore::Stop::RUNNING)
+    r.fault = deadlock_report(core, *elf);
   r.instructions = core.instructions();
   r.host_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = static_cast<double>(c1 - c0) / CLOCKS_PER_SEC;

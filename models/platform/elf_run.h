@@ -33,6 +33,10 @@ struct ElfRunResult {
   double cpu_mips() const { return cpu_seconds > 0 ? instructions / cpu_seconds / 1e6 : 0; }
 };
 
+/// The report of a run whose simulation ran out of events while `core` still runs (asleep in
+/// wfi with no interrupt source left); logged as an error. `elf` names the function.
+cpu::FaultReport deadlock_report(host::HostCore& core, const cpu::ElfImage& elf);
+
 /// Throws cpu::ElfError for a file that cannot be loaded and vp::ConfigError for a bad or
 /// unknown config key. A fault or runaway is not an exception: it is in the result.
 ElfRunResult run_elf(ElfRunOptions& options);

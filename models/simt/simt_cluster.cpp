@@ -264,15 +264,19 @@ uint64_t SimtCluster::run_until(uint64_t until) {
   return run_timed(until, ~uint64_t{0}, window_done);
 }
 
+WarpEnv SimtCluster::warp_env() {
+  return WarpEnv{m_dcache,
+                 m_mem,
+                 m_table,
+                 m_accel,
+                 m_params.reconvergence,
+                 m_threads,
+                 m_params.cores,
+                 m_params.warps_per_core};
+}
+
 uint64_t SimtCluster::run_functional(uint64_t budget) {
-  const WarpEnv env{m_dcache,
-                    m_mem,
-                    m_table,
-                    m_accel,
-                    m_params.reconvergence,
-                    m_threads,
-                    m_params.cores,
-                    m_params.warps_per_core};
+  const WarpEnv env = warp_env();
   const uint64_t accesses0 = m_mem.lane_accesses();
   const uint64_t limit = m_params.max_instructions;
   const uint64_t cores = m_params.cores, issue_cycles = m_params.issue_cycles();
@@ -324,14 +328,7 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
 }
 
 uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_done) {
-  const WarpEnv env{m_dcache,
-                    m_mem,
-                    m_table,
-                    m_accel,
-                    m_params.reconvergence,
-                    m_threads,
-                    m_params.cores,
-                    m_params.warps_per_core};
+  const WarpEnv env = warp_env();
   const uint64_t accesses0 = m_mem.lane_accesses();
   uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
   const uint64_t limit = m_params.max_instructions;

@@ -118,6 +118,8 @@ private:
     vp::Counter* cycles;
   };
 
+  /// What a warp instruction needs from this cluster for the running launch.
+  WarpEnv warp_env();
   uint64_t run_functional(uint64_t budget);
   uint64_t run_timed(uint64_t until, uint64_t budget, bool& window_done);
   /// A warp whose threads all exited takes the next group, or leaves the kernel.
