@@ -10,7 +10,9 @@
 /// lockstep) and prints the cycles and mean load latency of the default quantum against it.
 ///
 /// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
-///                   [--ref-threads N] [--kernel rays|all]
+///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
+///                   [--mode functional|timed]
+/// (--policy: the functional runs of one policy only; --mode: only functional or timed runs).
 
 #include "firmware/include/platform_map.h"
 #include "firmware/simt/bench_funcs.h"
@@ -71,6 +73,8 @@ struct Options {
   bool reference = false;
   uint32_t ref_threads = 7680;
   std::string only;
+  std::string policy; // functional runs: empty for both
+  std::string mode;   // empty for both
 };
 
 std::vector<Kernel> make_kernels(const Options& o) {
@@ -323,10 +327,22 @@ bool parse(int argc, char* argv[], Options& o) {
         return false;
       }
       o.only = s;
+    } else if (a == "--policy" || a == "--mode") {
+      const char* s = value();
+      const std::string word = s ? s : "";
+      const bool good = a == "--policy" ? word == "ipdom" || word == "minsp_pc"
+                                        : word == "functional" || word == "timed";
+      if (!good) {
+        fmt::print(stderr, "bench_simt: {} takes {}\n", a,
+                   a == "--policy" ? "ipdom or minsp_pc" : "functional or timed");
+        return false;
+      }
+      (a == "--policy" ? o.policy : o.mode) = word;
     } else {
       fmt::print(stderr,
                  "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference] "
-                 "[--ref-threads N] [--kernel rays|all]\n");
+                 "[--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc] "
+                 "[--mode functional|timed]\n");
       return false;
     }
   }
@@ -361,6 +377,9 @@ int sc_main(int argc, char* argv[]) {
   for (size_t i = 0; i < kernels.size(); ++i) {
     const Kernel& k = kernels[i];
     for (const auto policy : {simt::Reconvergence::IPDOM, simt::Reconvergence::MINSP_PC}) {
+      if (o.mode == "timed" ||
+          (!o.policy.empty() && (o.policy == "ipdom") != (policy == simt::Reconvergence::IPDOM)))
+        continue;
       simt::SimtParams p;
       p.reconvergence = policy;
       FlatMemory mem(16u << 20, p.thread_slots() * p.stack_bytes);
@@ -399,6 +418,8 @@ int sc_main(int argc, char* argv[]) {
   }
 
   // Timed: SimtDevices on a bus and banked memory; the default quantum and the reference.
+  if (o.mode == "functional")
+    return ok ? EXIT_SUCCESS : EXIT_FAILURE;
   std::vector<uint64_t> quanta{o.quantum};
   if (o.reference)
     quanta.push_back(1);
