@@ -44,8 +44,7 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
     : sc_core::sc_module(name), m_params(params), in("in") {
   if (const std::string why = problem(params); !why.empty())
     throw std::invalid_argument(fmt::format("memory '{}': {}", this->name(), why));
-  m_cycle_ticks = params.cycle.value();
-  m_per_cycle = Divider(m_cycle_ticks);
+  m_clock = CycleClock(params.cycle);
   m_per_beat = Divider(params.bytes_per_cycle);
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   m_interleave_bits = log2_exact(params.interleave_bytes);
@@ -76,13 +75,14 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
     g.formula("busy_cycles", "cycles", "beat cycles reserved",
               [this, m] { return static_cast<double>(m_timelines[m].busy_cycles()); });
     g.formula("utilisation", "ratio", "busy cycles / elapsed cycles", [this, m] {
-      const uint64_t now = sc_core::sc_time_stamp().value() / m_cycle_ticks;
+      const uint64_t now = sc_core::sc_time_stamp().value() / m_clock.cycle_ticks();
       const uint64_t elapsed = std::max(now, m_last_done);
       return elapsed ? static_cast<double>(m_timelines[m].busy_cycles()) / elapsed : 0.0;
     });
     m_module_stats.push_back(ms);
   }
   m_region_stats = &s.child("regions");
+  index_regions();
 
   in.register_b_transport(this, &Memory::b_transport);
   in.register_transport_dbg(this, &Memory::transport_dbg);
@@ -181,6 +181,23 @@ void Memory::label_region(const std::string& name, uint64_t base, uint64_t size)
            &g.counter("bytes_written", "bytes", "bytes written to this region")};
   m_regions.insert(pos, std::move(r));
   m_last_region = 0;
+  index_regions();
+}
+
+void Memory::index_regions() {
+  m_byte_counters.clear();
+  m_byte_counters.push_back({m_unlabelled_read, m_unlabelled_written});
+  for (const Region& r : m_regions)
+    m_byte_counters.push_back({r.bytes_read, r.bytes_written});
+  m_page_label.assign(m_pages.size(), 1); // no region touches the page
+  for (size_t k = 0; k < m_regions.size(); ++k) {
+    const Region& r = m_regions[k];
+    const uint16_t label = k + 2 <= UINT16_MAX ? static_cast<uint16_t>(k + 2) : 0;
+    for (uint64_t page = r.base >> PAGE_BITS; page <= (r.end - 1) >> PAGE_BITS; ++page) {
+      const bool whole = (page << PAGE_BITS) >= r.base && ((page + 1) << PAGE_BITS) <= r.end;
+      m_page_label[static_cast<size_t>(page)] = whole ? label : 0;
+    }
+  }
 }
 
 uint8_t* Memory::page_for_write(uint64_t page) {
@@ -239,19 +256,44 @@ void Memory::masked_access(tlm::tlm_generic_payload& tx) {
   const unsigned be_len = tx.get_byte_enable_length();
   unsigned char* data = tx.get_data_ptr();
   const bool is_write = tx.is_write();
-  // One copy per run of enabled bytes.
-  for (unsigned i = 0; i < len;) {
-    if (be[i % be_len] != TLM_BYTE_ENABLED) {
+  // The byte enables repeat every be_len bytes; usually be_len >= len (no repetition), and
+  // runs are skipped eight enables at a time.
+  auto enabled = [&](unsigned i) { return be[be_len >= len ? i : i % be_len] == TLM_BYTE_ENABLED; };
+  auto run_end = [&](unsigned i, bool want) {
+    if (be_len >= len)
+      for (uint64_t w; i + 8 <= len; i += 8) {
+        std::memcpy(&w, be + i, 8);
+        const uint64_t ones = ~w; // a zero byte where the enable is TLM_BYTE_ENABLED (0xff)
+        const bool none_enabled = ((ones - 0x0101010101010101u) & ~ones & 0x8080808080808080u) == 0;
+        if (want ? ones != 0 : !none_enabled)
+          break;
+      }
+    while (i < len && enabled(i) == want)
       ++i;
-      continue;
+    return i;
+  };
+  // One copy per run of enabled bytes; within one backing page (the usual case) the page is
+  // looked up once, and allocated (writes) only when a byte is enabled, as copy_in() does.
+  const uint64_t page = addr >> PAGE_BITS;
+  const bool one_page = page == (addr + len - 1) >> PAGE_BITS;
+  const uint64_t offset = addr & (PAGE_SIZE - 1);
+  uint8_t* bytes = nullptr;
+  for (unsigned i = run_end(0, false); i < len; i = run_end(i, false)) {
+    const unsigned end = run_end(i, true);
+    if (!one_page) {
+      if (is_write)
+        copy_in(addr + i, data + i, end - i);
+      else
+        copy_out(addr + i, data + i, end - i);
+    } else if (is_write) {
+      if (!bytes)
+        bytes = page_for_write(page) + offset;
+      std::memcpy(bytes + i, data + i, end - i);
+    } else if (const auto& p = m_pages[static_cast<size_t>(page)]) {
+      std::memcpy(data + i, p.get() + offset + i, end - i);
+    } else {
+      std::memset(data + i, 0, end - i);
     }
-    unsigned end = i + 1;
-    while (end < len && be[end % be_len] == TLM_BYTE_ENABLED)
-      ++end;
-    if (is_write)
-      copy_in(addr + i, data + i, end - i);
-    else
-      copy_out(addr + i, data + i, end - i);
     i = end;
   }
 }
@@ -265,7 +307,19 @@ bool Memory::reject(tlm::tlm_generic_payload& tx, tlm::tlm_response_status statu
   return false;
 }
 
-void Memory::count_region_bytes(uint64_t addr, uint64_t size, bool is_write) {
+inline void Memory::count_region_bytes(uint64_t addr, uint64_t size, bool is_write) {
+  const uint64_t page = addr >> PAGE_BITS;
+  if (page == (addr + size - 1) >> PAGE_BITS) {
+    if (const uint16_t label = m_page_label[static_cast<size_t>(page)]) {
+      const ByteCounters& c = m_byte_counters[label - 1];
+      *(is_write ? c.written : c.read) += size;
+      return;
+    }
+  }
+  count_region_bytes_by_search(addr, size, is_write);
+}
+
+void Memory::count_region_bytes_by_search(uint64_t addr, uint64_t size, bool is_write) {
   const uint64_t end = addr + size;
   if (m_last_region < m_regions.size()) {
     const Region& r = m_regions[m_last_region];
@@ -300,28 +354,30 @@ void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
   }
 }
 
-uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write,
-                          uint64_t now) {
+// reserve_module() and schedule() are b_transport's per-transaction path: inlined there, as a
+// call and a stack frame each would cost about a twentieth of the whole transaction.
+[[gnu::always_inline]] inline uint64_t
+Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write) {
+  ReservationTimeline& tl = m_timelines[m];
+  tl.prune(m_clock.now_cycle()); // no request can start before the current simulation time
+  const auto grant = tl.reserve(start, m_per_beat.ceil_quotient(bytes));
+  const ModuleStats& ms = m_module_stats[m];
+  ++*ms.accesses;
+  *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
+  ms.queue_cycles->sample_integer(grant.first - start);
+  if (m_trace)
+    m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
+                      (grant.end - grant.first) * m_cycle_ps, addr, bytes);
+  return grant.end - 1 + m_params.latency_cycles;
+}
+
+[[gnu::always_inline]] inline uint64_t Memory::schedule(uint64_t addr, uint64_t size,
+                                                        uint64_t start, bool is_write) {
   const uint64_t first_chunk = addr >> m_interleave_bits;
   const uint64_t last_chunk = (addr + size - 1) >> m_interleave_bits;
-  const uint64_t modules = m_params.modules;
-  const uint64_t latency = m_params.latency_cycles;
-  auto reserve = [&](size_t m, uint64_t bytes) {
-    ReservationTimeline& tl = m_timelines[m];
-    tl.prune(now); // no request can start before the current simulation time
-    const auto grant = tl.reserve(start, m_per_beat.ceil_quotient(bytes));
-    const ModuleStats& ms = m_module_stats[m];
-    ++*ms.accesses;
-    *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
-    ms.queue_cycles->sample_integer(grant.first - start);
-    if (m_trace)
-      m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
-                        (grant.end - grant.first) * m_cycle_ps, addr, bytes);
-    return grant.end - 1 + latency;
-  };
   uint64_t done = 0;
   if (first_chunk == last_chunk) {
-    done = reserve(chunk_module(first_chunk), size);
+    done = reserve_module(chunk_module(first_chunk), addr, size, start, is_write);
   } else {
     // Bytes per module, then one reservation per touched module (modules work in parallel).
     const uint64_t chunk = m_params.interleave_bytes;
@@ -330,10 +386,10 @@ uint64_t Memory::schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_
       const uint64_t hi = std::min(addr + size, (c + 1) * chunk);
       m_module_bytes[chunk_module(c)] += hi - lo;
     }
-    for (size_t m = 0; m < modules; ++m) {
+    for (size_t m = 0; m < m_params.modules; ++m) {
       if (m_module_bytes[m] == 0)
         continue;
-      done = std::max(done, reserve(m, m_module_bytes[m]));
+      done = std::max(done, reserve_module(m, addr, m_module_bytes[m], start, is_write));
       m_module_bytes[m] = 0;
     }
   }
@@ -368,10 +424,8 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
   count_region_bytes(addr, len, is_write);
 
   if (m_params.timed) {
-    const uint64_t now = sc_core::sc_time_stamp().value();
-    const uint64_t start = m_per_cycle.ceil_quotient(now + delay.value());
-    const uint64_t done = schedule(addr, len, start, is_write, m_per_cycle.quotient(now));
-    delay = sc_core::sc_time::from_value(done * m_cycle_ticks - now);
+    const uint64_t start = m_clock.cycles_ceil(m_clock.now() + delay.value());
+    delay = m_clock.until(schedule(addr, len, start, is_write));
   }
   tx.set_dmi_allowed(!m_params.timed);
   tx.set_response_status(tlm::TLM_OK_RESPONSE);

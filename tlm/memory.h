@@ -10,6 +10,7 @@
 /// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
 
 #include "tlm/config.h"
+#include "tlm/cycle_clock.h"
 #include "tlm/divider.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
@@ -52,6 +53,10 @@ private:
     Counter* bytes_read;
     Counter* bytes_written;
   };
+  struct ByteCounters {
+    Counter* read;
+    Counter* written;
+  };
   struct ModuleStats {
     Counter* accesses;
     Counter* bytes_read;
@@ -71,16 +76,22 @@ private:
   size_t chunk_module(uint64_t chunk) const {
     return static_cast<size_t>(m_module_mask ? chunk & m_module_mask : chunk % m_params.modules);
   }
-  /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`;
-  /// `now`: the current simulation cycle.
-  uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write, uint64_t now);
+  /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`
+  /// (m_clock: the current simulation cycle).
+  uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write);
+  /// Reserves the beats of `bytes` on module `m`; returns the cycle its part completes.
+  uint64_t reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write);
+  /// Adds `size` >= 1 bytes at `addr` to the region byte counts (one lookup within a page).
   void count_region_bytes(uint64_t addr, uint64_t size, bool is_write);
-  bool reject(tlm::tlm_generic_payload& tx, tlm::tlm_response_status status, const char* why);
+  void count_region_bytes_by_search(uint64_t addr, uint64_t size, bool is_write);
+  /// Rebuilds m_page_label after the labels changed.
+  void index_regions();
+  [[gnu::cold, gnu::noinline]] bool reject(tlm::tlm_generic_payload& tx,
+                                           tlm::tlm_response_status status, const char* why);
 
   Params m_params;
-  uint64_t m_cycle_ticks = 1; // cycle in units of the SystemC time resolution
-  Divider m_per_cycle;        // by m_cycle_ticks
-  Divider m_per_beat;         // by bytes_per_cycle
+  CycleClock m_clock;
+  Divider m_per_beat; // by bytes_per_cycle
   uint64_t m_cycle_ps = 1;
   uint64_t m_last_done = 0; // latest completion cycle so far
   bool m_dmi_granted = false;
@@ -92,6 +103,8 @@ private:
   std::vector<uint64_t> m_module_bytes; // scratch for multi-chunk accesses
   std::vector<Region> m_regions;        // sorted by base, disjoint
   size_t m_last_region = 0;
+  std::vector<ByteCounters> m_byte_counters; // [0] unlabelled, [k + 1] m_regions[k]
+  std::vector<uint16_t> m_page_label;        // per page: 1 + its m_byte_counters index, 0: search
   std::unique_ptr<StatGroup> m_stats;
   std::vector<ModuleStats> m_module_stats;
   StatGroup* m_region_stats = nullptr;

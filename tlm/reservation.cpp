@@ -13,6 +13,7 @@ ReservationTimeline::ReservationTimeline(size_t max_intervals)
 void ReservationTimeline::clear() {
   m_intervals.clear();
   m_head = 0;
+  m_hint = 0;
   m_horizon = 0;
   m_busy = 0;
   m_filled = 0;
@@ -26,20 +27,55 @@ bool ReservationTimeline::busy(uint64_t cycle) const {
   return it != m_intervals.end() && it->start <= cycle;
 }
 
+inline size_t ReservationTimeline::first_ending_after(uint64_t cycle) const {
+  // Consecutive reservations mostly land in or next to the interval the previous one ended
+  // in: try there first, then search the side the answer lies on (ends are sorted).
+  const Interval* v = m_intervals.data();
+  const size_t n = m_intervals.size();
+  const size_t h = m_hint >= m_head && m_hint < n ? m_hint : n - 1;
+  auto search = [&](size_t lo, size_t hi) {
+    return static_cast<size_t>(
+        std::upper_bound(v + lo, v + hi, cycle,
+                         [](uint64_t c, const Interval& iv) { return c < iv.end; }) -
+        v);
+  };
+  if (v[h].end > cycle)
+    return h == m_head || v[h - 1].end <= cycle ? h : search(m_head, h - 1);
+  return v[h + 1].end > cycle ? h + 1 : search(h + 2, n - 1);
+}
+
 ReservationTimeline::Grant ReservationTimeline::reserve_in_gaps(uint64_t earliest,
                                                                 uint64_t cycles) {
-  constexpr uint64_t NEVER = std::numeric_limits<uint64_t>::max();
-  // First interval that ends after `earliest` (ends are sorted like starts).
-  auto first_live = m_intervals.begin() + static_cast<std::ptrdiff_t>(m_head);
-  size_t i = static_cast<size_t>(
-      std::upper_bound(first_live, m_intervals.end(), earliest,
-                       [](uint64_t c, const Interval& iv) { return c < iv.end; }) -
-      m_intervals.begin());
+  size_t i = first_ending_after(earliest);
+  Interval* v = m_intervals.data();
+  // The first free cycle: `earliest`, or the end of the interval holding it (intervals are
+  // never adjacent, so that end is free); interval i, if any, starts after it.
   uint64_t cur = earliest;
-  uint64_t remaining = cycles;
-  uint64_t first = NEVER;
-  uint64_t end = earliest;
-  while (remaining > 0) {
+  if (v[i].start <= cur)
+    cur = v[i++].end;
+  if (i < m_intervals.size() && cycles < v[i].start - cur) {
+    // One piece that stops short of the next interval (the common case).
+    const uint64_t end = cur + cycles;
+    if (i > m_head && v[i - 1].end == cur) {
+      v[i - 1].end = end;
+      m_hint = i - 1;
+      return {cur, end};
+    }
+    m_intervals.insert(m_intervals.begin() + static_cast<std::ptrdiff_t>(i), {cur, end});
+    m_hint = i;
+    if (live_intervals() > m_max_intervals)
+      enforce_cap();
+    return {cur, end};
+  }
+  return reserve_pieces(i, cur, cycles);
+}
+
+ReservationTimeline::Grant ReservationTimeline::reserve_pieces(size_t i, uint64_t cur,
+                                                               uint64_t cycles) {
+  constexpr uint64_t NEVER = std::numeric_limits<uint64_t>::max();
+  const uint64_t first = cur;
+  uint64_t end = cur;
+  for (uint64_t remaining = cycles; remaining > 0;) {
     if (i < m_intervals.size() && m_intervals[i].start <= cur) {
       cur = m_intervals[i].end; // inside a busy interval: skip it
       ++i;
@@ -48,8 +84,6 @@ ReservationTimeline::Grant ReservationTimeline::reserve_in_gaps(uint64_t earlies
     // Gap [cur, gap_end): take what is needed of it.
     const uint64_t gap_end = i < m_intervals.size() ? m_intervals[i].start : NEVER;
     const uint64_t take = std::min(remaining, gap_end - cur);
-    if (first == NEVER)
-      first = cur;
     end = cur + take;
     remaining -= take;
     const bool left = i > m_head && m_intervals[i - 1].end == cur;
@@ -71,7 +105,9 @@ ReservationTimeline::Grant ReservationTimeline::reserve_in_gaps(uint64_t earlies
       ++i;
     }
   }
-  enforce_cap();
+  m_hint = i - 1; // the interval holding the last cycle granted
+  if (live_intervals() > m_max_intervals)
+    enforce_cap();
   return {first, end};
 }
 
@@ -88,6 +124,7 @@ void ReservationTimeline::enforce_cap() {
 
 void ReservationTimeline::compact() {
   m_intervals.erase(m_intervals.begin(), m_intervals.begin() + static_cast<std::ptrdiff_t>(m_head));
+  m_hint = m_hint >= m_head ? m_hint - m_head : 0;
   m_head = 0;
 }
 

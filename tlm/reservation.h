@@ -37,16 +37,30 @@ public:
     if (cycles == 0)
       return {earliest, earliest};
     m_busy += cycles;
-    // Fast path: at or after every busy interval (always true for in-order arrivals on an
-    // idle or saturated resource).
-    if (m_head == m_intervals.size() || earliest >= m_intervals.back().end) {
-      if (m_head != m_intervals.size() && earliest == m_intervals.back().end)
-        m_intervals.back().end += cycles;
-      else
-        m_intervals.push_back({earliest, earliest + cycles});
+    // Fast paths: at or after the start of the last busy interval, the first free cycle is
+    // max(earliest, its end) and every later one is free (in-order arrivals; a saturated
+    // resource, where early requests land in the one long busy interval).
+    if (m_head == m_intervals.size() || earliest > m_intervals.back().end) {
+      m_intervals.push_back({earliest, earliest + cycles});
       if (live_intervals() > m_max_intervals)
         enforce_cap();
       return {earliest, earliest + cycles};
+    }
+    Interval& last = m_intervals.back();
+    if (earliest >= last.start) {
+      const uint64_t first = last.end;
+      last.end += cycles;
+      return {first, last.end};
+    }
+    // Out of order, the common case: `earliest` in or just after the interval the previous
+    // such reservation ended in, and the gap after it holds all cycles.
+    Interval* v = m_intervals.data();
+    const size_t h = m_hint;
+    if (h >= m_head && h + 1 < m_intervals.size() && earliest >= v[h].start &&
+        earliest <= v[h].end && cycles < v[h + 1].start - v[h].end) {
+      const uint64_t first = v[h].end;
+      v[h].end += cycles;
+      return {first, v[h].end};
     }
     return reserve_in_gaps(earliest, cycles);
   }
@@ -85,12 +99,18 @@ private:
     uint64_t end;
   };
 
+  /// reserve() before the last busy interval.
   Grant reserve_in_gaps(uint64_t earliest, uint64_t cycles);
+  /// The general case: free cycles from `cur` (free) on, interval i the next busy one.
+  Grant reserve_pieces(size_t i, uint64_t cur, uint64_t cycles);
+  /// Index of the first live interval ending after `cycle`; one must exist.
+  size_t first_ending_after(uint64_t cycle) const;
   void enforce_cap();
   void compact();
 
   std::vector<Interval> m_intervals; // sorted, disjoint, never adjacent; live from m_head
   size_t m_head = 0;
+  size_t m_hint = 0; // the interval the last out-of-order reservation ended in: look there first
   size_t m_max_intervals;
   uint64_t m_horizon = 0;
   uint64_t m_busy = 0;

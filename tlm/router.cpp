@@ -41,8 +41,7 @@ Router::Router(const sc_core::sc_module_name& name, const Params& params, StatGr
     : sc_core::sc_module(name), m_params(params) {
   if (const std::string why = problem(params); !why.empty())
     throw std::invalid_argument(fmt::format("router '{}': {}", this->name(), why));
-  m_cycle_ticks = params.cycle.value();
-  m_per_cycle = Divider(m_cycle_ticks);
+  m_clock = CycleClock(params.cycle);
   m_per_beat = Divider(params.width_bytes);
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   if (!params.crossbar)
@@ -201,12 +200,7 @@ void Router::reset() {
   m_stats->reset();
 }
 
-const Router::Region* Router::decode(uint64_t addr) const {
-  if (m_last_region < m_regions.size()) {
-    const Region& last = m_regions[m_last_region];
-    if (addr >= last.base && addr <= last.last)
-      return &last; // consecutive transactions mostly hit one region
-  }
+const Router::Region* Router::decode_search(uint64_t addr) const {
   auto it = std::upper_bound(m_regions.begin(), m_regions.end(), addr,
                              [](uint64_t a, const Region& r) { return a < r.base; });
   if (it == m_regions.begin())
@@ -224,14 +218,8 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
   const uint64_t len = tx.get_data_length();
   const Region* r = decode(addr);
   ++*st.requests;
-  if (!r || (len > 0 && len - 1 > r->last - addr)) {
-    ++*st.errors;
-    tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
-    log_warning(name(), "{} {} of {} bytes at 0x{:x}: {}",
-                m_initiator_names[static_cast<size_t>(id)], command_name(tx.get_command()), len,
-                addr,
-                r ? fmt::format("crosses the end of region '{}'", r->name)
-                  : std::string("no region mapped"));
+  if (__builtin_expect(!r || (len > 0 && len - 1 > r->last - addr), 0)) {
+    reject(id, tx, r);
     return;
   }
   if (tx.is_write())
@@ -241,21 +229,29 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
   *st.bytes += len;
 
   if (m_params.timed) {
-    const uint64_t now = sc_core::sc_time_stamp().value();
-    const uint64_t request = m_per_cycle.ceil_quotient(now + delay.value());
+    const uint64_t request = m_clock.cycles_ceil(m_clock.now() + delay.value());
     ReservationTimeline& tl = m_timelines[m_params.crossbar ? r->port : 0];
-    tl.prune(m_per_cycle.quotient(now)); // no request can start before the current simulation time
+    tl.prune(m_clock.now_cycle()); // no request can start before the current simulation time
     const auto grant = tl.reserve(request, std::max<uint64_t>(1, m_per_beat.ceil_quotient(len)));
     st.queue_cycles->sample_integer(grant.first - request);
     if (m_trace)
       m_trace->complete(m_tracks[static_cast<size_t>(id)], r->name, grant.first * m_cycle_ps,
                         (grant.end - grant.first) * m_cycle_ps, addr, len);
     const uint64_t arrive = grant.end - 1 + m_params.latency_cycles;
-    delay = sc_core::sc_time::from_value(arrive * m_cycle_ticks - now);
+    delay = m_clock.until(arrive);
   }
   tx.set_address(addr - r->base + r->offset);
   (*m_ports[r->port].socket)->b_transport(tx, delay);
   tx.set_address(addr);
+}
+
+void Router::reject(int id, tlm::tlm_generic_payload& tx, const Region* r) {
+  ++*m_initiator_stats[static_cast<size_t>(id)].errors;
+  tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+  log_warning(name(), "{} {} of {} bytes at 0x{:x}: {}", m_initiator_names[static_cast<size_t>(id)],
+              command_name(tx.get_command()), tx.get_data_length(), tx.get_address(),
+              r ? fmt::format("crosses the end of region '{}'", r->name)
+                : std::string("no region mapped"));
 }
 
 unsigned int Router::transport_dbg(int, tlm::tlm_generic_payload& tx) {

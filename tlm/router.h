@@ -11,6 +11,7 @@
 /// process order makes the same on every run.
 
 #include "tlm/config.h"
+#include "tlm/cycle_clock.h"
 #include "tlm/divider.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
@@ -70,17 +71,26 @@ private:
   };
 
   void b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
+  /// Answers a transaction to no region, or across a region's end, with an address error.
+  [[gnu::cold, gnu::noinline]] void reject(int id, tlm::tlm_generic_payload& tx, const Region* r);
   unsigned int transport_dbg(int id, tlm::tlm_generic_payload& tx);
   bool get_direct_mem_ptr(int id, tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
   void invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end);
-  /// The region holding `addr`, or nullptr (O(log regions)).
-  const Region* decode(uint64_t addr) const;
+  /// The region holding `addr`, or nullptr (the last hit, else O(log regions)).
+  const Region* decode(uint64_t addr) const {
+    if (m_last_region < m_regions.size()) {
+      const Region& last = m_regions[m_last_region];
+      if (addr >= last.base && addr <= last.last)
+        return &last; // consecutive transactions mostly hit one region
+    }
+    return decode_search(addr);
+  }
+  const Region* decode_search(uint64_t addr) const;
   void check_elaborating(const char* what) const;
 
   Params m_params;
-  uint64_t m_cycle_ticks = 1;
-  Divider m_per_cycle; // by m_cycle_ticks
-  Divider m_per_beat;  // by width_bytes
+  CycleClock m_clock;
+  Divider m_per_beat; // by width_bytes
   uint64_t m_cycle_ps = 1;
   std::vector<Region> m_regions;    // sorted by base, disjoint
   mutable size_t m_last_region = 0; // decode()'s last hit (size(): none)

@@ -84,7 +84,7 @@ Histogram::Histogram(std::string name, std::string unit, std::string desc, doubl
       bucket_width <= limit) {
     const auto width = static_cast<uint64_t>(bucket_width);
     if (static_cast<double>(width) == bucket_width && (width & (width - 1)) == 0) {
-      m_integer_shape = true;
+      m_integer_limit = INTEGER_LIMIT;
       m_lower_integer = static_cast<uint64_t>(lower);
       m_width_shift = static_cast<unsigned>(__builtin_ctzll(width));
     }
@@ -98,13 +98,8 @@ void Histogram::sample(double v, uint64_t count) {
     m_nan += count;
     return;
   }
-  if (m_count == 0) {
-    m_min = v;
-    m_max = v;
-  } else {
-    m_min = std::min(m_min, v);
-    m_max = std::max(m_max, v);
-  }
+  m_min = std::min(m_min, v);
+  m_max = std::max(m_max, v);
   m_count += count;
   m_sum += v * static_cast<double>(count);
   if (v < m_lower) {
@@ -121,7 +116,9 @@ void Histogram::sample(double v, uint64_t count) {
 void Histogram::reset() {
   std::fill(m_buckets.begin(), m_buckets.end(), 0);
   m_underflow = m_overflow = m_nan = m_count = 0;
-  m_sum = m_min = m_max = 0.0;
+  m_sum = 0.0;
+  m_min = std::numeric_limits<double>::infinity();
+  m_max = -std::numeric_limits<double>::infinity();
 }
 
 nlohmann::json Histogram::to_json() const {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -111,13 +112,13 @@ public:
   /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
   /// same buckets, sum, min and max.
   void sample_integer(uint64_t v) {
-    if (!m_integer_shape || v >= INTEGER_LIMIT) {
+    if (v >= m_integer_limit) {
       sample(static_cast<double>(v));
       return;
     }
     const double d = static_cast<double>(v);
-    m_min = m_count == 0 ? d : std::min(m_min, d);
-    m_max = m_count == 0 ? d : std::max(m_max, d);
+    m_min = std::min(m_min, d);
+    m_max = std::max(m_max, d);
     ++m_count;
     m_sum += d;
     if (v < m_lower_integer) {
@@ -155,8 +156,9 @@ private:
   static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;
   double m_width;
-  // sample_integer(): lower a whole number in [0, 2^52), width a power of two in [1, 2^52]
-  bool m_integer_shape = false;
+  // sample_integer() below this (INTEGER_LIMIT, else 0): lower a whole number in [0, 2^52),
+  // width a power of two in [1, 2^52]
+  uint64_t m_integer_limit = 0;
   uint64_t m_lower_integer = 0;
   unsigned m_width_shift = 0;
   std::vector<uint64_t> m_buckets;
@@ -165,8 +167,9 @@ private:
   uint64_t m_nan = 0;
   uint64_t m_count = 0;
   double m_sum = 0.0;
-  double m_min = 0.0;
-  double m_max = 0.0;
+  // No sample yet: +inf and -inf, so that the first sample sets both (count() guards reads).
+  double m_min = std::numeric_limits<double>::infinity();
+  double m_max = -std::numeric_limits<double>::infinity();
 };
 
 /// A value computed from other stats when dumped (e.g. bytes / cycles).

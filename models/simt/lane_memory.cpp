@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 
 namespace simt {
 
@@ -74,37 +75,48 @@ void LaneMemory::account_segments() {
 }
 
 cpu::MemStatus LaneMemory::bus_load(uint32_t paddr, void* data, unsigned size) {
-  ++m_lane_accesses;
-  const uint32_t seg = paddr >> m_seg_shift;
-  const uint32_t off = paddr & (m_seg_bytes - 1);
-  Segment* s = find(seg);
-  if (!s) {
-    // A new segment (at most one per lane: accesses are aligned and never cross one).
-    const unsigned i = m_seg_count++;
-    s = &m_segs[i];
-    *s = {seg, off, off + size, 0};
+  // Out of line, so that a lane whose segment is already read needs no stack frame: a new
+  // segment's transaction (s == nullptr), and this lane's access on its own when the target
+  // refused its segment (registers, the end of a region).
+  auto transact = [this](uint32_t lane_addr, void* lane_data, unsigned lane_size, Segment* s)
+      __attribute__((noinline)) {
+    const uint32_t seg = lane_addr >> m_seg_shift;
+    const uint32_t off = lane_addr & (m_seg_bytes - 1);
+    if (!s) {
+      // A new segment (at most one per lane: accesses are aligned and never cross one).
+      const unsigned i = m_seg_count++;
+      s = &m_segs[i];
+      *s = {seg, off, off + lane_size, 0};
+      uint64_t done = 0;
+      // A refused segment is retried below, which resets m_error first.
+      m_seg_ok[i] = m_memory.transaction(seg << m_seg_shift, &m_seg_data[size_t{i} * m_seg_bytes],
+                                         nullptr, m_seg_bytes, false, m_cycle + i, done,
+                                         m_error) == cpu::MemStatus::OK;
+      if (m_seg_ok[i]) {
+        m_done = std::max(m_done, done);
+        copy_access(lane_data, &m_seg_data[size_t{i} * m_seg_bytes + off], lane_size);
+        return cpu::MemStatus::OK;
+      }
+    }
+    const auto i = static_cast<unsigned>(s - m_segs);
+    m_error = AccessError{};
     uint64_t done = 0;
-    AccessError error;
-    m_seg_ok[i] =
-        m_memory.transaction(seg << m_seg_shift, &m_seg_data[size_t{i} * m_seg_bytes], nullptr,
-                             m_seg_bytes, false, m_cycle + i, done, error) == cpu::MemStatus::OK;
-    if (m_seg_ok[i])
-      m_done = std::max(m_done, done);
-  }
-  const auto i = static_cast<unsigned>(s - m_segs);
-  if (m_seg_ok[i]) {
-    copy_access(data, &m_seg_data[size_t{i} * m_seg_bytes + off], size);
+    if (m_memory.transaction(lane_addr, static_cast<uint8_t*>(lane_data), nullptr, lane_size, false,
+                             m_cycle + i, done, m_error) != cpu::MemStatus::OK)
+      return cpu::MemStatus::FAULT;
+    m_done = std::max(m_done, done);
     return cpu::MemStatus::OK;
+  };
+  ++m_lane_accesses;
+  Segment* s = find(paddr >> m_seg_shift);
+  if (__builtin_expect(s != nullptr, 1)) {
+    const auto i = static_cast<unsigned>(s - m_segs);
+    if (__builtin_expect(m_seg_ok[i], 1)) {
+      copy_access(data, &m_seg_data[size_t{i} * m_seg_bytes + (paddr & (m_seg_bytes - 1))], size);
+      return cpu::MemStatus::OK;
+    }
   }
-  // The target refused the whole segment (registers, the end of a region): this lane's
-  // access on its own.
-  m_error = AccessError{};
-  uint64_t done = 0;
-  if (m_memory.transaction(paddr, static_cast<uint8_t*>(data), nullptr, size, false, m_cycle + i,
-                           done, m_error) != cpu::MemStatus::OK)
-    return cpu::MemStatus::FAULT;
-  m_done = std::max(m_done, done);
-  return cpu::MemStatus::OK;
+  return transact(paddr, data, size, s);
 }
 
 cpu::MemStatus LaneMemory::bus_store(uint32_t slot, uint32_t paddr, const void* data,
@@ -133,7 +145,7 @@ void LaneMemory::write_segments() {
     const Segment& s = m_segs[i];
     const size_t base = size_t{i} * m_seg_bytes;
     const uint8_t* enable = &m_seg_enable[base + s.lo];
-    const bool holes = std::find(enable, enable + (s.hi - s.lo), 0) != enable + (s.hi - s.lo);
+    const bool holes = std::memchr(enable, 0, s.hi - s.lo) != nullptr;
     uint64_t done = 0;
     m_error = AccessError{};
     if (m_memory.transaction((s.seg << m_seg_shift) + s.lo, &m_seg_data[base + s.lo],

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace simt {
 
@@ -39,7 +40,10 @@ SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDevicePara
     : sc_core::sc_module(name), m_params(params),
       regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
       in(regs.in), bus("bus"), trav_out("trav_out") {
-  m_per_cycle = vp::Divider(params.cycle.value());
+  if (params.cycle.value() == 0)
+    throw std::invalid_argument(fmt::format(
+        "simt device '{}': the cycle must be longer than the time resolution", this->name()));
+  m_clock = vp::CycleClock(params.cycle);
   if (stats_parent) {
     m_stats = &stats_parent->child(basename());
   } else {
@@ -110,6 +114,8 @@ void SimtDevice::run() {
       sc_core::wait(m_start);
     m_launch_pending = false;
     m_kernel_start = sc_core::sc_time_stamp();
+    m_kernel_start_cycle = m_clock.cycles(m_kernel_start.value());
+    m_kernel_aligned = m_kernel_start_cycle * m_clock.cycle_ticks() == m_kernel_start.value();
     if (m_grug)
       m_grug->set_kernel_start(m_kernel_start, c.timed);
     m_cluster->launch(regs.reg(rdl::ENTRY_PC_INDEX).get(), regs.reg(rdl::ARG_PTR_INDEX).get(),
@@ -219,19 +225,20 @@ cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8
   gp.set_byte_enable_length(byte_enable ? size : 0);
   gp.set_dmi_allowed(false);
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  // The request leaves at the issuing core's cycle (never before now).
-  const sc_core::sc_time now = sc_core::sc_time_stamp();
-  const sc_core::sc_time at =
-      sc_core::sc_time::from_value(m_kernel_start.value() + m_params.cycle.value() * cycle);
-  sc_core::sc_time delay = at > now ? at - now : sc_core::SC_ZERO_TIME;
+  // The request leaves at the issuing core's cycle (never before now); times in ticks.
+  const uint64_t now = m_clock.now();
+  const uint64_t at = m_kernel_start.value() + m_clock.cycle_ticks() * cycle;
+  sc_core::sc_time delay = at <= now          ? sc_core::SC_ZERO_TIME
+                           : m_kernel_aligned ? m_clock.until(m_kernel_start_cycle + cycle)
+                                              : sc_core::sc_time::from_value(at - now);
   bus->b_transport(gp, delay);
   if (gp.is_response_error()) {
     error.bus_error = gp.get_response_status() != tlm::TLM_ADDRESS_ERROR_RESPONSE;
     error.text = fmt::format("{:#010x}: {}", addr, gp.get_response_string());
     return cpu::MemStatus::FAULT;
   }
-  const uint64_t end = (now + delay - m_kernel_start).value();
-  done = std::max(cycle, m_per_cycle.ceil_quotient(end));
+  const uint64_t end = now + delay.value() - m_kernel_start.value();
+  done = std::max(cycle, m_clock.cycles_ceil(end));
   return cpu::MemStatus::OK;
 }
 

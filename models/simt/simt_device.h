@@ -17,7 +17,7 @@
 #include "models/simt/simt_cluster.h"
 #include "models/simt/simt_params.h"
 #include "tlm/config.h"
-#include "tlm/divider.h"
+#include "tlm/cycle_clock.h"
 #include "tlm/memory.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
@@ -59,7 +59,9 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   std::unique_ptr<GrugAccel> m_grug; // when trav_out is bound
   sc_core::sc_time m_kernel_start;   // simulated time of the running kernel's cycle 0
   tlm::tlm_generic_payload m_tx;     // timed lane transactions
-  vp::Divider m_per_cycle;           // by the cycle in time-resolution ticks
+  vp::CycleClock m_clock;
+  uint64_t m_kernel_start_cycle = 0; // m_kernel_start in cycles, when m_kernel_aligned
+  bool m_kernel_aligned = false;     // m_kernel_start is a whole number of cycles
   vp::Memory* m_dmi_account = nullptr;
   uint64_t m_dmi_account_base = 0;
 

@@ -29,9 +29,10 @@ std::vector<uint64_t> dividends(uint64_t seed) {
 
 TEST(Divider, MatchesDivisionForEveryDivisorShape) {
   const std::vector<uint64_t> ns = dividends(42);
-  for (const uint64_t d : {uint64_t{1}, uint64_t{2}, uint64_t{3}, uint64_t{7}, uint64_t{8},
-                           uint64_t{64}, uint64_t{1000}, uint64_t{1000000}, uint64_t{12345678901},
-                           (uint64_t{1} << 63) + 1, ~uint64_t{0}}) {
+  for (const uint64_t d :
+       {uint64_t{1}, uint64_t{2}, uint64_t{3}, uint64_t{7}, uint64_t{8}, uint64_t{64},
+        uint64_t{1000}, uint64_t{1000000}, uint64_t{12345678901}, uint64_t{1} << 32,
+        uint64_t{1} << 63, (uint64_t{1} << 63) + 1, ~uint64_t{0}}) {
     const vp::Divider div(d);
     EXPECT_EQ(div.divisor(), d);
     for (const uint64_t n : ns) {

@@ -325,6 +325,62 @@ TEST(Memory, CountsBytesPerLabelledRegion) {
   EXPECT_TRUE(json.contains("mem.module0.utilisation"));
 }
 
+TEST(Memory, RegionByteCountsMatchAByteByByteCount) {
+  // Regions within a page, across pages, page-aligned, sharing pages with a neighbour,
+  // labelled between accesses; accesses of 1 to 300 bytes anywhere, across page edges.
+  Memory::Params p = paper_memory();
+  p.size = 64 * Memory::PAGE_SIZE;
+  Memory mem("mem", p);
+  struct Label {
+    const char* name;
+    uint64_t base;
+    uint64_t size;
+  };
+  const uint64_t page = Memory::PAGE_SIZE;
+  const Label labels[] = {{"small", 0x100, 0x40},
+                          {"aligned", 4 * page, 3 * page},
+                          {"unaligned", 9 * page - 0x80, 2 * page + 0x100},
+                          {"neighbour", 11 * page + 0x80, 0x200},
+                          {"tail", 60 * page + 0x10, 4 * page - 0x10}};
+  std::vector<int> owner(p.size, -1); // label index of every byte
+  std::vector<uint64_t> want_read(std::size(labels) + 1), want_written(std::size(labels) + 1);
+  std::mt19937_64 rng(5);
+  auto access = [&](unsigned n) {
+    for (unsigned i = 0; i < n; ++i) {
+      const uint64_t bytes = 1 + rng() % 300;
+      const uint64_t addr = rng() % (p.size - bytes + 1);
+      const bool is_read = rng() % 2;
+      mem.account(addr, bytes, is_read);
+      for (uint64_t a = addr; a < addr + bytes; ++a)
+        ++(is_read ? want_read : want_written)[static_cast<size_t>(owner[a] + 1)];
+    }
+  };
+  auto value = [&](const std::string& path) {
+    const auto* s = dynamic_cast<const vp::Counter*>(mem.stats().find(path));
+    EXPECT_NE(s, nullptr) << path;
+    return s ? s->value() : 0;
+  };
+  auto check = [&](size_t labelled) {
+    EXPECT_EQ(value("unlabelled_bytes_read"), want_read[0]);
+    EXPECT_EQ(value("unlabelled_bytes_written"), want_written[0]);
+    for (size_t k = 0; k < labelled; ++k) {
+      const std::string g = fmt::format("regions.{}.", labels[k].name);
+      EXPECT_EQ(value(g + "bytes_read"), want_read[k + 1]) << labels[k].name;
+      EXPECT_EQ(value(g + "bytes_written"), want_written[k + 1]) << labels[k].name;
+    }
+  };
+  access(2000);
+  for (size_t k = 0; k < std::size(labels); ++k) {
+    // Label in an order that inserts before existing regions too.
+    const size_t j = (k * 3) % std::size(labels);
+    mem.label_region(labels[j].name, labels[j].base, labels[j].size);
+    for (uint64_t a = labels[j].base; a < labels[j].base + labels[j].size; ++a)
+      owner[a] = static_cast<int>(j);
+    access(2000);
+  }
+  check(std::size(labels));
+}
+
 TEST(Memory, FunctionalModeGrantsPageDmiAndTheSwitchInvalidates) {
   Memory::Params p = paper_memory();
   p.timed = false;
@@ -446,4 +502,61 @@ TEST(Memory, HonoursByteEnablesAndRejectsStreaming) {
   const uint8_t expected[8] = {0xA0, 0x11, 0xA2, 0x11, 0xA4, 0x11, 0xA6, 0x11};
   EXPECT_EQ(std::memcmp(after, expected, 8), 0);
   EXPECT_EQ(log.count(vp::LogLevel::WARNING), 1u);
+}
+
+TEST(Memory, ByteEnableRunsMatchAByteByByteModel) {
+  // Random enable patterns (long runs, single bytes, values other than 0x00 / 0xff, which
+  // count as disabled), shorter than the data (repeating) or not, reads and writes.
+  Memory mem("mem", paper_memory());
+  std::vector<uint8_t> model(4096);
+  std::mt19937_64 rng(9);
+  for (auto& b : model)
+    b = static_cast<uint8_t>(rng());
+  mem.write(0, model.data(), model.size());
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  cpu.script = [&](ScriptInitiator& c) {
+    for (int n = 0; n < 400; ++n) {
+      const unsigned len = 1 + static_cast<unsigned>(rng() % 200);
+      const unsigned be_len = rng() % 4 == 0 ? 1 + static_cast<unsigned>(rng() % len) : len;
+      std::vector<uint8_t> enables(be_len);
+      for (unsigned i = 0; i < be_len;) {
+        const unsigned run = std::min<unsigned>(be_len - i, 1 + static_cast<unsigned>(rng() % 24));
+        const uint8_t kind = rng() % 8 == 0 ? static_cast<uint8_t>(1 + rng() % 254)
+                             : rng() % 2    ? TLM_BYTE_ENABLED
+                                            : TLM_BYTE_DISABLED;
+        std::fill_n(enables.begin() + i, run, kind);
+        i += run;
+      }
+      const uint64_t addr = rng() % (model.size() - len + 1);
+      const bool write = rng() % 2;
+      std::vector<uint8_t> data(len);
+      for (auto& b : data)
+        b = static_cast<uint8_t>(rng());
+      const std::vector<uint8_t> sent = data;
+      tlm::tlm_generic_payload tx;
+      tx.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+      tx.set_address(addr);
+      tx.set_data_ptr(data.data());
+      tx.set_data_length(len);
+      tx.set_streaming_width(len);
+      tx.set_byte_enable_ptr(enables.data());
+      tx.set_byte_enable_length(be_len);
+      sc_time d;
+      c.out->b_transport(tx, d);
+      ASSERT_EQ(tx.get_response_status(), tlm::TLM_OK_RESPONSE);
+      for (unsigned i = 0; i < len; ++i) {
+        const bool on = enables[i % be_len] == TLM_BYTE_ENABLED;
+        if (write && on)
+          model[addr + i] = sent[i];
+        if (!write) {
+          ASSERT_EQ(data[i], on ? model[addr + i] : sent[i]) << "request " << n << " byte " << i;
+        }
+      }
+    }
+  };
+  sc_core::sc_start();
+  std::vector<uint8_t> after(model.size());
+  mem.read(0, after.data(), after.size());
+  EXPECT_EQ(after, model);
 }
