@@ -90,10 +90,20 @@ inline int32_t sx(uint32_t v) {
   if (rm > fp::RMM)                                                                                \
   return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw)
 
+/// GRUG_FP_ON and GRUG_FP_RM in a GRUG_LANE_FP body: the caller of the inexact variant has
+/// established that FS is Dirty and the rounding mode RNE (nothing to check or set).
+#define GRUG_FP_HOST_RM(RM)                                                                        \
+  unsigned RM = fp::RNE;                                                                           \
+  if constexpr (EXACT) {                                                                           \
+    GRUG_FP_ON();                                                                                  \
+    RM = d.rm == fp::DYN ? s.frm : d.rm;                                                           \
+    if (RM > fp::RMM)                                                                              \
+      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);                                     \
+  }
+
 #define GRUG_FP_ARITH(KIND, RNE_EXPR)                                                              \
   do {                                                                                             \
-    GRUG_FP_ON();                                                                                  \
-    GRUG_FP_RM(rm);                                                                                \
+    GRUG_FP_HOST_RM(rm);                                                                           \
     const uint32_t ab = f[d.rs1], bb = f[d.rs2];                                                   \
     if (rm == fp::RNE) {                                                                           \
       f[d.rd] = fp::rne<EXACT>(s, ab, bb, [](float fa, float fb) { return RNE_EXPR; });            \
@@ -104,8 +114,7 @@ inline int32_t sx(uint32_t v) {
 
 #define GRUG_FP_FMA(KIND, NEG_PRODUCT, NEG_ADDEND)                                                 \
   do {                                                                                             \
-    GRUG_FP_ON();                                                                                  \
-    GRUG_FP_RM(rm);                                                                                \
+    GRUG_FP_HOST_RM(rm);                                                                           \
     const uint32_t ab = f[d.rs1], bb = f[d.rs2], cb = f[d.rs3];                                    \
     if (rm == fp::RNE)                                                                             \
       f[d.rd] = fp::fma_rne<EXACT>(s, ab ^ (NEG_PRODUCT ? 0x80000000u : 0), bb,                    \
@@ -133,7 +142,7 @@ inline int32_t sx(uint32_t v) {
 /// The lane body of an RNE-capable F operation on the host FPU whose only effects are f[d.rd],
 /// fflags and mstatus.FS: `each.host_fp(body)` runs `body(s, mem, exact)`, where `exact` is
 /// std::true_type (flags accrued per operation) or std::false_type (host flags left to the
-/// caller, allowed only when the lane cannot trap and rounds RNE).
+/// caller, allowed only when the lane's FS is Dirty and it rounds RNE: nothing is checked).
 #define GRUG_LANE_FP(...)                                                                          \
   return each.host_fp([&](HartState& s, auto& mem, auto exact) __attribute__((always_inline))     \
                           -> ExecResult {                                                          \
@@ -154,8 +163,11 @@ inline int32_t sx(uint32_t v) {
 /// the result its caller wants; the F operations that round on the host FPU go to
 /// `each.host_fp(f)` instead (GRUG_LANE_FP). Bodies never write s.pc.
 template <typename Each>
-__attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uint32_t pc,
+__attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decoded, uint32_t pc,
                                                            Each&& each) {
+  // A local copy: the lane bodies' register stores cannot alias it, so its fields stay in host
+  // registers across the lanes (stores through uint32_t* may alias the original's fields).
+  const Decoded d = decoded;
   const uint32_t imm = static_cast<uint32_t>(d.imm);
   using detail::sx;
 
@@ -517,8 +529,7 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& d, uin
   case Op::FCVT_S_W:
   case Op::FCVT_S_WU:
     GRUG_LANE_FP(
-      GRUG_FP_ON();
-      GRUG_FP_RM(rm);
+      GRUG_FP_HOST_RM(rm);
       const uint32_t v = x[d.rs1];
       if (rm == fp::RNE) {
         if (d.op == Op::FCVT_S_W)
@@ -582,6 +593,7 @@ __attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartStat
 #undef GRUG_BRANCH
 #undef GRUG_FP_ON
 #undef GRUG_FP_RM
+#undef GRUG_FP_HOST_RM
 #undef GRUG_FP_ARITH
 #undef GRUG_FP_FMA
 

@@ -148,63 +148,23 @@ RegUse reg_use(const cpu::Decoded& d) {
 
 CoreTiming::UseTable::UseTable() : m_entries(size_t{1} << BITS) {}
 
-const RegUse& CoreTiming::UseTable::get(const cpu::Decoded& d) {
-  Entry& e = m_entries[(d.raw * 0x9e3779b1u) >> (32 - BITS)];
-  if (e.raw != d.raw || e.op != d.op) {
-    fill_reg_use(d, e.use);
-    e.raw = d.raw;
-    e.op = d.op;
-  }
-  return e.use;
+void CoreTiming::UseTable::fill(Entry& e, const cpu::Decoded& d) {
+  fill_reg_use(d, e.use);
+  e.raw = d.raw;
+  e.op = d.op;
 }
 
 CoreTiming::CoreTiming(const TimingParams& params, uint32_t warps, std::shared_ptr<UseTable> uses)
     : m_params(params), m_warps(warps),
-      m_uses(uses ? std::move(uses) : std::make_shared<UseTable>()) {}
+      m_uses(uses ? std::move(uses) : std::make_shared<UseTable>()) {
+  for (size_t i = 0; i < m_classes.size(); ++i)
+    m_classes[i] = cpu::insn_info(static_cast<cpu::Op>(i)).timing;
+}
 
 void CoreTiming::start_warp(uint32_t warp, uint64_t at) {
   WarpState& w = m_warps[warp];
   w = WarpState{};
   w.next = at;
-}
-
-uint64_t CoreTiming::earliest(uint32_t warp, const cpu::Decoded& d) const {
-  const WarpState& w = m_warps[warp];
-  const RegUse& u = use(d);
-  uint64_t t = w.next;
-  for (unsigned i = 0; i < u.nsrc; ++i)
-    t = std::max(t, w.ready[u.src[i]]);
-  return t;
-}
-
-vp::ReservationTimeline::Grant CoreTiming::reserve(uint32_t warp, uint64_t earliest) {
-  const vp::ReservationTimeline::Grant g = m_port.reserve(earliest, m_params.issue_cycles);
-  m_warps[warp].next = g.end;
-  return g;
-}
-
-uint64_t CoreTiming::complete(uint32_t warp, const cpu::Decoded& d,
-                              const vp::ReservationTimeline::Grant& g, unsigned transactions,
-                              uint64_t mem_done, uint64_t result_cycles) {
-  static const auto classes = [] {
-    std::array<TC, static_cast<size_t>(cpu::Op::COUNT)> t{}; // ILLEGAL included
-    for (size_t i = 0; i < t.size(); ++i)
-      t[i] = cpu::insn_info(static_cast<cpu::Op>(i)).timing;
-    return t;
-  }();
-  WarpState& w = m_warps[warp];
-  const TC tc = classes[static_cast<size_t>(d.op)];
-  uint64_t done = g.end - 1 + m_params.latency[idx(tc)];
-  if (tc == TC::LOAD || tc == TC::FLOAD)
-    done = mem_done ? std::max(mem_done, g.end)
-                    : g.end - 1 + m_params.memory_latency + (transactions ? transactions - 1 : 0);
-  if (result_cycles)
-    done = g.end - 1 + result_cycles;
-  const RegUse& u = use(d);
-  if (u.has_dst)
-    w.ready[u.dst] = done;
-  m_finish = std::max({m_finish, done, g.end, mem_done});
-  return done;
 }
 
 uint64_t CoreTiming::issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,

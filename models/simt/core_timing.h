@@ -10,6 +10,7 @@
 #include "tlm/config.h"
 #include "tlm/reservation.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -44,7 +45,12 @@ public:
   class UseTable {
   public:
     UseTable();
-    const RegUse& get(const cpu::Decoded& d);
+    const RegUse& get(const cpu::Decoded& d) {
+      Entry& e = m_entries[(d.raw * 0x9e3779b1u) >> (32 - BITS)];
+      if (e.raw != d.raw || e.op != d.op)
+        fill(e, d);
+      return e.use;
+    }
 
   private:
     struct Entry {
@@ -53,6 +59,7 @@ public:
       RegUse use{};
     };
     static constexpr unsigned BITS = 10;
+    void fill(Entry& e, const cpu::Decoded& d);
     std::vector<Entry> m_entries;
   };
 
@@ -63,15 +70,41 @@ public:
   void start_warp(uint32_t warp, uint64_t at);
   /// The earliest cycle `warp` may issue `d`: in order after its previous instruction, with
   /// its source registers ready (the issue port aside).
-  uint64_t earliest(uint32_t warp, const cpu::Decoded& d) const;
+  uint64_t earliest(uint32_t warp, const cpu::Decoded& d) const {
+    const WarpState& w = m_warps[warp];
+    const RegUse& u = use(d);
+    uint64_t t = w.next;
+    for (unsigned i = 0; i < u.nsrc; ++i)
+      t = std::max(t, w.ready[u.src[i]]);
+    return t;
+  }
   /// Reserves the issue port for one warp instruction of `warp` at or after `earliest`.
-  vp::ReservationTimeline::Grant reserve(uint32_t warp, uint64_t earliest);
+  vp::ReservationTimeline::Grant reserve(uint32_t warp, uint64_t earliest) {
+    const vp::ReservationTimeline::Grant g = m_port.reserve(earliest, m_params.issue_cycles);
+    m_warps[warp].next = g.end;
+    return g;
+  }
   /// Writes the result time of `d` issued in `grant`: the latency table's, a load's
   /// `load_done` when not 0 (the memory's answer), else the memory latency plus one cycle per
   /// extra transaction; `result_cycles` when not 0 (an accelerator). `mem_done` (a store's
   /// last write) only extends finish_cycle(). Returns the cycle the result is ready.
   uint64_t complete(uint32_t warp, const cpu::Decoded& d, const vp::ReservationTimeline::Grant& g,
-                    unsigned transactions, uint64_t mem_done = 0, uint64_t result_cycles = 0);
+                    unsigned transactions, uint64_t mem_done = 0, uint64_t result_cycles = 0) {
+    using TC = cpu::TimingClass;
+    WarpState& w = m_warps[warp];
+    const TC tc = m_classes[static_cast<size_t>(d.op)];
+    uint64_t done = g.end - 1 + m_params.latency[static_cast<size_t>(tc)];
+    if (tc == TC::LOAD || tc == TC::FLOAD)
+      done = mem_done ? std::max(mem_done, g.end)
+                      : g.end - 1 + m_params.memory_latency + (transactions ? transactions - 1 : 0);
+    if (result_cycles)
+      done = g.end - 1 + result_cycles;
+    const RegUse& u = use(d);
+    if (u.has_dst)
+      w.ready[u.dst] = done;
+    m_finish = std::max({m_finish, done, g.end, mem_done});
+    return done;
+  }
   /// earliest() + reserve() + complete() of warp instruction `d` of `warp` with `transactions`
   /// coalesced memory transactions (table latency); returns the cycle it starts issuing.
   /// `result_cycles`, when not 0, replaces the table latency (an accelerator's answer time).
@@ -98,6 +131,7 @@ private:
   vp::ReservationTimeline m_port;
   std::vector<WarpState> m_warps;
   std::shared_ptr<UseTable> m_uses;
+  std::array<cpu::TimingClass, static_cast<size_t>(cpu::Op::COUNT)> m_classes{}; // by operation
   uint64_t m_finish = 0;
 };
 

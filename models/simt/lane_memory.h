@@ -54,7 +54,7 @@ public:
         return m.stack_fault(slot, a);
       if (__builtin_expect(m.m_bus, 0))
         return m.bus_load(p, &v, sizeof(T));
-      m.record(p, sizeof(T));
+      m.record_load(p);
       if (uint8_t* page = m.page(p)) {
         std::memcpy(&v, page + (p & PAGE_MASK), sizeof(T));
         return cpu::MemStatus::OK;
@@ -137,6 +137,17 @@ private:
     m_tried[n] = 1;
     m_pages[n] = m_memory.dmi_page(n << GlobalMemory::PAGE_BITS);
     return m_pages[n];
+  }
+  /// Adds a load to the distinct segments of this warp instruction (a load transaction reads
+  /// its whole segment: the span is not tracked).
+  void record_load(uint32_t paddr) {
+    ++m_lane_accesses;
+    const uint32_t seg = paddr >> m_seg_shift;
+    if (__builtin_expect(m_seg_count && m_segs[m_seg_count - 1].seg == seg, 1))
+      return;
+    if (find(seg) || m_seg_count == MAX_SEGMENTS)
+      return;
+    m_segs[m_seg_count++] = {seg, 0, m_seg_bytes, 0};
   }
   /// Adds the access to the distinct segments of this warp instruction.
   void record(uint32_t paddr, uint32_t size) {

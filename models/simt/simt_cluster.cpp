@@ -88,12 +88,16 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
   m_timing_params = timing;
   m_timing_params.issue_cycles = m_params.issue_cycles();
   rebuild_profile(); // no image yet: everything counts as "unknown"
+  for (size_t i = 0; i < m_is_load.size(); ++i) {
+    const cpu::TimingClass tc = cpu::insn_info(static_cast<cpu::Op>(i)).timing;
+    m_is_load[i] = tc == cpu::TimingClass::LOAD || tc == cpu::TimingClass::FLOAD;
+  }
 }
 
 void SimtCluster::load_image(std::shared_ptr<const cpu::ElfImage> image) {
   m_image = std::move(image);
   m_table = m_image ? ReconvergenceTable(*m_image) : ReconvergenceTable();
-  m_dcache.clear();
+  clear_decode_cache();
   rebuild_profile();
 }
 
@@ -108,6 +112,15 @@ void SimtCluster::rebuild_profile() {
     for (size_t i = 0; i < fns.size(); ++i)
       for (uint32_t a = fns[i].addr; a < fns[i].addr + fns[i].size; a += 4)
         m_prof_func[(a - m_prof_base) / 4] = static_cast<int32_t>(i);
+  }
+  m_prof_run.assign(m_prof_func.size(), {0, 0});
+  for (uint32_t w = 0; w < m_prof_func.size();) {
+    uint32_t e = w + 1;
+    while (e < m_prof_func.size() && m_prof_func[e] == m_prof_func[w])
+      ++e;
+    for (uint32_t k = w; k < e; ++k)
+      m_prof_run[k] = {w, e};
+    w = e;
   }
   m_fn_warp.assign(fns.size() + 1, 0); // last: code outside any function
   m_fn_lane.assign(fns.size() + 1, 0);
@@ -282,6 +295,7 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
   const uint64_t cores = m_params.cores, issue_cycles = m_params.issue_cycles();
   RunTally t;
   t.prof_func = m_prof_func.data();
+  t.prof_run = m_prof_run.data();
   t.prof_words = static_cast<uint32_t>(m_prof_func.size());
   t.prof_base = m_prof_base;
   t.nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
@@ -333,6 +347,10 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
   uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
   const uint64_t limit = m_params.max_instructions;
   const auto nfunc = static_cast<uint32_t>(m_fn_warp.size() - 1);
+  const int32_t* prof_func = m_prof_func.data();
+  const size_t prof_words = m_prof_func.size();
+  uint64_t* fn_warp = m_fn_warp.data();
+  uint64_t* fn_lane = m_fn_lane.data();
   const uint32_t nwarps = m_params.warps_per_core;
   window_done = true;
   for (uint32_t c = 0; c < m_params.cores && m_state == State::RUNNING; ++c) {
@@ -363,16 +381,20 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       } else {
         settle(m_rr[c]);
       }
-      // The warp that can issue first (ties: round robin after the last one picked).
+      // The warp that can issue first (ties: round robin after the last one picked, so the
+      // scan runs from m_rr[c] + 1 to the end, then from 0 to m_rr[c]).
       uint32_t pick = nwarps;
       uint64_t best = NO_THREADS;
-      for (uint32_t k = 1, wi = m_rr[c]; k <= nwarps; ++k) {
-        wi = wi + 1 == nwarps ? 0 : wi + 1; // (m_rr[c] + k) % nwarps
-        const uint64_t v = next[wi];
-        const bool earlier = v < best; // select, not branch: the winner is unpredictable
-        best = earlier ? v : best;
-        pick = earlier ? wi : pick;
-      }
+      const auto scan = [&](uint32_t from, uint32_t to) __attribute__((always_inline)) {
+        for (uint32_t wi = from; wi < to; ++wi) {
+          const uint64_t v = next[wi];
+          const bool earlier = v < best; // select, not branch: the winner is unpredictable
+          best = earlier ? v : best;
+          pick = earlier ? wi : pick;
+        }
+      };
+      scan(m_rr[c] + 1, nwarps);
+      scan(0, m_rr[c] + 1);
       if (pick == nwarps)
         break; // the core has no live warp
       const uint64_t start = std::max(best, timing.port_end());
@@ -395,8 +417,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       if (r.kind == StepResult::Kind::ISSUED) {
         const uint64_t ready =
             timing.complete(pick, *r.insn, g, r.transactions, r.mem_done, r.accel_cycles);
-        const cpu::TimingClass tc = cpu::insn_info(r.op).timing;
-        if (tc == cpu::TimingClass::LOAD || tc == cpu::TimingClass::FLOAD) {
+        if (m_is_load[static_cast<size_t>(r.op)]) {
           ++m_kernel.loads;
           m_kernel.load_latency_cycles += ready - (g.end - 1);
         }
@@ -406,10 +427,10 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
         transactions += r.transactions;
         divergences += r.diverged;
         const uint32_t off = (r.pc - m_prof_base) / 4;
-        const int32_t f = off < m_prof_func.size() ? m_prof_func[off] : -1;
+        const int32_t f = off < prof_words ? prof_func[off] : -1;
         const uint32_t fi = f < 0 ? nfunc : static_cast<uint32_t>(f);
-        ++m_fn_warp[fi];
-        m_fn_lane[fi] += active;
+        ++fn_warp[fi];
+        fn_lane[fi] += active;
         if (r.exited)
           m_completions.insert(m_completions.end(), size_t{lanes_in(r.exited)}, g.first);
       }
@@ -544,7 +565,14 @@ void SimtCluster::stop_at_limit(Warp& w) {
 
 void SimtCluster::invalidate_memory() {
   m_mem.invalidate();
+  clear_decode_cache();
+}
+
+void SimtCluster::clear_decode_cache() {
   m_dcache.clear();
+  for (auto& core : m_cores) // their kept selections point into the decode cache
+    for (uint32_t w = 0; w < m_params.warps_per_core; ++w)
+      core->warp(w).forget_selection();
 }
 
 } // namespace simt

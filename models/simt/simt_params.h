@@ -20,7 +20,7 @@ struct SimtParams {
   uint32_t stack_bytes = 16384;  ///< private stack of every thread
   uint32_t segment_bytes = 64;   ///< coalescing segment: one transaction per segment per warp insn
   uint64_t max_instructions = 0; ///< warp instructions per launch; 0: no limit
-  uint32_t slice_instructions = 32; ///< functional mode: instructions a picked warp issues
+  uint32_t slice_instructions = 1024; ///< functional mode: instructions a picked warp issues
   bool timed = false; ///< charge issue slots, latencies and a scoreboard per core (CoreTiming)
   Reconvergence reconvergence = Reconvergence::IPDOM;
   uint32_t stack_base = 0x88000000u; ///< physical local-memory region of the stacks

@@ -33,6 +33,9 @@ void Warp::launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t fir
   m_live = mask;
   m_exit_pending = 0;
   m_selected = false;
+  m_ret_mask = 0;
+  m_ret_n = 0;
+  m_fp.valid = false;
   for (uint32_t l = 0; l < m_warp_size; ++l) {
     cpu::HartState& s = m_lanes[l];
     s.reset(entry, first_thread + l);
@@ -43,6 +46,13 @@ void Warp::launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t fir
   m_stack.clear();
   if (mask)
     m_stack.push_back({entry, RPC_NONE, mask, 0, 0});
+}
+
+void Warp::flush_instret() {
+  if (m_ret_n)
+    for (uint32_t m = m_ret_mask; m; m &= m - 1)
+      m_lanes[lowest(m)].instret += m_ret_n;
+  m_ret_n = 0;
 }
 
 bool Warp::read_csr(const cpu::HartState& s, uint32_t csr, uint32_t& value) {
@@ -145,7 +155,8 @@ bool Warp::select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask,
 namespace {
 
 /// What the warp loop needs to know about an operation beyond its semantics.
-enum : uint8_t { OP_LOAD = 1, OP_STORE = 2, OP_CONTROL = 4 };
+/// OP_CSR: reads or writes CSR state that the warp caches (instret, fflags, frm, mstatus).
+enum : uint8_t { OP_LOAD = 1, OP_STORE = 2, OP_CONTROL = 4, OP_CSR = 8 };
 
 __attribute__((always_inline)) inline const uint8_t* op_flags() {
   static const auto table = [] {
@@ -163,7 +174,11 @@ __attribute__((always_inline)) inline const uint8_t* op_flags() {
       case cpu::TimingClass::BRANCH:
       case cpu::TimingClass::JUMP:
       case cpu::TimingClass::SYSTEM:
-        t[i] = OP_CONTROL; // the next pc may differ from pc + 4 (and between lanes)
+        // The next pc may differ from pc + 4 (and between lanes); mret writes mstatus.
+        t[i] = OP_CONTROL | (static_cast<cpu::Op>(i) == cpu::Op::MRET ? OP_CSR : 0);
+        break;
+      case cpu::TimingClass::CSR:
+        t[i] = OP_CSR;
         break;
       default:
         break;
@@ -174,33 +189,40 @@ __attribute__((always_inline)) inline const uint8_t* op_flags() {
   return table.data();
 }
 
+/// The F state every live lane shares (what LaneLoop::host_fp needs to know).
+Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
+  Warp::FpSummary f{true, true, 0x1f};
+  for (uint32_t m = live; m; m &= m - 1) {
+    const cpu::HartState& s = lanes[lowest(m)];
+    f.common &= s.fflags;
+    f.on_rne &= (s.mstatus & cpu::mstatus::FS) == cpu::mstatus::FS_DIRTY && s.frm == cpu::fp::RNE;
+  }
+  return f;
+}
+
 /// Runs a lane body of cpu::exec_each on every active lane in lane order; stops at the first
 /// lane that traps. Next pcs go to npc[lane].
 struct LaneLoop {
   const cpu::Decoded& d;
   cpu::HartState* lanes;
   uint32_t mask;
+  uint32_t live;
+  Warp::FpSummary& fp;
   LaneMemory& mem;
   uint32_t first_slot;
   uint32_t* npc;
   unsigned trap_lane = 0;
 
-  /// An F operation rounded on the host FPU. When no lane can trap (FS on) and every lane
-  /// rounds RNE, the lanes run with one read of the host flags for the instruction: if no
-  /// lane raised a flag that some lane lacks, every lane's fflags are already exact; else the
-  /// lanes' destinations are restored and the instruction runs again with per-lane flags.
+  /// An F operation rounded on the host FPU. When every live lane has FS Dirty and rounds RNE,
+  /// the lanes run with one read of the host flags for the instruction: if no lane raised a
+  /// flag outside the flags all live lanes hold, every lane's fflags are already exact; else
+  /// the lanes' destinations are restored and the instruction runs again with per-lane flags.
   template <typename Body>
   __attribute__((always_inline)) cpu::ExecResult host_fp(Body&& body) {
-    uint32_t common = 0x1f, frm = 0;
-    bool fp_on = true;
-    for (uint32_t m = mask; m; m &= m - 1) {
-      const cpu::HartState& s = lanes[lowest(m)];
-      common &= s.fflags;
-      frm |= s.frm;
-      fp_on &= (s.mstatus & cpu::mstatus::FS) != 0;
-    }
-    const bool rne = d.rm == cpu::fp::DYN ? frm == cpu::fp::RNE : d.rm == cpu::fp::RNE;
-    if (!fp_on || !rne) {
+    if (!fp.valid)
+      fp = summarize(lanes, live);
+    const uint32_t common = fp.common;
+    if (!fp.on_rne || (d.rm != cpu::fp::DYN && d.rm != cpu::fp::RNE)) {
       return (*this)([&](cpu::HartState & s, auto& lm)
                          __attribute__((always_inline)) { return body(s, lm, std::true_type{}); });
     }
@@ -212,10 +234,10 @@ struct LaneLoop {
       LaneMemory::Lane lm{mem, first_slot + l};
       old[l] = lanes[l].f[d.rd];
       r = body(lanes[l], lm, std::false_type{});
-      ++lanes[l].instret;
       npc[l] = r.next_pc;
     }
     if (__builtin_expect(cpu::fp::host_flags() & ~common, 0)) {
+      fp.valid = false; // flags grow: the next instruction sees the larger common set
       for (uint32_t m = mask; m; m &= m - 1)
         lanes[lowest(m)].f[d.rd] = old[lowest(m)];
       for (uint32_t m = mask; m; m &= m - 1) {
@@ -238,7 +260,6 @@ struct LaneLoop {
         trap_lane = l;
         return r;
       }
-      ++lanes[l].instret;
       npc[l] = r.next_pc;
     }
     return r;
@@ -259,7 +280,6 @@ void Warp::fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause
 
 __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, uint64_t cycle,
                                                            StepResult& r) {
-  m_env = &env;
   uint32_t pc = 0, mask = 0;
   const cpu::Decoded* d = nullptr;
   const bool ipdom = env.policy == Reconvergence::IPDOM;
@@ -279,43 +299,9 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   r.op = d->op;
   r.insn = d;
   const uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
-
-  // One dispatch of the decoded instruction, its lane body run on every active lane.
   uint32_t npc[32];
-  m_exec_mask = mask;
-  if (flags & (OP_LOAD | OP_STORE))
-    env.mem.begin_insn(flags & OP_STORE, cycle);
-  LaneLoop loop{*d, m_lanes.data(), mask, env.mem, m_first_slot, npc};
-  const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
-  if (e.event == cpu::Event::TRAP) {
-    const bool access =
-        e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
-    r.bus_error = access && env.mem.bus_error();
-    fault(r, pc, loop.trap_lane, e.cause, e.tval, access ? env.mem.error() : std::string());
+  if (!execute(env, cycle, pc, mask, *d, flags, npc, r))
     return;
-  }
-  if (flags & (OP_LOAD | OP_STORE)) {
-    r.transactions = env.mem.end_insn();
-    r.mem_done = env.mem.bus() ? env.mem.done_cycle() : 0;
-    if (env.mem.store_failed()) {
-      const unsigned lane = env.mem.failed_slot() - m_first_slot;
-      r.bus_error = env.mem.bus_error();
-      const cpu::HartState& s = m_lanes[lane];
-      fault(r, pc, lane, cpu::Exception::STORE_ACCESS, s.x[d->rs1] + uint32_t(d->imm),
-            env.mem.error());
-      return;
-    }
-  }
-  if (e.event == cpu::Event::ACCEL) {
-    std::string error = "no accelerator attached to the core";
-    AccelRequest req{d,      pc,     mask,         m_lanes.data(), m_warp_size,
-                     m_core, m_warp, m_first_slot, cycle,          0};
-    if (!env.accel || !env.accel->execute(req, error)) {
-      fault(r, pc, lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
-      return;
-    }
-    r.accel_cycles = req.result_cycles;
-  }
 
   // Threads that wrote the exit CSR leave the warp.
   const uint32_t exited = m_exit_pending & mask;
@@ -331,7 +317,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
     return;
   if (ipdom) {
     if (!(flags & OP_CONTROL))
-      m_stack.back().pc = pc + 4; // uniform: the common case
+      fall_through(env, pc, *d);
     else
       advance_ipdom(env, *d, pc, go_on, npc, r);
     return;
@@ -345,6 +331,70 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   }
 }
 
+__attribute__((always_inline)) inline void Warp::fall_through(const WarpEnv& env, uint32_t pc,
+                                                              const cpu::Decoded& d) {
+  // Uniform: the common case. The next instruction is this entry's at pc + 4 unless the entry
+  // reconverges there (or waits for a return): select it now.
+  Entry& t = m_stack.back();
+  t.pc = pc + 4;
+  if (t.depth != t.rpc_depth || (t.pc != t.rpc && t.rpc != RPC_RETURN)) {
+    m_selected = true;
+    m_selected_pc = t.pc;
+    m_selected_mask = t.mask;
+    // The next word of a decoded page is its next entry.
+    m_selected_d = (t.pc & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : env.dcache.lookup(t.pc);
+  }
+}
+
+__attribute__((always_inline)) inline bool Warp::execute(const WarpEnv& env, uint64_t cycle,
+                                                         uint32_t pc, uint32_t mask,
+                                                         const cpu::Decoded& insn, uint8_t flags,
+                                                         uint32_t* npc, StepResult& r) {
+  const cpu::Decoded* d = &insn;
+  // One dispatch of the decoded instruction, its lane body run on every active lane.
+  if (flags & (OP_LOAD | OP_STORE))
+    env.mem.begin_insn(flags & OP_STORE, cycle);
+  if (flags & OP_CSR) {
+    flush_instret();
+    m_fp.valid = false;
+    m_env = &env; // what the identity CSRs read
+    m_exec_mask = mask;
+  }
+  LaneLoop loop{*d, m_lanes.data(), mask, m_live, m_fp, env.mem, m_first_slot, npc};
+  const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
+  if (e.event == cpu::Event::TRAP) {
+    const bool access =
+        e.cause == cpu::Exception::LOAD_ACCESS || e.cause == cpu::Exception::STORE_ACCESS;
+    r.bus_error = access && env.mem.bus_error();
+    fault(r, pc, loop.trap_lane, e.cause, e.tval, access ? env.mem.error() : std::string());
+    return false;
+  }
+  if (flags & (OP_LOAD | OP_STORE)) {
+    r.transactions = env.mem.end_insn();
+    r.mem_done = env.mem.bus() ? env.mem.done_cycle() : 0;
+    if (env.mem.store_failed()) {
+      const unsigned lane = env.mem.failed_slot() - m_first_slot;
+      r.bus_error = env.mem.bus_error();
+      const cpu::HartState& s = m_lanes[lane];
+      fault(r, pc, lane, cpu::Exception::STORE_ACCESS, s.x[d->rs1] + uint32_t(d->imm),
+            env.mem.error());
+      return false;
+    }
+  }
+  if (e.event == cpu::Event::ACCEL) {
+    std::string error = "no accelerator attached to the core";
+    AccelRequest req{d,      pc,     mask,         m_lanes.data(), m_warp_size,
+                     m_core, m_warp, m_first_slot, cycle,          0};
+    if (!env.accel || !env.accel->execute(req, error)) {
+      fault(r, pc, lowest(mask), cpu::Exception::ILLEGAL_INSN, d->raw, error);
+      return false;
+    }
+    r.accel_cycles = req.result_cycles;
+  }
+  retire(mask);
+  return true;
+}
+
 StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
   StepResult r;
   step_into(env, cycle, r);
@@ -353,24 +403,96 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
 
 StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
   StepResult r;
-  for (uint32_t k = 0; k < n; ++k) {
-    r = StepResult{};
+  // Counted in locals (host registers) and added to `t` once; the function profile counts a
+  // run of words of one function [lo, hi) and is looked up only when the pc leaves it.
+  uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0, fn_warp = 0, fn_lane = 0;
+  uint32_t lo = 0, hi = 0, fi = t.nfunc;
+  uint32_t last_mask = 0, active = 0; // the mask changes rarely: count its lanes once
+  const auto count = [&](uint32_t pc, uint32_t mask) __attribute__((always_inline)) {
+    if (mask != last_mask) {
+      last_mask = mask;
+      active = lanes_in(mask);
+    }
+    ++issued;
+    lanes += active;
+    transactions += r.transactions;
+    const uint32_t off = (pc - t.prof_base) / 4;
+    if (off - lo >= hi - lo) {
+      t.fn_warp[fi] += fn_warp;
+      t.fn_lane[fi] += fn_lane;
+      fn_warp = fn_lane = 0;
+      const int32_t f = off < t.prof_words ? t.prof_func[off] : -1;
+      fi = f < 0 ? t.nfunc : static_cast<uint32_t>(f);
+      lo = off < t.prof_words ? t.prof_run[off].first : off;
+      hi = off < t.prof_words ? t.prof_run[off].second : off + 1;
+    }
+    ++fn_warp;
+    fn_lane += active;
+  };
+  const auto straight = [](const cpu::Decoded* d, uint8_t& flags) __attribute__((always_inline)) {
+    if (!d || (d->flags & cpu::DECODED_FETCH_FAULT) || d->op == cpu::Op::CUSTOM0)
+      return false;
+    flags = op_flags()[static_cast<size_t>(d->op)];
+    return !(flags & (OP_CONTROL | OP_CSR));
+  };
+  const bool ipdom = env.policy == Reconvergence::IPDOM;
+  for (uint32_t k = 0; k < n;) {
+    // What step_into() may leave unset (the rest it sets for an ISSUED instruction).
+    r.kind = StepResult::Kind::DONE;
+    r.transactions = 0;
+    r.diverged = false;
+    r.exited = 0;
+    uint8_t flags = 0;
+    if (ipdom && m_selected && straight(m_selected_d, flags)) {
+      // A straight-line run of the top entry (no branch, no CSR access, so no exit and no
+      // divergence) runs back to back up to its reconvergence point, exactly as step_into()
+      // would run it, without the selection and the divergence bookkeeping per instruction.
+      const uint32_t mask = m_selected_mask;
+      uint32_t pc = m_selected_pc;
+      const cpu::Decoded* d = m_selected_d;
+      uint32_t npc[32];
+      for (;;) {
+        m_selected = false;
+        r.transactions = 0;
+        if (!execute(env, 0, pc, mask, *d, flags, npc, r)) {
+          r.pc = pc;
+          r.mask = mask;
+          r.op = d->op;
+          r.insn = d;
+          break;
+        }
+        count(pc, mask);
+        fall_through(env, pc, *d);
+        if (++k == n || !m_selected || !straight(m_selected_d, flags)) {
+          r.kind = StepResult::Kind::ISSUED;
+          r.pc = pc;
+          r.mask = mask;
+          r.op = d->op;
+          r.insn = d;
+          break;
+        }
+        pc = m_selected_pc;
+        d = m_selected_d;
+      }
+      if (r.kind == StepResult::Kind::FAULT)
+        break;
+      continue;
+    }
     step_into(env, 0, r);
     if (r.kind != StepResult::Kind::ISSUED)
-      return r;
-    const uint32_t active = lanes_in(r.mask);
-    ++t.issued;
-    t.lanes += active;
-    t.transactions += r.transactions;
-    t.divergences += r.diverged;
-    const uint32_t off = (r.pc - t.prof_base) / 4;
-    const int32_t f = off < t.prof_words ? t.prof_func[off] : -1;
-    const uint32_t fi = f < 0 ? t.nfunc : static_cast<uint32_t>(f);
-    ++t.fn_warp[fi];
-    t.fn_lane[fi] += active;
+      break;
+    count(r.pc, r.mask);
+    divergences += r.diverged;
+    ++k;
     if (r.exited || m_live == 0)
-      return r;
+      break;
   }
+  t.fn_warp[fi] += fn_warp;
+  t.fn_lane[fi] += fn_lane;
+  t.issued += issued;
+  t.lanes += lanes;
+  t.transactions += transactions;
+  t.divergences += divergences;
   return r;
 }
 

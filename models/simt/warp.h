@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace simt {
@@ -59,13 +60,15 @@ struct StepResult {
 
 /// Functional mode: what Warp::run() adds up over the instructions it issues, and the
 /// per-function profile it counts them in (code word (pc - prof_base) / 4 belongs to function
-/// prof_func[word], -1 or beyond prof_words: none, counted at index nfunc).
+/// prof_func[word], -1 or beyond prof_words: none, counted at index nfunc; prof_run[word] is
+/// the run of words [first, second) around it that map to the same index).
 struct RunTally {
   uint64_t issued = 0;
   uint64_t lanes = 0;
   uint64_t transactions = 0;
   uint64_t divergences = 0;
   const int32_t* prof_func = nullptr;
+  const std::pair<uint32_t, uint32_t>* prof_run = nullptr;
   uint32_t prof_words = 0;
   uint32_t prof_base = 0;
   uint32_t nfunc = 0;
@@ -83,6 +86,14 @@ public:
     uint32_t mask;
     int32_t rpc_depth;
     int32_t depth;
+  };
+  /// The F state all live lanes share, cached between instructions (host-FPU fast path):
+  /// `common` is a subset of every live lane's fflags (they only grow between CSR accesses),
+  /// `on_rne`: every live lane has FS Dirty and frm = RNE. Not `valid` after a CSR access.
+  struct FpSummary {
+    bool valid;
+    bool on_rne;
+    uint32_t common;
   };
   /// rpc of the bottom entry: never reached.
   static constexpr uint32_t RPC_NONE = 0xfffffffeu;
@@ -104,7 +115,7 @@ public:
     if (m_selected) {
       pc = m_selected_pc;
       mask = m_selected_mask;
-      d = env.dcache.lookup(pc);
+      d = m_selected_d;
       return true;
     }
     if (!(env.policy == Reconvergence::IPDOM ? select_ipdom(env, pc, mask, d)
@@ -113,8 +124,11 @@ public:
     m_selected = true;
     m_selected_pc = pc;
     m_selected_mask = mask;
+    m_selected_d = d;
     return true;
   }
+  /// Drops a kept selection (its decoded instruction), e.g. when the decode cache is cleared.
+  void forget_selection() { m_selected = false; }
   /// Executes one warp instruction for the lanes the policy selects; `cycle` is its issue
   /// cycle (timed mode: the memory transactions and accelerator requests happen then).
   StepResult step(const WarpEnv& env, uint64_t cycle = 0);
@@ -134,8 +148,11 @@ public:
   uint32_t index() const { return m_warp; }
   uint32_t first_thread() const { return m_first_thread; }
   uint32_t first_slot() const { return m_first_slot; }
-  std::vector<cpu::HartState>& lanes() { return m_lanes; }
-  const std::vector<cpu::HartState>& lanes() const { return m_lanes; }
+  /// The lanes' architectural state (instret brought up to date).
+  std::vector<cpu::HartState>& lanes() {
+    flush_instret();
+    return m_lanes;
+  }
   const std::vector<Entry>& stack() const { return m_stack; }
   /// Context of the last FAULT step (bus error text, ...), possibly empty.
   const std::string& fault_detail() const { return m_fault_detail; }
@@ -145,10 +162,27 @@ public:
 
 private:
   void step_into(const WarpEnv& env, uint64_t cycle, StepResult& r);
+  /// Executes `d` at `pc` on the lanes of `mask` (memory, accelerator, instret): the part of
+  /// a step between selection and reconvergence. false after a fault (`r` is the FAULT).
+  bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
+               const cpu::Decoded& d, uint8_t flags, uint32_t* npc, StepResult& r);
+  /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at
+  /// pc + 4, selected now unless it reconverges there.
+  void fall_through(const WarpEnv& env, uint32_t pc, const cpu::Decoded& d);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
+  /// instret is counted lazily: the last m_ret_n instructions retired on the lanes of
+  /// m_ret_mask and are not yet in their HartState::instret.
+  void retire(uint32_t mask) {
+    if (mask != m_ret_mask) {
+      flush_instret();
+      m_ret_mask = mask;
+    }
+    ++m_ret_n;
+  }
+  void flush_instret();
   /// Turns `r` into the FAULT of `lane` at `pc`.
   void fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
              std::string detail);
@@ -164,6 +198,10 @@ private:
   bool m_selected = false;     // peek() chose the next instruction: m_selected_pc/mask
   uint32_t m_selected_pc = 0;
   uint32_t m_selected_mask = 0;
+  const cpu::Decoded* m_selected_d = nullptr;
+  uint32_t m_ret_mask = 0;
+  uint64_t m_ret_n = 0;
+  FpSummary m_fp{false, false, 0};
   const WarpEnv* m_env = nullptr;
   std::vector<cpu::HartState> m_lanes;
   std::vector<Entry> m_stack;
