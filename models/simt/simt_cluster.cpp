@@ -357,6 +357,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
     SimtCore& core = *m_cores[c];
     CoreTiming& timing = m_timing[c];
     uint64_t* next = &m_next_issue[size_t{c} * nwarps];
+    uint32_t rr = m_rr[c]; // kept in locals for the loop, written back after it
+    bool settle_all = m_settle_all[c] != 0;
     for (;;) {
       if (issued >= budget) {
         window_done = false;
@@ -374,15 +376,15 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
                    : w.peek(env, pc, mask, d) && d ? timing.earliest(wi, *d)
                                                    : timing.warp_next(wi);
       };
-      if (m_settle_all[c]) {
+      if (settle_all) {
         for (uint32_t wi = 0; wi < nwarps; ++wi)
           settle(wi);
-        m_settle_all[c] = 0;
+        settle_all = false;
       } else {
-        settle(m_rr[c]);
+        settle(rr);
       }
       // The warp that can issue first (ties: round robin after the last one picked, so the
-      // scan runs from m_rr[c] + 1 to the end, then from 0 to m_rr[c]).
+      // scan runs from rr + 1 to the end, then from 0 to rr).
       uint32_t pick = nwarps;
       uint64_t best = NO_THREADS;
       const auto scan = [&](uint32_t from, uint32_t to) __attribute__((always_inline)) {
@@ -393,8 +395,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
           pick = earlier ? wi : pick;
         }
       };
-      scan(m_rr[c] + 1, nwarps);
-      scan(0, m_rr[c] + 1);
+      scan(rr + 1, nwarps);
+      scan(0, rr + 1);
       if (pick == nwarps)
         break; // the core has no live warp
       const uint64_t start = std::max(best, timing.port_end());
@@ -405,7 +407,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
         stop_at_limit(w);
         break;
       }
-      m_rr[c] = pick;
+      rr = pick;
       next[pick] = NOT_READY;
       timing.forget_before(start); // this core issues in cycle order
       const vp::ReservationTimeline::Grant g = timing.reserve(pick, start);
@@ -437,6 +439,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       if (w.done())
         retire(w);
     }
+    m_rr[c] = rr;
+    m_settle_all[c] = settle_all;
   }
   account(issued, lanes, transactions, divergences, accesses0);
   return issued;
