@@ -75,38 +75,6 @@ void LaneMemory::account_segments() {
 }
 
 cpu::MemStatus LaneMemory::bus_load(uint32_t paddr, void* data, unsigned size) {
-  // Out of line, so that a lane whose segment is already read needs no stack frame: a new
-  // segment's transaction (s == nullptr), and this lane's access on its own when the target
-  // refused its segment (registers, the end of a region).
-  auto transact = [this](uint32_t lane_addr, void* lane_data, unsigned lane_size, Segment* s)
-      __attribute__((noinline)) {
-    const uint32_t seg = lane_addr >> m_seg_shift;
-    const uint32_t off = lane_addr & (m_seg_bytes - 1);
-    if (!s) {
-      // A new segment (at most one per lane: accesses are aligned and never cross one).
-      const unsigned i = m_seg_count++;
-      s = &m_segs[i];
-      *s = {seg, off, off + lane_size, 0};
-      uint64_t done = 0;
-      // A refused segment is retried below, which resets m_error first.
-      m_seg_ok[i] = m_memory.transaction(seg << m_seg_shift, &m_seg_data[size_t{i} * m_seg_bytes],
-                                         nullptr, m_seg_bytes, false, m_cycle + i, done,
-                                         m_error) == cpu::MemStatus::OK;
-      if (m_seg_ok[i]) {
-        m_done = std::max(m_done, done);
-        copy_access(lane_data, &m_seg_data[size_t{i} * m_seg_bytes + off], lane_size);
-        return cpu::MemStatus::OK;
-      }
-    }
-    const auto i = static_cast<unsigned>(s - m_segs);
-    m_error = AccessError{};
-    uint64_t done = 0;
-    if (m_memory.transaction(lane_addr, static_cast<uint8_t*>(lane_data), nullptr, lane_size, false,
-                             m_cycle + i, done, m_error) != cpu::MemStatus::OK)
-      return cpu::MemStatus::FAULT;
-    m_done = std::max(m_done, done);
-    return cpu::MemStatus::OK;
-  };
   ++m_lane_accesses;
   Segment* s = find(paddr >> m_seg_shift);
   if (__builtin_expect(s != nullptr, 1)) {
@@ -116,7 +84,37 @@ cpu::MemStatus LaneMemory::bus_load(uint32_t paddr, void* data, unsigned size) {
       return cpu::MemStatus::OK;
     }
   }
-  return transact(paddr, data, size, s);
+  return bus_load_transaction(paddr, data, size, s);
+}
+
+cpu::MemStatus LaneMemory::bus_load_transaction(uint32_t paddr, void* data, unsigned size,
+                                                Segment* s) {
+  const uint32_t seg = paddr >> m_seg_shift;
+  const uint32_t off = paddr & (m_seg_bytes - 1);
+  if (!s) {
+    // A new segment (at most one per lane: accesses are aligned and never cross one).
+    const unsigned i = m_seg_count++;
+    s = &m_segs[i];
+    *s = {seg, off, off + size, 0};
+    uint64_t done = 0;
+    // A refused segment is retried below, which resets m_error first.
+    m_seg_ok[i] =
+        m_memory.transaction(seg << m_seg_shift, &m_seg_data[size_t{i} * m_seg_bytes], nullptr,
+                             m_seg_bytes, false, m_cycle + i, done, m_error) == cpu::MemStatus::OK;
+    if (m_seg_ok[i]) {
+      m_done = std::max(m_done, done);
+      copy_access(data, &m_seg_data[size_t{i} * m_seg_bytes + off], size);
+      return cpu::MemStatus::OK;
+    }
+  }
+  const auto i = static_cast<unsigned>(s - m_segs);
+  m_error = AccessError{};
+  uint64_t done = 0;
+  if (m_memory.transaction(paddr, static_cast<uint8_t*>(data), nullptr, size, false, m_cycle + i,
+                           done, m_error) != cpu::MemStatus::OK)
+    return cpu::MemStatus::FAULT;
+  m_done = std::max(m_done, done);
+  return cpu::MemStatus::OK;
 }
 
 cpu::MemStatus LaneMemory::bus_store(uint32_t slot, uint32_t paddr, const void* data,

@@ -176,6 +176,11 @@ private:
   void account_segments();
   void write_segments();
   cpu::MemStatus bus_load(uint32_t paddr, void* data, unsigned size);
+  /// bus_load() of a lane whose segment is not read yet (`s` nullptr: its transaction) or was
+  /// refused (registers, the end of a region: the lane's own access). Out of line, so that a
+  /// lane whose segment is already read needs no stack frame.
+  __attribute__((noinline)) cpu::MemStatus bus_load_transaction(uint32_t paddr, void* data,
+                                                                unsigned size, Segment* s);
   cpu::MemStatus bus_store(uint32_t slot, uint32_t paddr, const void* data, unsigned size);
   cpu::MemStatus slow(uint32_t addr, void* data, unsigned size, bool is_write);
   cpu::MemStatus stack_fault(uint32_t slot, uint32_t vaddr);
