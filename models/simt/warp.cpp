@@ -223,6 +223,8 @@ struct LaneLoop {
       fp = summarize(lanes, live);
     const uint32_t common = fp.common;
     if (!fp.on_rne || (d.rm != cpu::fp::DYN && d.rm != cpu::fp::RNE)) {
+      // Per-lane flags; the lanes' FS may turn Dirty: look again at the next instruction.
+      fp.valid = fp.on_rne;
       return (*this)([&](cpu::HartState & s, auto& lm)
                          __attribute__((always_inline)) { return body(s, lm, std::true_type{}); });
     }
