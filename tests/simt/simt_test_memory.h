@@ -1,16 +1,29 @@
 #pragma once
-/// A GlobalMemory for the functional SIMT tests: DRAM at 0x80000000 and the stack region,
-/// both with DMI, everything else unmapped (access fault).
+/// What the SIMT tests share: a small cluster geometry, and a GlobalMemory with DRAM at
+/// 0x80000000 and the stack region, both with DMI, everything else unmapped (access fault).
 
 #include "firmware/include/platform_map.h"
 #include "models/cpu/elf_image.h"
 #include "models/simt/global_memory.h"
+#include "models/simt/simt_params.h"
 
 #include <cstring>
 #include <string>
 #include <vector>
 
 namespace simt::test {
+
+/// 2 cores x 2 warps of 16 lanes (8 execution lanes), 4 KiB stacks, functional.
+inline SimtParams small_params(Reconvergence policy) {
+  SimtParams p;
+  p.cores = 2;
+  p.warps_per_core = 2;
+  p.warp_size = 16;
+  p.lanes = 8;
+  p.stack_bytes = 4096;
+  p.reconvergence = policy;
+  return p;
+}
 
 class SimtTestMemory final : public GlobalMemory {
 public:

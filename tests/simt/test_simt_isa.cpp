@@ -17,13 +17,7 @@ constexpr uint32_t RESULTS = 0x80400000u;
 constexpr uint32_t SENTINEL = 0xa5a5a5a5u;
 
 void run_on_every_lane(const std::string& image, simt::Reconvergence policy, bool timed) {
-  simt::SimtParams p;
-  p.cores = 2;
-  p.warps_per_core = 2;
-  p.warp_size = 16;
-  p.lanes = 8;
-  p.stack_bytes = 4096;
-  p.reconvergence = policy;
+  simt::SimtParams p = simt::test::small_params(policy);
   p.timed = timed;
   simt::test::SimtTestMemory mem(8u << 20, p.thread_slots() * p.stack_bytes);
   auto elf = std::make_shared<const cpu::ElfImage>(

@@ -23,22 +23,12 @@ namespace {
 
 using simt::SimtCluster;
 using simt::test::SimtTestMemory;
+using simt::test::small_params;
 
 constexpr uint32_t ARGS = 0x80100000u;
 constexpr uint32_t IN = 0x80101000u;
 constexpr uint32_t OUT = 0x80200000u;
 constexpr uint32_t SENTINEL = 0xa5a5a5a5u;
-
-simt::SimtParams small_params(simt::Reconvergence policy) {
-  simt::SimtParams p;
-  p.cores = 2;
-  p.warps_per_core = 2;
-  p.warp_size = 16;
-  p.lanes = 8;
-  p.stack_bytes = 4096;
-  p.reconvergence = policy;
-  return p;
-}
 
 struct Rig {
   simt::SimtParams params;

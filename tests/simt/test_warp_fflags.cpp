@@ -17,6 +17,7 @@
 namespace {
 
 using simt::test::SimtTestMemory;
+using simt::test::small_params;
 
 constexpr uint32_t CODE = PLATFORM_DRAM_BASE;
 constexpr uint32_t DATA = PLATFORM_DRAM_BASE + 0x10000u; // 4 words per thread
@@ -193,13 +194,8 @@ bool run_scalar(SimtTestMemory& mem, uint32_t t) {
 }
 
 void expect_lanes_match_scalar(simt::Reconvergence policy, bool timed) {
-  simt::SimtParams p;
-  p.cores = 2;
-  p.warps_per_core = 2;
-  p.warp_size = 16;
-  p.lanes = 8;
+  simt::SimtParams p = small_params(policy);
   p.stack_bytes = 1024;
-  p.reconvergence = policy;
   p.timed = timed;
   const std::vector<uint32_t> words = program();
   SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
