@@ -92,7 +92,7 @@ public:
                     unsigned transactions, uint64_t mem_done = 0, uint64_t result_cycles = 0) {
     using TC = cpu::TimingClass;
     WarpState& w = m_warps[warp];
-    const TC tc = m_classes[static_cast<size_t>(d.op)];
+    const TC tc = timing_class(d.op);
     uint64_t done = g.end - 1 + m_params.latency[static_cast<size_t>(tc)];
     if (tc == TC::LOAD || tc == TC::FLOAD)
       done = mem_done ? std::max(mem_done, g.end)
@@ -110,6 +110,8 @@ public:
   /// `result_cycles`, when not 0, replaces the table latency (an accelerator's answer time).
   uint64_t issue(uint32_t warp, const cpu::Decoded& d, unsigned transactions,
                  uint64_t result_cycles = 0);
+  /// The timing class of `op` (the issue's table, by operation).
+  cpu::TimingClass timing_class(cpu::Op op) const { return m_classes[static_cast<size_t>(op)]; }
   /// When everything issued so far has completed (results written).
   uint64_t finish_cycle() const { return m_finish; }
   /// When `warp` can issue its next instruction at the earliest (in-order).

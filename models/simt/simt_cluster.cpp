@@ -88,10 +88,6 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
   m_timing_params = timing;
   m_timing_params.issue_cycles = m_params.issue_cycles();
   rebuild_profile(); // no image yet: everything counts as "unknown"
-  for (size_t i = 0; i < m_is_load.size(); ++i) {
-    const cpu::TimingClass tc = cpu::insn_info(static_cast<cpu::Op>(i)).timing;
-    m_is_load[i] = tc == cpu::TimingClass::LOAD || tc == cpu::TimingClass::FLOAD;
-  }
 }
 
 void SimtCluster::load_image(std::shared_ptr<const cpu::ElfImage> image) {
@@ -419,7 +415,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       if (r.kind == StepResult::Kind::ISSUED) {
         const uint64_t ready =
             timing.complete(pick, *r.insn, g, r.transactions, r.mem_done, r.accel_cycles);
-        if (m_is_load[static_cast<size_t>(r.op)]) {
+        const cpu::TimingClass tc = timing.timing_class(r.op);
+        if (tc == cpu::TimingClass::LOAD || tc == cpu::TimingClass::FLOAD) {
           ++m_kernel.loads;
           m_kernel.load_latency_cycles += ready - (g.end - 1);
         }

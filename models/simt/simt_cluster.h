@@ -19,7 +19,6 @@
 #include "models/simt/simt_params.h"
 #include "tlm/stats.h"
 
-#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -173,8 +172,6 @@ private:
   // Per-function profile: function index of every code word, local counts flushed to stats.
   uint32_t m_prof_base = 0;
   std::vector<int32_t> m_prof_func;
-  /// Loads by operation (timed mode counts their latencies).
-  std::array<bool, static_cast<size_t>(cpu::Op::COUNT)> m_is_load{};
   std::vector<std::pair<uint32_t, uint32_t>> m_prof_run; // run of words with the same function
   std::vector<uint64_t> m_fn_warp;
   std::vector<uint64_t> m_fn_lane;
