@@ -143,8 +143,6 @@ private:
   void record_load(uint32_t paddr) {
     ++m_lane_accesses;
     const uint32_t seg = paddr >> m_seg_shift;
-    if (__builtin_expect(m_seg_count && m_segs[m_seg_count - 1].seg == seg, 1))
-      return;
     if (find(seg) || m_seg_count == MAX_SEGMENTS)
       return;
     m_segs[m_seg_count++] = {seg, 0, m_seg_bytes, 0};
