@@ -6,7 +6,8 @@
 /// Invariant kept by fp_enter(): host sticky flags are a subset of the hart's fflags, so
 /// the simulator's own float math can never leak into a guest's flags. The RNE operations
 /// take EXACT = false to leave the flags to the caller: a group of them (a warp instruction's
-/// lanes) between flags_begin() and host_flags() shares one pair of status-register reads.
+/// lanes) between flags_begin() and host_raised_outside() shares one pair of status-register
+/// reads.
 
 #include "models/cpu/hart_state.h"
 
@@ -62,15 +63,20 @@ inline void fp_enter(const HartState& s) {
 inline void fp_leave(HartState& s) {
   s.fflags |= host_to_fflags(_mm_getcsr());
 }
-/// Clears the host flags unless they are a subset of `fflags`.
-__attribute__((always_inline)) inline void flags_begin(uint32_t fflags) {
+/// The host status-register flag bits of `fflags` (a group's flag set, computed once).
+inline uint32_t host_flag_bits(uint32_t fflags) {
+  return ((fflags & NV) ? 0x01u : 0) | ((fflags & DZ) ? 0x04u : 0) | ((fflags & OF) ? 0x08u : 0) |
+         ((fflags & UF) ? 0x10u : 0) | ((fflags & NX) ? 0x20u : 0);
+}
+/// Clears the host flags unless they are a subset of the flags `bits` (host_flag_bits()).
+__attribute__((always_inline)) inline void flags_begin(uint32_t bits) {
   const uint32_t c = _mm_getcsr();
-  if (host_to_fflags(c) & ~fflags)
+  if (c & 0x3du & ~bits)
     _mm_setcsr(c & ~0x3fu);
 }
-/// The host's sticky flags as fflags bits.
-__attribute__((always_inline)) inline uint32_t host_flags() {
-  return host_to_fflags(_mm_getcsr());
+/// Whether the host raised a flag outside `bits` (host_flag_bits()) since flags_begin(bits).
+__attribute__((always_inline)) inline bool host_raised_outside(uint32_t bits) {
+  return _mm_getcsr() & 0x3du & ~bits;
 }
 #else
 inline uint32_t host_to_fflags(int e) {
@@ -83,11 +89,14 @@ inline void fp_enter(const HartState&) {
 inline void fp_leave(HartState& s) {
   s.fflags |= host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT));
 }
+inline uint32_t host_flag_bits(uint32_t fflags) {
+  return fflags;
+}
 __attribute__((always_inline)) inline void flags_begin(uint32_t) {
   std::feclearexcept(FE_ALL_EXCEPT);
 }
-__attribute__((always_inline)) inline uint32_t host_flags() {
-  return host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT));
+__attribute__((always_inline)) inline bool host_raised_outside(uint32_t fflags) {
+  return host_to_fflags(std::fetestexcept(FE_ALL_EXCEPT)) & ~fflags;
 }
 #endif
 

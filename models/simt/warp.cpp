@@ -191,12 +191,13 @@ __attribute__((always_inline)) inline const uint8_t* op_flags() {
 
 /// The F state every live lane shares (what LaneLoop::host_fp needs to know).
 Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
-  Warp::FpSummary f{true, true, 0x1f};
+  Warp::FpSummary f{true, true, 0x1f, 0};
   for (uint32_t m = live; m; m &= m - 1) {
     const cpu::HartState& s = lanes[lowest(m)];
     f.common &= s.fflags;
     f.on_rne &= (s.mstatus & cpu::mstatus::FS) == cpu::mstatus::FS_DIRTY && s.frm == cpu::fp::RNE;
   }
+  f.host_common = cpu::fp::host_flag_bits(f.common);
   return f;
 }
 
@@ -216,32 +217,43 @@ struct LaneLoop {
   /// An F operation rounded on the host FPU. When every live lane has FS Dirty and rounds RNE,
   /// the lanes run with one read of the host flags for the instruction: if no lane raised a
   /// flag outside the flags all live lanes hold, every lane's fflags are already exact; else
-  /// the lanes' destinations are restored and the instruction runs again with per-lane flags.
+  /// the instruction runs again with per-lane flags, from the lanes' destinations as they were
+  /// when it also reads them (when it does not, running it again rewrites them alike).
   template <typename Body>
   __attribute__((always_inline)) cpu::ExecResult host_fp(Body&& body) {
     if (!fp.valid)
       fp = summarize(lanes, live);
-    const uint32_t common = fp.common;
     if (!fp.on_rne || (d.rm != cpu::fp::DYN && d.rm != cpu::fp::RNE)) {
       // Per-lane flags; the lanes' FS may turn Dirty: look again at the next instruction.
       fp.valid = fp.on_rne;
       return (*this)([&](cpu::HartState & s, auto& lm)
                          __attribute__((always_inline)) { return body(s, lm, std::true_type{}); });
     }
+    // The index compare may match registers of different files (x and f): then it only saves
+    // what needs no saving.
+    if (d.rd == d.rs1 || d.rd == d.rs2 || d.rd == d.rs3)
+      return host_fp_group<true>(body);
+    return host_fp_group<false>(body);
+  }
+  template <bool SAVE, typename Body>
+  __attribute__((always_inline)) cpu::ExecResult host_fp_group(Body& body) {
+    const uint32_t host_common = fp.host_common;
     uint32_t old[32];
     cpu::ExecResult r{};
-    cpu::fp::flags_begin(common);
+    cpu::fp::flags_begin(host_common);
     for (uint32_t m = mask; m; m &= m - 1) {
       const unsigned l = lowest(m);
       LaneMemory::Lane lm{mem, first_slot + l};
-      old[l] = lanes[l].f[d.rd];
+      if constexpr (SAVE)
+        old[l] = lanes[l].f[d.rd];
       r = body(lanes[l], lm, std::false_type{});
       npc[l] = r.next_pc;
     }
-    if (__builtin_expect(cpu::fp::host_flags() & ~common, 0)) {
+    if (__builtin_expect(cpu::fp::host_raised_outside(host_common), 0)) {
       fp.valid = false; // flags grow: the next instruction sees the larger common set
-      for (uint32_t m = mask; m; m &= m - 1)
-        lanes[lowest(m)].f[d.rd] = old[lowest(m)];
+      if constexpr (SAVE)
+        for (uint32_t m = mask; m; m &= m - 1)
+          lanes[lowest(m)].f[d.rd] = old[lowest(m)];
       for (uint32_t m = mask; m; m &= m - 1) {
         const unsigned l = lowest(m);
         LaneMemory::Lane lm{mem, first_slot + l};

@@ -89,11 +89,13 @@ public:
   };
   /// The F state all live lanes share, cached between instructions (host-FPU fast path):
   /// `common` is a subset of every live lane's fflags (they only grow between CSR accesses),
-  /// `on_rne`: every live lane has FS Dirty and frm = RNE. Not `valid` after a CSR access.
+  /// `host_common` the same flags as host status bits (cpu::fp::host_flag_bits()), `on_rne`:
+  /// every live lane has FS Dirty and frm = RNE. Not `valid` after a CSR access.
   struct FpSummary {
     bool valid;
     bool on_rne;
     uint32_t common;
+    uint32_t host_common;
   };
   /// rpc of the bottom entry: never reached.
   static constexpr uint32_t RPC_NONE = 0xfffffffeu;
@@ -201,7 +203,7 @@ private:
   const cpu::Decoded* m_selected_d = nullptr;
   uint32_t m_ret_mask = 0;
   uint64_t m_ret_n = 0;
-  FpSummary m_fp{false, false, 0};
+  FpSummary m_fp{false, false, 0, 0};
   const WarpEnv* m_env = nullptr;
   std::vector<cpu::HartState> m_lanes;
   std::vector<Entry> m_stack;
