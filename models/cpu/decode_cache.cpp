@@ -4,8 +4,31 @@
 
 namespace cpu {
 
+namespace {
+
+/// Whether `d` continues at the next word without touching CSR state (sequential_run()).
+bool sequential(const Decoded& d) {
+  if (d.flags & DECODED_FETCH_FAULT)
+    return false;
+  switch (insn_info(d.op).timing) {
+  case TimingClass::BRANCH:
+  case TimingClass::JUMP:
+  case TimingClass::SYSTEM:
+  case TimingClass::CSR:
+  case TimingClass::CUSTOM:
+    return false;
+  default:
+    return true;
+  }
+}
+
+constexpr uint32_t WORDS = DecodeCache::PAGE_SIZE / 4;
+
+} // namespace
+
 DecodeCache::DecodeCache(uint32_t base, uint32_t size, FetchFn fetch)
-    : m_base(base), m_size(size), m_fetch(std::move(fetch)), m_pages(size >> PAGE_BITS) {
+    : m_base(base), m_size(size), m_fetch(std::move(fetch)), m_pages(size >> PAGE_BITS),
+      m_runs(size >> PAGE_BITS) {
   if ((base | size) & (PAGE_SIZE - 1))
     throw std::invalid_argument("DecodeCache: base and size must be multiples of 4 KiB");
 }
@@ -13,6 +36,20 @@ DecodeCache::DecodeCache(uint32_t base, uint32_t size, FetchFn fetch)
 void DecodeCache::clear() {
   for (auto& p : m_pages)
     p.reset();
+  for (auto& r : m_runs)
+    r.reset();
+}
+
+void DecodeCache::update_runs(uint32_t page, uint32_t last, bool all) {
+  const Decoded* d = m_pages[page].get();
+  uint16_t* run = m_runs[page].get();
+  for (uint32_t i = last + 1; i-- > 0;) {
+    const uint16_t n =
+        sequential(d[i]) ? static_cast<uint16_t>(i + 1 < WORDS ? run[i + 1] + 1 : 1) : 0;
+    if (!all && i < last && n == run[i])
+      return; // the runs before word i do not change either
+    run[i] = n;
+  }
 }
 
 Decoded* DecodeCache::fill(uint32_t page) {
@@ -29,6 +66,8 @@ Decoded* DecodeCache::fill(uint32_t page) {
   }
   ++m_pages_decoded;
   m_pages[page] = std::move(decoded);
+  m_runs[page] = std::make_unique<uint16_t[]>(WORDS);
+  update_runs(page, WORDS - 1, true);
   return m_pages[page].get();
 }
 
@@ -45,6 +84,7 @@ void DecodeCache::refresh(uint32_t addr, unsigned size) {
       d = Decoded{};
       d.flags = DECODED_FETCH_FAULT;
     }
+    update_runs(off >> PAGE_BITS, (off & (PAGE_SIZE - 1)) >> 2, false);
   }
 }
 

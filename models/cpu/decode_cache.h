@@ -42,6 +42,14 @@ public:
     Decoded* p = m_pages[off >> PAGE_BITS].get();
     return p ? p : fill(off >> PAGE_BITS);
   }
+  /// The sequential run at `pc`, whose page lookup() or page() has decoded: how many words
+  /// from pc on, within its page, continue at the next word and touch no CSR state (no
+  /// branch, jump, system, CSR or custom instruction, no fetch fault); 0 when pc's is not one.
+  /// A store into the run's words shortens it at once.
+  uint32_t sequential_run(uint32_t pc) const {
+    const uint32_t off = pc - m_base;
+    return m_runs[off >> PAGE_BITS][(off & (PAGE_SIZE - 1)) >> 2];
+  }
   /// To be called after every store of `size` bytes at `addr` (cheap when not code).
   void on_store(uint32_t addr, unsigned size) {
     const uint32_t off = addr - m_base;
@@ -62,11 +70,15 @@ public:
 private:
   Decoded* fill(uint32_t page);
   void refresh(uint32_t addr, unsigned size);
+  /// Recomputes the sequential runs of `page` from word `last` down: all of them, or (after
+  /// word `last` changed) down to the first one that keeps its length.
+  void update_runs(uint32_t page, uint32_t last, bool all);
 
   uint32_t m_base;
   uint32_t m_size;
   FetchFn m_fetch;
   std::vector<std::unique_ptr<Decoded[]>> m_pages;
+  std::vector<std::unique_ptr<uint16_t[]>> m_runs; // per decoded page: sequential_run() by word
   uint64_t m_pages_decoded = 0;
 };
 

@@ -127,4 +127,51 @@ TEST(DecodeCache, DecodesOncePerPageAndFollowsStores) {
   EXPECT_EQ(fetches, 1025u);
 }
 
+/// sequential_run() against a count of the words up to the next control-flow or CSR word.
+void expect_runs_match_a_scan(cpu::DecodeCache& cache, const std::vector<uint32_t>& words,
+                              uint32_t base) {
+  const uint32_t per_page = cpu::DecodeCache::PAGE_SIZE / 4;
+  for (uint32_t i = 0; i < words.size(); ++i) {
+    uint32_t n = 0;
+    for (uint32_t j = i; j < words.size() && j / per_page == i / per_page; ++j, ++n) {
+      const cpu::TimingClass t = cpu::insn_info(cpu::decode(words[j]).op).timing;
+      if (t == cpu::TimingClass::BRANCH || t == cpu::TimingClass::JUMP ||
+          t == cpu::TimingClass::SYSTEM || t == cpu::TimingClass::CSR ||
+          t == cpu::TimingClass::CUSTOM)
+        break;
+    }
+    ASSERT_NE(cache.lookup(base + 4 * i), nullptr);
+    ASSERT_EQ(cache.sequential_run(base + 4 * i), n) << "word " << i;
+  }
+}
+
+TEST(DecodeCache, SequentialRunsEndAtControlFlowCsrAndPageEnds) {
+  std::vector<uint32_t> words(2048, 0x00150513u); // addi a0, a0, 1
+  words[5] = 0x00b50463u;                         // beq a0, a1, +8
+  words[9] = 0x300025f3u;                         // csrr a1, mstatus
+  words[10] = 0x0000000bu;                        // custom0
+  words[11] = 0x00008067u;                        // ret
+  words[12] = 0x00000073u;                        // ecall
+  words[13] = 0xffffffffu;                        // illegal
+  words[20] = 0x00002007u;                        // flw ft0, 0(zero): sequential
+  words[21] = 0x00a02023u;                        // sw a0, 0(zero): sequential
+  const uint32_t base = 0x1000;
+  cpu::DecodeCache cache(base, 0x2000, [&](uint32_t a, uint32_t& w) {
+    w = words[(a - base) / 4];
+    return true;
+  });
+  expect_runs_match_a_scan(cache, words, base);
+  EXPECT_EQ(cache.sequential_run(base), 5u);
+  EXPECT_EQ(cache.sequential_run(base + 4 * 1023), 1u); // the last word of its page
+  // Stores rewrite runs: a branch cuts the run before it, a removed one joins two runs.
+  words[3] = 0xfe000ee3u; // beq zero, zero, -4
+  cache.on_store(base + 12, 4);
+  words[5] = 0x00150513u;
+  cache.on_store(base + 20, 4);
+  words[1000] = 0x0000006fu; // j .
+  cache.on_store(base + 4000, 4);
+  expect_runs_match_a_scan(cache, words, base);
+  EXPECT_EQ(cache.sequential_run(base + 16), 5u);
+}
+
 } // namespace
