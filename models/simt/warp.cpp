@@ -202,7 +202,9 @@ Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
 }
 
 /// Runs a lane body of cpu::exec_each on every active lane in lane order; stops at the first
-/// lane that traps. Next pcs go to npc[lane].
+/// lane that traps. Next pcs go to npc[lane] unless the instruction is known to be sequential
+/// (SEQUENTIAL: the next pc is pc + 4, npc is not written).
+template <bool SEQUENTIAL>
 struct LaneLoop {
   const cpu::Decoded& d;
   cpu::HartState* lanes;
@@ -247,7 +249,8 @@ struct LaneLoop {
       if constexpr (SAVE)
         old[l] = lanes[l].f[d.rd];
       r = body(lanes[l], lm, std::false_type{});
-      npc[l] = r.next_pc;
+      if constexpr (!SEQUENTIAL)
+        npc[l] = r.next_pc;
     }
     if (__builtin_expect(cpu::fp::host_raised_outside(host_common), 0)) {
       fp.valid = false; // flags grow: the next instruction sees the larger common set
@@ -274,7 +277,8 @@ struct LaneLoop {
         trap_lane = l;
         return r;
       }
-      npc[l] = r.next_pc;
+      if constexpr (!SEQUENTIAL)
+        npc[l] = r.next_pc;
     }
     return r;
   }
@@ -314,7 +318,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   r.insn = d;
   const uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
   uint32_t npc[32];
-  if (!execute(env, cycle, pc, mask, *d, flags, npc, r))
+  if (!execute<false>(env, cycle, pc, mask, *d, flags, npc, r))
     return;
 
   // Threads that wrote the exit CSR leave the warp.
@@ -360,21 +364,21 @@ __attribute__((always_inline)) inline void Warp::fall_through(const WarpEnv& env
   }
 }
 
-__attribute__((always_inline)) inline bool Warp::execute(const WarpEnv& env, uint64_t cycle,
-                                                         uint32_t pc, uint32_t mask,
-                                                         const cpu::Decoded& insn, uint8_t flags,
-                                                         uint32_t* npc, StepResult& r) {
+template <bool SEQUENTIAL>
+__attribute__((always_inline)) inline bool
+Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
+              const cpu::Decoded& insn, uint8_t flags, uint32_t* npc, StepResult& r) {
   const cpu::Decoded* d = &insn;
   // One dispatch of the decoded instruction, its lane body run on every active lane.
   if (flags & (OP_LOAD | OP_STORE))
     env.mem.begin_insn(flags & OP_STORE, cycle);
-  if (flags & OP_CSR) {
+  if (!SEQUENTIAL && (flags & OP_CSR)) {
     flush_instret();
     m_fp.valid = false;
     m_env = &env; // what the identity CSRs read
     m_exec_mask = mask;
   }
-  LaneLoop loop{*d, m_lanes.data(), mask, m_live, m_fp, env.mem, m_first_slot, npc};
+  LaneLoop<SEQUENTIAL> loop{*d, m_lanes.data(), mask, m_live, m_fp, env.mem, m_first_slot, npc};
   const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
   if (e.event == cpu::Event::TRAP) {
     const bool access =
@@ -395,7 +399,7 @@ __attribute__((always_inline)) inline bool Warp::execute(const WarpEnv& env, uin
       return false;
     }
   }
-  if (e.event == cpu::Event::ACCEL) {
+  if (!SEQUENTIAL && e.event == cpu::Event::ACCEL) {
     std::string error = "no accelerator attached to the core";
     AccelRequest req{d,      pc,     mask,         m_lanes.data(), m_warp_size,
                      m_core, m_warp, m_first_slot, cycle,          0};
@@ -422,15 +426,10 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
   uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0, fn_warp = 0, fn_lane = 0;
   uint32_t lo = 0, hi = 0, fi = t.nfunc;
   uint32_t last_mask = 0, active = 0; // the mask changes rarely: count its lanes once
-  const auto count = [&](uint32_t pc, uint32_t mask) __attribute__((always_inline)) {
-    if (mask != last_mask) {
-      last_mask = mask;
-      active = lanes_in(mask);
-    }
-    ++issued;
-    lanes += active;
-    transactions += r.transactions;
-    const uint32_t off = (pc - t.prof_base) / 4;
+  const uint32_t t_prof_base = t.prof_base;
+  // Counts `c` instructions issued at `pc` (c = 0: enters pc's profile run [lo, hi) only).
+  const auto count = [&](uint32_t pc, uint32_t mask, uint32_t c) __attribute__((always_inline)) {
+    const uint32_t off = (pc - t_prof_base) / 4;
     if (off - lo >= hi - lo) {
       t.fn_warp[fi] += fn_warp;
       t.fn_lane[fi] += fn_lane;
@@ -440,8 +439,25 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
       lo = off < t.prof_words ? t.prof_run[off].first : off;
       hi = off < t.prof_words ? t.prof_run[off].second : off + 1;
     }
-    ++fn_warp;
-    fn_lane += active;
+    if (mask != last_mask) {
+      last_mask = mask;
+      active = lanes_in(mask);
+    }
+    issued += c;
+    lanes += uint64_t{active} * c;
+    fn_warp += c;
+    fn_lane += uint64_t{active} * c;
+  };
+  // Counts `c` instructions of the profile run entered last.
+  const auto add = [&](uint32_t mask, uint32_t c) __attribute__((always_inline)) {
+    if (mask != last_mask) {
+      last_mask = mask;
+      active = lanes_in(mask);
+    }
+    issued += c;
+    lanes += uint64_t{active} * c;
+    fn_warp += c;
+    fn_lane += uint64_t{active} * c;
   };
   const auto straight = [](const cpu::Decoded* d, uint8_t& flags) __attribute__((always_inline)) {
     if (!d || (d->flags & cpu::DECODED_FETCH_FAULT) || d->op == cpu::Op::CUSTOM0)
@@ -458,44 +474,58 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.exited = 0;
     uint8_t flags = 0;
     if (ipdom && m_selected && straight(m_selected_d, flags)) {
-      // A straight-line run of the top entry (no branch, no CSR access, so no exit and no
+      // A sequential run of the top entry (no branch, no CSR access, so no exit and no
       // divergence) runs back to back up to its reconvergence point, exactly as step_into()
-      // would run it, without the selection and the divergence bookkeeping per instruction.
+      // would run it, without the selection and the bookkeeping per instruction: the run's
+      // length is bounded once by the decode cache's sequential run, the slice, the entry's
+      // reconvergence point and the function-profile run; it ends after a store (which may
+      // rewrite the code after it).
       const uint32_t mask = m_selected_mask;
       uint32_t pc = m_selected_pc;
       const cpu::Decoded* d = m_selected_d;
-      uint32_t npc[32];
+      m_selected = false;
+      const Entry& top = m_stack.back();
+      // straight() is sequential: the run has a word at least.
+      uint32_t len = std::min(env.dcache.sequential_run(pc), n - k);
+      if (top.depth == top.rpc_depth)
+        len = top.rpc == RPC_RETURN ? 1 : std::min(len, (top.rpc - pc) / 4);
+      count(pc, mask, 0); // the profile run of pc
+      len = std::min(len, hi - (pc - t_prof_base) / 4);
+      uint32_t done = 0;
       for (;;) {
-        m_selected = false;
         r.transactions = 0;
-        if (!execute(env, 0, pc, mask, *d, flags, npc, r)) {
+        if (!execute<true>(env, 0, pc, mask, *d, flags, nullptr, r)) {
           r.pc = pc;
           r.mask = mask;
           r.op = d->op;
           r.insn = d;
+          m_stack.back().pc = pc;
           break;
         }
-        count(pc, mask);
-        fall_through(env, pc, *d);
-        if (++k == n || !m_selected || !straight(m_selected_d, flags)) {
-          r.kind = StepResult::Kind::ISSUED;
-          r.pc = pc;
-          r.mask = mask;
-          r.op = d->op;
-          r.insn = d;
+        transactions += r.transactions;
+        if (++done == len || (flags & OP_STORE))
           break;
-        }
-        pc = m_selected_pc;
-        d = m_selected_d;
+        pc += 4;
+        ++d;
+        flags = op_flags()[static_cast<size_t>(d->op)];
       }
+      add(mask, done);
+      k += done;
       if (r.kind == StepResult::Kind::FAULT)
         break;
+      fall_through(env, pc, *d);
+      r.kind = StepResult::Kind::ISSUED;
+      r.pc = pc;
+      r.mask = mask;
+      r.op = d->op;
+      r.insn = d;
       continue;
     }
     step_into(env, 0, r);
     if (r.kind != StepResult::Kind::ISSUED)
       break;
-    count(r.pc, r.mask);
+    count(r.pc, r.mask, 1);
+    transactions += r.transactions;
     divergences += r.diverged;
     ++k;
     if (r.exited || m_live == 0)

@@ -166,6 +166,8 @@ private:
   void step_into(const WarpEnv& env, uint64_t cycle, StepResult& r);
   /// Executes `d` at `pc` on the lanes of `mask` (memory, accelerator, instret): the part of
   /// a step between selection and reconvergence. false after a fault (`r` is the FAULT).
+  /// SEQUENTIAL: `d` is in a cpu::DecodeCache::sequential_run() (no next pcs in `npc`).
+  template <bool SEQUENTIAL>
   bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
                const cpu::Decoded& d, uint8_t flags, uint32_t* npc, StepResult& r);
   /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at

@@ -36,10 +36,10 @@ struct Rig {
   std::shared_ptr<const cpu::ElfImage> elf;
   SimtCluster cluster;
 
-  explicit Rig(const simt::SimtParams& p)
+  explicit Rig(const simt::SimtParams& p, const std::string& image = "simt_test_kernels.elf")
       : params(p), mem(4u << 20, p.thread_slots() * p.stack_bytes),
         elf(std::make_shared<cpu::ElfImage>(
-            cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"))),
+            cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/" + image))),
         cluster(p, mem, nullptr) {
     mem.load(*elf);
     cluster.load_image(elf);
@@ -213,6 +213,18 @@ TEST(SimtKernels, ExitOnOneSideReconvergesTheOthersAtTheReturn) {
 
 TEST(SimtKernels, ExitOnOneSideUnderMinSpPc) {
   expect_exits_inside_a_callee(simt::Reconvergence::MINSP_PC);
+}
+
+TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectAtTheNextInstruction) {
+  for (const bool timed : {false, true}) {
+    auto p = small_params(simt::Reconvergence::IPDOM);
+    p.timed = timed;
+    Rig rig(p, "simt_patch_kernel.elf");
+    rig.run("k_patch", 32, 32);
+    ASSERT_EQ(rig.cluster.state(), SimtCluster::State::DONE);
+    for (uint32_t t = 0; t < 32; ++t)
+      EXPECT_EQ(rig.mem.read32(OUT + 4 * t), t + 1) << "thread " << t << (timed ? " timed" : "");
+  }
 }
 
 TEST(SimtKernels, IdentityCsrsAndPrivateStacks) {
