@@ -553,8 +553,15 @@ void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc,
   for (uint32_t m = mask; m; m &= m - 1)
     uniform &= npc[lowest(m)] == first;
   if (uniform) {
+    // The entry continues at the target: selected now unless it reconverges there.
     t.pc = first;
     t.depth = post;
+    if (t.depth != t.rpc_depth || (t.pc != t.rpc && t.rpc != RPC_RETURN)) {
+      m_selected = true;
+      m_selected_pc = t.pc;
+      m_selected_mask = t.mask;
+      m_selected_d = env.dcache.lookup(t.pc);
+    }
     return;
   }
 
