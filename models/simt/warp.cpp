@@ -409,7 +409,8 @@ Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
     }
     r.accel_cycles = req.result_cycles;
   }
-  retire(mask);
+  if constexpr (!SEQUENTIAL)
+    retire(mask); // a sequential run retires its instructions at its end
   return true;
 }
 
@@ -510,6 +511,7 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
         flags = op_flags()[static_cast<size_t>(d->op)];
       }
       add(mask, done);
+      retire(mask, done);
       k += done;
       if (r.kind == StepResult::Kind::FAULT)
         break;

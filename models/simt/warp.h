@@ -178,13 +178,13 @@ private:
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
   /// instret is counted lazily: the last m_ret_n instructions retired on the lanes of
-  /// m_ret_mask and are not yet in their HartState::instret.
-  void retire(uint32_t mask) {
+  /// m_ret_mask and are not yet in their HartState::instret. retire() adds `n` of `mask`.
+  void retire(uint32_t mask, uint32_t n = 1) {
     if (mask != m_ret_mask) {
       flush_instret();
       m_ret_mask = mask;
     }
-    ++m_ret_n;
+    m_ret_n += n;
   }
   void flush_instret();
   /// Turns `r` into the FAULT of `lane` at `pc`.
