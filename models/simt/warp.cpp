@@ -48,6 +48,15 @@ void Warp::launch(uint32_t entry, uint32_t arg, uint32_t stack_top, uint32_t fir
     m_stack.push_back({entry, RPC_NONE, mask, 0, 0});
 }
 
+void Warp::make_lane_list(uint32_t mask) {
+  m_list.mask = mask;
+  m_list.n = 0;
+  for (uint32_t m = mask; m; m &= m - 1) {
+    m_list.lane[m_list.n] = static_cast<uint8_t>(lowest(m));
+    m_list.state[m_list.n++] = &m_lanes[lowest(m)];
+  }
+}
+
 void Warp::flush_instret() {
   if (m_ret_n)
     for (uint32_t m = m_ret_mask; m; m &= m - 1)
@@ -208,6 +217,7 @@ template <bool SEQUENTIAL>
 struct LaneLoop {
   const cpu::Decoded& d;
   cpu::HartState* lanes;
+  const Warp::LaneList& list; // the lanes of `mask`
   uint32_t mask;
   uint32_t live;
   Warp::FpSummary& fp;
@@ -243,12 +253,14 @@ struct LaneLoop {
     uint32_t old[32];
     cpu::ExecResult r{};
     cpu::fp::flags_begin(host_common);
-    for (uint32_t m = mask; m; m &= m - 1) {
-      const unsigned l = lowest(m);
+    const uint32_t n = list.n;
+    for (uint32_t i = 0; i < n; ++i) {
+      const unsigned l = list.lane[i];
+      cpu::HartState& s = *list.state[i];
       LaneMemory::Lane lm{mem, first_slot + l};
       if constexpr (SAVE)
-        old[l] = lanes[l].f[d.rd];
-      r = body(lanes[l], lm, std::false_type{});
+        old[l] = s.f[d.rd];
+      r = body(s, lm, std::false_type{});
       if constexpr (!SEQUENTIAL)
         npc[l] = r.next_pc;
     }
@@ -269,10 +281,11 @@ struct LaneLoop {
   template <typename Body>
   __attribute__((always_inline)) cpu::ExecResult operator()(Body&& body) {
     cpu::ExecResult r{};
-    for (uint32_t m = mask; m; m &= m - 1) {
-      const unsigned l = lowest(m);
+    const uint32_t n = list.n;
+    for (uint32_t i = 0; i < n; ++i) {
+      const unsigned l = list.lane[i];
       LaneMemory::Lane lm{mem, first_slot + l};
-      r = body(lanes[l], lm);
+      r = body(*list.state[i], lm);
       if (r.event == cpu::Event::TRAP) {
         trap_lane = l;
         return r;
@@ -378,7 +391,10 @@ Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
     m_env = &env; // what the identity CSRs read
     m_exec_mask = mask;
   }
-  LaneLoop<SEQUENTIAL> loop{*d, m_lanes.data(), mask, m_live, m_fp, env.mem, m_first_slot, npc};
+  if (mask != m_list.mask)
+    make_lane_list(mask);
+  LaneLoop<SEQUENTIAL> loop{*d,   m_lanes.data(), m_list,       mask, m_live,
+                            m_fp, env.mem,        m_first_slot, npc};
   const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
   if (e.event == cpu::Event::TRAP) {
     const bool access =

@@ -97,6 +97,14 @@ public:
     uint32_t common;
     uint32_t host_common;
   };
+  /// The lanes of `mask` in lane order and their state, for the lane loops (rebuilt when an
+  /// instruction's mask differs).
+  struct LaneList {
+    uint32_t mask = 0;
+    uint32_t n = 0;
+    uint8_t lane[32] = {};
+    cpu::HartState* state[32] = {};
+  };
   /// rpc of the bottom entry: never reached.
   static constexpr uint32_t RPC_NONE = 0xfffffffeu;
   /// pc of an entry whose lanes reconverge at a function return not yet known.
@@ -187,6 +195,7 @@ private:
     m_ret_n += n;
   }
   void flush_instret();
+  void make_lane_list(uint32_t mask);
   /// Turns `r` into the FAULT of `lane` at `pc`.
   void fault(StepResult& r, uint32_t pc, unsigned lane, cpu::Exception cause, uint32_t tval,
              std::string detail);
@@ -206,6 +215,7 @@ private:
   uint32_t m_ret_mask = 0;
   uint64_t m_ret_n = 0;
   FpSummary m_fp{false, false, 0, 0};
+  LaneList m_list;
   const WarpEnv* m_env = nullptr;
   std::vector<cpu::HartState> m_lanes;
   std::vector<Entry> m_stack;
