@@ -430,6 +430,10 @@ Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
   return true;
 }
 
+void Warp::step_out_of_line(const WarpEnv& env, StepResult& r) {
+  step_into(env, 0, r);
+}
+
 StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
   StepResult r;
   step_into(env, cycle, r);
@@ -437,6 +441,12 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
 }
 
 StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
+  return env.policy == Reconvergence::IPDOM ? run_policy<true>(env, n, t)
+                                            : run_policy<false>(env, n, t);
+}
+
+template <bool IPDOM>
+StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
   StepResult r;
   // Counted in locals (host registers) and added to `t` once; the function profile counts a
   // run of words of one function [lo, hi) and is looked up only when the pc leaves it.
@@ -482,7 +492,6 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
     flags = op_flags()[static_cast<size_t>(d->op)];
     return !(flags & (OP_CONTROL | OP_CSR));
   };
-  const bool ipdom = env.policy == Reconvergence::IPDOM;
   for (uint32_t k = 0; k < n;) {
     // What step_into() may leave unset (the rest it sets for an ISSUED instruction).
     r.kind = StepResult::Kind::DONE;
@@ -490,7 +499,7 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.diverged = false;
     r.exited = 0;
     uint8_t flags = 0;
-    if (ipdom && m_selected && straight(m_selected_d, flags)) {
+    if (IPDOM && m_selected && straight(m_selected_d, flags)) {
       // A sequential run of the top entry (no branch, no CSR access, so no exit and no
       // divergence) runs back to back up to its reconvergence point, exactly as step_into()
       // would run it, without the selection and the bookkeeping per instruction: the run's
@@ -539,7 +548,10 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
       r.insn = d;
       continue;
     }
-    step_into(env, 0, r);
+    if constexpr (IPDOM)
+      step_out_of_line(env, r);
+    else
+      step_into(env, 0, r); // MinSP-PC: every instruction
     if (r.kind != StepResult::Kind::ISSUED)
       break;
     count(r.pc, r.mask, 1);

@@ -172,12 +172,19 @@ public:
 
 private:
   void step_into(const WarpEnv& env, uint64_t cycle, StepResult& r);
+  /// run() under one policy (a function each, so that each loop has the host registers).
+  template <bool IPDOM>
+  __attribute__((noinline)) StepResult run_policy(const WarpEnv& env, uint32_t n, RunTally& t);
+  /// step_into() at cycle 0 for run(), out of its sequential-run loop (which then keeps the
+  /// host registers to itself).
+  __attribute__((noinline)) void step_out_of_line(const WarpEnv& env, StepResult& r);
   /// Executes `d` at `pc` on the lanes of `mask` (memory, accelerator, instret): the part of
   /// a step between selection and reconvergence. false after a fault (`r` is the FAULT).
   /// SEQUENTIAL: `d` is in a cpu::DecodeCache::sequential_run() (no next pcs in `npc`).
   template <bool SEQUENTIAL>
-  bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
-               const cpu::Decoded& d, uint8_t flags, uint32_t* npc, StepResult& r);
+  __attribute__((always_inline)) bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc,
+                                              uint32_t mask, const cpu::Decoded& d, uint8_t flags,
+                                              uint32_t* npc, StepResult& r);
   /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at
   /// pc + 4, selected now unless it reconverges there.
   void fall_through(const WarpEnv& env, uint32_t pc, const cpu::Decoded& d);
