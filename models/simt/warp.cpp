@@ -519,7 +519,6 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       len = std::min(len, hi - (pc - t_prof_base) / 4);
       uint32_t done = 0;
       for (;;) {
-        r.transactions = 0;
         if (!execute<true>(env, 0, pc, mask, *d, flags, nullptr, r)) {
           r.pc = pc;
           r.mask = mask;
@@ -528,7 +527,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           m_stack.back().pc = pc;
           break;
         }
-        transactions += r.transactions;
+        if (flags & (OP_LOAD | OP_STORE))
+          transactions += r.transactions; // (set by memory instructions only)
         if (++done == len || (flags & OP_STORE))
           break;
         pc += 4;
@@ -542,6 +542,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         break;
       fall_through(env, pc, *d);
       r.kind = StepResult::Kind::ISSUED;
+      if (!(flags & (OP_LOAD | OP_STORE)))
+        r.transactions = 0; // the last instruction's
       r.pc = pc;
       r.mask = mask;
       r.op = d->op;
