@@ -454,8 +454,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
   uint32_t lo = 0, hi = 0, fi = t.nfunc;
   uint32_t last_mask = 0, active = 0; // the mask changes rarely: count its lanes once
   const uint32_t t_prof_base = t.prof_base;
-  // Counts `c` instructions issued at `pc` (c = 0: enters pc's profile run [lo, hi) only).
-  const auto count = [&](uint32_t pc, uint32_t mask, uint32_t c) __attribute__((always_inline)) {
+  // Enters the profile run [lo, hi) holding `pc` (when pc is outside the current one).
+  const auto enter = [&](uint32_t pc) __attribute__((always_inline)) {
     const uint32_t off = (pc - t_prof_base) / 4;
     if (off - lo >= hi - lo) {
       t.fn_warp[fi] += fn_warp;
@@ -466,16 +466,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       lo = off < t.prof_words ? t.prof_run[off].first : off;
       hi = off < t.prof_words ? t.prof_run[off].second : off + 1;
     }
-    if (mask != last_mask) {
-      last_mask = mask;
-      active = lanes_in(mask);
-    }
-    issued += c;
-    lanes += uint64_t{active} * c;
-    fn_warp += c;
-    fn_lane += uint64_t{active} * c;
   };
-  // Counts `c` instructions of the profile run entered last.
+  // Counts `c` instructions of `mask` in the profile run entered last.
   const auto add = [&](uint32_t mask, uint32_t c) __attribute__((always_inline)) {
     if (mask != last_mask) {
       last_mask = mask;
@@ -515,7 +507,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       uint32_t len = std::min(env.dcache.sequential_run(pc), n - k);
       if (top.depth == top.rpc_depth)
         len = top.rpc == RPC_RETURN ? 1 : std::min(len, (top.rpc - pc) / 4);
-      count(pc, mask, 0); // the profile run of pc
+      enter(pc);
       len = std::min(len, hi - (pc - t_prof_base) / 4);
       uint32_t done = 0;
       for (;;) {
@@ -556,7 +548,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       step_into(env, 0, r); // MinSP-PC: every instruction
     if (r.kind != StepResult::Kind::ISSUED)
       break;
-    count(r.pc, r.mask, 1);
+    enter(r.pc);
+    add(r.mask, 1);
     transactions += r.transactions;
     divergences += r.diverged;
     ++k;
