@@ -491,6 +491,14 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.diverged = false;
     r.exited = 0;
     uint8_t flags = 0;
+    if constexpr (IPDOM) {
+      // After a divergence or a reconvergence nothing is selected yet: select now, so that a
+      // sequential instruction there starts a run too.
+      uint32_t pc = 0, mask = 0;
+      const cpu::Decoded* d = nullptr;
+      if (!m_selected)
+        peek(env, pc, mask, d);
+    }
     if (IPDOM && m_selected && straight(m_selected_d, flags)) {
       // A sequential run of the top entry (no branch, no CSR access, so no exit and no
       // divergence) runs back to back up to its reconvergence point, exactly as step_into()
