@@ -368,13 +368,9 @@ __attribute__((always_inline)) inline void Warp::fall_through(const WarpEnv& env
   // reconverges there (or waits for a return): select it now.
   Entry& t = m_stack.back();
   t.pc = pc + 4;
-  if (t.depth != t.rpc_depth || (t.pc != t.rpc && t.rpc != RPC_RETURN)) {
-    m_selected = true;
-    m_selected_pc = t.pc;
-    m_selected_mask = t.mask;
-    // The next word of a decoded page is its next entry.
-    m_selected_d = (t.pc & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : env.dcache.lookup(t.pc);
-  }
+  if (runs_on(t)) // the next word of a decoded page is its next entry
+    select(t.pc, t.mask,
+           (t.pc & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : env.dcache.lookup(t.pc));
 }
 
 template <bool SEQUENTIAL>
@@ -478,28 +474,22 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     fn_warp += c;
     fn_lane += uint64_t{active} * c;
   };
-  const auto straight = [](const cpu::Decoded* d, uint8_t& flags) __attribute__((always_inline)) {
-    if (!d || (d->flags & cpu::DECODED_FETCH_FAULT) || d->op == cpu::Op::CUSTOM0)
-      return false;
-    flags = op_flags()[static_cast<size_t>(d->op)];
-    return !(flags & (OP_CONTROL | OP_CSR));
-  };
   for (uint32_t k = 0; k < n;) {
     // What step_into() may leave unset (the rest it sets for an ISSUED instruction).
     r.kind = StepResult::Kind::DONE;
     r.transactions = 0;
     r.diverged = false;
     r.exited = 0;
-    uint8_t flags = 0;
+    uint32_t run = 0; // the selected instruction's sequential run (IPDOM)
     if constexpr (IPDOM) {
       // After a divergence or a reconvergence nothing is selected yet: select now, so that a
       // sequential instruction there starts a run too.
       uint32_t pc = 0, mask = 0;
       const cpu::Decoded* d = nullptr;
-      if (!m_selected)
-        peek(env, pc, mask, d);
+      if (m_selected || peek(env, pc, mask, d))
+        run = m_selected_d ? env.dcache.sequential_run(m_selected_pc) : 0;
     }
-    if (IPDOM && m_selected && straight(m_selected_d, flags)) {
+    if (run) {
       // A sequential run of the top entry (no branch, no CSR access, so no exit and no
       // divergence) runs back to back up to its reconvergence point, exactly as step_into()
       // would run it, without the selection and the bookkeeping per instruction: the run's
@@ -511,22 +501,16 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       const cpu::Decoded* d = m_selected_d;
       m_selected = false;
       const Entry& top = m_stack.back();
-      // straight() is sequential: the run has a word at least.
-      uint32_t len = std::min(env.dcache.sequential_run(pc), n - k);
+      uint32_t len = std::min(run, n - k);
       if (top.depth == top.rpc_depth)
         len = top.rpc == RPC_RETURN ? 1 : std::min(len, (top.rpc - pc) / 4);
       enter(pc);
       len = std::min(len, hi - (pc - t_prof_base) / 4);
       uint32_t done = 0;
+      uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
       for (;;) {
-        if (!execute<true>(env, 0, pc, mask, *d, flags, nullptr, r)) {
-          r.pc = pc;
-          r.mask = mask;
-          r.op = d->op;
-          r.insn = d;
-          m_stack.back().pc = pc;
+        if (!execute<true>(env, 0, pc, mask, *d, flags, nullptr, r))
           break;
-        }
         if (flags & (OP_LOAD | OP_STORE))
           transactions += r.transactions; // (set by memory instructions only)
         if (++done == len || (flags & OP_STORE))
@@ -538,16 +522,18 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       add(mask, done);
       retire(mask, done);
       k += done;
-      if (r.kind == StepResult::Kind::FAULT)
+      r.pc = pc; // the last instruction: issued, or the one that faulted
+      r.mask = mask;
+      r.op = d->op;
+      r.insn = d;
+      if (r.kind == StepResult::Kind::FAULT) {
+        m_stack.back().pc = pc;
         break;
+      }
       fall_through(env, pc, *d);
       r.kind = StepResult::Kind::ISSUED;
       if (!(flags & (OP_LOAD | OP_STORE)))
         r.transactions = 0; // the last instruction's
-      r.pc = pc;
-      r.mask = mask;
-      r.op = d->op;
-      r.insn = d;
       continue;
     }
     if constexpr (IPDOM)
@@ -589,12 +575,8 @@ void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc,
     // The entry continues at the target: selected now unless it reconverges there.
     t.pc = first;
     t.depth = post;
-    if (t.depth != t.rpc_depth || (t.pc != t.rpc && t.rpc != RPC_RETURN)) {
-      m_selected = true;
-      m_selected_pc = t.pc;
-      m_selected_mask = t.mask;
-      m_selected_d = env.dcache.lookup(t.pc);
-    }
+    if (runs_on(t))
+      select(t.pc, t.mask, env.dcache.lookup(t.pc));
     return;
   }
 

@@ -131,10 +131,7 @@ public:
     if (!(env.policy == Reconvergence::IPDOM ? select_ipdom(env, pc, mask, d)
                                              : select_minsp_pc(env, pc, mask, d)))
       return false;
-    m_selected = true;
-    m_selected_pc = pc;
-    m_selected_mask = mask;
-    m_selected_d = d;
+    select(pc, mask, d);
     return true;
   }
   /// Drops a kept selection (its decoded instruction), e.g. when the decode cache is cleared.
@@ -172,6 +169,18 @@ public:
 
 private:
   void step_into(const WarpEnv& env, uint64_t cycle, StepResult& r);
+  /// Keeps `pc`, `mask`, `d` as the next warp instruction (peek() returns it).
+  void select(uint32_t pc, uint32_t mask, const cpu::Decoded* d) {
+    m_selected = true;
+    m_selected_pc = pc;
+    m_selected_mask = mask;
+    m_selected_d = d;
+  }
+  /// IPDOM: whether entry `t` runs on at its pc, neither reconverging there in its frame nor
+  /// waiting there for a return (else selecting it pops it).
+  static bool runs_on(const Entry& t) {
+    return t.depth != t.rpc_depth || (t.pc != t.rpc && t.rpc != RPC_RETURN);
+  }
   /// run() under one policy (a function each, so that each loop has the host registers).
   template <bool IPDOM>
   __attribute__((noinline)) StepResult run_policy(const WarpEnv& env, uint32_t n, RunTally& t);
