@@ -84,6 +84,7 @@ public:
   /// Starts a warp instruction of kind `is_store` issued at kernel cycle `cycle`.
   void begin_insn(bool is_store, uint64_t cycle = 0) {
     m_seg_count = 0;
+    m_last_seg = NO_SEGMENT;
     m_is_store = is_store;
     m_store_failed = false;
     m_cycle = cycle;
@@ -119,6 +120,7 @@ public:
 private:
   static constexpr uint32_t PAGE_MASK = (1u << GlobalMemory::PAGE_BITS) - 1;
   static constexpr unsigned MAX_SEGMENTS = 32;
+  static constexpr uint32_t NO_SEGMENT = ~0u; // (a segment number is at most 2^30 - 1)
 
   /// A distinct segment of the current instruction: for stores the span written.
   struct Segment {
@@ -143,6 +145,11 @@ private:
   void record_load(uint32_t paddr) {
     ++m_lane_accesses;
     const uint32_t seg = paddr >> m_seg_shift;
+    if (seg != m_last_seg) // the common coalesced case: the previous lane's segment
+      add_load_segment(seg);
+  }
+  void add_load_segment(uint32_t seg) {
+    m_last_seg = seg;
     if (find(seg) || m_seg_count == MAX_SEGMENTS)
       return;
     m_segs[m_seg_count++] = {seg, 0, m_seg_bytes, 0};
@@ -202,6 +209,7 @@ private:
   std::vector<uint8_t> m_tried;
   Segment m_segs[MAX_SEGMENTS] = {};
   unsigned m_seg_count = 0;
+  uint32_t m_last_seg = NO_SEGMENT;  // direct-path loads: the segment the last lane read
   std::vector<uint8_t> m_seg_data;   // bus path: MAX_SEGMENTS x segment_bytes
   std::vector<uint8_t> m_seg_enable; // bus path, stores: bytes written (0xff) per segment
   std::vector<uint8_t> m_seg_ok;     // bus path, loads: the segment read succeeded
