@@ -22,9 +22,26 @@ __asm__(".text\n"
         "  addi a0, a0, 1000\n"
         "  ret\n"
         ".size k_patch_run, . - k_patch_run\n");
+/* The store that ends a sequential run rewrites the conditional branch right after it (taken
+   to a0 + 1000) into "addi a0, a0, 1": the lanes must run the new word (a0 = v + 1). */
+uint32_t k_patch_branch_run(uint32_t v, uint32_t word, void* at);
+__asm__(".text\n"
+        ".globl k_patch_branch_run\n"
+        ".type k_patch_branch_run, @function\n"
+        "k_patch_branch_run:\n"
+        "  addi a0, a0, 0\n"
+        "  sw a1, 8(a2)\n"
+        "  beq zero, zero, 1f\n"
+        "  ret\n"
+        "1:\n"
+        "  addi a0, a0, 1000\n"
+        "  ret\n"
+        ".size k_patch_branch_run, . - k_patch_branch_run\n");
 SIMT_KERNEL(k_patch);
 void k_patch(void* arg) {
   const KernelArgs* a = (const KernelArgs*)arg;
   const uint32_t t = simt_thread_id();
-  ((uint32_t*)a->out)[t] = k_patch_run(t, 0x00008067u /* ret */, (void*)k_patch_run);
+  const uint32_t r = k_patch_run(t, 0x00008067u /* ret */, (void*)k_patch_run);
+  ((uint32_t*)a->out)[t] =
+      k_patch_branch_run(r, 0x00150513u /* addi a0, a0, 1 */, (void*)k_patch_branch_run);
 }

@@ -40,6 +40,49 @@ inline int32_t sx(uint32_t v) {
 }
 } // namespace detail
 
+/// Whether the conditional branch OP (BEQ ... BGEU) is taken on source values `a` and `b`: the
+/// one definition of the conditions, for exec_each() and for warps that branch on a lane mask.
+template <Op OP>
+__attribute__((always_inline)) inline bool branch_taken(uint32_t a, uint32_t b) {
+  using detail::sx;
+  if constexpr (OP == Op::BEQ)
+    return a == b;
+  else if constexpr (OP == Op::BNE)
+    return a != b;
+  else if constexpr (OP == Op::BLT)
+    return sx(a) < sx(b);
+  else if constexpr (OP == Op::BGE)
+    return sx(a) >= sx(b);
+  else if constexpr (OP == Op::BLTU)
+    return a < b;
+  else {
+    static_assert(OP == Op::BGEU, "not a conditional branch");
+    return a >= b;
+  }
+}
+
+/// Calls f(std::integral_constant<Op, OP>{}) when `op` is a conditional branch OP and returns
+/// true; false (f not called) for any other operation.
+template <typename F>
+__attribute__((always_inline)) inline bool with_branch_op(Op op, F&& f) {
+  switch (op) {
+  case Op::BEQ:
+    return f(std::integral_constant<Op, Op::BEQ>{}), true;
+  case Op::BNE:
+    return f(std::integral_constant<Op, Op::BNE>{}), true;
+  case Op::BLT:
+    return f(std::integral_constant<Op, Op::BLT>{}), true;
+  case Op::BGE:
+    return f(std::integral_constant<Op, Op::BGE>{}), true;
+  case Op::BLTU:
+    return f(std::integral_constant<Op, Op::BLTU>{}), true;
+  case Op::BGEU:
+    return f(std::integral_constant<Op, Op::BGEU>{}), true;
+  default:
+    return false;
+  }
+}
+
 #define GRUG_LOAD(T, EXT)                                                                          \
   do {                                                                                             \
     const uint32_t a = x[d.rs1] + static_cast<uint32_t>(d.imm);                                    \
@@ -77,11 +120,23 @@ inline int32_t sx(uint32_t v) {
   } while (0)
 
 /// FP instructions are illegal while mstatus.FS is Off; those that write FP state set Dirty.
+/// In a body whose caller knows that the hart's FS is Dirty (FS_KNOWN) there is nothing to check
+/// or set.
+#define GRUG_FS_CHECK()                                                                            \
+  do {                                                                                             \
+    if constexpr (!FS_KNOWN)                                                                       \
+      if (!(s.mstatus & mstatus::FS))                                                              \
+        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);                                   \
+  } while (0)
+#define GRUG_FS_DIRTY()                                                                            \
+  do {                                                                                             \
+    if constexpr (!FS_KNOWN)                                                                       \
+      s.mstatus |= mstatus::FS_DIRTY;                                                              \
+  } while (0)
 #define GRUG_FP_ON()                                                                               \
   do {                                                                                             \
-    if (!(s.mstatus & mstatus::FS))                                                                \
-      return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);                                     \
-    s.mstatus |= mstatus::FS_DIRTY;                                                                \
+    GRUG_FS_CHECK();                                                                               \
+    GRUG_FS_DIRTY();                                                                               \
   } while (0)
 
 /// Effective rounding mode; reserved static or dynamic modes are illegal.
@@ -128,10 +183,12 @@ inline int32_t sx(uint32_t v) {
 /// state `s` (registers x, f) and memory `mem`; it may set `npc` and `ev` or return a trap.
 #define GRUG_LANE(...)                                                                             \
   return each([&](HartState& s, auto& mem) __attribute__((always_inline)) -> ExecResult {          \
+    constexpr bool FS_KNOWN = false;                                                               \
+    (void)FS_KNOWN;                                                                                \
     uint32_t npc = pc + 4;                                                                         \
     Event ev = Event::NONE;                                                                        \
-    uint32_t* x = s.x;                                                                             \
-    uint32_t* f = s.f;                                                                             \
+    auto& x = s.x;                                                                        \
+    auto& f = s.f;                                                                                  \
     (void)mem;                                                                                     \
     (void)x;                                                                                       \
     (void)f;                                                                                       \
@@ -147,13 +204,34 @@ inline int32_t sx(uint32_t v) {
   return each.host_fp([&](HartState& s, auto& mem, auto exact) __attribute__((always_inline))     \
                           -> ExecResult {                                                          \
     constexpr bool EXACT = decltype(exact)::value;                                                 \
+    constexpr bool FS_KNOWN = false;                                                               \
+    (void)FS_KNOWN;                                                                                \
     (void)exact;                                                                                   \
-    uint32_t* x = s.x;                                                                             \
-    uint32_t* f = s.f;                                                                             \
+    auto& x = s.x;                                                                                  \
+    auto& f = s.f;                                                                                  \
     (void)mem;                                                                                     \
     (void)x;                                                                                       \
     __VA_ARGS__                                                                                    \
     return {pc + 4, Event::NONE, Exception::INSN_MISALIGNED, 0};                                   \
+  })
+
+/// The lane body of an F instruction that needs FS on and whose other effects are its own:
+/// `each.fs_on(body)` runs `body(s, mem, known)`, where `known` is std::true_type when the
+/// caller knows the hart's FS is Dirty (GRUG_FS_CHECK and GRUG_FS_DIRTY do nothing) and
+/// std::false_type otherwise.
+#define GRUG_LANE_FS(...)                                                                          \
+  return each.fs_on([&](HartState& s, auto& mem, auto known) __attribute__((always_inline))       \
+                        -> ExecResult {                                                            \
+    constexpr bool FS_KNOWN = decltype(known)::value;                                              \
+    (void)known;                                                                                   \
+    uint32_t npc = pc + 4;                                                                         \
+    Event ev = Event::NONE;                                                                        \
+    auto& x = s.x;                                                                                 \
+    auto& f = s.f;                                                                                 \
+    (void)mem;                                                                                     \
+    (void)x;                                                                                       \
+    __VA_ARGS__                                                                                    \
+    return {npc, ev, Exception::INSN_MISALIGNED, 0};                                               \
   })
 // clang-format on
 
@@ -199,27 +277,27 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decode
     );
   case Op::BEQ:
     GRUG_LANE(
-      GRUG_BRANCH(x[d.rs1] == x[d.rs2]);
+      GRUG_BRANCH(branch_taken<Op::BEQ>(x[d.rs1], x[d.rs2]));
     );
   case Op::BNE:
     GRUG_LANE(
-      GRUG_BRANCH(x[d.rs1] != x[d.rs2]);
+      GRUG_BRANCH(branch_taken<Op::BNE>(x[d.rs1], x[d.rs2]));
     );
   case Op::BLT:
     GRUG_LANE(
-      GRUG_BRANCH(sx(x[d.rs1]) < sx(x[d.rs2]));
+      GRUG_BRANCH(branch_taken<Op::BLT>(x[d.rs1], x[d.rs2]));
     );
   case Op::BGE:
     GRUG_LANE(
-      GRUG_BRANCH(sx(x[d.rs1]) >= sx(x[d.rs2]));
+      GRUG_BRANCH(branch_taken<Op::BGE>(x[d.rs1], x[d.rs2]));
     );
   case Op::BLTU:
     GRUG_LANE(
-      GRUG_BRANCH(x[d.rs1] < x[d.rs2]);
+      GRUG_BRANCH(branch_taken<Op::BLTU>(x[d.rs1], x[d.rs2]));
     );
   case Op::BGEU:
     GRUG_LANE(
-      GRUG_BRANCH(x[d.rs1] >= x[d.rs2]);
+      GRUG_BRANCH(branch_taken<Op::BGEU>(x[d.rs1], x[d.rs2]));
     );
   case Op::LB:
     GRUG_LANE(
@@ -409,9 +487,8 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decode
     );
   // F
   case Op::FLW:
-    GRUG_LANE(
-      if (!(s.mstatus & mstatus::FS))
-        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_LANE_FS(
+      GRUG_FS_CHECK();
       const uint32_t a = x[d.rs1] + imm;
       if (a & 3)
         return detail::trap(pc, Exception::LOAD_MISALIGNED, a);
@@ -422,13 +499,12 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decode
           return detail::trap(pc, Exception::LOAD_ACCESS, a);
         ev = Event::SYNC;
       }
-      s.mstatus |= mstatus::FS_DIRTY;
+      GRUG_FS_DIRTY();
       f[d.rd] = v;
     );
   case Op::FSW:
-    GRUG_LANE(
-      if (!(s.mstatus & mstatus::FS))
-        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_LANE_FS(
+      GRUG_FS_CHECK();
       GRUG_STORE(uint32_t, f[d.rs2]);
     );
   case Op::FMADD_S:
@@ -468,62 +544,60 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decode
       GRUG_FP_ARITH(SQRT, ((void)fb, fp::host_sqrt(fa)));
     );
   case Op::FSGNJ_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (f[d.rs2] & 0x80000000u);
     );
   case Op::FSGNJN_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = (f[d.rs1] & 0x7fffffffu) | (~f[d.rs2] & 0x80000000u);
     );
   case Op::FSGNJX_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = f[d.rs1] ^ (f[d.rs2] & 0x80000000u);
     );
   case Op::FMIN_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], false, s.fflags);
     );
   case Op::FMAX_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = fp::fminmax(f[d.rs1], f[d.rs2], true, s.fflags);
     );
   case Op::FCVT_W_S:
   case Op::FCVT_WU_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       GRUG_FP_RM(rm);
       x[d.rd] = fp::to_int(f[d.rs1], rm, d.op == Op::FCVT_WU_S, s.fflags);
     );
   case Op::FMV_X_W:
-    GRUG_LANE(
-      if (!(s.mstatus & mstatus::FS))
-        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_LANE_FS(
+      GRUG_FS_CHECK();
       x[d.rd] = f[d.rs1];
     );
   case Op::FEQ_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       x[d.rd] = fp::feq(f[d.rs1], f[d.rs2], s.fflags);
     );
   case Op::FLT_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       x[d.rd] = fp::flt(f[d.rs1], f[d.rs2], s.fflags);
     );
   case Op::FLE_S:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       x[d.rd] = fp::fle(f[d.rs1], f[d.rs2], s.fflags);
     );
   case Op::FCLASS_S:
-    GRUG_LANE(
-      if (!(s.mstatus & mstatus::FS))
-        return detail::trap(pc, Exception::ILLEGAL_INSN, d.raw);
+    GRUG_LANE_FS(
+      GRUG_FS_CHECK();
       x[d.rd] = fp::fclass(f[d.rs1]);
     );
   case Op::FCVT_S_W:
@@ -542,7 +616,7 @@ __attribute__((always_inline)) inline ExecResult exec_each(const Decoded& decode
       }
     );
   case Op::FMV_W_X:
-    GRUG_LANE(
+    GRUG_LANE_FS(
       GRUG_FP_ON();
       f[d.rd] = x[d.rs1];
     );
@@ -578,6 +652,10 @@ struct OneHart {
   __attribute__((always_inline)) ExecResult host_fp(Body&& body) {
     return body(s, mem, std::true_type{});
   }
+  template <typename Body>
+  __attribute__((always_inline)) ExecResult fs_on(Body&& body) {
+    return body(s, mem, std::false_type{});
+  }
 };
 } // namespace detail
 
@@ -588,6 +666,9 @@ __attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartStat
 
 #undef GRUG_LANE
 #undef GRUG_LANE_FP
+#undef GRUG_LANE_FS
+#undef GRUG_FS_CHECK
+#undef GRUG_FS_DIRTY
 #undef GRUG_LOAD
 #undef GRUG_STORE
 #undef GRUG_BRANCH

@@ -116,6 +116,10 @@ Decoded decode(uint32_t w) {
     d.imm = static_cast<int32_t>(w >> 20);
   if (d.rd == 0 && writes_x(*info))
     d.rd = X_SINK;
+  if (info->timing == TimingClass::LOAD || info->timing == TimingClass::FLOAD)
+    d.flags = DECODED_LOAD;
+  else if (info->timing == TimingClass::STORE || info->timing == TimingClass::FSTORE)
+    d.flags = DECODED_STORE;
   return d;
 }
 

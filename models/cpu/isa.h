@@ -79,6 +79,9 @@ static_assert(sizeof(Decoded) == 16, "Decoded is kept at 16 bytes for the predec
 constexpr uint8_t X_SINK = 32; ///< register index written instead of x0
 /// Decoded::flags bit: the word could not be fetched (exec raises an instruction access fault).
 constexpr uint8_t DECODED_FETCH_FAULT = 1;
+/// Decoded::flags bits: the instruction loads (LOAD, FLOAD) / stores (STORE, FSTORE) memory.
+constexpr uint8_t DECODED_LOAD = 2;
+constexpr uint8_t DECODED_STORE = 4;
 
 /// Decodes one 32-bit word (ILLEGAL when no table row matches or when it is compressed).
 Decoded decode(uint32_t insn);

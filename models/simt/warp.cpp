@@ -165,47 +165,59 @@ namespace {
 
 /// What the warp loop needs to know about an operation beyond its semantics.
 /// OP_CSR: reads or writes CSR state that the warp caches (instret, fflags, frm, mstatus).
-enum : uint8_t { OP_LOAD = 1, OP_STORE = 2, OP_CONTROL = 4, OP_CSR = 8 };
+/// OP_LOAD and OP_STORE are the decoded instruction's own bits (cpu::Decoded::flags).
+enum : uint8_t {
+  OP_LOAD = cpu::DECODED_LOAD,
+  OP_STORE = cpu::DECODED_STORE,
+  OP_CONTROL = 8,
+  OP_CSR = 16
+};
 
-__attribute__((always_inline)) inline const uint8_t* op_flags() {
-  static const auto table = [] {
-    std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> t{}; // one per row, ILLEGAL included
-    for (size_t i = 0; i < t.size(); ++i) {
-      switch (cpu::insn_info(static_cast<cpu::Op>(i)).timing) {
-      case cpu::TimingClass::LOAD:
-      case cpu::TimingClass::FLOAD:
-        t[i] = OP_LOAD;
-        break;
-      case cpu::TimingClass::STORE:
-      case cpu::TimingClass::FSTORE:
-        t[i] = OP_STORE;
-        break;
-      case cpu::TimingClass::BRANCH:
-      case cpu::TimingClass::JUMP:
-      case cpu::TimingClass::SYSTEM:
-        // The next pc may differ from pc + 4 (and between lanes); mret writes mstatus.
-        t[i] = OP_CONTROL | (static_cast<cpu::Op>(i) == cpu::Op::MRET ? OP_CSR : 0);
-        break;
-      case cpu::TimingClass::CSR:
-        t[i] = OP_CSR;
-        break;
-      default:
-        break;
-      }
+std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> make_op_flags() {
+  std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> t{}; // one per row, ILLEGAL included
+  for (size_t i = 0; i < t.size(); ++i) {
+    switch (cpu::insn_info(static_cast<cpu::Op>(i)).timing) {
+    case cpu::TimingClass::LOAD:
+    case cpu::TimingClass::FLOAD:
+      t[i] = OP_LOAD;
+      break;
+    case cpu::TimingClass::STORE:
+    case cpu::TimingClass::FSTORE:
+      t[i] = OP_STORE;
+      break;
+    case cpu::TimingClass::BRANCH:
+    case cpu::TimingClass::JUMP:
+    case cpu::TimingClass::SYSTEM:
+      // The next pc may differ from pc + 4 (and between lanes); mret writes mstatus.
+      t[i] = OP_CONTROL | (static_cast<cpu::Op>(i) == cpu::Op::MRET ? OP_CSR : 0);
+      break;
+    case cpu::TimingClass::CSR:
+      t[i] = OP_CSR;
+      break;
+    default:
+      break;
     }
-    return t;
-  }();
-  return table.data();
+  }
+  return t;
+}
+
+// At namespace scope (the isa table it reads is constant-initialized): no guard per lookup.
+const std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> OP_FLAGS = make_op_flags();
+
+inline uint8_t op_flags(cpu::Op op) {
+  return OP_FLAGS[static_cast<size_t>(op)];
 }
 
 /// The F state every live lane shares (what LaneLoop::host_fp needs to know).
 Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
-  Warp::FpSummary f{true, true, 0x1f, 0};
+  Warp::FpSummary f{true, true, true, 0x1f, 0};
   for (uint32_t m = live; m; m &= m - 1) {
     const cpu::HartState& s = lanes[lowest(m)];
     f.common &= s.fflags;
-    f.on_rne &= (s.mstatus & cpu::mstatus::FS) == cpu::mstatus::FS_DIRTY && s.frm == cpu::fp::RNE;
+    f.fs_dirty &= (s.mstatus & cpu::mstatus::FS) == cpu::mstatus::FS_DIRTY;
+    f.on_rne &= s.frm == cpu::fp::RNE;
   }
+  f.on_rne &= f.fs_dirty;
   f.host_common = cpu::fp::host_flag_bits(f.common);
   return f;
 }
@@ -215,7 +227,7 @@ Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
 /// (SEQUENTIAL: the next pc is pc + 4, npc is not written).
 template <bool SEQUENTIAL>
 struct LaneLoop {
-  const cpu::Decoded& d;
+  const cpu::Decoded* d; // the instruction dispatched (set per instruction of a run)
   cpu::HartState* lanes;
   const Warp::LaneList& list; // the lanes of `mask`
   uint32_t mask;
@@ -235,7 +247,7 @@ struct LaneLoop {
   __attribute__((always_inline)) cpu::ExecResult host_fp(Body&& body) {
     if (!fp.valid)
       fp = summarize(lanes, live);
-    if (!fp.on_rne || (d.rm != cpu::fp::DYN && d.rm != cpu::fp::RNE)) {
+    if (!fp.on_rne || (d->rm != cpu::fp::DYN && d->rm != cpu::fp::RNE)) {
       // Per-lane flags; the lanes' FS may turn Dirty: look again at the next instruction.
       fp.valid = fp.on_rne;
       return (*this)([&](cpu::HartState & s, auto& lm)
@@ -243,13 +255,26 @@ struct LaneLoop {
     }
     // The index compare may match registers of different files (x and f): then it only saves
     // what needs no saving.
-    if (d.rd == d.rs1 || d.rd == d.rs2 || d.rd == d.rs3)
+    if (d->rd == d->rs1 || d->rd == d->rs2 || d->rd == d->rs3)
       return host_fp_group<true>(body);
     return host_fp_group<false>(body);
   }
+  /// An F instruction that needs FS on (cpu::exec_each's GRUG_LANE_FS): when every live lane
+  /// has FS Dirty, the lanes run without checking or setting it.
+  template <typename Body>
+  __attribute__((always_inline)) cpu::ExecResult fs_on(Body&& body) {
+    if (!fp.valid)
+      fp = summarize(lanes, live);
+    if (fp.fs_dirty)
+      return (*this)([&](cpu::HartState & s, auto& lm)
+                         __attribute__((always_inline)) { return body(s, lm, std::true_type{}); });
+    fp.valid = false; // the lanes' FS may turn Dirty: look again at the next instruction
+    return (*this)([&](cpu::HartState & s, auto& lm)
+                       __attribute__((always_inline)) { return body(s, lm, std::false_type{}); });
+  }
   template <bool SAVE, typename Body>
   __attribute__((always_inline)) cpu::ExecResult host_fp_group(Body& body) {
-    const uint32_t host_common = fp.host_common;
+    const uint32_t host_common = fp.host_common, rd = d->rd;
     uint32_t old[32];
     cpu::ExecResult r{};
     cpu::fp::flags_begin(host_common);
@@ -259,7 +284,7 @@ struct LaneLoop {
       cpu::HartState& s = *list.state[i];
       LaneMemory::Lane lm{mem, first_slot + l};
       if constexpr (SAVE)
-        old[l] = s.f[d.rd];
+        old[l] = s.f[rd];
       r = body(s, lm, std::false_type{});
       if constexpr (!SEQUENTIAL)
         npc[l] = r.next_pc;
@@ -268,7 +293,7 @@ struct LaneLoop {
       fp.valid = false; // flags grow: the next instruction sees the larger common set
       if constexpr (SAVE)
         for (uint32_t m = mask; m; m &= m - 1)
-          lanes[lowest(m)].f[d.rd] = old[lowest(m)];
+          lanes[lowest(m)].f[rd] = old[lowest(m)];
       for (uint32_t m = mask; m; m &= m - 1) {
         const unsigned l = lowest(m);
         LaneMemory::Lane lm{mem, first_slot + l};
@@ -329,9 +354,12 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   }
   r.op = d->op;
   r.insn = d;
-  const uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
+  const uint8_t flags = op_flags(d->op);
   uint32_t npc[32];
-  if (!execute<false>(env, cycle, pc, mask, *d, flags, npc, r))
+  if (mask != m_list.mask)
+    make_lane_list(mask);
+  LaneLoop<false> loop{d, m_lanes.data(), m_list, mask, m_live, m_fp, env.mem, m_first_slot, npc};
+  if (!execute<false>(env, cycle, pc, mask, *d, flags, loop, r))
     return;
 
   // Threads that wrote the exit CSR leave the warp.
@@ -373,10 +401,10 @@ __attribute__((always_inline)) inline void Warp::fall_through(const WarpEnv& env
            (t.pc & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : env.dcache.lookup(t.pc));
 }
 
-template <bool SEQUENTIAL>
+template <bool SEQUENTIAL, typename Loop>
 __attribute__((always_inline)) inline bool
 Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
-              const cpu::Decoded& insn, uint8_t flags, uint32_t* npc, StepResult& r) {
+              const cpu::Decoded& insn, uint8_t flags, Loop& loop, StepResult& r) {
   const cpu::Decoded* d = &insn;
   // One dispatch of the decoded instruction, its lane body run on every active lane.
   if (flags & (OP_LOAD | OP_STORE))
@@ -387,10 +415,6 @@ Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
     m_env = &env; // what the identity CSRs read
     m_exec_mask = mask;
   }
-  if (mask != m_list.mask)
-    make_lane_list(mask);
-  LaneLoop<SEQUENTIAL> loop{*d,   m_lanes.data(), m_list,       mask, m_live,
-                            m_fp, env.mem,        m_first_slot, npc};
   const cpu::ExecResult e = cpu::exec_each(*d, pc, loop);
   if (e.event == cpu::Event::TRAP) {
     const bool access =
@@ -401,7 +425,8 @@ Warp::execute(const WarpEnv& env, uint64_t cycle, uint32_t pc, uint32_t mask,
   }
   if (flags & (OP_LOAD | OP_STORE)) {
     r.transactions = env.mem.end_insn();
-    r.mem_done = env.mem.bus() ? env.mem.done_cycle() : 0;
+    if constexpr (!SEQUENTIAL) // (run() has no use for it)
+      r.mem_done = env.mem.bus() ? env.mem.done_cycle() : 0;
     if (env.mem.store_failed()) {
       const unsigned lane = env.mem.failed_slot() - m_first_slot;
       r.bus_error = env.mem.bus_error();
@@ -480,60 +505,99 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.transactions = 0;
     r.diverged = false;
     r.exited = 0;
-    uint32_t run = 0; // the selected instruction's sequential run (IPDOM)
+    uint32_t run = 0;    // the selected instruction's sequential run (IPDOM)
+    bool branch = false; // the selected instruction is a branch_in_run() (IPDOM)
     if constexpr (IPDOM) {
       // After a divergence or a reconvergence nothing is selected yet: select now, so that a
       // sequential instruction there starts a run too.
       uint32_t pc = 0, mask = 0;
       const cpu::Decoded* d = nullptr;
-      if (m_selected || peek(env, pc, mask, d))
-        run = m_selected_d ? env.dcache.sequential_run(m_selected_pc) : 0;
+      if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
+        run = env.dcache.sequential_run(m_selected_pc);
+        branch = !run && branch_in_run(*m_selected_d, m_selected_pc);
+      }
     }
-    if (run) {
+    if (run || branch) {
       // A sequential run of the top entry (no branch, no CSR access, so no exit and no
-      // divergence) runs back to back up to its reconvergence point, exactly as step_into()
-      // would run it, without the selection and the bookkeeping per instruction: the run's
-      // length is bounded once by the decode cache's sequential run, the slice, the entry's
-      // reconvergence point and the function-profile run; it ends after a store (which may
-      // rewrite the code after it).
+      // divergence) and the conditional branch after it run back to back up to the entry's
+      // reconvergence point, exactly as step_into() would run them, without the selection and
+      // the bookkeeping per instruction: the run's length is bounded once by the decode
+      // cache's sequential run, the slice, the entry's reconvergence point and the
+      // function-profile run; it ends after a store (which may rewrite the code after it).
       const uint32_t mask = m_selected_mask;
       uint32_t pc = m_selected_pc;
       const cpu::Decoded* d = m_selected_d;
       m_selected = false;
       const Entry& top = m_stack.back();
-      uint32_t len = std::min(run, n - k);
+      uint32_t limit = n - k;
       if (top.depth == top.rpc_depth)
-        len = top.rpc == RPC_RETURN ? 1 : std::min(len, (top.rpc - pc) / 4);
+        limit = top.rpc == RPC_RETURN ? 1 : std::min(limit, (top.rpc - pc) / 4);
       enter(pc);
-      len = std::min(len, hi - (pc - t_prof_base) / 4);
+      limit = std::min(limit, hi - (pc - t_prof_base) / 4);
+      const uint32_t len = std::min(run, limit);
       uint32_t done = 0;
-      uint8_t flags = op_flags()[static_cast<size_t>(d->op)];
-      for (;;) {
-        if (!execute<true>(env, 0, pc, mask, *d, flags, nullptr, r))
+      uint8_t flags = 0;
+      if (len) {
+        // The lane list and the lane loop are the run's (one mask); the loop's instruction is
+        // set per instruction.
+        if (mask != m_list.mask)
+          make_lane_list(mask);
+        LaneLoop<true> loop{d,    m_lanes.data(), m_list,       mask,   m_live,
+                            m_fp, env.mem,        m_first_slot, nullptr};
+        flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
+        for (;;) {
+          loop.d = d;
+          if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
+            break;
+          if (flags & (OP_LOAD | OP_STORE))
+            transactions += r.transactions; // (set by memory instructions only)
+          if (++done == len || (flags & OP_STORE))
+            break;
+          pc += 4;
+          ++d;
+          flags = d->flags;
+        }
+        if (r.kind == StepResult::Kind::FAULT) {
+          add(mask, done);
+          retire(mask, done);
+          r.pc = pc; // the instruction that faulted
+          r.mask = mask;
+          r.op = d->op;
+          r.insn = d;
+          m_stack.back().pc = pc;
           break;
-        if (flags & (OP_LOAD | OP_STORE))
-          transactions += r.transactions; // (set by memory instructions only)
-        if (++done == len || (flags & OP_STORE))
-          break;
-        pc += 4;
-        ++d;
-        flags = op_flags()[static_cast<size_t>(d->op)];
+        }
+      }
+      // The conditional branch that ends the run (read after the run's store, if any), when
+      // the bounds leave room for it.
+      const cpu::Decoded* b = nullptr;
+      if (done == run && done < limit) {
+        if (!run)
+          b = d;
+        else if ((pc + 4) & (cpu::DecodeCache::PAGE_SIZE - 1))
+          b = d + 1;
+        if (b && !branch_in_run(*b, run ? pc + 4 : pc))
+          b = nullptr;
+      }
+      if (b) {
+        pc = run ? pc + 4 : pc;
+        d = b;
+        ++done;
+        r.transactions = 0;
+        divergences += take_branch(env, *b, pc, mask, r);
+      } else {
+        fall_through(env, pc, *d);
+        if (!(flags & (OP_LOAD | OP_STORE)))
+          r.transactions = 0; // the last instruction's
       }
       add(mask, done);
       retire(mask, done);
       k += done;
-      r.pc = pc; // the last instruction: issued, or the one that faulted
+      r.kind = StepResult::Kind::ISSUED;
+      r.pc = pc; // the last instruction
       r.mask = mask;
       r.op = d->op;
       r.insn = d;
-      if (r.kind == StepResult::Kind::FAULT) {
-        m_stack.back().pc = pc;
-        break;
-      }
-      fall_through(env, pc, *d);
-      r.kind = StepResult::Kind::ISSUED;
-      if (!(flags & (OP_LOAD | OP_STORE)))
-        r.transactions = 0; // the last instruction's
       continue;
     }
     if constexpr (IPDOM)
@@ -557,6 +621,45 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
   t.transactions += transactions;
   t.divergences += divergences;
   return r;
+}
+
+bool Warp::branch_in_run(const cpu::Decoded& d, uint32_t pc) {
+  // (A taken branch to a misaligned target traps: step_into() reports it.)
+  return cpu::with_branch_op(d.op, [](auto) {}) && !((pc + static_cast<uint32_t>(d.imm)) & 2);
+}
+
+bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                       StepResult& r) {
+  if (mask != m_list.mask)
+    make_lane_list(mask);
+  const uint32_t n = m_list.n, rs1 = d.rs1, rs2 = d.rs2;
+  uint32_t taken = 0;
+  cpu::with_branch_op(
+      d.op, [&](auto op) __attribute__((always_inline)) {
+        for (uint32_t i = 0; i < n; ++i) {
+          const cpu::HartState& s = *m_list.state[i];
+          taken |= uint32_t{cpu::branch_taken<decltype(op)::value>(s.x[rs1], s.x[rs2])}
+                   << m_list.lane[i];
+        }
+      });
+  const uint32_t target = pc + static_cast<uint32_t>(d.imm), next = pc + 4;
+  if (taken == 0 || taken == mask || target == next) {
+    // Uniform: the entry continues at the target, selected now unless it reconverges there.
+    Entry& t = m_stack.back();
+    t.pc = taken ? target : next;
+    if (runs_on(t))
+      select(t.pc, t.mask,
+             !taken && (next & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1
+                                                                  : env.dcache.lookup(t.pc));
+    return false;
+  }
+  uint32_t npc[32];
+  for (uint32_t i = 0; i < n; ++i) {
+    const unsigned l = m_list.lane[i];
+    npc[l] = (taken >> l) & 1 ? target : next;
+  }
+  advance_ipdom(env, d, pc, mask, npc, r);
+  return true;
 }
 
 void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,

@@ -90,10 +90,12 @@ public:
   /// The F state all live lanes share, cached between instructions (host-FPU fast path):
   /// `common` is a subset of every live lane's fflags (they only grow between CSR accesses),
   /// `host_common` the same flags as host status bits (cpu::fp::host_flag_bits()), `on_rne`:
-  /// every live lane has FS Dirty and frm = RNE. Not `valid` after a CSR access.
+  /// every live lane has FS Dirty and frm = RNE, `fs_dirty`: every live lane has FS Dirty. Not
+  /// `valid` after a CSR access.
   struct FpSummary {
     bool valid;
     bool on_rne;
+    bool fs_dirty;
     uint32_t common;
     uint32_t host_common;
   };
@@ -189,14 +191,23 @@ private:
   __attribute__((noinline)) void step_out_of_line(const WarpEnv& env, StepResult& r);
   /// Executes `d` at `pc` on the lanes of `mask` (memory, accelerator, instret): the part of
   /// a step between selection and reconvergence. false after a fault (`r` is the FAULT).
-  /// SEQUENTIAL: `d` is in a cpu::DecodeCache::sequential_run() (no next pcs in `npc`).
-  template <bool SEQUENTIAL>
+  /// `loop` is the lane loop (warp.cpp) for `d` on the lanes of `mask` (the lane list's).
+  /// SEQUENTIAL: `d` is in a cpu::DecodeCache::sequential_run() (no next pcs).
+  template <bool SEQUENTIAL, typename Loop>
   __attribute__((always_inline)) bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc,
                                               uint32_t mask, const cpu::Decoded& d, uint8_t flags,
-                                              uint32_t* npc, StepResult& r);
+                                              Loop& loop, StepResult& r);
   /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at
   /// pc + 4, selected now unless it reconverges there.
   void fall_through(const WarpEnv& env, uint32_t pc, const cpu::Decoded& d);
+  /// IPDOM, functional: whether run() executes `d` at `pc` itself after a sequential run (a
+  /// conditional branch whose target is aligned).
+  static bool branch_in_run(const cpu::Decoded& d, uint32_t pc);
+  /// Executes such a branch on the lanes of `mask` (the top entry's) as step_into() would: the
+  /// entry continues at the target or pc + 4 when the lanes agree, else they diverge. Returns
+  /// whether they diverged (`r.diverged`).
+  bool take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                   StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
@@ -230,7 +241,7 @@ private:
   const cpu::Decoded* m_selected_d = nullptr;
   uint32_t m_ret_mask = 0;
   uint64_t m_ret_n = 0;
-  FpSummary m_fp{false, false, 0, 0};
+  FpSummary m_fp{false, false, false, 0, 0};
   LaneList m_list;
   const WarpEnv* m_env = nullptr;
   std::vector<cpu::HartState> m_lanes;

@@ -215,6 +215,8 @@ TEST(SimtKernels, ExitOnOneSideUnderMinSpPc) {
   expect_exits_inside_a_callee(simt::Reconvergence::MINSP_PC);
 }
 
+// k_patch: a store rewrites a later word of its own sequential run into "ret" (a0 = t + 1), then
+// the conditional branch right after the run (firmware/simt/patch_kernel.c) into an addi.
 TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectAtTheNextInstruction) {
   for (const bool timed : {false, true}) {
     auto p = small_params(simt::Reconvergence::IPDOM);
@@ -223,7 +225,7 @@ TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectAtTheNextInstruction) {
     rig.run("k_patch", 32, 32);
     ASSERT_EQ(rig.cluster.state(), SimtCluster::State::DONE);
     for (uint32_t t = 0; t < 32; ++t)
-      EXPECT_EQ(rig.mem.read32(OUT + 4 * t), t + 1) << "thread " << t << (timed ? " timed" : "");
+      EXPECT_EQ(rig.mem.read32(OUT + 4 * t), t + 2) << "thread " << t << (timed ? " timed" : "");
   }
 }
 

@@ -2,7 +2,10 @@
 // instruction (warp.cpp, LaneLoop::host_fp). Lanes with different operands raise different
 // flags, some lanes round with a dynamic mode other than RNE, and one instruction writes its
 // own source: every lane's results and accrued fflags must equal the scalar ISA model's
-// (cpu::exec, flags accrued per operation) for the same thread.
+// (cpu::exec, flags accrued per operation) for the same thread. The F instructions that only
+// need FS on skip its check while every live lane has FS Dirty (LaneLoop::fs_on): lanes whose
+// FS is Initial or Off, or turns so by a CSR write, must still see mstatus and the illegal
+// instruction as the scalar model does.
 #include "firmware/include/platform_map.h"
 #include "firmware/include/simt.h"
 #include "models/cpu/exec.h"
@@ -38,6 +41,13 @@ uint32_t s_type(uint32_t imm, uint32_t rs2, uint32_t rs1, uint32_t f3, uint32_t 
 }
 uint32_t r_type(uint32_t f7, uint32_t rs2, uint32_t rs1, uint32_t f3, uint32_t rd, uint32_t op) {
   return f7 << 25 | rs2 << 20 | rs1 << 15 | f3 << 12 | rd << 7 | op;
+}
+uint32_t b_type(uint32_t imm, uint32_t rs2, uint32_t rs1, uint32_t f3) {
+  return ((imm >> 12) & 1) << 31 | ((imm >> 5) & 0x3f) << 25 | rs2 << 20 | rs1 << 15 | f3 << 12 |
+         ((imm >> 1) & 0xf) << 8 | ((imm >> 11) & 1) << 7 | 0x63;
+}
+uint32_t csrrc(uint32_t rd, uint32_t csr, uint32_t rs1) {
+  return i_type(csr, rs1, 3, rd, 0x73);
 }
 uint32_t csrrs(uint32_t rd, uint32_t csr, uint32_t rs1) {
   return i_type(csr, rs1, 2, rd, 0x73);
@@ -83,6 +93,58 @@ std::vector<uint32_t> program() {
       s_type(24, T3, T1, 2, 0x23),                                     // sw t3, 24(t1)
       s_type(28, FA0, T1, 2, 0x27),                                    // fsw fa0, 28(t1)
       csrrw(0, SIMT_CSR_EXIT, 0),                                      // csrw exit, zero
+  };
+}
+
+constexpr uint32_t FT0 = 0, ZERO = 0, MSTATUS = 0x300;
+
+/// FS states that differ between the lanes of a warp: FS = Initial everywhere, odd threads
+/// Dirty (fmv.w.x) while the even ones wait, then every thread's flw, fsgnj.s (the warp's
+/// mixed state: checked per lane, all turn Dirty) and flt.s (all Dirty: not checked); threads
+/// 4k set FS back to Initial (csrc mstatus) and fle.s must make them Dirty again. Out: mstatus,
+/// the two compares, at OUT + 32 t.
+std::vector<uint32_t> fs_program() {
+  return {
+      0x00002eb7u,                          // lui t4, 0x2 (mstatus.FS = Initial)
+      csrrs(0, MSTATUS, T4),                // csrs mstatus, t4
+      csrrs(T0, SIMT_CSR_THREAD_ID, 0),     // t0 = thread id
+      i_type(1, T0, 7, T1, 0x13),           // andi t1, t0, 1
+      b_type(8, ZERO, T1, 0),               // beqz t1, +8
+      r_type(0x78, 0, ZERO, 0, FT0, 0x53),  // fmv.w.x ft0, zero (odd threads)
+      i_type(0, A0, 2, FA0, 0x07),          // flw fa0, 0(a0)
+      r_type(0x10, FA0, FA0, 0, FA1, 0x53), // fsgnj.s fa1, fa0, fa0
+      r_type(0x50, FA1, FA0, 1, T2, 0x53),  // flt.s t2, fa0, fa1
+      i_type(3, T0, 7, T1, 0x13),           // andi t1, t0, 3
+      b_type(12, ZERO, T1, 1),              // bnez t1, +12
+      0x00004e37u,                          // lui t3, 0x4
+      csrrc(0, MSTATUS, T3),                // csrc mstatus, t3 (threads 4k: FS = Initial)
+      r_type(0x50, FA1, FA0, 0, T4, 0x53),  // fle.s t4, fa0, fa1
+      csrrs(T3, MSTATUS, 0),                // csrr t3, mstatus
+      i_type(5, T0, 1, T1, 0x13),           // slli t1, t0, 5
+      OUT | T0 << 7 | 0x37,                 // lui t0, OUT >> 12
+      r_type(0, T0, T1, 0, T1, 0x33),       // add t1, t1, t0
+      s_type(0, T3, T1, 2, 0x23),           // sw t3, 0(t1)
+      s_type(4, T2, T1, 2, 0x23),           // sw t2, 4(t1)
+      s_type(8, T4, T1, 2, 0x23),           // sw t4, 8(t1)
+      csrrw(0, SIMT_CSR_EXIT, 0),           // csrw exit, zero
+  };
+}
+
+/// Every lane Dirty, then thread 5 turns its FPU off (csrc mstatus, FS) and every thread runs
+/// fsgnj.s: thread 5's is an illegal instruction.
+std::vector<uint32_t> fs_off_program() {
+  return {
+      0x00002eb7u,                          // lui t4, 0x2 (mstatus.FS = Initial)
+      csrrs(0, MSTATUS, T4),                // csrs mstatus, t4
+      r_type(0x78, 0, ZERO, 0, FT0, 0x53),  // fmv.w.x ft0, zero (every lane Dirty)
+      r_type(0x10, FT0, FT0, 0, FA1, 0x53), // fsgnj.s fa1, ft0, ft0 (all Dirty)
+      csrrs(T0, SIMT_CSR_THREAD_ID, 0),     // t0 = thread id
+      i_type(0xffb, T0, 0, T1, 0x13),       // addi t1, t0, -5
+      b_type(12, ZERO, T1, 1),              // bnez t1, +12
+      0x00006e37u,                          // lui t3, 0x6
+      csrrc(0, MSTATUS, T3),                // csrc mstatus, t3 (thread 5: FS = Off)
+      r_type(0x10, FT0, FT0, 0, FA2, 0x53), // fsgnj.s fa2, ft0, ft0
+      csrrw(0, SIMT_CSR_EXIT, 0),           // csrw exit, zero
   };
 }
 
@@ -220,6 +282,60 @@ void expect_lanes_match_scalar(simt::Reconvergence policy, bool timed) {
   // The operands cover several distinct flag combinations, the empty one included.
   EXPECT_TRUE(flags_seen & 1u);
   EXPECT_GE(__builtin_popcount(flags_seen), 5);
+}
+
+void expect_fs_matches_scalar(simt::Reconvergence policy, bool timed) {
+  simt::SimtParams p = small_params(policy);
+  p.stack_bytes = 1024;
+  p.timed = timed;
+  const std::vector<uint32_t> words = fs_program();
+  SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
+  SimtTestMemory ref(1u << 20, p.thread_slots() * p.stack_bytes);
+  setup(mem, words);
+  setup(ref, words);
+
+  simt::SimtCluster cluster(p, mem, nullptr);
+  cluster.launch(CODE, DATA, THREADS);
+  cluster.run_to_completion();
+  ASSERT_EQ(cluster.state(), simt::SimtCluster::State::DONE)
+      << (cluster.fault() ? cluster.fault()->report.to_string() : "");
+  for (uint32_t t = 0; t < THREADS; ++t) {
+    ASSERT_TRUE(run_scalar(ref, t)) << "thread " << t;
+    for (uint32_t w = 0; w < 3; ++w)
+      EXPECT_EQ(mem.read32(OUT + 32 * t + 4 * w), ref.read32(OUT + 32 * t + 4 * w))
+          << "thread " << t << " word " << w;
+    EXPECT_EQ(mem.read32(OUT + 32 * t) & cpu::mstatus::FS, cpu::mstatus::FS_DIRTY)
+        << "thread " << t;
+  }
+}
+
+void expect_fs_off_faults(simt::Reconvergence policy, bool timed) {
+  simt::SimtParams p = small_params(policy);
+  p.stack_bytes = 1024;
+  p.timed = timed;
+  SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
+  setup(mem, fs_off_program());
+  simt::SimtCluster cluster(p, mem, nullptr);
+  cluster.launch(CODE, DATA, THREADS);
+  cluster.run_to_completion();
+  ASSERT_EQ(cluster.state(), simt::SimtCluster::State::FAULT);
+  const simt::SimtCluster::Fault& f = *cluster.fault();
+  EXPECT_EQ(f.lane, 5u) << f.report.to_string(); // thread 5: lane 5 of the first warp
+  EXPECT_EQ(f.pc, CODE + 4 * 9) << f.report.to_string();
+  EXPECT_EQ(f.report.kind, "illegal instruction") << f.report.to_string();
+}
+
+TEST(SimtFpFlags, FsStateMatchesTheScalarModelIpdom) {
+  expect_fs_matches_scalar(simt::Reconvergence::IPDOM, false);
+}
+TEST(SimtFpFlags, FsStateMatchesTheScalarModelMinSpPcTimed) {
+  expect_fs_matches_scalar(simt::Reconvergence::MINSP_PC, true);
+}
+TEST(SimtFpFlags, ALaneThatTurnsItsFpuOffFaultsOnTheNextFInstructionIpdom) {
+  expect_fs_off_faults(simt::Reconvergence::IPDOM, false);
+}
+TEST(SimtFpFlags, ALaneThatTurnsItsFpuOffFaultsOnTheNextFInstructionMinSpPcTimed) {
+  expect_fs_off_faults(simt::Reconvergence::MINSP_PC, true);
 }
 
 TEST(SimtFpFlags, LaneFlagsMatchTheScalarModelIpdom) {
