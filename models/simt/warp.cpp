@@ -628,8 +628,8 @@ bool Warp::branch_in_run(const cpu::Decoded& d, uint32_t pc) {
   return cpu::with_branch_op(d.op, [](auto) {}) && !((pc + static_cast<uint32_t>(d.imm)) & 2);
 }
 
-bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
-                       StepResult& r) {
+inline bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                              StepResult& r) {
   if (mask != m_list.mask)
     make_lane_list(mask);
   const uint32_t n = m_list.n, rs1 = d.rs1, rs2 = d.rs2;
@@ -653,12 +653,14 @@ bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, u
                                                                   : env.dcache.lookup(t.pc));
     return false;
   }
-  uint32_t npc[32];
-  for (uint32_t i = 0; i < n; ++i) {
-    const unsigned l = m_list.lane[i];
-    npc[l] = (taken >> l) & 1 ? target : next;
-  }
-  advance_ipdom(env, d, pc, mask, npc, r);
+  // Divergence: two targets, the lanes of `taken` and the others.
+  r.diverged = true;
+  const uint32_t not_taken = mask & ~taken;
+  const bool back = target < next;
+  const uint32_t targets[2] = {back ? target : next, back ? next : target};
+  const uint32_t groups[2] = {back ? taken : not_taken, back ? not_taken : taken};
+  const int32_t depth = m_stack.back().depth;
+  diverge(env.table.reconvergence_pc(pc), depth, depth, targets, groups, 2);
   return true;
 }
 
@@ -683,27 +685,32 @@ void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc,
     return;
   }
 
-  // Divergence: the entry waits at the reconvergence point; one entry per target above it,
-  // the lowest target on top.
+  // Divergence: one entry per distinct target.
   r.diverged = true;
-  const uint32_t rpc = call ? pc + 4 : env.table.reconvergence_pc(pc);
-  t.pc = rpc == RPC_RETURN ? PC_AT_RETURN : rpc;
-  t.depth = pre;
-  uint32_t targets[32];
+  uint32_t targets[32], groups[32];
   unsigned n = 0;
   for (uint32_t m = mask; m; m &= m - 1)
     targets[n++] = npc[lowest(m)];
   std::sort(targets, targets + n);
   n = static_cast<unsigned>(std::unique(targets, targets + n) - targets);
-  for (unsigned k = n; k-- > 0;) {
-    const uint32_t target = targets[k];
-    if (target == rpc && post == pre)
-      continue; // already at the reconvergence point: wait in the entry below
-    uint32_t group = 0;
+  for (unsigned k = 0; k < n; ++k) {
+    groups[k] = 0;
     for (uint32_t m = mask; m; m &= m - 1)
-      if (npc[lowest(m)] == target)
-        group |= 1u << lowest(m);
-    m_stack.push_back({target, rpc, group, pre, post});
+      if (npc[lowest(m)] == targets[k])
+        groups[k] |= 1u << lowest(m);
+  }
+  diverge(call ? pc + 4 : env.table.reconvergence_pc(pc), pre, post, targets, groups, n);
+}
+
+void Warp::diverge(uint32_t rpc, int32_t pre, int32_t post, const uint32_t* targets,
+                   const uint32_t* groups, unsigned n) {
+  Entry& t = m_stack.back();
+  t.pc = rpc == RPC_RETURN ? PC_AT_RETURN : rpc;
+  t.depth = pre;
+  for (unsigned k = n; k-- > 0;) {
+    if (targets[k] == rpc && post == pre)
+      continue; // already at the reconvergence point: wait in the entry below
+    m_stack.push_back({targets[k], rpc, groups[k], pre, post});
   }
 }
 

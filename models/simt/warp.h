@@ -206,12 +206,18 @@ private:
   /// Executes such a branch on the lanes of `mask` (the top entry's) as step_into() would: the
   /// entry continues at the target or pc + 4 when the lanes agree, else they diverge. Returns
   /// whether they diverged (`r.diverged`).
-  bool take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
-                   StepResult& r);
+  __attribute__((always_inline)) bool take_branch(const WarpEnv& env, const cpu::Decoded& d,
+                                                  uint32_t pc, uint32_t mask, StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
+  /// IPDOM divergence of the top entry (call depth `pre` before the instruction, `post` after
+  /// it): it waits at its reconvergence point `rpc`; above it one entry per distinct target,
+  /// `targets` ascending with lanes `groups`, the lowest target on top (a target at `rpc` in
+  /// the same frame waits in the entry below instead).
+  void diverge(uint32_t rpc, int32_t pre, int32_t post, const uint32_t* targets,
+               const uint32_t* groups, unsigned n);
   /// instret is counted lazily: the last m_ret_n instructions retired on the lanes of
   /// m_ret_mask and are not yet in their HartState::instret. retire() adds `n` of `mask`.
   void retire(uint32_t mask, uint32_t n = 1) {
