@@ -5,13 +5,18 @@
 /// simulated lane-instructions per host second in functional mode (both reconvergence
 /// policies, SimtCluster on flat DMI memory) and timed mode (SimtDevice behind a vp::Router
 /// and a banked vp::Memory, transactions timed at the cores' cycles), SIMT efficiency, and
-/// the ratio to the same C compiled natively; every lane's result is checked against it.
+/// the ratio to the same C compiled natively (the median of --repeat runs); every lane's result
+/// is checked against it.
 /// --reference also runs the timed kernels with a quantum of one cycle (all cores in
 /// lockstep) and prints the cycles and mean load latency of the default quantum against it.
+/// A functional row is the median of --repeat launches of the kernel (default 5) on the same
+/// cluster and memory (the image and inputs written again before each), after one launch
+/// that warms the host caches and the memory's pages; it also prints the fastest launch. The
+/// launches must count the same instructions.
 ///
 /// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
 ///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
-///                   [--mode functional|timed]
+///                   [--mode functional|timed] [--repeat N]
 /// (--policy: the functional runs of one policy only; --mode: only functional or timed runs).
 
 #include "firmware/include/platform_map.h"
@@ -73,8 +78,9 @@ struct Options {
   bool reference = false;
   uint32_t ref_threads = 7680;
   std::string only;
-  std::string policy; // functional runs: empty for both
-  std::string mode;   // empty for both
+  std::string policy;  // functional runs: empty for both
+  std::string mode;    // empty for both
+  uint32_t repeat = 5; // functional launches per row (after one to warm up)
 };
 
 std::vector<Kernel> make_kernels(const Options& o) {
@@ -174,6 +180,8 @@ bool check(const Kernel& k, const std::vector<uint32_t>& expect,
 struct Figures {
   uint64_t warp = 0, lane = 0, cycles = 0;
   double efficiency = 0, seconds = 0, load_latency = 0;
+  uint32_t runs = 1;       // launches measured (seconds: their median)
+  double best_seconds = 0; // the fastest of them
 };
 
 void print_row(const std::string& kernel, const std::string& mode, const Figures& f,
@@ -182,6 +190,9 @@ void print_row(const std::string& kernel, const std::string& mode, const Figures
              "{:.3f} s  {:6.1f} M lane-insn/s  {:6.0f}x native\n",
              kernel, mode, f.warp, f.lane, f.efficiency, f.cycles, f.seconds,
              double(f.lane) / f.seconds / 1e6, f.seconds / native_s);
+  if (f.runs > 1)
+    fmt::print("{:7} {:19}: median of {} launches; fastest {:.3f} s, {:.1f} M lane-insn/s\n",
+               kernel, "", f.runs, f.best_seconds, double(f.lane) / f.best_seconds / 1e6);
 }
 
 /// The host side of the timed runs: launches kernels through a device's registers.
@@ -305,7 +316,8 @@ bool parse(int argc, char* argv[], Options& o) {
       return true;
     };
     uint64_t v = 0;
-    if (a == "--threads" || a == "--width" || a == "--quantum" || a == "--ref-threads") {
+    if (a == "--threads" || a == "--width" || a == "--quantum" || a == "--ref-threads" ||
+        a == "--repeat") {
       if (!number(v))
         return false;
       if (a == "--width" && v % 4) {
@@ -315,9 +327,10 @@ bool parse(int argc, char* argv[], Options& o) {
       if (a == "--quantum")
         o.quantum = v;
       else
-        (a == "--threads" ? o.threads
-         : a == "--width" ? o.width
-                          : o.ref_threads) = static_cast<uint32_t>(v);
+        (a == "--threads"  ? o.threads
+         : a == "--width"  ? o.width
+         : a == "--repeat" ? o.repeat
+                           : o.ref_threads) = static_cast<uint32_t>(v);
     } else if (a == "--reference") {
       o.reference = true;
     } else if (a == "--kernel") {
@@ -342,7 +355,7 @@ bool parse(int argc, char* argv[], Options& o) {
       fmt::print(stderr,
                  "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference] "
                  "[--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc] "
-                 "[--mode functional|timed]\n");
+                 "[--mode functional|timed] [--repeat N]\n");
       return false;
     }
   }
@@ -366,9 +379,14 @@ int sc_main(int argc, char* argv[]) {
   std::vector<double> native_s(kernels.size());
   std::vector<std::vector<uint32_t>> expect(kernels.size());
   for (size_t i = 0; i < kernels.size(); ++i) {
-    const auto t0 = Clock::now();
-    kernels[i].native(o.threads, expect[i]);
-    native_s[i] = seconds_since(t0);
+    std::vector<double> times; // the median of as many runs as a functional row has
+    for (uint32_t run = 0; run < o.repeat; ++run) {
+      const auto t0 = Clock::now();
+      kernels[i].native(o.threads, expect[i]);
+      times.push_back(seconds_since(t0));
+    }
+    std::sort(times.begin(), times.end());
+    native_s[i] = times[times.size() / 2];
     fmt::print("{:7} native             : {} threads in {:.4f} s\n", kernels[i].name, o.threads,
                native_s[i]);
   }
@@ -386,23 +404,42 @@ int sc_main(int argc, char* argv[]) {
       const Writer w = [&](uint32_t a, const void* d, uint32_t n) {
         std::memcpy(mem.locate(a, n), d, n);
       };
-      k.elf->write_segments([&](uint32_t a, const uint8_t* d, uint32_t n) { w(a, d, n); });
-      k.setup(w, o.threads);
       simt::SimtCluster cluster(p, mem, nullptr);
       cluster.load_image(k.elf);
-      const auto t0 = Clock::now();
-      cluster.launch(*k.elf->symbol_address(k.entry), ARGS, o.threads);
-      cluster.run_to_completion();
       Figures f;
-      f.seconds = seconds_since(t0);
-      const auto& s = cluster.kernel();
-      f.warp = s.warp_instructions;
-      f.lane = s.lane_instructions;
-      f.efficiency = s.efficiency(p.warp_size);
-      f.cycles = cluster.kernel_cycles();
-      const bool done = cluster.state() == simt::SimtCluster::State::DONE;
+      std::vector<double> times;
+      bool done = true;
+      for (uint32_t run = 0; run <= o.repeat && done; ++run) {
+        k.elf->write_segments([&](uint32_t a, const uint8_t* d, uint32_t n) { w(a, d, n); });
+        k.setup(w, o.threads);
+        const auto t0 = Clock::now();
+        cluster.launch(*k.elf->symbol_address(k.entry), ARGS, o.threads);
+        cluster.run_to_completion();
+        const double seconds = seconds_since(t0);
+        done = cluster.state() == simt::SimtCluster::State::DONE;
+        const auto& s = cluster.kernel();
+        if (run == 0) { // warm-up: its counts are the ones every launch must repeat
+          f.warp = s.warp_instructions;
+          f.lane = s.lane_instructions;
+          f.efficiency = s.efficiency(p.warp_size);
+          f.cycles = cluster.kernel_cycles();
+          continue;
+        }
+        if (s.warp_instructions != f.warp || s.lane_instructions != f.lane ||
+            cluster.kernel_cycles() != f.cycles) {
+          fmt::print(stderr, "bench_simt: {} launch {} counted differently\n", k.name, run);
+          ok = false;
+        }
+        times.push_back(seconds);
+      }
       if (!done)
         fmt::print(stderr, "bench_simt: {} did not complete\n", k.name);
+      std::sort(times.begin(), times.end());
+      if (!times.empty()) {
+        f.runs = static_cast<uint32_t>(times.size());
+        f.seconds = times[times.size() / 2];
+        f.best_seconds = times.front();
+      }
       const std::string mode =
           policy == simt::Reconvergence::IPDOM ? "functional ipdom" : "functional minsp_pc";
       ok &= done && check(
