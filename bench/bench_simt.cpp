@@ -134,11 +134,13 @@ std::vector<Kernel> make_kernels(const Options& o) {
   return ks;
 }
 
-/// DRAM and the stack region as flat host memory with DMI (functional runs).
+/// DRAM and the stack region as flat host memory with DMI (functional runs), without traffic
+/// statistics.
 class FlatMemory final : public simt::GlobalMemory {
 public:
   FlatMemory(uint32_t dram, uint32_t stacks) : m_dram(dram), m_stack(stacks) {}
   uint8_t* dmi_page(uint32_t a) override { return locate(a, 1u << PAGE_BITS); }
+  bool counts_traffic() const override { return false; }
   cpu::MemStatus access(uint32_t a, void* d, unsigned n, bool w,
                         simt::AccessError& error) override {
     uint8_t* p = locate(a, n);

@@ -47,6 +47,9 @@ public:
   /// Bytes that moved through DMI pages (the direct path), one call per coalesced
   /// transaction, for the memory's traffic statistics. Default: nothing.
   virtual void account(uint32_t /*addr*/, uint32_t /*bytes*/, bool /*is_read*/) {}
+  /// false when account() does nothing (then the direct path does not call it); asked at
+  /// every kernel launch.
+  virtual bool counts_traffic() const { return true; }
 };
 
 } // namespace simt

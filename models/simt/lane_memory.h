@@ -43,8 +43,10 @@ public:
     return true;
   }
 
-  /// The memory exec() sees for one lane of the current warp instruction.
-  struct Lane {
+  /// The memory exec() sees for one lane of the current warp instruction. MAY_BUS: false
+  /// where the caller knows the direct path is in use (functional mode: !bus()).
+  template <bool MAY_BUS>
+  struct LaneOf {
     LaneMemory& m;
     uint32_t slot;
     template <typename T>
@@ -52,7 +54,7 @@ public:
       uint32_t p;
       if (!m.translate(slot, a, p))
         return m.stack_fault(slot, a);
-      if (__builtin_expect(m.m_bus, 0))
+      if (MAY_BUS && __builtin_expect(m.m_bus, 0))
         return m.bus_load(p, &v, sizeof(T));
       m.record_load(p);
       if (uint8_t* page = m.page(p)) {
@@ -67,7 +69,7 @@ public:
       if (!m.translate(slot, a, p))
         return m.stack_fault(slot, a);
       m.m_dcache.on_store(p, sizeof(T));
-      if (__builtin_expect(m.m_bus, 0))
+      if (MAY_BUS && __builtin_expect(m.m_bus, 0))
         return m.bus_store(slot, p, &v, sizeof(T));
       m.record(p, sizeof(T));
       if (uint8_t* page = m.page(p)) {
@@ -77,9 +79,13 @@ public:
       return m.slow(p, &v, sizeof(T), true);
     }
   };
+  using Lane = LaneOf<true>;
+  using DirectLane = LaneOf<false>;
 
   /// Sends transactions through GlobalMemory::transaction() (timed mode with a timed memory).
   void set_bus(bool bus) { m_bus = bus; }
+  /// Reports the direct path's bytes to GlobalMemory::account() (when it counts traffic).
+  void set_accounting(bool account) { m_account = account; }
   bool bus() const { return m_bus; }
   /// Starts a warp instruction of kind `is_store` issued at kernel cycle `cycle`.
   void begin_insn(bool is_store, uint64_t cycle = 0) {
@@ -95,10 +101,12 @@ public:
   /// transaction failed, store_failed() is true and failed_slot() the first slot that wrote it.
   unsigned end_insn() {
     if (m_seg_count) {
-      if (!m_bus)
+      if (m_bus) {
+        if (m_is_store)
+          write_segments();
+      } else if (m_account) {
         account_segments();
-      else if (m_is_store)
-        write_segments();
+      }
     }
     return m_seg_count;
   }
@@ -200,6 +208,7 @@ private:
   unsigned m_seg_shift;
   uint32_t m_seg_bytes;
   bool m_bus = false;
+  bool m_account = true;
   bool m_is_store = false;
   bool m_store_failed = false;
   uint32_t m_failed_slot = 0;
@@ -216,7 +225,8 @@ private:
   uint64_t m_lane_accesses = 0;
   AccessError m_error;
 
-  friend struct Lane;
+  template <bool>
+  friend struct LaneOf;
 };
 
 } // namespace simt

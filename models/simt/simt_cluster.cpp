@@ -184,6 +184,7 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   m_completions.clear();
   m_completions.reserve(threads);
   m_mem.set_bus(m_params.timed && m_memory.timed_transactions());
+  m_mem.set_accounting(m_memory.counts_traffic());
   m_timing.clear();
   m_window_end = TIMED_WINDOW;
   if (m_params.timed) {

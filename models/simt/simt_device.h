@@ -82,6 +82,7 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
                              unsigned size, bool is_write, uint64_t cycle, uint64_t& done,
                              AccessError& error) override;
   void account(uint32_t addr, uint32_t bytes, bool is_read) override;
+  bool counts_traffic() const override { return m_dmi_account != nullptr; }
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
   void end_of_elaboration() override;
 

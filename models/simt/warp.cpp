@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 #include <type_traits>
 
 namespace simt {
@@ -224,8 +225,8 @@ Warp::FpSummary summarize(const cpu::HartState* lanes, uint32_t live) {
 
 /// Runs a lane body of cpu::exec_each on every active lane in lane order; stops at the first
 /// lane that traps. Next pcs go to npc[lane] unless the instruction is known to be sequential
-/// (SEQUENTIAL: the next pc is pc + 4, npc is not written).
-template <bool SEQUENTIAL>
+/// (SEQUENTIAL: the next pc is pc + 4, npc is not written). Lane: the lanes' memory.
+template <bool SEQUENTIAL, typename Lane = LaneMemory::Lane>
 struct LaneLoop {
   const cpu::Decoded* d; // the instruction dispatched (set per instruction of a run)
   cpu::HartState* lanes;
@@ -282,7 +283,7 @@ struct LaneLoop {
     for (uint32_t i = 0; i < n; ++i) {
       const unsigned l = list.lane[i];
       cpu::HartState& s = *list.state[i];
-      LaneMemory::Lane lm{mem, first_slot + l};
+      Lane lm{mem, first_slot + l};
       if constexpr (SAVE)
         old[l] = s.f[rd];
       r = body(s, lm, std::false_type{});
@@ -296,7 +297,7 @@ struct LaneLoop {
           lanes[lowest(m)].f[rd] = old[lowest(m)];
       for (uint32_t m = mask; m; m &= m - 1) {
         const unsigned l = lowest(m);
-        LaneMemory::Lane lm{mem, first_slot + l};
+        Lane lm{mem, first_slot + l};
         body(lanes[l], lm, std::true_type{});
       }
     }
@@ -309,7 +310,7 @@ struct LaneLoop {
     const uint32_t n = list.n;
     for (uint32_t i = 0; i < n; ++i) {
       const unsigned l = list.lane[i];
-      LaneMemory::Lane lm{mem, first_slot + l};
+      Lane lm{mem, first_slot + l};
       r = body(*list.state[i], lm);
       if (r.event == cpu::Event::TRAP) {
         trap_lane = l;
@@ -462,6 +463,8 @@ StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
 }
 
 StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
+  if (env.mem.bus()) // its sequential runs take the direct path (LaneMemory::DirectLane)
+    throw std::logic_error("simt::Warp::run: functional mode only (the memory is on its bus path)");
   return env.policy == Reconvergence::IPDOM ? run_policy<true>(env, n, t)
                                             : run_policy<false>(env, n, t);
 }
@@ -542,8 +545,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         // set per instruction.
         if (mask != m_list.mask)
           make_lane_list(mask);
-        LaneLoop<true> loop{d,    m_lanes.data(), m_list,       mask,   m_live,
-                            m_fp, env.mem,        m_first_slot, nullptr};
+        LaneLoop<true, LaneMemory::DirectLane> loop{
+            d, m_lanes.data(), m_list, mask, m_live, m_fp, env.mem, m_first_slot, nullptr};
         flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
         for (;;) {
           loop.d = d;

@@ -143,7 +143,8 @@ public:
   StepResult step(const WarpEnv& env, uint64_t cycle = 0);
   /// Functional mode: up to `n` step()s in one call, the issued ones counted in `tally`; stops
   /// after an instruction that faulted (not counted), let threads exit, or found no live
-  /// lane. Returns the last step's result.
+  /// lane. Returns the last step's result. The memory must be on its direct path
+  /// (!env.mem.bus(); std::logic_error otherwise).
   StepResult run(const WarpEnv& env, uint32_t n, RunTally& tally);
   bool done() const { return m_live == 0; }
   void stop() {
