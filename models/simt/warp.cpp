@@ -355,6 +355,11 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   }
   r.op = d->op;
   r.insn = d;
+  if (ipdom && masked_branch(*d, pc)) {
+    retire(mask);
+    take_branch(env, *d, pc, mask, r);
+    return;
+  }
   const uint8_t flags = op_flags(d->op);
   uint32_t npc[32];
   if (mask != m_list.mask)
@@ -509,7 +514,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.diverged = false;
     r.exited = 0;
     uint32_t run = 0;    // the selected instruction's sequential run (IPDOM)
-    bool branch = false; // the selected instruction is a branch_in_run() (IPDOM)
+    bool branch = false; // the selected instruction is a masked_branch() (IPDOM)
     if constexpr (IPDOM) {
       // After a divergence or a reconvergence nothing is selected yet: select now, so that a
       // sequential instruction there starts a run too.
@@ -517,7 +522,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       const cpu::Decoded* d = nullptr;
       if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
         run = env.dcache.sequential_run(m_selected_pc);
-        branch = !run && branch_in_run(*m_selected_d, m_selected_pc);
+        branch = !run && masked_branch(*m_selected_d, m_selected_pc);
       }
     }
     if (run || branch) {
@@ -579,7 +584,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           b = d;
         else if ((pc + 4) & (cpu::DecodeCache::PAGE_SIZE - 1))
           b = d + 1;
-        if (b && !branch_in_run(*b, run ? pc + 4 : pc))
+        if (b && !masked_branch(*b, run ? pc + 4 : pc))
           b = nullptr;
       }
       if (b) {
@@ -626,7 +631,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
   return r;
 }
 
-bool Warp::branch_in_run(const cpu::Decoded& d, uint32_t pc) {
+bool Warp::masked_branch(const cpu::Decoded& d, uint32_t pc) {
   // (A taken branch to a misaligned target traps: step_into() reports it.)
   return cpu::with_branch_op(d.op, [](auto) {}) && !((pc + static_cast<uint32_t>(d.imm)) & 2);
 }

@@ -201,12 +201,12 @@ private:
   /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at
   /// pc + 4, selected now unless it reconverges there.
   void fall_through(const WarpEnv& env, uint32_t pc, const cpu::Decoded& d);
-  /// IPDOM, functional: whether run() executes `d` at `pc` itself after a sequential run (a
-  /// conditional branch whose target is aligned).
-  static bool branch_in_run(const cpu::Decoded& d, uint32_t pc);
-  /// Executes such a branch on the lanes of `mask` (the top entry's) as step_into() would: the
-  /// entry continues at the target or pc + 4 when the lanes agree, else they diverge. Returns
-  /// whether they diverged (`r.diverged`).
+  /// IPDOM: whether `d` at `pc` runs as a lane mask (take_branch()): a conditional branch whose
+  /// target is aligned (run() also runs one after a sequential run).
+  static bool masked_branch(const cpu::Decoded& d, uint32_t pc);
+  /// Executes such a branch on the lanes of `mask` (the top entry's): the entry continues at
+  /// the target or pc + 4 when the lanes agree, else they diverge. Returns whether they
+  /// diverged (`r.diverged`).
   __attribute__((always_inline)) bool take_branch(const WarpEnv& env, const cpu::Decoded& d,
                                                   uint32_t pc, uint32_t mask, StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
