@@ -9,10 +9,10 @@
 /// is checked against it.
 /// --reference also runs the timed kernels with a quantum of one cycle (all cores in
 /// lockstep) and prints the cycles and mean load latency of the default quantum against it.
-/// A functional row is the median of --repeat launches of the kernel (default 5) on the same
-/// cluster and memory (the image and inputs written again before each), after one launch
-/// that warms the host caches and the memory's pages; it also prints the fastest launch. The
-/// launches must count the same instructions.
+/// A functional or timed row is the median of --repeat launches of the kernel (default 5) on
+/// the same cluster (device) and memory (the image and inputs written again before each), after
+/// one launch that warms the host caches and the memory's pages; it also prints the fastest
+/// launch. The launches must count the same instructions and cycles.
 ///
 /// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
 ///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
@@ -466,8 +466,25 @@ int sc_main(int argc, char* argv[]) {
   rig.host.script = [&](Driver&) {
     for (size_t i = 0; i < kernels.size(); ++i) {
       const Kernel& k = kernels[i];
+      // Like a functional row: a warm-up launch, then the median of --repeat launches.
       Figures f;
       ok &= rig.run(0, k, o.threads, expect[i], f);
+      std::vector<double> times;
+      for (uint32_t run = 0; run < o.repeat; ++run) {
+        Figures g;
+        ok &= rig.run(0, k, o.threads, expect[i], g);
+        if (g.warp != f.warp || g.lane != f.lane || g.cycles != f.cycles ||
+            g.load_latency != f.load_latency) {
+          fmt::print(stderr, "bench_simt: {} timed launch {} counted differently\n", k.name,
+                     run + 1);
+          ok = false;
+        }
+        times.push_back(g.seconds);
+      }
+      std::sort(times.begin(), times.end());
+      f.runs = static_cast<uint32_t>(times.size());
+      f.seconds = times[times.size() / 2];
+      f.best_seconds = times.front();
       print_row(k.name, fmt::format("timed q={}", o.quantum), f, native_s[i]);
       fmt::print("{:7} {:19}: mean load latency {:.1f} cycles\n", k.name, "", f.load_latency);
       if (!o.reference)
