@@ -1,5 +1,6 @@
 #include "models/cpu/decode_cache.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace cpu {
@@ -27,8 +28,7 @@ constexpr uint32_t WORDS = DecodeCache::PAGE_SIZE / 4;
 } // namespace
 
 DecodeCache::DecodeCache(uint32_t base, uint32_t size, FetchFn fetch)
-    : m_base(base), m_size(size), m_fetch(std::move(fetch)), m_pages(size >> PAGE_BITS),
-      m_runs(size >> PAGE_BITS) {
+    : m_base(base), m_size(size), m_fetch(std::move(fetch)), m_pages(size >> PAGE_BITS) {
   if ((base | size) & (PAGE_SIZE - 1))
     throw std::invalid_argument("DecodeCache: base and size must be multiples of 4 KiB");
 }
@@ -36,19 +36,17 @@ DecodeCache::DecodeCache(uint32_t base, uint32_t size, FetchFn fetch)
 void DecodeCache::clear() {
   for (auto& p : m_pages)
     p.reset();
-  for (auto& r : m_runs)
-    r.reset();
 }
 
 void DecodeCache::update_runs(uint32_t page, uint32_t last, bool all) {
-  const Decoded* d = m_pages[page].get();
-  uint16_t* run = m_runs[page].get();
+  Decoded* d = m_pages[page].get();
   for (uint32_t i = last + 1; i-- > 0;) {
-    const uint16_t n =
-        sequential(d[i]) ? static_cast<uint16_t>(i + 1 < WORDS ? run[i + 1] + 1 : 1) : 0;
-    if (!all && i < last && n == run[i])
-      return; // the runs before word i do not change either
-    run[i] = n;
+    const uint32_t next = i + 1 < WORDS ? d[i + 1].run : 0;
+    const auto n = static_cast<uint8_t>(sequential(d[i]) ? std::min(next + 1, MAX_RUN) : 0);
+    if (!all && i < last && n == d[i].run)
+      return; // the runs before word i do not change either (each is its successor's + 1,
+              // at most MAX_RUN)
+    d[i].run = n;
   }
 }
 
@@ -66,7 +64,6 @@ Decoded* DecodeCache::fill(uint32_t page) {
   }
   ++m_pages_decoded;
   m_pages[page] = std::move(decoded);
-  m_runs[page] = std::make_unique<uint16_t[]>(WORDS);
   update_runs(page, WORDS - 1, true);
   return m_pages[page].get();
 }

@@ -42,13 +42,16 @@ public:
     Decoded* p = m_pages[off >> PAGE_BITS].get();
     return p ? p : fill(off >> PAGE_BITS);
   }
+  /// The longest sequential run counted (a longer one reads as several).
+  static constexpr uint32_t MAX_RUN = 255;
   /// The sequential run at `pc`, whose page lookup() or page() has decoded: how many words
   /// from pc on, within its page, continue at the next word and touch no CSR state (no
-  /// branch, jump, system, CSR or custom instruction, no fetch fault); 0 when pc's is not one.
-  /// A store into the run's words shortens it at once.
+  /// branch, jump, system, CSR or custom instruction, no fetch fault), at most MAX_RUN; 0 when
+  /// pc's is not one. A store into the run's words shortens it at once. The decoded entry
+  /// holds it too (Decoded::run).
   uint32_t sequential_run(uint32_t pc) const {
     const uint32_t off = pc - m_base;
-    return m_runs[off >> PAGE_BITS][(off & (PAGE_SIZE - 1)) >> 2];
+    return m_pages[off >> PAGE_BITS][(off & (PAGE_SIZE - 1)) >> 2].run;
   }
   /// To be called after every store of `size` bytes at `addr` (cheap when not code).
   void on_store(uint32_t addr, unsigned size) {
@@ -78,7 +81,6 @@ private:
   uint32_t m_size;
   FetchFn m_fetch;
   std::vector<std::unique_ptr<Decoded[]>> m_pages;
-  std::vector<std::unique_ptr<uint16_t[]>> m_runs; // per decoded page: sequential_run() by word
   uint64_t m_pages_decoded = 0;
 };
 

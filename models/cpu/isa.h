@@ -33,8 +33,9 @@ enum class TimingClass : uint8_t {
   COUNT
 };
 
-/// Operation identifiers, one per table row, plus ILLEGAL for words matching no row.
-enum class Op : uint16_t {
+/// Operation identifiers, one per table row, plus ILLEGAL for words matching no row (a byte:
+/// Decoded keeps 16 bytes).
+enum class Op : uint8_t {
 #define INSN(id, name, match, mask, fmt, timing, operands) id,
 #include "models/cpu/insn_table.inc"
 #undef INSN
@@ -71,6 +72,7 @@ struct Decoded {
   uint8_t rs3 = 0;
   uint8_t rm = 0;    ///< rounding-mode field (funct3) of FP instructions
   uint8_t flags = 0; ///< DECODED_* flags
+  uint8_t run = 0;   ///< set by DecodeCache: its sequential_run() at this word
   int32_t imm = 0;   ///< sign-extended immediate; CSR number for CSR instructions
   uint32_t raw = 0;
 };

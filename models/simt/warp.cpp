@@ -521,7 +521,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       uint32_t pc = 0, mask = 0;
       const cpu::Decoded* d = nullptr;
       if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
-        run = env.dcache.sequential_run(m_selected_pc);
+        run = m_selected_d->run; // (DecodeCache::sequential_run())
         branch = !run && masked_branch(*m_selected_d, m_selected_pc);
       }
     }

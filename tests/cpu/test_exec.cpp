@@ -5,6 +5,7 @@
 #include "models/cpu/exec.h"
 #include "models/cpu/trap.h"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -127,7 +128,8 @@ TEST(DecodeCache, DecodesOncePerPageAndFollowsStores) {
   EXPECT_EQ(fetches, 1025u);
 }
 
-/// sequential_run() against a count of the words up to the next control-flow or CSR word.
+/// sequential_run() against a count of the words up to the next control-flow or CSR word (at
+/// most MAX_RUN), and the decoded entry's copy of it.
 void expect_runs_match_a_scan(cpu::DecodeCache& cache, const std::vector<uint32_t>& words,
                               uint32_t base) {
   const uint32_t per_page = cpu::DecodeCache::PAGE_SIZE / 4;
@@ -140,8 +142,11 @@ void expect_runs_match_a_scan(cpu::DecodeCache& cache, const std::vector<uint32_
           t == cpu::TimingClass::CUSTOM)
         break;
     }
-    ASSERT_NE(cache.lookup(base + 4 * i), nullptr);
+    const cpu::Decoded* d = cache.lookup(base + 4 * i);
+    ASSERT_NE(d, nullptr);
+    n = std::min(n, cpu::DecodeCache::MAX_RUN);
     ASSERT_EQ(cache.sequential_run(base + 4 * i), n) << "word " << i;
+    ASSERT_EQ(d->run, n) << "word " << i;
   }
 }
 
@@ -163,6 +168,7 @@ TEST(DecodeCache, SequentialRunsEndAtControlFlowCsrAndPageEnds) {
   expect_runs_match_a_scan(cache, words, base);
   EXPECT_EQ(cache.sequential_run(base), 5u);
   EXPECT_EQ(cache.sequential_run(base + 4 * 1023), 1u); // the last word of its page
+  EXPECT_EQ(cache.sequential_run(base + 4 * 22), cpu::DecodeCache::MAX_RUN); // 1002 words
   // Stores rewrite runs: a branch cuts the run before it, a removed one joins two runs.
   words[3] = 0xfe000ee3u; // beq zero, zero, -4
   cache.on_store(base + 12, 4);
