@@ -54,6 +54,7 @@ void Warp::make_lane_list(uint32_t mask) {
   m_list.n = 0;
   for (uint32_t m = mask; m; m &= m - 1) {
     m_list.lane[m_list.n] = static_cast<uint8_t>(lowest(m));
+    m_list.slot[m_list.n] = m_first_slot + lowest(m);
     m_list.state[m_list.n++] = &m_lanes[lowest(m)];
   }
 }
@@ -230,12 +231,10 @@ template <bool SEQUENTIAL, typename Lane = LaneMemory::Lane>
 struct LaneLoop {
   const cpu::Decoded* d; // the instruction dispatched (set per instruction of a run)
   cpu::HartState* lanes;
-  const Warp::LaneList& list; // the lanes of `mask`
-  uint32_t mask;
+  const Warp::LaneList& list; // the lanes of the instruction's mask
   uint32_t live;
   Warp::FpSummary& fp;
   LaneMemory& mem;
-  uint32_t first_slot;
   uint32_t* npc;
   unsigned trap_lane = 0;
 
@@ -281,24 +280,22 @@ struct LaneLoop {
     cpu::fp::flags_begin(host_common);
     const uint32_t n = list.n;
     for (uint32_t i = 0; i < n; ++i) {
-      const unsigned l = list.lane[i];
       cpu::HartState& s = *list.state[i];
-      Lane lm{mem, first_slot + l};
+      Lane lm{mem, list.slot[i]};
       if constexpr (SAVE)
-        old[l] = s.f[rd];
+        old[i] = s.f[rd];
       r = body(s, lm, std::false_type{});
       if constexpr (!SEQUENTIAL)
-        npc[l] = r.next_pc;
+        npc[list.lane[i]] = r.next_pc;
     }
     if (__builtin_expect(cpu::fp::host_raised_outside(host_common), 0)) {
       fp.valid = false; // flags grow: the next instruction sees the larger common set
       if constexpr (SAVE)
-        for (uint32_t m = mask; m; m &= m - 1)
-          lanes[lowest(m)].f[rd] = old[lowest(m)];
-      for (uint32_t m = mask; m; m &= m - 1) {
-        const unsigned l = lowest(m);
-        Lane lm{mem, first_slot + l};
-        body(lanes[l], lm, std::true_type{});
+        for (uint32_t i = 0; i < n; ++i)
+          list.state[i]->f[rd] = old[i];
+      for (uint32_t i = 0; i < n; ++i) {
+        Lane lm{mem, list.slot[i]};
+        body(*list.state[i], lm, std::true_type{});
       }
     }
     return r;
@@ -309,15 +306,14 @@ struct LaneLoop {
     cpu::ExecResult r{};
     const uint32_t n = list.n;
     for (uint32_t i = 0; i < n; ++i) {
-      const unsigned l = list.lane[i];
-      Lane lm{mem, first_slot + l};
+      Lane lm{mem, list.slot[i]};
       r = body(*list.state[i], lm);
       if (r.event == cpu::Event::TRAP) {
-        trap_lane = l;
+        trap_lane = list.lane[i];
         return r;
       }
       if constexpr (!SEQUENTIAL)
-        npc[l] = r.next_pc;
+        npc[list.lane[i]] = r.next_pc;
     }
     return r;
   }
@@ -364,7 +360,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   uint32_t npc[32];
   if (mask != m_list.mask)
     make_lane_list(mask);
-  LaneLoop<false> loop{d, m_lanes.data(), m_list, mask, m_live, m_fp, env.mem, m_first_slot, npc};
+  LaneLoop<false> loop{d, m_lanes.data(), m_list, m_live, m_fp, env.mem, npc};
   if (!execute<false>(env, cycle, pc, mask, *d, flags, loop, r))
     return;
 
@@ -550,8 +546,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         // set per instruction.
         if (mask != m_list.mask)
           make_lane_list(mask);
-        LaneLoop<true, LaneMemory::DirectLane> loop{
-            d, m_lanes.data(), m_list, mask, m_live, m_fp, env.mem, m_first_slot, nullptr};
+        LaneLoop<true, LaneMemory::DirectLane> loop{d,    m_lanes.data(), m_list, m_live,
+                                                    m_fp, env.mem,        nullptr};
         flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
         for (;;) {
           loop.d = d;

@@ -105,6 +105,7 @@ public:
     uint32_t mask = 0;
     uint32_t n = 0;
     uint8_t lane[32] = {};
+    uint32_t slot[32] = {}; ///< thread slot of lane[i] (the warp's first slot + lane)
     cpu::HartState* state[32] = {};
   };
   /// rpc of the bottom entry: never reached.
