@@ -356,6 +356,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
     uint64_t* next = &m_next_issue[size_t{c} * nwarps];
     uint32_t rr = m_rr[c]; // kept in locals for the loop, written back after it
     bool settle_all = m_settle_all[c] != 0;
+    StepResult r; // each step's
     for (;;) {
       if (issued >= budget) {
         window_done = false;
@@ -408,7 +409,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       next[pick] = NOT_READY;
       timing.forget_before(start); // this core issues in cycle order
       const vp::ReservationTimeline::Grant g = timing.reserve(pick, start);
-      const StepResult r = w.step(env, g.end - 1);
+      w.step(env, g.end - 1, r);
       if (r.kind == StepResult::Kind::FAULT) {
         stop_with_fault(w, r);
         break;

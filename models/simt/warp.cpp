@@ -457,10 +457,16 @@ void Warp::step_out_of_line(const WarpEnv& env, StepResult& r) {
   step_into(env, 0, r);
 }
 
-StepResult Warp::step(const WarpEnv& env, uint64_t cycle) {
-  StepResult r;
+void Warp::step(const WarpEnv& env, uint64_t cycle, StepResult& r) {
+  // What step_into() may leave unset (the rest it sets for an ISSUED or FAULT step).
+  r.kind = StepResult::Kind::DONE;
+  r.transactions = 0;
+  r.diverged = false;
+  r.exited = 0;
+  r.accel_cycles = 0;
+  r.mem_done = 0;
+  r.bus_error = false;
   step_into(env, cycle, r);
-  return r;
 }
 
 StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {

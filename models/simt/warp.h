@@ -140,8 +140,9 @@ public:
   /// Drops a kept selection (its decoded instruction), e.g. when the decode cache is cleared.
   void forget_selection() { m_selected = false; }
   /// Executes one warp instruction for the lanes the policy selects; `cycle` is its issue
-  /// cycle (timed mode: the memory transactions and accelerator requests happen then).
-  StepResult step(const WarpEnv& env, uint64_t cycle = 0);
+  /// cycle (timed mode: the memory transactions and accelerator requests happen then). `r`
+  /// (the caller's, kept between steps) becomes its result.
+  void step(const WarpEnv& env, uint64_t cycle, StepResult& r);
   /// Functional mode: up to `n` step()s in one call, the issued ones counted in `tally`; stops
   /// after an instruction that faulted (not counted), let threads exit, or found no live
   /// lane. Returns the last step's result. The memory must be on its direct path
