@@ -179,21 +179,25 @@ __attribute__((always_inline)) inline bool with_branch_op(Op op, F&& f) {
   } while (0)
 
 // clang-format off
-/// One lane's execution of the instruction being dispatched: the body runs with the lane's
-/// state `s` (registers x, f) and memory `mem`; it may set `npc` and `ev` or return a trap.
+/// The body of a lane: the lane's state `s` (registers x, f) and memory `mem`; it may set `npc`
+/// and `ev` or return a trap. FS_KNOWN: the caller knows the hart's FS is Dirty.
+#define GRUG_LANE_BODY(FS_KNOWN_VALUE, ...)                                                        \
+  constexpr bool FS_KNOWN = FS_KNOWN_VALUE;                                                        \
+  (void)FS_KNOWN;                                                                                  \
+  uint32_t npc = pc + 4;                                                                           \
+  Event ev = Event::NONE;                                                                          \
+  auto& x = s.x;                                                                                   \
+  auto& f = s.f;                                                                                   \
+  (void)mem;                                                                                       \
+  (void)x;                                                                                         \
+  (void)f;                                                                                         \
+  __VA_ARGS__                                                                                      \
+  return {npc, ev, Exception::INSN_MISALIGNED, 0};
+
+/// One lane's execution of the instruction being dispatched (GRUG_LANE_BODY).
 #define GRUG_LANE(...)                                                                             \
   return each([&](HartState& s, auto& mem) __attribute__((always_inline)) -> ExecResult {          \
-    constexpr bool FS_KNOWN = false;                                                               \
-    (void)FS_KNOWN;                                                                                \
-    uint32_t npc = pc + 4;                                                                         \
-    Event ev = Event::NONE;                                                                        \
-    auto& x = s.x;                                                                        \
-    auto& f = s.f;                                                                                  \
-    (void)mem;                                                                                     \
-    (void)x;                                                                                       \
-    (void)f;                                                                                       \
-    __VA_ARGS__                                                                                    \
-    return {npc, ev, Exception::INSN_MISALIGNED, 0};                                               \
+    GRUG_LANE_BODY(false, __VA_ARGS__)                                                             \
   })
 
 /// The lane body of an RNE-capable F operation on the host FPU whose only effects are f[d.rd],
@@ -207,8 +211,8 @@ __attribute__((always_inline)) inline bool with_branch_op(Op op, F&& f) {
     constexpr bool FS_KNOWN = false;                                                               \
     (void)FS_KNOWN;                                                                                \
     (void)exact;                                                                                   \
-    auto& x = s.x;                                                                                  \
-    auto& f = s.f;                                                                                  \
+    auto& x = s.x;                                                                                 \
+    auto& f = s.f;                                                                                 \
     (void)mem;                                                                                     \
     (void)x;                                                                                       \
     __VA_ARGS__                                                                                    \
@@ -222,16 +226,8 @@ __attribute__((always_inline)) inline bool with_branch_op(Op op, F&& f) {
 #define GRUG_LANE_FS(...)                                                                          \
   return each.fs_on([&](HartState& s, auto& mem, auto known) __attribute__((always_inline))       \
                         -> ExecResult {                                                            \
-    constexpr bool FS_KNOWN = decltype(known)::value;                                              \
     (void)known;                                                                                   \
-    uint32_t npc = pc + 4;                                                                         \
-    Event ev = Event::NONE;                                                                        \
-    auto& x = s.x;                                                                                 \
-    auto& f = s.f;                                                                                 \
-    (void)mem;                                                                                     \
-    (void)x;                                                                                       \
-    __VA_ARGS__                                                                                    \
-    return {npc, ev, Exception::INSN_MISALIGNED, 0};                                               \
+    GRUG_LANE_BODY(decltype(known)::value, __VA_ARGS__)                                            \
   })
 // clang-format on
 
@@ -667,6 +663,7 @@ __attribute__((always_inline)) inline ExecResult exec(const Decoded& d, HartStat
 #undef GRUG_LANE
 #undef GRUG_LANE_FP
 #undef GRUG_LANE_FS
+#undef GRUG_LANE_BODY
 #undef GRUG_FS_CHECK
 #undef GRUG_FS_DIRTY
 #undef GRUG_LOAD

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace {
@@ -255,29 +256,45 @@ bool run_scalar(SimtTestMemory& mem, uint32_t t) {
   return csrs.exited;
 }
 
-void expect_lanes_match_scalar(simt::Reconvergence policy, bool timed) {
+simt::SimtParams params(simt::Reconvergence policy, bool timed) {
   simt::SimtParams p = small_params(policy);
   p.stack_bytes = 1024;
   p.timed = timed;
-  const std::vector<uint32_t> words = program();
-  SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
-  SimtTestMemory ref(1u << 20, p.thread_slots() * p.stack_bytes);
-  setup(mem, words);
-  setup(ref, words);
+  return p;
+}
 
-  simt::SimtCluster cluster(p, mem, nullptr);
-  cluster.launch(CODE, DATA, THREADS);
-  cluster.run_to_completion();
-  ASSERT_EQ(cluster.state(), simt::SimtCluster::State::DONE)
-      << (cluster.fault() ? cluster.fault()->report.to_string() : "");
+SimtTestMemory memory(const simt::SimtParams& p, const std::vector<uint32_t>& words) {
+  SimtTestMemory m(1u << 20, p.thread_slots() * p.stack_bytes);
+  setup(m, words);
+  return m;
+}
 
+/// `words` run by THREADS threads on a cluster (memory `mem`) under `policy`; `ref` is the same
+/// memory for run_scalar().
+struct Launch {
+  simt::SimtParams p;
+  SimtTestMemory mem;
+  SimtTestMemory ref;
+  simt::SimtCluster cluster;
+  Launch(simt::Reconvergence policy, bool timed, const std::vector<uint32_t>& words)
+      : p(params(policy, timed)), mem(memory(p, words)), ref(memory(p, words)),
+        cluster(p, mem, nullptr) {
+    cluster.launch(CODE, DATA, THREADS);
+    cluster.run_to_completion();
+  }
+  std::string fault() const { return cluster.fault() ? cluster.fault()->report.to_string() : ""; }
+};
+
+void expect_lanes_match_scalar(simt::Reconvergence policy, bool timed) {
+  Launch l(policy, timed, program());
+  ASSERT_EQ(l.cluster.state(), simt::SimtCluster::State::DONE) << l.fault();
   uint32_t flags_seen = 0;
   for (uint32_t t = 0; t < THREADS; ++t) {
-    ASSERT_TRUE(run_scalar(ref, t)) << "thread " << t;
+    ASSERT_TRUE(run_scalar(l.ref, t)) << "thread " << t;
     for (uint32_t w = 0; w < OUT_WORDS; ++w)
-      EXPECT_EQ(mem.read32(OUT + 32 * t + 4 * w), ref.read32(OUT + 32 * t + 4 * w))
+      EXPECT_EQ(l.mem.read32(OUT + 32 * t + 4 * w), l.ref.read32(OUT + 32 * t + 4 * w))
           << "thread " << t << " word " << w << (w == 6 ? " (fflags)" : "");
-    flags_seen |= 1u << (ref.read32(OUT + 32 * t + 24) & 0x1f);
+    flags_seen |= 1u << (l.ref.read32(OUT + 32 * t + 24) & 0x1f);
   }
   // The operands cover several distinct flag combinations, the empty one included.
   EXPECT_TRUE(flags_seen & 1u);
@@ -285,41 +302,22 @@ void expect_lanes_match_scalar(simt::Reconvergence policy, bool timed) {
 }
 
 void expect_fs_matches_scalar(simt::Reconvergence policy, bool timed) {
-  simt::SimtParams p = small_params(policy);
-  p.stack_bytes = 1024;
-  p.timed = timed;
-  const std::vector<uint32_t> words = fs_program();
-  SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
-  SimtTestMemory ref(1u << 20, p.thread_slots() * p.stack_bytes);
-  setup(mem, words);
-  setup(ref, words);
-
-  simt::SimtCluster cluster(p, mem, nullptr);
-  cluster.launch(CODE, DATA, THREADS);
-  cluster.run_to_completion();
-  ASSERT_EQ(cluster.state(), simt::SimtCluster::State::DONE)
-      << (cluster.fault() ? cluster.fault()->report.to_string() : "");
+  Launch l(policy, timed, fs_program());
+  ASSERT_EQ(l.cluster.state(), simt::SimtCluster::State::DONE) << l.fault();
   for (uint32_t t = 0; t < THREADS; ++t) {
-    ASSERT_TRUE(run_scalar(ref, t)) << "thread " << t;
+    ASSERT_TRUE(run_scalar(l.ref, t)) << "thread " << t;
     for (uint32_t w = 0; w < 3; ++w)
-      EXPECT_EQ(mem.read32(OUT + 32 * t + 4 * w), ref.read32(OUT + 32 * t + 4 * w))
+      EXPECT_EQ(l.mem.read32(OUT + 32 * t + 4 * w), l.ref.read32(OUT + 32 * t + 4 * w))
           << "thread " << t << " word " << w;
-    EXPECT_EQ(mem.read32(OUT + 32 * t) & cpu::mstatus::FS, cpu::mstatus::FS_DIRTY)
+    EXPECT_EQ(l.mem.read32(OUT + 32 * t) & cpu::mstatus::FS, cpu::mstatus::FS_DIRTY)
         << "thread " << t;
   }
 }
 
 void expect_fs_off_faults(simt::Reconvergence policy, bool timed) {
-  simt::SimtParams p = small_params(policy);
-  p.stack_bytes = 1024;
-  p.timed = timed;
-  SimtTestMemory mem(1u << 20, p.thread_slots() * p.stack_bytes);
-  setup(mem, fs_off_program());
-  simt::SimtCluster cluster(p, mem, nullptr);
-  cluster.launch(CODE, DATA, THREADS);
-  cluster.run_to_completion();
-  ASSERT_EQ(cluster.state(), simt::SimtCluster::State::FAULT);
-  const simt::SimtCluster::Fault& f = *cluster.fault();
+  Launch l(policy, timed, fs_off_program());
+  ASSERT_EQ(l.cluster.state(), simt::SimtCluster::State::FAULT);
+  const simt::SimtCluster::Fault& f = *l.cluster.fault();
   EXPECT_EQ(f.lane, 5u) << f.report.to_string(); // thread 5: lane 5 of the first warp
   EXPECT_EQ(f.pc, CODE + 4 * 9) << f.report.to_string();
   EXPECT_EQ(f.report.kind, "illegal instruction") << f.report.to_string();
