@@ -165,9 +165,9 @@ bool Warp::select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask,
 
 namespace {
 
-/// What the warp loop needs to know about an operation beyond its semantics.
-/// OP_CSR: reads or writes CSR state that the warp caches (instret, fflags, frm, mstatus).
-/// OP_LOAD and OP_STORE are the decoded instruction's own bits (cpu::Decoded::flags).
+/// What the warp loop needs to know about an instruction beyond its semantics. OP_LOAD and
+/// OP_STORE are the decoded word's own bits (cpu::Decoded::flags); OP_CONTROL and OP_CSR (reads
+/// or writes CSR state that the warp caches: instret, fflags, frm, mstatus) come by operation.
 enum : uint8_t {
   OP_LOAD = cpu::DECODED_LOAD,
   OP_STORE = cpu::DECODED_STORE,
@@ -179,14 +179,6 @@ std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> make_op_flags() {
   std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> t{}; // one per row, ILLEGAL included
   for (size_t i = 0; i < t.size(); ++i) {
     switch (cpu::insn_info(static_cast<cpu::Op>(i)).timing) {
-    case cpu::TimingClass::LOAD:
-    case cpu::TimingClass::FLOAD:
-      t[i] = OP_LOAD;
-      break;
-    case cpu::TimingClass::STORE:
-    case cpu::TimingClass::FSTORE:
-      t[i] = OP_STORE;
-      break;
     case cpu::TimingClass::BRANCH:
     case cpu::TimingClass::JUMP:
     case cpu::TimingClass::SYSTEM:
@@ -206,8 +198,9 @@ std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> make_op_flags() {
 // At namespace scope (the isa table it reads is constant-initialized): no guard per lookup.
 const std::array<uint8_t, static_cast<size_t>(cpu::Op::COUNT)> OP_FLAGS = make_op_flags();
 
-inline uint8_t op_flags(cpu::Op op) {
-  return OP_FLAGS[static_cast<size_t>(op)];
+/// The OP_* flags of a fetched word `d`.
+inline uint8_t op_flags(const cpu::Decoded& d) {
+  return (d.flags & (OP_LOAD | OP_STORE)) | OP_FLAGS[static_cast<size_t>(d.op)];
 }
 
 /// The F state every live lane shares (what LaneLoop::host_fp needs to know).
@@ -356,7 +349,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
     take_branch(env, *d, pc, mask, r);
     return;
   }
-  const uint8_t flags = op_flags(d->op);
+  const uint8_t flags = op_flags(*d);
   uint32_t npc[32];
   if (mask != m_list.mask)
     make_lane_list(mask);
@@ -378,7 +371,7 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
     return;
   if (ipdom) {
     if (!(flags & OP_CONTROL))
-      fall_through(env, pc, *d);
+      continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
     else
       advance_ipdom(env, *d, pc, go_on, npc, r);
     return;
@@ -392,15 +385,12 @@ __attribute__((always_inline)) inline void Warp::step_into(const WarpEnv& env, u
   }
 }
 
-__attribute__((always_inline)) inline void Warp::fall_through(const WarpEnv& env, uint32_t pc,
-                                                              const cpu::Decoded& d) {
-  // Uniform: the common case. The next instruction is this entry's at pc + 4 unless the entry
-  // reconverges there (or waits for a return): select it now.
+__attribute__((always_inline)) inline void Warp::continue_at(const WarpEnv& env, uint32_t pc,
+                                                             const cpu::Decoded* at) {
   Entry& t = m_stack.back();
-  t.pc = pc + 4;
-  if (runs_on(t)) // the next word of a decoded page is its next entry
-    select(t.pc, t.mask,
-           (t.pc & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : env.dcache.lookup(t.pc));
+  t.pc = pc;
+  if (runs_on(t))
+    select(pc, t.mask, at ? at : env.dcache.lookup(pc));
 }
 
 template <bool SEQUENTIAL, typename Loop>
@@ -582,10 +572,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       // the bounds leave room for it.
       const cpu::Decoded* b = nullptr;
       if (done == run && done < limit) {
-        if (!run)
-          b = d;
-        else if ((pc + 4) & (cpu::DecodeCache::PAGE_SIZE - 1))
-          b = d + 1;
+        b = run ? next_in_page(*d, pc) : d;
         if (b && !masked_branch(*b, run ? pc + 4 : pc))
           b = nullptr;
       }
@@ -596,7 +583,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         r.transactions = 0;
         divergences += take_branch(env, *b, pc, mask, r);
       } else {
-        fall_through(env, pc, *d);
+        continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
         if (!(flags & (OP_LOAD | OP_STORE)))
           r.transactions = 0; // the last instruction's
       }
@@ -654,13 +641,7 @@ inline bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_
       });
   const uint32_t target = pc + static_cast<uint32_t>(d.imm), next = pc + 4;
   if (taken == 0 || taken == mask || target == next) {
-    // Uniform: the entry continues at the target, selected now unless it reconverges there.
-    Entry& t = m_stack.back();
-    t.pc = taken ? target : next;
-    if (runs_on(t))
-      select(t.pc, t.mask,
-             !taken && (next & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1
-                                                                  : env.dcache.lookup(t.pc));
+    continue_at(env, taken ? target : next, taken ? nullptr : next_in_page(d, pc)); // uniform
     return false;
   }
   // Divergence: two targets, the lanes of `taken` and the others.
@@ -687,11 +668,8 @@ void Warp::advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc,
   for (uint32_t m = mask; m; m &= m - 1)
     uniform &= npc[lowest(m)] == first;
   if (uniform) {
-    // The entry continues at the target: selected now unless it reconverges there.
-    t.pc = first;
     t.depth = post;
-    if (runs_on(t))
-      select(t.pc, t.mask, env.dcache.lookup(t.pc));
+    continue_at(env, first, nullptr);
     return;
   }
 

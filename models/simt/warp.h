@@ -200,9 +200,15 @@ private:
   __attribute__((always_inline)) bool execute(const WarpEnv& env, uint64_t cycle, uint32_t pc,
                                               uint32_t mask, const cpu::Decoded& d, uint8_t flags,
                                               Loop& loop, StepResult& r);
-  /// IPDOM after a uniform instruction at `pc` that does not branch: the top entry continues at
-  /// pc + 4, selected now unless it reconverges there.
-  void fall_through(const WarpEnv& env, uint32_t pc, const cpu::Decoded& d);
+  /// IPDOM, after a uniform instruction: the top entry continues at `pc`, selected now unless
+  /// it reconverges there (or waits there for a return); `at` is pc's decoded entry when the
+  /// caller has it (nullptr: the decode cache's).
+  void continue_at(const WarpEnv& env, uint32_t pc, const cpu::Decoded* at);
+  /// The decoded entry of the word after `d` (at `pc`) when it is in the same decoded page,
+  /// else nullptr.
+  static const cpu::Decoded* next_in_page(const cpu::Decoded& d, uint32_t pc) {
+    return ((pc + 4) & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : nullptr;
+  }
   /// IPDOM: whether `d` at `pc` runs as a lane mask (take_branch()): a conditional branch whose
   /// target is aligned (run() also runs one after a sequential run).
   static bool masked_branch(const cpu::Decoded& d, uint32_t pc);
