@@ -15,6 +15,7 @@ endfunction()
 grug_simt_kernel(simt_test_kernels test_kernels.c)
 grug_simt_kernel(simt_bench_kernels bench_kernels.c)
 grug_simt_kernel(simt_patch_kernel patch_kernel.c)
+grug_simt_kernel(simt_rejoin_kernel rejoin_kernel.c)
 # The instruction tests of firmware/tests on SIMT lanes (tests/simt/test_simt_isa.cpp).
 grug_simt_kernel(simt_isa_rv32im isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/rv32im.S)
 grug_simt_kernel(simt_isa_fp isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/fp.c)

@@ -145,22 +145,40 @@ bool Warp::select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask,
                            const cpu::Decoded*& d) {
   if (!m_live)
     return false;
-  uint32_t best_sp = 0xffffffffu, best_pc = 0xffffffffu;
-  mask = 0;
-  for (uint32_t m = m_live; m; m &= m - 1) {
-    const unsigned l = lowest(m);
-    const uint32_t sp = m_lanes[l].x[SP], p = m_lanes[l].pc;
-    if (sp < best_sp || (sp == best_sp && p < best_pc)) {
-      best_sp = sp;
-      best_pc = p;
-      mask = 1u << l;
-    } else if (sp == best_sp && p == best_pc) {
-      mask |= 1u << l;
-    }
+  // Each lane's priority as one number, sp above pc (a lane that is not live has the largest):
+  // the selection is the live lanes of the least. Two passes without branches (which lane wins
+  // is unpredictable).
+  uint64_t key[32];
+  uint64_t best = ~uint64_t{0};
+  for (uint32_t l = 0; l < m_warp_size; ++l) {
+    const cpu::HartState& s = m_lanes[l];
+    const uint64_t k = ((m_live >> l) & 1) ? uint64_t{s.x[SP]} << 32 | s.pc : ~uint64_t{0};
+    key[l] = k;
+    best = std::min(best, k);
   }
-  pc = best_pc;
+  mask = 0;
+  for (uint32_t l = 0; l < m_warp_size; ++l)
+    mask |= uint32_t{key[l] == best} << l;
+  mask &= m_live;
+  pc = static_cast<uint32_t>(best);
   d = env.dcache.lookup(pc);
   return true;
+}
+
+uint32_t Warp::minsp_pc_run_bound(uint32_t pc, uint32_t mask) const {
+  const uint32_t sp = m_lanes[lowest(mask)].x[SP];
+  uint32_t nearest = 0xffffffffu; // (the selection's pc is below every other lane's with its sp)
+  for (uint32_t m = m_live & ~mask; m; m &= m - 1) {
+    const cpu::HartState& s = m_lanes[lowest(m)];
+    if (s.x[SP] == sp)
+      nearest = std::min(nearest, s.pc);
+  }
+  return (nearest - pc) / 4;
+}
+
+void Warp::set_lane_pcs(uint32_t mask, uint32_t pc) {
+  for (uint32_t m = mask; m; m &= m - 1)
+    m_lanes[lowest(m)].pc = pc;
 }
 
 namespace {
@@ -505,33 +523,40 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.transactions = 0;
     r.diverged = false;
     r.exited = 0;
-    uint32_t run = 0;    // the selected instruction's sequential run (IPDOM)
+    uint32_t run = 0;    // the selected instruction's sequential run
     bool branch = false; // the selected instruction is a masked_branch() (IPDOM)
-    if constexpr (IPDOM) {
-      // After a divergence or a reconvergence nothing is selected yet: select now, so that a
-      // sequential instruction there starts a run too.
+    {
+      // IPDOM: after a divergence or a reconvergence nothing is selected yet; MinSP-PC: nothing
+      // is ever. Select now, so that a sequential instruction there starts a run.
       uint32_t pc = 0, mask = 0;
       const cpu::Decoded* d = nullptr;
       if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
         run = m_selected_d->run; // (DecodeCache::sequential_run())
-        branch = !run && masked_branch(*m_selected_d, m_selected_pc);
+        if constexpr (IPDOM)
+          branch = !run && masked_branch(*m_selected_d, m_selected_pc);
       }
     }
     if (run || branch) {
-      // A sequential run of the top entry (no branch, no CSR access, so no exit and no
-      // divergence) and the conditional branch after it run back to back up to the entry's
-      // reconvergence point, exactly as step_into() would run them, without the selection and
-      // the bookkeeping per instruction: the run's length is bounded once by the decode
-      // cache's sequential run, the slice, the entry's reconvergence point and the
-      // function-profile run; it ends after a store (which may rewrite the code after it).
+      // A sequential run of the selected lanes (no branch, no CSR access, so no exit and no
+      // divergence) runs back to back, exactly as step_into() would run it, without the
+      // selection and the bookkeeping per instruction. Its length is bounded once by the decode
+      // cache's sequential run, the slice and the function-profile run, and by the policy:
+      // IPDOM, the top entry's reconvergence point (then the conditional branch after the run
+      // runs too); MinSP-PC, the pc of the nearest other lanes with the same sp (there the
+      // selection would take them in). It ends after a store (which may rewrite the code after
+      // it) and, MinSP-PC, after a write of sp (which changes the lanes' priority).
       const uint32_t mask = m_selected_mask;
       uint32_t pc = m_selected_pc;
       const cpu::Decoded* d = m_selected_d;
       m_selected = false;
-      const Entry& top = m_stack.back();
       uint32_t limit = n - k;
-      if (top.depth == top.rpc_depth)
-        limit = top.rpc == RPC_RETURN ? 1 : std::min(limit, (top.rpc - pc) / 4);
+      if constexpr (IPDOM) {
+        const Entry& top = m_stack.back();
+        if (top.depth == top.rpc_depth)
+          limit = top.rpc == RPC_RETURN ? 1 : std::min(limit, (top.rpc - pc) / 4);
+      } else {
+        limit = std::min(limit, minsp_pc_run_bound(pc, mask));
+      }
       enter(pc);
       limit = std::min(limit, hi - (pc - t_prof_base) / 4);
       const uint32_t len = std::min(run, limit);
@@ -551,7 +576,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
             break;
           if (flags & (OP_LOAD | OP_STORE))
             transactions += r.transactions; // (set by memory instructions only)
-          if (++done == len || (flags & OP_STORE))
+          if (++done == len || (flags & OP_STORE) || (!IPDOM && d->rd == SP))
             break;
           pc += 4;
           ++d;
@@ -564,14 +589,17 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           r.mask = mask;
           r.op = d->op;
           r.insn = d;
-          m_stack.back().pc = pc;
+          if constexpr (IPDOM)
+            m_stack.back().pc = pc;
+          else
+            set_lane_pcs(mask, pc);
           break;
         }
       }
       // The conditional branch that ends the run (read after the run's store, if any), when
       // the bounds leave room for it.
       const cpu::Decoded* b = nullptr;
-      if (done == run && done < limit) {
+      if (IPDOM && done == run && done < limit) {
         b = run ? next_in_page(*d, pc) : d;
         if (b && !masked_branch(*b, run ? pc + 4 : pc))
           b = nullptr;
@@ -583,7 +611,10 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         r.transactions = 0;
         divergences += take_branch(env, *b, pc, mask, r);
       } else {
-        continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
+        if constexpr (IPDOM)
+          continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
+        else
+          set_lane_pcs(mask, pc + 4);
         if (!(flags & (OP_LOAD | OP_STORE)))
           r.transactions = 0; // the last instruction's
       }
@@ -600,7 +631,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     if constexpr (IPDOM)
       step_out_of_line(env, r);
     else
-      step_into(env, 0, r); // MinSP-PC: every instruction
+      step_into(env, 0, r); // MinSP-PC: every instruction outside a run
     if (r.kind != StepResult::Kind::ISSUED)
       break;
     enter(r.pc);

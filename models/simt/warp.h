@@ -219,6 +219,13 @@ private:
                                                   uint32_t pc, uint32_t mask, StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
+  /// MinSP-PC: how many instructions the lanes of `mask` (selected at `pc`) run before they
+  /// reach the nearest pc of other live lanes with their sp (where the selection would take
+  /// those in; with none, up to the end of the address space); their sp must not change
+  /// meanwhile.
+  uint32_t minsp_pc_run_bound(uint32_t pc, uint32_t mask) const;
+  /// MinSP-PC: the lanes of `mask` go on at `pc`.
+  void set_lane_pcs(uint32_t mask, uint32_t pc);
   void advance_ipdom(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
                      const uint32_t* npc, StepResult& r);
   /// IPDOM divergence of the top entry (call depth `pre` before the instruction, `post` after

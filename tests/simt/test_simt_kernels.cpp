@@ -18,6 +18,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -151,6 +152,51 @@ TEST(SimtKernels, WithoutAnImageDivergenceReconvergesAtReturns) {
   ASSERT_EQ(prof.size(), 1u);
   EXPECT_EQ(prof[0].name, "unknown");
   EXPECT_EQ(prof[0].warp_instructions, cluster.kernel().warp_instructions);
+}
+
+/// Functional run() runs sequential runs back to back, bounded by what the policy's selection
+/// would do after each instruction; with one instruction per slice every run is one
+/// instruction long, as in step(). Both must issue the same warp instructions: k_all, and
+/// k_sp_rejoin for MinSP-PC's priority after a write of sp.
+void expect_runs_issue_as_steps(simt::Reconvergence policy) {
+  const uint32_t n = 100;
+  for (const auto& [image, kernel] :
+       {std::pair<std::string, std::string>{"simt_test_kernels.elf", "k_all"},
+        {"simt_rejoin_kernel.elf", "k_sp_rejoin"}}) {
+    auto p = small_params(policy);
+    Rig runs(p, image);
+    p.slice_instructions = 1;
+    Rig steps(p, image);
+    for (Rig* rig : {&runs, &steps}) {
+      for (uint32_t t = 0; t < n; ++t)
+        rig->mem.write32(IN + 4 * t, input(t));
+      rig->run(kernel, n, n * KERNEL_RESULTS);
+      ASSERT_EQ(rig->cluster.state(), SimtCluster::State::DONE) << kernel;
+    }
+    if (kernel == "k_sp_rejoin") {
+      for (uint32_t t = 0; t < n; ++t)
+        ASSERT_EQ(runs.mem.read32(OUT + 4 * t), 4 + (t & 1)) << t;
+    }
+    const auto &a = runs.cluster.kernel(), &b = steps.cluster.kernel();
+    EXPECT_EQ(a.warp_instructions, b.warp_instructions) << kernel;
+    EXPECT_EQ(a.lane_instructions, b.lane_instructions) << kernel;
+    EXPECT_EQ(a.divergences, b.divergences) << kernel;
+    EXPECT_EQ(a.transactions, b.transactions) << kernel;
+    const auto pa = runs.cluster.function_profile(), pb = steps.cluster.function_profile();
+    ASSERT_EQ(pa.size(), pb.size());
+    for (size_t i = 0; i < pa.size(); ++i) {
+      EXPECT_EQ(pa[i].warp_instructions, pb[i].warp_instructions) << kernel << " " << pa[i].name;
+      EXPECT_EQ(pa[i].lane_instructions, pb[i].lane_instructions) << kernel << " " << pa[i].name;
+    }
+  }
+}
+
+TEST(SimtKernels, RunsIssueAsStepsUnderIpdom) {
+  expect_runs_issue_as_steps(simt::Reconvergence::IPDOM);
+}
+
+TEST(SimtKernels, RunsIssueAsStepsUnderMinSpPc) {
+  expect_runs_issue_as_steps(simt::Reconvergence::MINSP_PC);
 }
 
 TEST(SimtKernels, SwitchJumpTableIsResolved) {
