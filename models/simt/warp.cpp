@@ -524,7 +524,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     r.diverged = false;
     r.exited = 0;
     uint32_t run = 0;    // the selected instruction's sequential run
-    bool branch = false; // the selected instruction is a masked_branch() (IPDOM)
+    bool branch = false; // the selected instruction is a masked_branch()
     {
       // IPDOM: after a divergence or a reconvergence nothing is selected yet; MinSP-PC: nothing
       // is ever. Select now, so that a sequential instruction there starts a run.
@@ -532,8 +532,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       const cpu::Decoded* d = nullptr;
       if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
         run = m_selected_d->run; // (DecodeCache::sequential_run())
-        if constexpr (IPDOM)
-          branch = !run && masked_branch(*m_selected_d, m_selected_pc);
+        branch = !run && masked_branch(*m_selected_d, m_selected_pc);
       }
     }
     if (run || branch) {
@@ -599,7 +598,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       // The conditional branch that ends the run (read after the run's store, if any), when
       // the bounds leave room for it.
       const cpu::Decoded* b = nullptr;
-      if (IPDOM && done == run && done < limit) {
+      if (done == run && done < limit) {
         b = run ? next_in_page(*d, pc) : d;
         if (b && !masked_branch(*b, run ? pc + 4 : pc))
           b = nullptr;
@@ -609,7 +608,10 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         d = b;
         ++done;
         r.transactions = 0;
-        divergences += take_branch(env, *b, pc, mask, r);
+        if constexpr (IPDOM)
+          divergences += take_branch(env, *b, pc, mask, r);
+        else
+          divergences += take_branch_minsp_pc(*b, pc, mask, r);
       } else {
         if constexpr (IPDOM)
           continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
@@ -656,8 +658,7 @@ bool Warp::masked_branch(const cpu::Decoded& d, uint32_t pc) {
   return cpu::with_branch_op(d.op, [](auto) {}) && !((pc + static_cast<uint32_t>(d.imm)) & 2);
 }
 
-inline bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
-                              StepResult& r) {
+inline uint32_t Warp::taken_lanes(const cpu::Decoded& d, uint32_t mask) {
   if (mask != m_list.mask)
     make_lane_list(mask);
   const uint32_t n = m_list.n, rs1 = d.rs1, rs2 = d.rs2;
@@ -670,6 +671,22 @@ inline bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_
                    << m_list.lane[i];
         }
       });
+  return taken;
+}
+
+inline bool Warp::take_branch_minsp_pc(const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                                       StepResult& r) {
+  const uint32_t taken = taken_lanes(d, mask);
+  const uint32_t target = pc + static_cast<uint32_t>(d.imm), next = pc + 4;
+  set_lane_pcs(taken, target);
+  set_lane_pcs(mask & ~taken, next);
+  r.diverged = taken != 0 && taken != mask && target != next;
+  return r.diverged;
+}
+
+inline bool Warp::take_branch(const WarpEnv& env, const cpu::Decoded& d, uint32_t pc, uint32_t mask,
+                              StepResult& r) {
+  const uint32_t taken = taken_lanes(d, mask);
   const uint32_t target = pc + static_cast<uint32_t>(d.imm), next = pc + 4;
   if (taken == 0 || taken == mask || target == next) {
     continue_at(env, taken ? target : next, taken ? nullptr : next_in_page(d, pc)); // uniform

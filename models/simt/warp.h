@@ -209,14 +209,20 @@ private:
   static const cpu::Decoded* next_in_page(const cpu::Decoded& d, uint32_t pc) {
     return ((pc + 4) & (cpu::DecodeCache::PAGE_SIZE - 1)) ? &d + 1 : nullptr;
   }
-  /// IPDOM: whether `d` at `pc` runs as a lane mask (take_branch()): a conditional branch whose
-  /// target is aligned (run() also runs one after a sequential run).
+  /// Whether `d` at `pc` runs as a lane mask (take_branch(), take_branch_minsp_pc()): a
+  /// conditional branch whose target is aligned (run() also runs one after a sequential run).
   static bool masked_branch(const cpu::Decoded& d, uint32_t pc);
-  /// Executes such a branch on the lanes of `mask` (the top entry's): the entry continues at
-  /// the target or pc + 4 when the lanes agree, else they diverge. Returns whether they
-  /// diverged (`r.diverged`).
+  /// IPDOM: executes such a branch on the lanes of `mask` (the top entry's): the entry
+  /// continues at the target or pc + 4 when the lanes agree, else they diverge. Returns whether
+  /// they diverged (`r.diverged`).
   __attribute__((always_inline)) bool take_branch(const WarpEnv& env, const cpu::Decoded& d,
                                                   uint32_t pc, uint32_t mask, StepResult& r);
+  /// The lanes of `mask` that take conditional branch `d`.
+  __attribute__((always_inline)) uint32_t taken_lanes(const cpu::Decoded& d, uint32_t mask);
+  /// MinSP-PC: executes such a branch on the lanes of `mask`: each goes on at the target or at
+  /// pc + 4. Returns whether they diverged (`r.diverged`).
+  __attribute__((always_inline)) bool take_branch_minsp_pc(const cpu::Decoded& d, uint32_t pc,
+                                                           uint32_t mask, StepResult& r);
   bool select_ipdom(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   bool select_minsp_pc(const WarpEnv& env, uint32_t& pc, uint32_t& mask, const cpu::Decoded*& d);
   /// MinSP-PC: how many instructions the lanes of `mask` (selected at `pc`) run before they

@@ -154,10 +154,11 @@ TEST(SimtKernels, WithoutAnImageDivergenceReconvergesAtReturns) {
   EXPECT_EQ(prof[0].warp_instructions, cluster.kernel().warp_instructions);
 }
 
-/// Functional run() runs sequential runs back to back, bounded by what the policy's selection
-/// would do after each instruction; with one instruction per slice every run is one
-/// instruction long, as in step(). Both must issue the same warp instructions: k_all, and
-/// k_sp_rejoin for MinSP-PC's priority after a write of sp.
+/// Functional run() runs sequential runs and the conditional branches after them back to back,
+/// bounded by what the policy's selection would do after each instruction. It must issue the
+/// same warp instructions as slices of one instruction and as timed mode, whose step() issues
+/// one at a time (MinSP-PC: through the generic branch path): on k_all, and on k_sp_rejoin for
+/// MinSP-PC's priority after a write of sp.
 void expect_runs_issue_as_steps(simt::Reconvergence policy) {
   const uint32_t n = 100;
   for (const auto& [image, kernel] :
@@ -166,8 +167,10 @@ void expect_runs_issue_as_steps(simt::Reconvergence policy) {
     auto p = small_params(policy);
     Rig runs(p, image);
     p.slice_instructions = 1;
+    Rig slices(p, image);
+    p.timed = true;
     Rig steps(p, image);
-    for (Rig* rig : {&runs, &steps}) {
+    for (Rig* rig : {&runs, &slices, &steps}) {
       for (uint32_t t = 0; t < n; ++t)
         rig->mem.write32(IN + 4 * t, input(t));
       rig->run(kernel, n, n * KERNEL_RESULTS);
@@ -177,16 +180,21 @@ void expect_runs_issue_as_steps(simt::Reconvergence policy) {
       for (uint32_t t = 0; t < n; ++t)
         ASSERT_EQ(runs.mem.read32(OUT + 4 * t), 4 + (t & 1)) << t;
     }
-    const auto &a = runs.cluster.kernel(), &b = steps.cluster.kernel();
-    EXPECT_EQ(a.warp_instructions, b.warp_instructions) << kernel;
-    EXPECT_EQ(a.lane_instructions, b.lane_instructions) << kernel;
-    EXPECT_EQ(a.divergences, b.divergences) << kernel;
-    EXPECT_EQ(a.transactions, b.transactions) << kernel;
-    const auto pa = runs.cluster.function_profile(), pb = steps.cluster.function_profile();
-    ASSERT_EQ(pa.size(), pb.size());
-    for (size_t i = 0; i < pa.size(); ++i) {
-      EXPECT_EQ(pa[i].warp_instructions, pb[i].warp_instructions) << kernel << " " << pa[i].name;
-      EXPECT_EQ(pa[i].lane_instructions, pb[i].lane_instructions) << kernel << " " << pa[i].name;
+    for (const Rig* other : {&slices, &steps}) {
+      const char* what = other == &steps ? " timed" : " slices of 1";
+      const auto &a = runs.cluster.kernel(), &b = other->cluster.kernel();
+      EXPECT_EQ(a.warp_instructions, b.warp_instructions) << kernel << what;
+      EXPECT_EQ(a.lane_instructions, b.lane_instructions) << kernel << what;
+      EXPECT_EQ(a.divergences, b.divergences) << kernel << what;
+      EXPECT_EQ(a.transactions, b.transactions) << kernel << what;
+      const auto pa = runs.cluster.function_profile(), pb = other->cluster.function_profile();
+      ASSERT_EQ(pa.size(), pb.size());
+      for (size_t i = 0; i < pa.size(); ++i) {
+        EXPECT_EQ(pa[i].warp_instructions, pb[i].warp_instructions)
+            << kernel << what << " " << pa[i].name;
+        EXPECT_EQ(pa[i].lane_instructions, pb[i].lane_instructions)
+            << kernel << what << " " << pa[i].name;
+      }
     }
   }
 }
