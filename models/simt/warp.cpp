@@ -575,6 +575,8 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
             break;
           if (flags & (OP_LOAD | OP_STORE))
             transactions += r.transactions; // (set by memory instructions only)
+          // (MinSP-PC: any word whose rd field is 2 ends the run, an f2 destination too, which
+          // only ends it early.)
           if (++done == len || (flags & OP_STORE) || (!IPDOM && d->rd == SP))
             break;
           pc += 4;
