@@ -23,6 +23,7 @@ struct ElfOptions {
   std::string file;
   uint64_t max_instructions = 0;
   std::string stats_file;
+  std::string trace_file;
   std::vector<std::string> config_files;
   std::vector<std::string> sets;
 };
@@ -33,6 +34,8 @@ int run_elf_command(const ElfOptions& o) {
   apply_config(opts.config, o.config_files, {}, o.sets);
   if (o.max_instructions)
     opts.config.set_from_string(fmt::format("host.max_instructions={}", o.max_instructions));
+  if (!o.trace_file.empty())
+    opts.config.set_from_string("host.trace=" + o.trace_file);
   const platform::ElfRunResult r = platform::run_elf(opts);
   std::fflush(stdout);
   fmt::print(stderr,
@@ -63,6 +66,10 @@ void add_elf_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-instructions", opts->max_instructions,
                   "Stop with a runaway fault after N instructions (0: no limit)");
   cmd->add_option("--stats", opts->stats_file, "Write statistics as JSON to FILE");
+  cmd->add_option("--trace", opts->trace_file,
+                  "Write an instruction trace to FILE: one line per retired instruction (index, "
+                  "pc, word, disassembly, register and memory written) and per trap or interrupt "
+                  "(config key host.trace)");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");

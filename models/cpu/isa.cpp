@@ -213,6 +213,26 @@ std::string disassemble(uint32_t insn, uint32_t pc) {
   return disassemble(decode(insn), pc);
 }
 
+std::string trace_line(uint64_t n, const Decoded& d, uint32_t pc, const uint32_t* x_after,
+                       const uint32_t* f_after, uint32_t addr, uint32_t stored) {
+  std::string s = fmt::format("{:>8} 0x{:08x} (0x{:08x}) {}", n, pc, d.raw, disassemble(d, pc));
+  const InsnInfo& info = insn_info(d.op);
+  for (const char* t = info.operands; *t; ++t) {
+    if (*t == 'D' && d.rd != X_SINK)
+      s += fmt::format("  {} <- 0x{:08x}", x_reg_name(d.rd), x_after[d.rd]);
+    else if (*t == 'd')
+      s += fmt::format("  {} <- 0x{:08x}", f_reg_name(d.rd), f_after[d.rd]);
+  }
+  if (d.flags & DECODED_LOAD)
+    s += fmt::format("  mem 0x{:08x}", addr);
+  if (d.flags & DECODED_STORE) {
+    const unsigned digits = d.op == Op::SB ? 2 : d.op == Op::SH ? 4 : 8;
+    s += fmt::format("  mem 0x{:08x} <- 0x{:0{}x}", addr,
+                     digits == 8 ? stored : stored & ((1u << (4 * digits)) - 1), digits);
+  }
+  return s;
+}
+
 const char* csr_name(uint32_t csr) {
   switch (csr) {
 #define CSR_NAME(id, num, name)                                                                    \

@@ -1,5 +1,6 @@
 # The host core: one RV32IMF hart on the bus (the platform wires it).
 add_library(grug_host STATIC
   host_core.cpp
+  host_core_trace.cpp
 )
 target_link_libraries(grug_host PUBLIC grug_cpu grug_core grug_tlm SystemC::systemc PRIVATE grug_warnings)

@@ -1,12 +1,15 @@
 #define SC_INCLUDE_DYNAMIC_PROCESSES
 #include "models/host/host_core.h"
+#include "models/host/host_core_loop.h"
 
+#include "models/cpu/csr_numbers.h"
 #include "models/cpu/trap.h"
 #include "tlm/log.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 
 namespace host {
@@ -57,6 +60,10 @@ HostCore::Params HostCore::Params::from_config(vp::Config& config, const sc_core
   p.max_instructions = config.get<uint64_t>(
       "host.max_instructions", p.max_instructions,
       "stop the run with a runaway fault after this many host-core instructions (0: no limit)");
+  p.trace_path = config.get<std::string>(
+      "host.trace", p.trace_path,
+      "file that receives one line per instruction the host core retires (index, pc, word, "
+      "disassembly, register and memory written) and per trap or interrupt; empty: none");
   return p;
 }
 
@@ -89,6 +96,13 @@ HostCore::HostCore(const sc_core::sc_module_name& name, const Params& params,
   m_stats->formula("cycles", "cycles", "mcycle: one per instruction plus wfi sleep",
                    [this] { return static_cast<double>(m_hart.cycle()); });
   m_hart.reset(params.code_base, params.hart_id);
+  if (!params.trace_path.empty()) {
+    m_trace.reset(std::fopen(params.trace_path.c_str(), "w"));
+    if (!m_trace)
+      throw vp::ConfigError(fmt::format("config key 'host.trace': cannot create '{}' ({}): {}",
+                                        params.trace_path, this->name(), std::strerror(errno)));
+    std::setvbuf(m_trace.get(), nullptr, _IOFBF, 1 << 20);
+  }
   bus.register_invalidate_direct_mem_ptr(this, &HostCore::invalidate_direct_mem_ptr);
   SC_HAS_PROCESS(HostCore);
   SC_THREAD(run);
@@ -306,43 +320,17 @@ cpu::MemStatus HostCore::tohost_written() {
 
 // Execution -----------------------------------------------------------------------------
 
-cpu::ExecResult HostCore::execute(uint64_t budget, uint64_t& executed) {
-  cpu::HartState& s = m_hart;
-  Mem mem{*this, m_dmi_read.get(), m_dmi_write.get()};
-  uint64_t n = 0;
-  cpu::ExecResult r{s.pc, cpu::Event::NONE, cpu::Exception::INSN_MISALIGNED, 0};
-  // The current code page is kept across instructions: pages stay put while running.
-  uint32_t page_base = 1; // never a page address: forces the first lookup
-  const cpu::Decoded* page = nullptr;
-  while (n < budget) {
-    const uint32_t pc = s.pc;
-    if (__builtin_expect((pc & ~(cpu::DecodeCache::PAGE_SIZE - 1)) != page_base, 0)) {
-      page = m_dcache.page(pc);
-      if (!page) {
-        r = {pc, cpu::Event::TRAP, cpu::Exception::INSN_ACCESS, pc};
-        break;
-      }
-      page_base = pc & ~(cpu::DecodeCache::PAGE_SIZE - 1);
-    }
-    const cpu::Decoded& d = page[(pc & (cpu::DecodeCache::PAGE_SIZE - 1)) >> 2];
-    r = cpu::exec(d, s, mem);
-    if (__builtin_expect(r.event != cpu::Event::NONE, 0)) {
-      if (r.event != cpu::Event::TRAP && r.event != cpu::Event::ACCEL) {
-        s.pc = r.next_pc;
-        ++s.instret;
-        ++n;
-      }
-      break;
-    }
-    s.pc = r.next_pc;
-    ++s.instret;
-    ++n;
-  }
-  executed = n;
-  return r;
-}
+// The untraced loop; the traced one is in host_core_trace.cpp (host_core_loop.h).
+template cpu::ExecResult HostCore::execute_loop<false>(uint64_t budget, uint64_t& executed);
 
 void HostCore::handle_trap(const cpu::ExecResult& r) {
+  if (m_trace) {
+    const std::string taken = cpu::exception_unhandled(m_hart)
+                                  ? std::string("not handled: the run stops")
+                                  : fmt::format("handler 0x{:08x}", m_hart.mtvec & ~3u);
+    fmt::print(m_trace.get(), "# trap at 0x{:08x}: {} (mcause {}), tval 0x{:08x}; {}\n", m_hart.pc,
+               cpu::exception_name(r.cause), static_cast<uint32_t>(r.cause), r.tval, taken);
+  }
   if (r.cause == cpu::Exception::LOAD_ACCESS || r.cause == cpu::Exception::STORE_ACCESS ||
       r.cause == cpu::Exception::INSN_ACCESS) {
     if (m_bus_error.empty())
@@ -390,10 +378,17 @@ void HostCore::execute_accel() {
     grug::execute_set_ray(insn, m_hart.f, m_ray);
   }
   m_qk.set(done);
-  m_hart.pc += 4;
   ++m_hart.instret;
   ++m_executed;
   ++m_stat_instructions;
+  if (m_trace) {
+    fmt::print(m_trace.get(), "{:>8} 0x{:08x} (0x{:08x}) {}", m_executed, m_hart.pc, raw,
+               grug::disassemble_insn(raw));
+    if (insn.kind == grug::InsnKind::TRAV && insn.rd != 0)
+      fmt::print(m_trace.get(), "  {} <- 0x{:08x}", cpu::x_reg_name(insn.rd), m_hart.x[insn.rd]);
+    std::fputc('\n', m_trace.get());
+  }
+  m_hart.pc += 4;
 }
 
 void HostCore::run() {
@@ -407,7 +402,11 @@ void HostCore::run() {
   while (m_stop == Stop::RUNNING) {
     if (const uint32_t cause = cpu::pending_interrupt(m_hart)) {
       ++m_stat_interrupts;
+      const uint32_t at = m_hart.pc;
       cpu::enter_trap(m_hart, cause, 0);
+      if (m_trace)
+        fmt::print(m_trace.get(), "# interrupt at 0x{:08x}: mcause 0x{:08x}; handler 0x{:08x}\n",
+                   at, cause, m_hart.pc);
     }
     uint64_t budget = m_quantum_insns;
     if (m_params.max_instructions) {
@@ -419,6 +418,9 @@ void HostCore::run() {
             m_elf.get(), fmt::format("runaway: {} instructions executed", m_executed));
         m_fault->kind = "instruction limit reached";
         vp::log_error(name(), "{}", m_fault->to_string());
+        if (m_trace)
+          fmt::print(m_trace.get(), "# instruction limit reached at 0x{:08x}: the run stops\n",
+                     m_hart.pc);
         m_stop = Stop::LIMIT;
         break;
       }

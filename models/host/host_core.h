@@ -21,6 +21,7 @@
 #include <tlm_utils/tlm_quantumkeeper.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -42,8 +43,11 @@ public:
     uint64_t max_instructions = 0;    ///< 0: no limit; else a runaway fault when reached
     uint32_t code_base = 0x80000000u; ///< range the predecode cache covers
     uint32_t code_size = 0x80000000u;
+    /// Instruction trace: one line per retired instruction (cpu::trace_line()) and per trap or
+    /// interrupt taken; empty: none.
+    std::string trace_path;
 
-    /// Declares and reads the host.* keys (quantum_ns, max_instructions); `cycle` is the
+    /// Declares and reads the host.* keys (quantum_ns, max_instructions, trace); `cycle` is the
     /// platform clock.
     static Params from_config(vp::Config& config, const sc_core::sc_time& cycle);
   };
@@ -82,9 +86,21 @@ private:
   };
   using PageTable = std::unique_ptr<uintptr_t[], FreeDeleter>;
 
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+
   void run();
   /// The interpreter's hot loop: at most `budget` instructions; `executed` gets the count.
-  cpu::ExecResult execute(uint64_t budget, uint64_t& executed);
+  cpu::ExecResult execute(uint64_t budget, uint64_t& executed) {
+    return m_trace ? execute_loop<true>(budget, executed) : execute_loop<false>(budget, executed);
+  }
+  /// execute(); TRACE: each retired instruction is written to the trace.
+  template <bool TRACE>
+  cpu::ExecResult execute_loop(uint64_t budget, uint64_t& executed);
+  /// Writes the trace line of `d` retired at `pc` as the `n`-th instruction (trace on).
+  void trace_retired(uint64_t n, const cpu::Decoded& d, uint32_t pc, uint32_t addr,
+                     uint32_t stored);
   cpu::MemStatus slow_access(uint32_t addr, void* data, unsigned size, bool is_write);
   cpu::MemStatus tohost_written();
   bool try_dmi(uint32_t addr);
@@ -122,6 +138,8 @@ private:
   grug::RayRegisters m_ray{};       // the hart's grug.seto/grug.setd state
   grug::TravRequest m_trav_request; // one-lane request of grug.trav
   grug::TravResponse m_trav_response;
+
+  std::unique_ptr<std::FILE, FileCloser> m_trace; // the instruction trace (nullptr: off)
 
   std::unique_ptr<vp::StatGroup> m_stats;
   vp::Counter& m_stat_instructions;

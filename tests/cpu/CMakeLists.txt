@@ -19,5 +19,9 @@ add_test(NAME grugsim_elf.runaway
          COMMAND grugsim elf --max-instructions 1000 ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
 set_tests_properties(grugsim_elf.runaway PROPERTIES PASS_REGULAR_EXPRESSION
   "instruction limit reached.*runaway: 1000 instructions")
+# --trace: one line per retired instruction, up to the limit.
+set(GRUG_ELF_TRACE ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
+add_test(NAME grugsim_elf.trace
+         COMMAND sh -c "rm -f '${GRUG_ELF_TRACE}'; '$<TARGET_FILE:grugsim>' elf --trace '${GRUG_ELF_TRACE}' --max-instructions 1000 '${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf'; test $? -eq 255 && test $(grep -c '^ *[0-9]* 0x[0-9a-f]\\{8\\} (0x[0-9a-f]\\{8\\}) ' '${GRUG_ELF_TRACE}') -eq 1000 && grep -q '^    1000 ' '${GRUG_ELF_TRACE}' && tail -n 1 '${GRUG_ELF_TRACE}' | grep -q '^# instruction limit reached at 0x[0-9a-f]\\{8\\}: the run stops$'")
 set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.runaway
-                     PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+                     grugsim_elf.trace PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")

@@ -1,14 +1,22 @@
 /// The host core on the platform: the project's instruction tests pass, faults are reported
-/// with hart, pc, instruction and symbol, wfi sleeps until the interrupt.
+/// with hart, pc, instruction and symbol, wfi sleeps until the interrupt, the instruction trace
+/// has a line per retired instruction and per trap or interrupt.
 
 #include "models/host/host_core.h"
 #include "models/platform/elf_run.h"
 #include "models/platform/platform.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "models/cpu/isa.h"
+
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <regex>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -117,6 +125,125 @@ TEST(HostCore, WfiSleepsUntilTheInterrupt) {
   EXPECT_LT(core.instructions(), 2000u); // it slept rather than spun
 }
 
+/// The lines of a trace file.
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  return lines;
+}
+
+TEST(HostTrace, OneLinePerRetiredInstructionAndPerTrap) {
+  const std::string path = testing::TempDir() + "host_trace_traps.txt";
+  platform::ElfRunOptions o;
+  o.elf_path = firmware("test_traps");
+  o.config.set_from_string("uart.echo_stdout=false");
+  o.config.set_from_string("host.trace=" + path);
+  const platform::ElfRunResult r = platform::run_elf(o);
+  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT);
+  ASSERT_EQ(r.exit_code, 0);
+  const std::vector<std::string> lines = read_lines(path);
+
+  const std::regex insn(R"(^ *(\d+) 0x([0-9a-f]{8}) \(0x([0-9a-f]{8})\) (.*)$)");
+  const std::regex trap(R"(^# trap at 0x([0-9a-f]{8}): .* \(mcause (\d+)\), tval 0x[0-9a-f]{8}; )"
+                        R"(handler 0x[0-9a-f]{8}$)");
+  uint64_t n = 0, traps = 0, stores = 0, luis = 0;
+  uint32_t next_pc = cpu::ElfImage::load_file(o.elf_path).entry(); // where the next line runs
+  bool sequential = true; // the previous line falls through to next_pc
+  for (const std::string& line : lines) {
+    std::smatch m;
+    if (std::regex_match(line, m, trap)) {
+      ++traps;
+      sequential = false; // the handler runs next
+      continue;
+    }
+    ASSERT_TRUE(std::regex_match(line, m, insn)) << line;
+    EXPECT_EQ(std::stoull(m[1]), ++n) << line;
+    const auto pc = static_cast<uint32_t>(std::stoul(m[2], nullptr, 16));
+    const auto word = static_cast<uint32_t>(std::stoul(m[3], nullptr, 16));
+    if (sequential) {
+      EXPECT_EQ(pc, next_pc) << line;
+    }
+    const cpu::Decoded d = cpu::decode(word);
+    const std::string text = m[4];
+    const std::string disasm = cpu::disassemble(d, pc);
+    EXPECT_EQ(text.substr(0, disasm.size()), disasm) << line;
+    const cpu::TimingClass tc = cpu::insn_info(d.op).timing;
+    sequential = tc != cpu::TimingClass::BRANCH && tc != cpu::TimingClass::JUMP &&
+                 tc != cpu::TimingClass::SYSTEM;
+    next_pc = pc + 4;
+    if (d.op == cpu::Op::LUI && d.rd != cpu::X_SINK) { // the written value, from the word alone
+      ++luis;
+      EXPECT_NE(text.find(fmt::format("{} <- 0x{:08x}", cpu::x_reg_name(d.rd), word & 0xfffff000u)),
+                std::string::npos)
+          << line;
+    }
+    if (d.flags & cpu::DECODED_STORE) {
+      ++stores;
+      EXPECT_TRUE(std::regex_search(text, std::regex("  mem 0x[0-9a-f]{8} <- 0x[0-9a-f]+$")))
+          << line;
+    }
+    if (d.flags & cpu::DECODED_LOAD) {
+      EXPECT_TRUE(std::regex_search(text, std::regex("  mem 0x[0-9a-f]{8}$"))) << line;
+    }
+  }
+  EXPECT_EQ(n, r.instructions);
+  EXPECT_EQ(traps, r.stats.at("host.traps").at("value").get<uint64_t>());
+  EXPECT_GE(traps, 5u);
+  EXPECT_GT(stores, 0u);
+  EXPECT_GT(luis, 0u);
+}
+
+TEST(HostTrace, AFaultEndsTheTrace) {
+  const std::string path = testing::TempDir() + "host_trace_fault.txt";
+  platform::ElfRunOptions o;
+  o.elf_path = firmware("fault_illegal");
+  o.config.set_from_string("host.trace=" + path);
+  const platform::ElfRunResult r = platform::run_elf(o);
+  ASSERT_EQ(r.stop, host::HostCore::Stop::FAULT);
+  const std::vector<std::string> lines = read_lines(path);
+  ASSERT_EQ(lines.size(), r.instructions + 1);
+  EXPECT_EQ(lines.back(), "# trap at 0x80000060: illegal instruction (mcause 2), tval 0xf1401073; "
+                          "not handled: the run stops");
+  EXPECT_EQ(r.fault->pc, 0x80000060u);
+}
+
+TEST(HostTrace, AnUncreatableFileIsAConfigError) {
+  platform::ElfRunOptions o;
+  o.elf_path = firmware("test_hello");
+  o.config.set_from_string("host.trace=" + testing::TempDir() + "no/such/folder/trace.txt");
+  try {
+    platform::run_elf(o);
+    FAIL() << "no error";
+  } catch (const vp::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("host.trace"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no/such/folder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HostTrace, InterruptLine) {
+  const std::string path = testing::TempDir() + "host_trace_irq.txt";
+  auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(firmware("test_interrupt")));
+  vp::Config config;
+  config.set_from_string("host.trace=" + path);
+  vp::StatGroup stats("");
+  {
+    platform::Platform soc("platform", config, stats);
+    IrqSource irq("irq");
+    soc.host.irq_in.bind(irq.line);
+    soc.load_host_program(elf);
+    sc_core::sc_start();
+    ASSERT_EQ(soc.host.stop_reason(), host::HostCore::Stop::EXIT);
+  } // (the trace is complete once the core is gone)
+  const std::vector<std::string> lines = read_lines(path);
+  const std::regex irq(
+      R"(^# interrupt at 0x[0-9a-f]{8}: mcause 0x8000000b; handler 0x[0-9a-f]{8}$)");
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [&](const std::string& l) { return std::regex_match(l, irq); }),
+            1);
+}
+
 TEST(HostCore, ParamsFromConfig) {
   vp::Config config;
   config.set_from_string("host.quantum_ns=250");
@@ -125,6 +252,7 @@ TEST(HostCore, ParamsFromConfig) {
   EXPECT_EQ(p.quantum, sc_core::sc_time(250, sc_core::SC_NS));
   EXPECT_EQ(p.max_instructions, 1234u);
   EXPECT_EQ(p.clock_period, sc_core::sc_time(2, sc_core::SC_NS));
+  EXPECT_EQ(p.trace_path, "");
   vp::Config bad;
   bad.set_from_string("host.quantum_ns=0");
   EXPECT_THROW(host::HostCore::Params::from_config(bad, sc_core::sc_time(1, sc_core::SC_NS)),
