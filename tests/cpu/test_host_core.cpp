@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -145,28 +144,33 @@ TEST(HostTrace, OneLinePerRetiredInstructionAndPerTrap) {
   ASSERT_EQ(r.exit_code, 0);
   const std::vector<std::string> lines = read_lines(path);
 
-  const std::regex insn(R"(^ *(\d+) 0x([0-9a-f]{8}) \(0x([0-9a-f]{8})\) (.*)$)");
-  const std::regex trap(R"(^# trap at 0x([0-9a-f]{8}): .* \(mcause (\d+)\), tval 0x[0-9a-f]{8}; )"
-                        R"(handler 0x[0-9a-f]{8}$)");
+  // (Parsed by hand: std::regex trips GCC 12's -Wmaybe-uninitialized under the asan preset.)
   uint64_t n = 0, traps = 0, stores = 0, luis = 0;
   uint32_t next_pc = cpu::ElfImage::load_file(o.elf_path).entry(); // where the next line runs
   bool sequential = true; // the previous line falls through to next_pc
   for (const std::string& line : lines) {
-    std::smatch m;
-    if (std::regex_match(line, m, trap)) {
+    unsigned at = 0, cause = 0, tval = 0, handler = 0;
+    int end = 0;
+    if (std::sscanf(line.c_str(), "# trap at 0x%8x: %*[^(](mcause %u), tval 0x%8x; handler 0x%8x%n",
+                    &at, &cause, &tval, &handler, &end) == 4 &&
+        static_cast<size_t>(end) == line.size()) {
       ++traps;
       sequential = false; // the handler runs next
       continue;
     }
-    ASSERT_TRUE(std::regex_match(line, m, insn)) << line;
-    EXPECT_EQ(std::stoull(m[1]), ++n) << line;
-    const auto pc = static_cast<uint32_t>(std::stoul(m[2], nullptr, 16));
-    const auto word = static_cast<uint32_t>(std::stoul(m[3], nullptr, 16));
+    unsigned long long index = 0;
+    unsigned pc = 0, word = 0;
+    int text_at = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%llu 0x%8x (0x%8x) %n", &index, &pc, &word, &text_at), 3)
+        << line;
+    EXPECT_EQ(index, ++n) << line;
+    EXPECT_EQ(line.substr(text_at - 24, 24), fmt::format("0x{:08x} (0x{:08x}) ", pc, word))
+        << line; // eight hex digits each
     if (sequential) {
       EXPECT_EQ(pc, next_pc) << line;
     }
     const cpu::Decoded d = cpu::decode(word);
-    const std::string text = m[4];
+    const std::string text = line.substr(static_cast<size_t>(text_at));
     const std::string disasm = cpu::disassemble(d, pc);
     EXPECT_EQ(text.substr(0, disasm.size()), disasm) << line;
     const cpu::TimingClass tc = cpu::insn_info(d.op).timing;
@@ -175,17 +179,23 @@ TEST(HostTrace, OneLinePerRetiredInstructionAndPerTrap) {
     next_pc = pc + 4;
     if (d.op == cpu::Op::LUI && d.rd != cpu::X_SINK) { // the written value, from the word alone
       ++luis;
-      EXPECT_NE(text.find(fmt::format("{} <- 0x{:08x}", cpu::x_reg_name(d.rd), word & 0xfffff000u)),
-                std::string::npos)
-          << line;
+      EXPECT_EQ(text, fmt::format("{}  {} <- 0x{:08x}", disasm, cpu::x_reg_name(d.rd),
+                                  word & 0xfffff000u));
     }
+    unsigned addr = 0, value = 0;
+    int used = 0;
+    const size_t mem = text.rfind("  mem 0x");
     if (d.flags & cpu::DECODED_STORE) {
       ++stores;
-      EXPECT_TRUE(std::regex_search(text, std::regex("  mem 0x[0-9a-f]{8} <- 0x[0-9a-f]+$")))
+      ASSERT_NE(mem, std::string::npos) << line;
+      EXPECT_EQ(std::sscanf(text.c_str() + mem, "  mem 0x%8x <- 0x%x%n", &addr, &value, &used), 2)
           << line;
+      EXPECT_EQ(mem + static_cast<size_t>(used), text.size()) << line;
     }
     if (d.flags & cpu::DECODED_LOAD) {
-      EXPECT_TRUE(std::regex_search(text, std::regex("  mem 0x[0-9a-f]{8}$"))) << line;
+      ASSERT_NE(mem, std::string::npos) << line;
+      EXPECT_EQ(std::sscanf(text.c_str() + mem, "  mem 0x%8x%n", &addr, &used), 1) << line;
+      EXPECT_EQ(mem + static_cast<size_t>(used), text.size()) << line;
     }
   }
   EXPECT_EQ(n, r.instructions);
@@ -237,11 +247,14 @@ TEST(HostTrace, InterruptLine) {
     ASSERT_EQ(soc.host.stop_reason(), host::HostCore::Stop::EXIT);
   } // (the trace is complete once the core is gone)
   const std::vector<std::string> lines = read_lines(path);
-  const std::regex irq(
-      R"(^# interrupt at 0x[0-9a-f]{8}: mcause 0x8000000b; handler 0x[0-9a-f]{8}$)");
-  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
-                          [&](const std::string& l) { return std::regex_match(l, irq); }),
-            1);
+  const auto interrupt = [](const std::string& l) {
+    unsigned at = 0, handler = 0;
+    int end = 0;
+    return std::sscanf(l.c_str(), "# interrupt at 0x%8x: mcause 0x8000000b; handler 0x%8x%n", &at,
+                       &handler, &end) == 2 &&
+           static_cast<size_t>(end) == l.size();
+  };
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(), interrupt), 1);
 }
 
 TEST(HostCore, ParamsFromConfig) {
