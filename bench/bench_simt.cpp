@@ -74,7 +74,7 @@ struct Kernel {
 struct Options {
   uint32_t threads = 30720;
   uint32_t width = 192;
-  uint64_t quantum = simt::SimtDeviceParams{}.quantum_cycles;
+  uint64_t quantum = simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES;
   bool reference = false;
   uint32_t ref_threads = 7680;
   std::string only;

@@ -47,7 +47,7 @@ struct KernelOptions {
   std::vector<std::string> loads; ///< ADDR=FILE
   std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
-  std::vector<std::string> flag_sets; ///< from --mode, --max-instructions
+  std::vector<std::string> flag_sets; ///< from --mode, --max-instructions, --trace
   std::vector<std::string> sets;      ///< --set, applied last
   std::string stats_file;
 };
@@ -359,6 +359,10 @@ void add_kernel_command(CLI::App& app, Action& action) {
       "--max-instructions",
       [opts](uint64_t n) { opts->flag_sets.push_back(fmt::format("simt.max_instructions={}", n)); },
       "Warp instructions before a runaway fault (config key simt.max_instructions; 0: no limit)");
+  cmd->add_option_function<std::string>(
+      "--trace", [opts](const std::string& v) { opts->flag_sets.push_back("simt.trace=" + v); },
+      "Write a warp-instruction trace to FILE: one line per issued warp instruction (config key "
+      "simt.trace)");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set simt.cores=4 (repeatable)");

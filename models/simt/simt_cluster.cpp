@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 
 namespace simt {
 
@@ -73,6 +75,13 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
                      const double w = double(m_stat_warp_insns.value());
                      return w ? double(m_stat_lane_insns.value()) / (w * m_params.warp_size) : 0.0;
                    });
+  if (!m_params.trace_path.empty()) {
+    m_trace.reset(std::fopen(m_params.trace_path.c_str(), "w"));
+    if (!m_trace)
+      throw vp::ConfigError(fmt::format("config key 'simt.trace': cannot create '{}': {}",
+                                        m_params.trace_path, std::strerror(errno)));
+    std::setvbuf(m_trace.get(), nullptr, _IOFBF, 1 << 20);
+  }
   m_mem_stats.formula("transactions_per_access", "ratio", "coalesced transactions per lane access",
                       [this] {
                         const double a = double(m_stat_accesses.value());
@@ -195,6 +204,9 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
     m_rr.assign(m_params.cores, m_params.warps_per_core - 1);
     m_settle_all.assign(m_params.cores, 1);
   }
+  if (m_trace)
+    fmt::print(m_trace.get(), "# launch at 0x{:08x}: {} threads, arg 0x{:08x}\n", entry, threads,
+               arg);
   ++m_stat_launches;
   m_kstats = &kernel_stats(entry);
   ++*m_kstats->launches;
@@ -213,6 +225,8 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
     m_state = State::FAULT;
     ++m_stat_faults;
     vp::log_error("simt", "{}", f.report.to_string());
+    if (m_trace)
+      fmt::print(m_trace.get(), "# {}\n", f.report.to_string());
     return;
   }
   // Deal groups to warps: launch warp g runs on core g % cores.
@@ -313,7 +327,8 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
         if (limit)
           n = std::min(n, limit - (m_kernel.warp_instructions + t.issued));
         const uint64_t before = t.issued;
-        const StepResult r = w->run(env, static_cast<uint32_t>(n), t);
+        const StepResult r =
+            m_trace ? step_traced(*w, env, t) : w->run(env, static_cast<uint32_t>(n), t);
         k += std::max<uint64_t>(t.issued - before, 1);
         if (r.kind == StepResult::Kind::FAULT) {
           stop_with_fault(*w, r);
@@ -434,6 +449,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
         fn_lane[fi] += active;
         if (r.exited)
           m_completions.insert(m_completions.end(), size_t{lanes_in(r.exited)}, g.first);
+        if (m_trace)
+          trace_step(w, r, m_kernel.warp_instructions + issued, &g.first);
       }
       if (w.done())
         retire(w);
@@ -443,6 +460,42 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
   }
   account(issued, lanes, transactions, divergences, accesses0);
   return issued;
+}
+
+StepResult SimtCluster::step_traced(Warp& w, const WarpEnv& env, RunTally& t) {
+  StepResult r;
+  w.step(env, 0, r);
+  if (r.kind != StepResult::Kind::ISSUED)
+    return r;
+  const uint32_t active = lanes_in(r.mask);
+  ++t.issued;
+  t.lanes += active;
+  t.transactions += r.transactions;
+  t.divergences += r.diverged;
+  const uint32_t off = (r.pc - t.prof_base) / 4;
+  const int32_t f = off < t.prof_words ? t.prof_func[off] : -1;
+  const uint32_t fi = f < 0 ? t.nfunc : static_cast<uint32_t>(f);
+  ++t.fn_warp[fi];
+  t.fn_lane[fi] += active;
+  trace_step(w, r, m_kernel.warp_instructions + t.issued, nullptr);
+  return r;
+}
+
+void SimtCluster::trace_step(const Warp& w, const StepResult& r, uint64_t n,
+                             const uint64_t* cycle) {
+  std::string line = fmt::format(
+      "{:>9} core {} warp {} 0x{:08x} (0x{:08x}) {}  lanes 0x{:0{}x}", n, w.core(), w.index(), r.pc,
+      r.insn->raw, cpu::disassemble(*r.insn, r.pc), r.mask, (m_params.warp_size + 3) / 4);
+  if (r.transactions)
+    line += fmt::format("  transactions {}", r.transactions);
+  if (r.diverged)
+    line += "  diverged";
+  if (r.exited)
+    line += fmt::format("  exited 0x{:0{}x}", r.exited, (m_params.warp_size + 3) / 4);
+  if (cycle)
+    line += fmt::format("  cycle {}", *cycle);
+  line += '\n';
+  std::fputs(line.c_str(), m_trace.get());
 }
 
 void SimtCluster::account(uint64_t issued, uint64_t lanes, uint64_t transactions,
@@ -534,6 +587,8 @@ void SimtCluster::stop_with_fault(Warp& w, const StepResult& r) {
   m_state = State::FAULT;
   ++m_stat_faults;
   vp::log_error("simt", "{}", m_fault->report.to_string());
+  if (m_trace)
+    fmt::print(m_trace.get(), "# {}\n", m_fault->report.to_string());
 }
 
 void SimtCluster::stop_at_limit(Warp& w) {
@@ -564,6 +619,8 @@ void SimtCluster::stop_at_limit(Warp& w) {
   m_state = State::FAULT;
   ++m_stat_faults;
   vp::log_error("simt", "{}", m_fault->report.to_string());
+  if (m_trace)
+    fmt::print(m_trace.get(), "# {}\n", m_fault->report.to_string());
 }
 
 void SimtCluster::invalidate_memory() {

@@ -20,6 +20,7 @@
 #include "tlm/stats.h"
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <optional>
@@ -137,6 +138,15 @@ private:
   /// Per-function counters for the functions of m_table (plus "unknown").
   void rebuild_profile();
   std::string lane_name(const Warp& w, uint32_t lane) const;
+  /// Functional mode with the trace on: one step() of `w` counted in `t` as run() counts it,
+  /// and its trace line.
+  StepResult step_traced(Warp& w, const WarpEnv& env, RunTally& t);
+  /// The trace line of warp instruction `r` of `w`, the `n`-th of the launch (`cycle`: its
+  /// first issue cycle, timed mode; nullptr in functional mode).
+  void trace_step(const Warp& w, const StepResult& r, uint64_t n, const uint64_t* cycle);
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
 
   SimtParams m_params;
   cpu::DecodeCache m_dcache;
@@ -168,6 +178,7 @@ private:
   uint32_t m_next_group = 0; // next group of warp_size threads to deal
   uint32_t m_groups = 0;
   KernelSummary m_kernel;
+  std::unique_ptr<std::FILE, FileCloser> m_trace; // the warp-instruction trace (nullptr: off)
 
   // Per-function profile: function index of every code word, local counts flushed to stats.
   uint32_t m_prof_base = 0;

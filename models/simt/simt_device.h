@@ -37,8 +37,10 @@ struct SimtDeviceParams {
   TimingParams timing; ///< used when cluster.timed
   sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
   uint64_t quantum_instructions = 4096; ///< functional: warp instructions between synchronisations
-  uint64_t quantum_cycles = 256;        ///< timed: kernel cycles between synchronisations
-  uint32_t register_latency = 1;        ///< cycles per register access
+  static constexpr uint64_t DEFAULT_QUANTUM_CYCLES = 256;
+  /// Timed: kernel cycles between synchronisations.
+  uint64_t quantum_cycles = DEFAULT_QUANTUM_CYCLES;
+  uint32_t register_latency = 1; ///< cycles per register access
 
   /// Declares and reads the simt.* keys; `cycle` is the platform clock.
   /// `timed` (the platform's platform.mode) selects the timed cores: issue port, per-class

@@ -42,6 +42,11 @@ SimtParams SimtParams::from_config(vp::Config& c) {
       c.get_enum("simt.reconvergence", "ipdom", {"ipdom", "minsp_pc"},
                  "reconvergence policy: ipdom (immediate post-dominator stack) or minsp_pc");
   p.reconvergence = policy == "minsp_pc" ? Reconvergence::MINSP_PC : Reconvergence::IPDOM;
+  p.trace_path = c.get<std::string>(
+      "simt.trace", p.trace_path,
+      "file that receives one line per warp instruction the cluster issues (index, core, warp, "
+      "pc, word, disassembly, active lanes, divergence, exits, transactions, timed: cycle) and "
+      "per launch, fault and limit stop; empty: none");
   p.stack_base = PLATFORM_SIMT_STACK_BASE;
   p.stack_region = PLATFORM_SIMT_STACK_SIZE;
   p.validate();

@@ -4,6 +4,7 @@
 #include "tlm/config.h"
 
 #include <cstdint>
+#include <string>
 
 namespace simt {
 
@@ -23,6 +24,9 @@ struct SimtParams {
   uint32_t slice_instructions = 1024; ///< functional mode: instructions a picked warp issues
   bool timed = false; ///< charge issue slots, latencies and a scoreboard per core (CoreTiming)
   Reconvergence reconvergence = Reconvergence::IPDOM;
+  /// Warp-instruction trace: one line per issued warp instruction (SimtCluster), and per launch,
+  /// fault and limit stop; empty: none.
+  std::string trace_path;
   uint32_t stack_base = 0x88000000u; ///< physical local-memory region of the stacks
   uint32_t stack_region = 0x08000000u;
 

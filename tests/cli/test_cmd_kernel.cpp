@@ -13,9 +13,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,9 +80,10 @@ CliRun grugsim(const fs::path& dir, const std::string& args) {
   return r;
 }
 
-/// k_all on `n` threads with KernelArgs and the inputs loaded from files, the results dumped.
-CliRun run_k_all(uint32_t n, const std::string& extra) {
-  const fs::path dir = test_dir();
+/// k_all on `n` threads with KernelArgs and the inputs loaded from files, the results dumped,
+/// in folder `dir`.
+CliRun run_k_all_in(const fs::path& dir, uint32_t n, const std::string& extra) {
+  fs::create_directories(dir);
   std::vector<uint32_t> in(n);
   for (uint32_t t = 0; t < n; ++t)
     in[t] = input(t);
@@ -94,6 +97,11 @@ CliRun run_k_all(uint32_t n, const std::string& extra) {
                            (dir / "out.bin").string() + "' --stats '" +
                            (dir / "stats.json").string() + "' " + extra;
   return grugsim(dir, args);
+}
+
+/// run_k_all_in() in the current test's fresh folder.
+CliRun run_k_all(uint32_t n, const std::string& extra) {
+  return run_k_all_in(test_dir(), n, extra);
 }
 
 void expect_k_all_results(const CliRun& r, uint32_t n) {
@@ -191,6 +199,104 @@ TEST(GrugsimKernel, TimedModeGivesTheSameResults) {
   expect_summary(r, stats, n);
   // The device's busy time is the kernel's, seen by the launcher within its register accesses.
   EXPECT_NEAR(value(stats, "simt.busy_cycles"), value(stats, "sim.cycles"), 4.0);
+}
+
+/// What a warp-instruction trace (simt.trace) adds up to.
+struct TraceTotals {
+  uint64_t lines = 0, lanes = 0, transactions = 0, divergences = 0, exited = 0, launches = 0;
+  bool indices_consecutive = true;
+  bool cycles_in_order = true; // per core (timed mode)
+  bool every_line_has_a_cycle = true;
+  std::string first_bad; // the first line that does not parse
+};
+
+uint32_t bits(uint64_t v) {
+  return static_cast<uint32_t>(__builtin_popcountll(v));
+}
+
+TraceTotals read_trace(const fs::path& path) {
+  TraceTotals t;
+  std::ifstream in(path);
+  std::vector<uint64_t> last_cycle(64, 0);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("# launch at 0x", 0) == 0) {
+      ++t.launches;
+      continue;
+    }
+    unsigned long long n = 0;
+    unsigned core = 0, warp = 0, pc = 0, word = 0;
+    if (std::sscanf(line.c_str(), "%llu core %u warp %u 0x%x (0x%x)", &n, &core, &warp, &pc,
+                    &word) != 5 ||
+        core >= last_cycle.size()) {
+      if (t.first_bad.empty())
+        t.first_bad = line;
+      continue;
+    }
+    t.indices_consecutive &= n == ++t.lines;
+    const auto field = [&](const char* name, int base) -> std::optional<uint64_t> {
+      const size_t at = line.find(name);
+      if (at == std::string::npos)
+        return std::nullopt;
+      return std::strtoull(line.c_str() + at + std::strlen(name), nullptr, base);
+    };
+    const auto lanes = field("  lanes 0x", 16);
+    if (!lanes && t.first_bad.empty())
+      t.first_bad = line;
+    t.lanes += bits(lanes.value_or(0));
+    t.transactions += field("  transactions ", 10).value_or(0);
+    t.divergences += line.find("  diverged") != std::string::npos;
+    t.exited += bits(field("  exited 0x", 16).value_or(0));
+    const auto cycle = field("  cycle ", 10);
+    t.every_line_has_a_cycle &= cycle.has_value();
+    if (cycle) {
+      t.cycles_in_order &= *cycle >= last_cycle[core];
+      last_cycle[core] = *cycle;
+    }
+  }
+  return t;
+}
+
+/// simt.trace in `mode`: the run's results and statistics are those of the same run without
+/// it, and its lines add up to them.
+void expect_trace_matches_run(const std::string& mode) {
+  const uint32_t n = 96;
+  const fs::path dir = test_dir();
+  const std::string common = "--mode " + mode + " --set simt.cores=2";
+  const CliRun plain = run_k_all_in(dir / "plain", n, common);
+  const fs::path trace = dir / "trace.txt";
+  const CliRun traced =
+      run_k_all_in(dir / "traced", n, common + " --set simt.trace='" + trace.string() + "'");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  ASSERT_EQ(traced.status, 0) << traced.err;
+  expect_k_all_results(traced, n);
+  const nlohmann::json a = read_stats(plain), b = read_stats(traced);
+  for (const char* key :
+       {"simt.warp_instructions", "simt.lane_instructions", "simt.divergences",
+        "simt.mem.transactions", "simt.mem.lane_accesses", "sim.cycles",
+        "simt.functions.k_all.warp_instructions", "simt.functions.k_all.lane_instructions"})
+    EXPECT_EQ(value(a, key), value(b, key)) << key;
+  const TraceTotals t = read_trace(trace);
+  EXPECT_EQ(t.first_bad, "");
+  EXPECT_EQ(t.launches, 1u);
+  EXPECT_TRUE(t.indices_consecutive);
+  EXPECT_EQ(static_cast<double>(t.lines), value(b, "simt.warp_instructions"));
+  EXPECT_EQ(static_cast<double>(t.lanes), value(b, "simt.lane_instructions"));
+  EXPECT_EQ(static_cast<double>(t.divergences), value(b, "simt.divergences"));
+  EXPECT_EQ(static_cast<double>(t.transactions), value(b, "simt.mem.transactions"));
+  EXPECT_EQ(t.exited, n); // every thread exits once
+  EXPECT_GT(t.divergences, 0u);
+  if (mode == "timed") {
+    EXPECT_TRUE(t.every_line_has_a_cycle);
+    EXPECT_TRUE(t.cycles_in_order);
+  }
+}
+
+TEST(GrugsimKernel, TraceHasALinePerWarpInstructionFunctional) {
+  expect_trace_matches_run("functional");
+}
+
+TEST(GrugsimKernel, TraceHasALinePerWarpInstructionTimed) {
+  expect_trace_matches_run("timed");
 }
 
 TEST(GrugsimKernel, FaultIsReportedAndStatsStillWritten) {

@@ -259,7 +259,7 @@ struct TimedRig {
 // every core advances in lockstep (the reference, deterministic); the default quantum stays
 // close to it under contention (measured: +5.3 % cycles, +0.9 % mean load latency; docs/simt.md).
 TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
-  TimedRig rig({1, 1, simt::SimtDeviceParams{}.quantum_cycles});
+  TimedRig rig({1, 1, simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES});
   std::pair<uint64_t, double> ref1, ref2, def;
   rig.host.script = [&](vp_test::RegisterInitiator& h) {
     ref1 = rig.run(h, 0, 64);
@@ -275,7 +275,7 @@ TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
   EXPECT_NEAR(def.second, ref1.second, 0.03 * ref1.second);
   std::printf("k_all 64 threads: q=1 %llu cycles, load latency %.2f; q=%llu %llu cycles, %.2f\n",
               static_cast<unsigned long long>(ref1.first), ref1.second,
-              static_cast<unsigned long long>(simt::SimtDeviceParams{}.quantum_cycles),
+              static_cast<unsigned long long>(simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES),
               static_cast<unsigned long long>(def.first), def.second);
   // Every transaction reached the memory: its module statistics saw the lanes' bytes.
   const auto stats = rig.mem.stats().to_json();
