@@ -92,9 +92,10 @@ std::string disassemble(const Decoded& d, uint32_t pc);
 std::string disassemble(uint32_t insn, uint32_t pc);
 /// One line of an instruction trace for `d` retired at `pc` (index `n`: the n-th instruction
 /// the hart retired): index, pc, word and disassembly, then what it wrote, from the decode
-/// table's operand template: its destination register as `after` holds it, and for a load or
-/// store its address `addr` (x[rs1] + imm before it ran) and a store's value `stored`, e.g.
-/// `      18 0x80000048 (0x00c12783) lw a5, 12(sp)  a5 <- 0x00000003  mem 0x8000ffdc`. No
+/// table's operand template: its destination register as the register files `x_after` and
+/// `f_after` hold it, and for a load or store its address `addr` (x[rs1] + imm before it ran)
+/// and a store's value `stored`, e.g.
+/// `      53 0x80000070 (0xc907a603) lw a2, -880(a5)  a2 <- 0x00000000  mem 0x80000c90`. No
 /// newline.
 std::string trace_line(uint64_t n, const Decoded& d, uint32_t pc, const uint32_t* x_after,
                        const uint32_t* f_after, uint32_t addr, uint32_t stored);

@@ -43,8 +43,8 @@ public:
     uint64_t max_instructions = 0;    ///< 0: no limit; else a runaway fault when reached
     uint32_t code_base = 0x80000000u; ///< range the predecode cache covers
     uint32_t code_size = 0x80000000u;
-    /// Instruction trace: one line per retired instruction (cpu::trace_line()) and per trap or
-    /// interrupt taken; empty: none.
+    /// Instruction trace: one line per retired instruction (cpu::trace_line()) and per trap,
+    /// interrupt and instruction-limit stop; empty: none.
     std::string trace_path;
 
     /// Declares and reads the host.* keys (quantum_ns, max_instructions, trace); `cycle` is the
