@@ -3,6 +3,7 @@ add_library(grug_tlm STATIC
   config.cpp
   log.cpp
   memory.cpp
+  output_file.cpp
   register.cpp
   register_array.cpp
   register_bank.cpp

@@ -68,8 +68,8 @@ void add_elf_command(CLI::App& app, Action& action) {
   cmd->add_option("--stats", opts->stats_file, "Write statistics as JSON to FILE");
   cmd->add_option("--trace", opts->trace_file,
                   "Write an instruction trace to FILE: one line per retired instruction (index, "
-                  "pc, word, disassembly, register and memory written) and per trap or interrupt "
-                  "(config key host.trace)");
+                  "pc, word, disassembly, register and memory written) and per trap, interrupt "
+                  "and limit stop (config key host.trace)");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");

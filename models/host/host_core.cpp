@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 
 namespace host {
@@ -63,7 +62,8 @@ HostCore::Params HostCore::Params::from_config(vp::Config& config, const sc_core
   p.trace_path = config.get<std::string>(
       "host.trace", p.trace_path,
       "file that receives one line per instruction the host core retires (index, pc, word, "
-      "disassembly, register and memory written) and per trap or interrupt; empty: none");
+      "disassembly, register and memory written) and per trap, interrupt and limit stop; "
+      "empty: none");
   return p;
 }
 
@@ -96,13 +96,8 @@ HostCore::HostCore(const sc_core::sc_module_name& name, const Params& params,
   m_stats->formula("cycles", "cycles", "mcycle: one per instruction plus wfi sleep",
                    [this] { return static_cast<double>(m_hart.cycle()); });
   m_hart.reset(params.code_base, params.hart_id);
-  if (!params.trace_path.empty()) {
-    m_trace.reset(std::fopen(params.trace_path.c_str(), "w"));
-    if (!m_trace)
-      throw vp::ConfigError(fmt::format("config key 'host.trace': cannot create '{}' ({}): {}",
-                                        params.trace_path, this->name(), std::strerror(errno)));
-    std::setvbuf(m_trace.get(), nullptr, _IOFBF, 1 << 20);
-  }
+  if (!params.trace_path.empty())
+    m_trace = vp::open_output_file("host.trace", params.trace_path, this->name(), 1 << 20);
   bus.register_invalidate_direct_mem_ptr(this, &HostCore::invalidate_direct_mem_ptr);
   SC_HAS_PROCESS(HostCore);
   SC_THREAD(run);

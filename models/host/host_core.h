@@ -13,6 +13,7 @@
 #include "models/grug/grug_isa.h"
 #include "models/grug/trav_if.h"
 #include "tlm/config.h"
+#include "tlm/output_file.h"
 #include "tlm/stats.h"
 
 #include <systemc>
@@ -86,10 +87,6 @@ private:
   };
   using PageTable = std::unique_ptr<uintptr_t[], FreeDeleter>;
 
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-
   void run();
   /// The interpreter's hot loop: at most `budget` instructions; `executed` gets the count.
   cpu::ExecResult execute(uint64_t budget, uint64_t& executed) {
@@ -139,7 +136,7 @@ private:
   grug::TravRequest m_trav_request; // one-lane request of grug.trav
   grug::TravResponse m_trav_response;
 
-  std::unique_ptr<std::FILE, FileCloser> m_trace; // the instruction trace (nullptr: off)
+  vp::OutputFile m_trace; // the instruction trace (nullptr: off)
 
   std::unique_ptr<vp::StatGroup> m_stats;
   vp::Counter& m_stat_instructions;

@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
 #include <string_view>
 #include <utility>
 
@@ -33,12 +31,8 @@ Uart::Uart(const sc_core::sc_module_name& name, const UartParams& params,
     : sc_core::sc_module(name), m_params(params),
       regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
       in(regs.in) {
-  if (!m_params.log_path.empty()) {
-    m_log.reset(std::fopen(m_params.log_path.c_str(), "wb"));
-    if (!m_log)
-      throw vp::ConfigError(fmt::format("config key 'uart.log': cannot create '{}' ({}): {}",
-                                        m_params.log_path, this->name(), std::strerror(errno)));
-  }
+  if (!m_params.log_path.empty())
+    m_log = vp::open_output_file("uart.log", m_params.log_path, this->name());
   if (stats_parent != nullptr) {
     m_stats = &stats_parent->child(basename());
   } else {

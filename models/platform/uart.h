@@ -8,6 +8,7 @@
 /// of the simulation and at destruction. output() keeps everything sent, for tests and tools.
 
 #include "tlm/config.h"
+#include "tlm/output_file.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
 
@@ -39,14 +40,10 @@ public:
   using TransmitListener = std::function<void(uint8_t byte)>;
 
 private:
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-
   UartParams m_params;
-  std::string m_output;                         ///< every byte sent
-  std::string m_line;                           ///< bytes of the unfinished line
-  std::unique_ptr<std::FILE, FileCloser> m_log; ///< `uart.log`, or null
+  std::string m_output; ///< every byte sent
+  std::string m_line;   ///< bytes of the unfinished line
+  vp::OutputFile m_log; ///< `uart.log`, or null
   std::vector<TransmitListener> m_listeners;
 
   std::unique_ptr<vp::StatGroup> m_own_stats;

@@ -8,8 +8,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 
 namespace simt {
 
@@ -75,13 +73,8 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
                      const double w = double(m_stat_warp_insns.value());
                      return w ? double(m_stat_lane_insns.value()) / (w * m_params.warp_size) : 0.0;
                    });
-  if (!m_params.trace_path.empty()) {
-    m_trace.reset(std::fopen(m_params.trace_path.c_str(), "w"));
-    if (!m_trace)
-      throw vp::ConfigError(fmt::format("config key 'simt.trace': cannot create '{}': {}",
-                                        m_params.trace_path, std::strerror(errno)));
-    std::setvbuf(m_trace.get(), nullptr, _IOFBF, 1 << 20);
-  }
+  if (!m_params.trace_path.empty())
+    m_trace = vp::open_output_file("simt.trace", m_params.trace_path, "simt cluster", 1 << 20);
   m_mem_stats.formula("transactions_per_access", "ratio", "coalesced transactions per lane access",
                       [this] {
                         const double a = double(m_stat_accesses.value());

@@ -17,6 +17,7 @@
 #include "models/simt/reconvergence_table.h"
 #include "models/simt/simt_core.h"
 #include "models/simt/simt_params.h"
+#include "tlm/output_file.h"
 #include "tlm/stats.h"
 
 #include <cstdint>
@@ -144,9 +145,6 @@ private:
   /// The trace line of warp instruction `r` of `w`, the `n`-th of the launch (`cycle`: its
   /// first issue cycle, timed mode; nullptr in functional mode).
   void trace_step(const Warp& w, const StepResult& r, uint64_t n, const uint64_t* cycle);
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
 
   SimtParams m_params;
   cpu::DecodeCache m_dcache;
@@ -178,7 +176,7 @@ private:
   uint32_t m_next_group = 0; // next group of warp_size threads to deal
   uint32_t m_groups = 0;
   KernelSummary m_kernel;
-  std::unique_ptr<std::FILE, FileCloser> m_trace; // the warp-instruction trace (nullptr: off)
+  vp::OutputFile m_trace; // the warp-instruction trace (nullptr: off)
 
   // Per-function profile: function index of every code word, local counts flushed to stats.
   uint32_t m_prof_base = 0;
