@@ -12,8 +12,8 @@ DEBIAN_PACKAGES=(
   libsystemc-dev libembree-dev libtinygltf-dev libglm-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libelf-dev
-  # firmware toolchain
-  gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
+  # firmware toolchain; QEMU's RISC-V user mode is the F and M tests' independent reference
+  gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-user
   # formatting, linting, fuzzing
   clang clang-format clang-tidy libclang-rt-14-dev
   # plots and register generation

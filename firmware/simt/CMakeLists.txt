@@ -19,3 +19,5 @@ grug_simt_kernel(simt_rejoin_kernel rejoin_kernel.c)
 # The instruction tests of firmware/tests on SIMT lanes (tests/simt/test_simt_isa.cpp).
 grug_simt_kernel(simt_isa_rv32im isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/rv32im.S)
 grug_simt_kernel(simt_isa_fp isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/fp.c)
+# The F and M differential vectors on SIMT lanes (tests/simt/test_simt_fp_reference.cpp).
+grug_simt_kernel(simt_fp_vectors fp_vectors_kernel.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/fp_vectors.c)

@@ -5,6 +5,12 @@ grug_firmware_program(test_fp fp.c)
 grug_firmware_program(test_traps traps.c trap_vector.S)
 grug_firmware_program(test_hello hello.c)
 grug_firmware_program(test_interrupt interrupt.c trap_vector.S)
+# The F and M differential vectors (fp_vectors.h): on the host core, and under QEMU's Linux
+# user mode as the reference (no runtime: its own _start, Linux system calls for the output).
+grug_firmware_program(fp_vectors_host fp_vectors_host.c fp_vectors.c)
+add_executable(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
+set_target_properties(fp_vectors_linux PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_RUNTIME_LD})
+target_link_options(fp_vectors_linux PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
 # Programs that must fault: tests/cpu checks the simulator's report.
 grug_firmware_program(fault_illegal fault_illegal.c)
 grug_firmware_program(fault_load fault_load.c)

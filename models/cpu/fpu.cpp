@@ -142,6 +142,13 @@ uint32_t host_float_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
 }
 
 double host_double_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
+  // The integer conversions first: widening their bits as a float would raise NV for the
+  // integers whose bits are a signalling NaN's.
+  if (op == Arith::CVT_S_W || op == Arith::CVT_S_WU) {
+    double r = op == Arith::CVT_S_W ? static_cast<double>(static_cast<int32_t>(a)) : a;
+    GRUG_FP_BARRIER(r);
+    return r;
+  }
   double da = as_float(a), db = as_float(b), dc = as_float(c);
   GRUG_FP_BARRIER(da);
   GRUG_FP_BARRIER(db);
@@ -162,12 +169,6 @@ double host_double_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
     break;
   case Arith::SQRT:
     r = std::sqrt(da);
-    break;
-  case Arith::CVT_S_W:
-    r = static_cast<int32_t>(a);
-    break;
-  case Arith::CVT_S_WU:
-    r = a;
     break;
   default:
     r = std::fma(da, db, dc);

@@ -1,12 +1,16 @@
 #include "models/platform/elf_run.h"
 
+#include "firmware/include/platform_map.h"
 #include "models/platform/platform.h"
 #include "tlm/log.h"
 #include "tlm/stats.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <stdexcept>
 
 namespace platform {
 
@@ -27,6 +31,12 @@ ElfRunResult run_elf(ElfRunOptions& options) {
   vp::StatGroup stats("");
   Platform soc("platform", options.config, stats);
   options.config.check_unused();
+  const uint64_t dram_end = uint64_t{PLATFORM_DRAM_BASE} + soc.dram.params().size;
+  for (const MemoryRange& d : options.dumps)
+    if (d.address < PLATFORM_DRAM_BASE || uint64_t{d.address} + d.size > dram_end)
+      throw std::invalid_argument(fmt::format(
+          "memory dump [{:#x}, {:#x}) of {} is not inside global memory [{:#x}, {:#x})", d.address,
+          uint64_t{d.address} + d.size, options.elf_path, PLATFORM_DRAM_BASE, dram_end));
   soc.load_host_program(elf);
 
   // sc_stop()'s "simulation stopped by user" note is not news here.
@@ -54,6 +64,10 @@ ElfRunResult run_elf(ElfRunOptions& options) {
   sim.scalar("mips", "MIPS", "simulated instructions per host second / 1e6").set(r.mips());
   r.stats = stats.to_json();
   r.config = options.config.effective();
+  for (const MemoryRange& d : options.dumps) {
+    r.dumps.emplace_back(d.size);
+    soc.dram.read(d.address - PLATFORM_DRAM_BASE, r.dumps.back().data(), d.size);
+  }
   return r;
 }
 

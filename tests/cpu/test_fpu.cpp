@@ -1,5 +1,6 @@
-/// F-extension helpers: software rounding (RMM path), fcvt.w[u].s, and the isolation of the
-/// guest's fflags from the simulator's own float math.
+/// F-extension helpers: software rounding (RMM path), the software-rounded integer
+/// conversions, fcvt.w[u].s, and the isolation of the guest's fflags from the simulator's own
+/// float math.
 
 #include "models/cpu/exec.h"
 #include "models/cpu/fpu.h"
@@ -51,6 +52,26 @@ TEST(RoundToSingle, OverflowUnderflowAndTininessAfterRounding) {
   EXPECT_EQ(fl, UF | NX);
   fl = 0;
   EXPECT_EQ(round_to_single(std::ldexp(1.0, -150), false, RMM, fl), 1u); // tie, away
+}
+
+// fcvt.s.w[u] in RMM and the other software-rounded modes: the operand is an integer, even
+// when its bits are a signalling NaN's (the differential vectors found NV raised for it).
+TEST(ArithRounded, IntegerConversionsOfNanPatternedIntegers) {
+  for (unsigned rm : {RTZ, RDN, RUP, RMM}) {
+    uint32_t fl = 0;
+    // -5099211 (0xffb23135) is -5099211.0 exactly in RMM and RTZ alike: 24 bits.
+    EXPECT_EQ(arith_rounded(Arith::CVT_S_W, 0xffb23135u, 0, 0, rm, fl), 0xca9b9d96u) << rm;
+    EXPECT_EQ(fl, 0u) << rm;
+    fl = 0;
+    // 0xff90c9b4 as unsigned is 4287678900: rounded to 24 bits, inexact.
+    const uint32_t r = arith_rounded(Arith::CVT_S_WU, 0xff90c9b4u, 0, 0, rm, fl);
+    EXPECT_EQ(r & 0xffffff00u, 0x4f7f9000u) << rm;
+    EXPECT_EQ(fl, NX) << rm;
+  }
+  uint32_t fl = 0;
+  EXPECT_EQ(arith_rounded(Arith::CVT_S_WU, 0xff90c9b4u, 0, 0, RMM, fl), 0x4f7f90cau);
+  EXPECT_EQ(arith_rounded(Arith::CVT_S_W, 0x7f800001u, 0, 0, RMM, fl), 0x4eff0000u);
+  EXPECT_EQ(fl, NX);
 }
 
 TEST(ToInt, SaturationAndRounding) {
