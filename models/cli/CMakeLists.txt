@@ -6,6 +6,7 @@ add_executable(grugsim
   cmd_scene.cpp
   cmd_elf.cpp
   cmd_kernel.cpp
+  memory_options.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene grug_frame)

@@ -1,7 +1,10 @@
 /// `grugsim elf FILE`: runs a bare-metal RV32IMF ELF (linked at 0x80000000) on the host core
 /// and exits with its tohost / sim-control code; 255 after a fault or the instruction limit.
+/// The statistics and the memory dumps are written either way.
 
 #include "models/cli/command.h"
+#include "models/cli/memory_options.h"
+#include "models/cpu/elf_image.h"
 #include "models/platform/elf_run.h"
 
 #include <fmt/format.h>
@@ -24,6 +27,7 @@ struct ElfOptions {
   uint64_t max_instructions = 0;
   std::string stats_file;
   std::string trace_file;
+  std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
   std::vector<std::string> sets;
 };
@@ -36,7 +40,20 @@ int run_elf_command(const ElfOptions& o) {
     opts.config.set_from_string(fmt::format("host.max_instructions={}", o.max_instructions));
   if (!o.trace_file.empty())
     opts.config.set_from_string("host.trace=" + o.trace_file);
-  const platform::ElfRunResult r = platform::run_elf(opts);
+  std::vector<DumpSpec> dumps;
+  if (!o.dumps.empty()) {
+    const cpu::ElfImage elf = cpu::ElfImage::load_file(o.file);
+    for (const auto& spec : o.dumps) {
+      dumps.push_back(parse_dump(elf, spec));
+      opts.dumps.push_back({dumps.back().address, dumps.back().size});
+    }
+  }
+  platform::ElfRunResult r;
+  try {
+    r = platform::run_elf(opts);
+  } catch (const std::invalid_argument& e) { // a dump outside memory, before the run
+    throw std::runtime_error(fmt::format("--dump: {}", e.what()));
+  }
   std::fflush(stdout);
   fmt::print(stderr,
              "grugsim: {} instructions in {:.3f} s host time: {:.1f} MIPS ({:.3f} s CPU time: "
@@ -48,6 +65,8 @@ int run_elf_command(const ElfOptions& o) {
       throw std::runtime_error(fmt::format("--stats {}: cannot open for writing", o.stats_file));
     out << r.stats.dump(2) << '\n';
   }
+  for (size_t i = 0; i < dumps.size(); ++i)
+    write_dump(dumps[i], r.dumps[i].data(), r.dumps[i].size());
   if (r.stop == host::HostCore::Stop::EXIT)
     return r.exit_code;
   return FAULT_STATUS;
@@ -70,6 +89,9 @@ void add_elf_command(CLI::App& app, Action& action) {
                   "Write an instruction trace to FILE: one line per retired instruction (index, "
                   "pc, word, disassembly, register and memory written) and per trap, interrupt "
                   "and limit stop (config key host.trace)");
+  cmd->add_option("--dump", opts->dumps,
+                  "Write BYTES of memory at ADDR (a number or a symbol) to FILE after the run, "
+                  "a fault's included: ADDR:BYTES=FILE (repeatable)");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");

@@ -7,6 +7,7 @@
 
 #include "firmware/include/platform_map.h"
 #include "models/cli/command.h"
+#include "models/cli/memory_options.h"
 #include "models/cpu/elf_image.h"
 #include "models/platform/platform.h"
 #include "models/simt/generated/simt_regs.h"
@@ -59,39 +60,6 @@ struct MemoryRange {
   std::string file;
 };
 
-/// A number in C syntax (0x.. hex, else decimal) that fits 32 bits, or nothing.
-std::optional<uint64_t> parse_number(const std::string& text, uint64_t max) {
-  if (text.empty() || text[0] == '-' || text[0] == '+')
-    return std::nullopt;
-  try {
-    size_t used = 0;
-    const uint64_t v = std::stoull(text, &used, 0);
-    if (used != text.size() || v > max)
-      return std::nullopt;
-    return v;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-/// An address given as a number or an ELF symbol; the error names the option and the input.
-uint32_t resolve_address(const cpu::ElfImage& elf, const std::string& option,
-                         const std::string& text) {
-  if (const auto v = parse_number(text, UINT32_MAX))
-    return static_cast<uint32_t>(*v);
-  if (const auto a = elf.symbol_address(text))
-    return *a;
-  std::vector<std::string> entries;
-  for (const cpu::ElfImage::Symbol& s : elf.symbols())
-    if (s.name.size() > 6 && s.name.compare(s.name.size() - 6, 6, "_entry") == 0)
-      entries.push_back(s.name);
-  std::sort(entries.begin(), entries.end());
-  throw std::runtime_error(fmt::format(
-      "{} '{}': not a number and no such symbol in {}{}", option, text, elf.name(),
-      entries.empty() ? std::string()
-                      : fmt::format(" (kernel entries: {})", fmt::join(entries, ", "))));
-}
-
 /// Checks that [address, address + size) lies in global memory.
 void check_in_memory(const std::string& option, const std::string& spec, uint64_t address,
                      uint64_t size, uint64_t memory_size) {
@@ -120,21 +88,6 @@ MemoryRange parse_load(const std::string& spec, std::vector<uint8_t>& bytes) {
     throw std::runtime_error(fmt::format("--load {}: '{}' is empty", spec, r.file));
   r.size = bytes.size();
   return r;
-}
-
-/// --dump ADDR:BYTES=FILE.
-MemoryRange parse_dump(const std::string& spec) {
-  const size_t colon = spec.find(':');
-  const size_t eq = spec.find('=', colon == std::string::npos ? 0 : colon);
-  std::optional<uint64_t> address, size;
-  if (colon != std::string::npos && eq != std::string::npos) {
-    address = parse_number(spec.substr(0, colon), UINT32_MAX);
-    size = parse_number(spec.substr(colon + 1, eq - colon - 1), UINT32_MAX);
-  }
-  if (!address || !size || *size == 0 || eq + 1 >= spec.size())
-    throw std::runtime_error(
-        fmt::format("--dump {}: expected ADDR:BYTES=FILE (numbers, BYTES at least 1)", spec));
-  return MemoryRange{*address, *size, spec.substr(eq + 1)};
 }
 
 /// The launcher: the host side of the launch registers, as an LT initiator on the bus.
@@ -215,15 +168,6 @@ private:
   }
 };
 
-void write_dump(platform::Platform& soc, const MemoryRange& d, const std::string& spec) {
-  std::vector<uint8_t> bytes(d.size);
-  soc.dram.read(d.address - PLATFORM_DRAM_BASE, bytes.data(), bytes.size());
-  std::ofstream out(d.file, std::ios::binary);
-  if (!out || !out.write(reinterpret_cast<const char*>(bytes.data()),
-                         static_cast<std::streamsize>(bytes.size())))
-    throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", spec, d.file));
-}
-
 int run_kernel_command(const KernelOptions& o) {
   vp::Config config;
   apply_config(config, o.config_files, o.flag_sets, o.sets);
@@ -247,9 +191,9 @@ int run_kernel_command(const KernelOptions& o) {
     check_in_memory("--load", spec, r.address, r.size, memory_size);
     loads.emplace_back(std::move(r), std::move(bytes));
   }
-  std::vector<MemoryRange> dumps;
+  std::vector<DumpSpec> dumps;
   for (const auto& spec : o.dumps) {
-    dumps.push_back(parse_dump(spec));
+    dumps.push_back(parse_dump(*elf, spec));
     check_in_memory("--dump", spec, dumps.back().address, dumps.back().size, memory_size);
   }
 
@@ -304,8 +248,11 @@ int run_kernel_command(const KernelOptions& o) {
       .set(lane_rate);
   if (!o.stats_file.empty())
     stats.write_json(o.stats_file);
-  for (size_t i = 0; i < dumps.size(); ++i)
-    write_dump(soc, dumps[i], o.dumps[i]);
+  for (const DumpSpec& d : dumps) {
+    std::vector<uint8_t> bytes(d.size);
+    soc.dram.read(d.address - PLATFORM_DRAM_BASE, bytes.data(), bytes.size());
+    write_dump(d, bytes.data(), bytes.size());
+  }
 
   std::fflush(stdout);
   fmt::print(stderr,
@@ -350,8 +297,8 @@ void add_kernel_command(CLI::App& app, Action& action) {
   cmd->add_option("--load", opts->loads,
                   "Copy FILE into memory at ADDR before the launch: ADDR=FILE");
   cmd->add_option("--dump", opts->dumps,
-                  "Write BYTES of memory at ADDR to FILE after the run: "
-                  "ADDR:BYTES=FILE");
+                  "Write BYTES of memory at ADDR (a number or a symbol) to FILE after the run, "
+                  "a fault's included: ADDR:BYTES=FILE");
   cmd->add_option_function<std::string>(
       "--mode", [opts](const std::string& v) { opts->flag_sets.push_back("platform.mode=" + v); },
       "functional or timed (config key platform.mode)");

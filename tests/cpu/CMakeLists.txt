@@ -26,5 +26,25 @@ set_tests_properties(grugsim_elf.runaway PROPERTIES PASS_REGULAR_EXPRESSION
 set(GRUG_ELF_TRACE ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
 add_test(NAME grugsim_elf.trace
          COMMAND sh -c "rm -f '${GRUG_ELF_TRACE}'; '$<TARGET_FILE:grugsim>' elf --trace '${GRUG_ELF_TRACE}' --max-instructions 1000 '${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf'; test $? -eq 255 && test $(grep -c '^ *[0-9]* 0x[0-9a-f]\\{8\\} (0x[0-9a-f]\\{8\\}) ' '${GRUG_ELF_TRACE}') -eq 1000 && grep -q '^    1000 ' '${GRUG_ELF_TRACE}' && tail -n 1 '${GRUG_ELF_TRACE}' | grep -q '^# instruction limit reached at 0x[0-9a-f]\\{8\\}: the run stops$'")
+# --dump with a symbol: the host core's differential-vector records equal QEMU's, byte for
+# byte (tests/cpu/test_fp_reference.cpp compares them record by record and names a mismatch).
+set(GRUG_ELF_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fp_vectors_host.bin)
+set(GRUG_QEMU_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fp_vectors_qemu.bin)
+add_test(NAME grugsim_elf.dump
+         COMMAND sh -c "rm -f '${GRUG_ELF_DUMP}' '${GRUG_QEMU_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'fpv_records:1204224=${GRUG_ELF_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_host.elf' && qemu-riscv32 '${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_linux.elf' > '${GRUG_QEMU_DUMP}' && test $(wc -c < '${GRUG_ELF_DUMP}') -eq 1204224 && cmp '${GRUG_ELF_DUMP}' '${GRUG_QEMU_DUMP}'")
+# A fault stops the run, and the dump is still written.
+set(GRUG_ELF_FAULT_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fault_load_main.bin)
+add_test(NAME grugsim_elf.dump_after_fault
+         COMMAND sh -c "rm -f '${GRUG_ELF_FAULT_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'main:8=${GRUG_ELF_FAULT_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf'; test $? -eq 255 && test $(wc -c < '${GRUG_ELF_FAULT_DUMP}') -eq 8")
+# A dump of an unknown symbol, and one outside global memory, are refused before the run.
+add_test(NAME grugsim_elf.dump_unknown_symbol
+         COMMAND grugsim elf --dump nosuch:4=x.bin ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
+set_tests_properties(grugsim_elf.dump_unknown_symbol PROPERTIES PASS_REGULAR_EXPRESSION
+  "--dump nosuch:4=x.bin: ADDR 'nosuch': not a number and no such symbol in .*test_hello.elf")
+add_test(NAME grugsim_elf.dump_outside_memory
+         COMMAND grugsim elf --dump 0x1000:4=x.bin ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
+set_tests_properties(grugsim_elf.dump_outside_memory PROPERTIES PASS_REGULAR_EXPRESSION
+  "--dump: memory dump \\[0x1000, 0x1004\\) of .*test_hello.elf is not inside global memory \\[0x80000000, 0x[0-9a-f]+\\)")
 set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.runaway
-                     grugsim_elf.trace PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+                     grugsim_elf.trace grugsim_elf.dump grugsim_elf.dump_after_fault grugsim_elf.dump_unknown_symbol
+                     grugsim_elf.dump_outside_memory PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
