@@ -21,6 +21,19 @@ function(grug_firmware_program name)
   target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
 endfunction()
 
+# grug_isa_random_bodies(VAR): the random instruction bodies of the ISA differential test
+# (tests/gen_isa_random.py, seed 1), generated in the calling directory; VAR names the file.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(GRUG_ISA_RANDOM_GEN ${CMAKE_CURRENT_SOURCE_DIR}/tests/gen_isa_random.py)
+function(grug_isa_random_bodies var)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/isa_random_bodies.S)
+  add_custom_command(OUTPUT ${out}
+    COMMAND Python3::Interpreter ${GRUG_ISA_RANDOM_GEN} 1 ${out}
+    DEPENDS ${GRUG_ISA_RANDOM_GEN}
+    COMMENT "Generating the random instruction bodies")
+  set(${var} ${out} PARENT_SCOPE)
+endfunction()
+
 add_subdirectory(drivers)
 add_subdirectory(tests)
 add_subdirectory(simt)

@@ -5,11 +5,13 @@
 
 add_library(grug_test_sc_main STATIC support/gtest_sc_main.cpp)
 target_link_libraries(grug_test_sc_main PUBLIC GTest::gtest SystemC::systemc PRIVATE grug_warnings)
-# The QEMU reference of the F and M differential vectors (tests/cpu, tests/simt).
-add_library(grug_test_fp_reference STATIC support/fp_reference.cpp)
-target_link_libraries(grug_test_fp_reference PUBLIC fmt::fmt PRIVATE grug_warnings)
-target_include_directories(grug_test_fp_reference PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(grug_test_fp_reference PRIVATE GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The QEMU references of the ISA tests (tests/cpu, tests/simt): the F and M differential
+# vectors and the random instruction bodies.
+add_library(grug_test_reference STATIC
+  support/qemu.cpp support/fp_reference.cpp support/isa_random_reference.cpp)
+target_link_libraries(grug_test_reference PUBLIC fmt::fmt PRIVATE grug_warnings)
+target_include_directories(grug_test_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(grug_test_reference PRIVATE GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # grug_add_gtest(NAME SOURCES src... [LIBS lib...] [LABELS label...] [SYSTEMC])
 # SYSTEMC marks a test that elaborates a simulation (documentation; every test runs alone).

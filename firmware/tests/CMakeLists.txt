@@ -7,10 +7,18 @@ grug_firmware_program(test_hello hello.c)
 grug_firmware_program(test_interrupt interrupt.c trap_vector.S)
 # The F and M differential vectors (fp_vectors.h): on the host core, and under QEMU's Linux
 # user mode as the reference (no runtime: its own _start, Linux system calls for the output).
+# grug_linux_user_program(NAME SOURCES...): such a reference program (linux_user.c's _start).
+function(grug_linux_user_program name)
+  add_executable(${name} linux_user.c ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_RUNTIME_LD})
+  target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
+endfunction()
 grug_firmware_program(fp_vectors_host fp_vectors_host.c fp_vectors.c)
-add_executable(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
-set_target_properties(fp_vectors_linux PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_RUNTIME_LD})
-target_link_options(fp_vectors_linux PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
+grug_linux_user_program(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
+# The ISA differential test (isa_random.h): random instruction bodies, the same two ways.
+grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
+grug_firmware_program(isa_random_host isa_random_host.c isa_random.c ${ISA_RANDOM_BODIES_S})
+grug_linux_user_program(isa_random_linux isa_random_linux.c isa_random.c ${ISA_RANDOM_BODIES_S})
 # Programs that must fault: tests/cpu checks the simulator's report.
 grug_firmware_program(fault_illegal fault_illegal.c)
 grug_firmware_program(fault_load fault_load.c)

@@ -1,44 +1,12 @@
-/* The differential vectors under QEMU's Linux user mode (qemu-riscv32), the reference: the
-   records go to stdout as raw little-endian words, then the program exits 0 (1 when the write
-   fails). No C library and no M-mode CSR: Linux starts the program with the FPU on, sp set and
-   .bss zeroed. */
+/* The differential vectors under QEMU's Linux user mode (qemu-riscv32), the reference: every
+   record to stdout as raw little-endian words (linux_user.c). */
 #include "fp_vectors.h"
+#include "linux_user.h"
 
 static FpvRecord records[FPV_RECORDS];
 
-static long linux_call(long n, long a0_, long a1_, long a2_) {
-  register long a0 __asm__("a0") = a0_;
-  register long a1 __asm__("a1") = a1_;
-  register long a2 __asm__("a2") = a2_;
-  register long a7 __asm__("a7") = n;
-  __asm__ volatile("ecall" : "+r"(a0) : "r"(a1), "r"(a2), "r"(a7) : "memory");
-  return a0;
-}
-enum { LINUX_WRITE = 64, LINUX_EXIT = 93 };
-
-__attribute__((noreturn, used)) void fpv_linux_main(void) {
+const void* linux_main(unsigned long* size) {
   fpv_run(0, 1, records);
-  const char* p = (const char*)records;
-  long left = (long)sizeof records, status = 0;
-  while (left > 0) {
-    const long n = linux_call(LINUX_WRITE, 1, (long)p, left);
-    if (n <= 0) {
-      status = 1;
-      break;
-    }
-    p += n;
-    left -= n;
-  }
-  linux_call(LINUX_EXIT, status, 0, 0);
-  for (;;) {
-  }
+  *size = sizeof records;
+  return records;
 }
-
-__asm__(".section .text.init, \"ax\"\n"
-        ".globl _start\n"
-        "_start:\n"
-        ".option push\n"
-        ".option norelax\n"
-        "  la gp, __global_pointer$\n"
-        ".option pop\n"
-        "  call fpv_linux_main\n");

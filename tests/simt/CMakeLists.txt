@@ -16,9 +16,9 @@ grug_add_gtest(test_simt_isa SOURCES test_simt_isa.cpp LIBS grug_simt)
 if(TARGET firmware)
   add_dependencies(test_simt_isa firmware)
 endif()
-grug_add_gtest(test_simt_fp_reference SOURCES test_simt_fp_reference.cpp
-               LIBS grug_simt grug_test_fp_reference)
+grug_add_gtest(test_simt_qemu_reference SOURCES test_simt_fp_reference.cpp test_simt_isa_random.cpp
+               LIBS grug_simt grug_test_reference)
 if(TARGET firmware)
-  add_dependencies(test_simt_fp_reference firmware)
+  add_dependencies(test_simt_qemu_reference firmware)
 endif()
 grug_add_gtest(test_simt_fflags SOURCES test_warp_fflags.cpp LIBS grug_simt)

@@ -1,10 +1,11 @@
 #include "tests/support/fp_reference.h"
 
+#include "tests/support/qemu.h"
+
 #include <fmt/format.h>
 
-#include <cstdio>
+#include <cstring>
 #include <map>
-#include <stdexcept>
 #include <utility>
 
 namespace test {
@@ -42,19 +43,10 @@ std::string flag_names(uint32_t f) {
 } // namespace
 
 std::vector<FpvRecord> fp_reference_records() {
-  const std::string command =
-      "qemu-riscv32 '" GRUG_BINARY_DIR "/firmware/tests/fp_vectors_linux.elf'";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe)
-    throw std::runtime_error(fmt::format("cannot run '{}'", command));
+  const std::vector<uint8_t> bytes =
+      qemu_output("fp_vectors_linux", FPV_RECORDS * sizeof(FpvRecord));
   std::vector<FpvRecord> records(FPV_RECORDS);
-  const size_t got = std::fread(records.data(), sizeof(FpvRecord), records.size(), pipe);
-  const int status = ::pclose(pipe);
-  if (status != 0 || got != records.size())
-    throw std::runtime_error(fmt::format(
-        "'{}' exited with status {} after {} of {} records{}", command, status, got, records.size(),
-        status == 127 << 8 ? ": qemu-riscv32 is not on PATH (tools/setup.sh installs qemu-user)"
-                           : ""));
+  std::memcpy(records.data(), bytes.data(), bytes.size());
   return records;
 }
 

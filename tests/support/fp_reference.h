@@ -10,8 +10,7 @@
 
 namespace test {
 
-/// The reference records: runs qemu-riscv32 (from PATH) on the build's fp_vectors_linux.elf.
-/// Throws std::runtime_error naming the command when it cannot run or its output is short.
+/// The reference records: fp_vectors_linux.elf under qemu-riscv32 (test::qemu_output()).
 std::vector<FpvRecord> fp_reference_records();
 
 /// The vectors' operation, rounding variant and operands, as one line of a report.

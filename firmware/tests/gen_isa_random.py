@@ -1,0 +1,167 @@
+#!/usr/bin/env python3
+"""Writes the random instruction bodies of the ISA differential test (firmware/tests/isa_random.h).
+
+Each body is a function isa_random_body_<k>(const uint32_t* init, IsaRandomState* out): it saves
+the callee-saved registers, clears fcsr, loads every usable x and f register from init (x[32]
+then f[32]),
+runs BODY_INSNS random RV32IMF + Zicsr instructions, and stores the registers, fcsr and (by the
+instructions themselves) the scratch words into *out. The instructions are drawn so that they
+cannot trap and give the same results at any address: no auipc, no jal/jalr with a link, loads
+and stores aligned inside out->scratch (base s0), forward branches and jumps only (1 to 8
+instructions ahead), frm written only with valid modes. Reserved: sp, gp, tp, s0 (the scratch
+base) and a0 (out); every other register, x0 included, may be a destination.
+
+Usage: gen_isa_random.py SEED OUT.S
+"""
+
+import random
+import sys
+
+BODIES = 4  # isa_random.h: ISA_RANDOM_BODIES
+BODY_INSNS = 1500
+SCRATCH_WORDS = 64  # isa_random.h: ISA_RANDOM_SCRATCH_WORDS
+X_OFF, F_OFF, FCSR_OFF, SCRATCH_OFF = 0, 128, 256, 264  # IsaRandomState's layout
+FRAME = 112
+
+RESERVED = {2, 3, 4, 8, 10}
+XREGS = [r for r in range(32) if r not in RESERVED]
+CALLEE_X = [1, 8, 9] + list(range(18, 28))  # ra, s0-s11
+CALLEE_F = [8, 9] + list(range(18, 28))  # fs0-fs11
+MODES = ["rne", "rtz", "rdn", "rup", "rmm", "dyn"]
+
+
+def imm12(rng):
+    return rng.choice([-2048, 2047, 0, -1, 1, rng.randint(-2048, 2047), rng.randint(-16, 16)])
+
+
+def x(rng):
+    """A usable register; x0 now and then (a destination that stays 0, a source that reads 0)."""
+    return 0 if rng.random() < 0.05 else rng.choice([r for r in XREGS if r != 0])
+
+
+def f(rng):
+    return rng.randrange(32)
+
+
+def instruction(rng, i, n, targets):
+    """One random instruction at index i of n; a forward branch adds its target to targets."""
+    kind = rng.choices(
+        ["alui", "shifti", "lui", "alu", "m", "load", "store", "fload", "fstore", "farith",
+         "ffma", "fsimple", "fcvt", "fcmp", "csr", "branch", "jump"],
+        weights=[10, 4, 2, 10, 6, 6, 4, 3, 2, 10, 4, 5, 5, 3, 2, 7, 1])[0]
+    if kind == "alui":
+        op = rng.choice(["addi", "slti", "sltiu", "xori", "ori", "andi"])
+        return f"{op} x{x(rng)}, x{x(rng)}, {imm12(rng)}"
+    if kind == "shifti":
+        op = rng.choice(["slli", "srli", "srai"])
+        return f"{op} x{x(rng)}, x{x(rng)}, {rng.choice([0, 1, 31, rng.randrange(32)])}"
+    if kind == "lui":
+        return f"lui x{x(rng)}, {rng.choice([0, 0xfffff, 0x80000, rng.randrange(1 << 20)])}"
+    if kind == "alu":
+        op = rng.choice(["add", "sub", "sll", "slt", "sltu", "xor", "srl", "sra", "or", "and"])
+        return f"{op} x{x(rng)}, x{x(rng)}, x{x(rng)}"
+    if kind == "m":
+        op = rng.choice(["mul", "mulh", "mulhsu", "mulhu", "div", "divu", "rem", "remu"])
+        return f"{op} x{x(rng)}, x{x(rng)}, x{x(rng)}"
+    if kind == "load":
+        op, size = rng.choice([("lb", 1), ("lbu", 1), ("lh", 2), ("lhu", 2), ("lw", 4)])
+        off = rng.randrange(SCRATCH_WORDS * 4 // size) * size
+        return f"{op} x{x(rng)}, {off}(s0)"
+    if kind == "store":
+        op, size = rng.choice([("sb", 1), ("sh", 2), ("sw", 4)])
+        off = rng.randrange(SCRATCH_WORDS * 4 // size) * size
+        return f"{op} x{x(rng)}, {off}(s0)"
+    if kind == "fload":
+        return f"flw f{f(rng)}, {rng.randrange(SCRATCH_WORDS) * 4}(s0)"
+    if kind == "fstore":
+        return f"fsw f{f(rng)}, {rng.randrange(SCRATCH_WORDS) * 4}(s0)"
+    if kind == "farith":
+        op = rng.choice(["fadd.s", "fsub.s", "fmul.s", "fdiv.s", "fsqrt.s"])
+        srcs = f"f{f(rng)}" if op == "fsqrt.s" else f"f{f(rng)}, f{f(rng)}"
+        return f"{op} f{f(rng)}, {srcs}, {rng.choice(MODES)}"
+    if kind == "ffma":
+        op = rng.choice(["fmadd.s", "fmsub.s", "fnmsub.s", "fnmadd.s"])
+        return f"{op} f{f(rng)}, f{f(rng)}, f{f(rng)}, f{f(rng)}, {rng.choice(MODES)}"
+    if kind == "fsimple":
+        op = rng.choice(["fmin.s", "fmax.s", "fsgnj.s", "fsgnjn.s", "fsgnjx.s"])
+        return f"{op} f{f(rng)}, f{f(rng)}, f{f(rng)}"
+    if kind == "fcvt":
+        op = rng.choice(["fcvt.w.s", "fcvt.wu.s", "fcvt.s.w", "fcvt.s.wu", "fmv.x.w", "fmv.w.x",
+                         "fclass.s"])
+        if op in ("fcvt.w.s", "fcvt.wu.s"):
+            return f"{op} x{x(rng)}, f{f(rng)}, {rng.choice(MODES)}"
+        if op in ("fcvt.s.w", "fcvt.s.wu"):
+            return f"{op} f{f(rng)}, x{x(rng)}, {rng.choice(MODES)}"
+        if op == "fmv.w.x":
+            return f"{op} f{f(rng)}, x{x(rng)}"
+        return f"{op} x{x(rng)}, f{f(rng)}"
+    if kind == "fcmp":
+        op = rng.choice(["feq.s", "flt.s", "fle.s"])
+        return f"{op} x{x(rng)}, f{f(rng)}, f{f(rng)}"
+    if kind == "csr":
+        return rng.choice([
+            f"csrrwi x{x(rng)}, frm, {rng.randrange(5)}",
+            f"csrrs x{x(rng)}, fflags, x0",
+            f"csrrci x{x(rng)}, fflags, {rng.randrange(32)}",
+            f"csrrw x{x(rng)}, fflags, x{x(rng)}",
+            f"csrrs x{x(rng)}, fcsr, x0",
+        ])
+    target = min(i + rng.randint(1, 8), n)
+    targets.add(target)
+    if kind == "jump":
+        return f"jal x0, .L{target}"
+    op = rng.choice(["beq", "bne", "blt", "bge", "bltu", "bgeu"])
+    return f"{op} x{x(rng)}, x{x(rng)}, .L{target}"
+
+
+def body(rng, k):
+    lines = [f"    .globl isa_random_body_{k}", f"    .type isa_random_body_{k}, @function",
+             f"isa_random_body_{k}:", f"    addi sp, sp, -{FRAME}"]
+    for j, r in enumerate(CALLEE_X):
+        lines.append(f"    sw x{r}, {4 * j}(sp)")
+    for j, r in enumerate(CALLEE_F):
+        lines.append(f"    fsw f{r}, {4 * (len(CALLEE_X) + j)}(sp)")
+    lines += ["    csrwi fcsr, 0", "    mv t0, a0", "    mv a0, a1", f"    addi s0, a0, {SCRATCH_OFF}"]
+    for r in range(32):
+        lines.append(f"    flw f{r}, {128 + 4 * r}(t0)")
+    for r in XREGS:
+        if r not in (0, 5):
+            lines.append(f"    lw x{r}, {4 * r}(t0)")
+    lines.append("    lw t0, 20(t0)")
+    targets = set()
+    insns = [instruction(rng, i, BODY_INSNS, targets) for i in range(BODY_INSNS)]
+    for i, insn in enumerate(insns):
+        if i in targets:
+            lines.append(f".L{i}:")
+        lines.append(f"    {insn}")
+    lines = [line.replace(".L", f".Lb{k}_") for line in lines]
+    lines.append(f".Lb{k}_{BODY_INSNS}:")
+    for r in XREGS:
+        if r != 0:
+            lines.append(f"    sw x{r}, {X_OFF + 4 * r}(a0)")
+    for r in range(32):
+        lines.append(f"    fsw f{r}, {F_OFF + 4 * r}(a0)")
+    lines += ["    csrr t0, fcsr", f"    sw t0, {FCSR_OFF}(a0)", "    csrwi frm, 0"]
+    for j, r in enumerate(CALLEE_X):
+        lines.append(f"    lw x{r}, {4 * j}(sp)")
+    for j, r in enumerate(CALLEE_F):
+        lines.append(f"    flw f{r}, {4 * (len(CALLEE_X) + j)}(sp)")
+    lines += [f"    addi sp, sp, {FRAME}", "    ret",
+              f"    .size isa_random_body_{k}, . - isa_random_body_{k}", ""]
+    return lines
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit("usage: gen_isa_random.py SEED OUT.S")
+    rng = random.Random(int(sys.argv[1]))
+    out = [f"/* Generated by firmware/tests/gen_isa_random.py {sys.argv[1]}: do not edit. */",
+           "    .section .text.isa_random, \"ax\"", "    .option norvc", ""]
+    for k in range(BODIES):
+        out += body(rng, k)
+    with open(sys.argv[2], "w") as fh:
+        fh.write("\n".join(out))
+
+
+if __name__ == "__main__":
+    main()
