@@ -22,19 +22,22 @@
                    : [r] "=&r"(r), [f] "=&r"(f)                                                    \
                    : [a] "r"(a), [b] "r"(b), [c] "r"(c), [m] "r"(m)                                \
                    : "ft0", "ft1", "ft2", "ft3")
+/* The one-operand forms read ft3; ft0 and ft1 (the registers their rs2 field names: 0, or 1
+   for the unsigned conversions) hold the vector's other operands, which must not matter. */
+#define FPV_UNUSED "fmv.w.x ft0, %[b]\n\tfmv.w.x ft1, %[c]\n\t"
 /* insn fd, fs1, rm */
 #define FPV_F1(insn, rm)                                                                           \
-  __asm__ volatile(FPV_PRE "fmv.w.x ft0, %[a]\n\t" insn " ft2, ft0" rm                             \
-                           "\n\tfmv.x.w %[r], ft2" FPV_POST                                        \
+  __asm__ volatile(FPV_PRE FPV_UNUSED "fmv.w.x ft3, %[a]\n\t" insn " ft2, ft3" rm                  \
+                                      "\n\tfmv.x.w %[r], ft2" FPV_POST                             \
                    : [r] "=&r"(r), [f] "=&r"(f)                                                    \
-                   : [a] "r"(a), [m] "r"(m)                                                        \
-                   : "ft0", "ft2")
+                   : [a] "r"(a), [b] "r"(b), [c] "r"(c), [m] "r"(m)                                \
+                   : "ft0", "ft1", "ft2", "ft3")
 /* insn rd, fs1[, rm] */
 #define FPV_TO_X(insn, rm)                                                                         \
-  __asm__ volatile(FPV_PRE "fmv.w.x ft0, %[a]\n\t" insn " %[r], ft0" rm FPV_POST                   \
+  __asm__ volatile(FPV_PRE FPV_UNUSED "fmv.w.x ft3, %[a]\n\t" insn " %[r], ft3" rm FPV_POST        \
                    : [r] "=&r"(r), [f] "=&r"(f)                                                    \
-                   : [a] "r"(a), [m] "r"(m)                                                        \
-                   : "ft0")
+                   : [a] "r"(a), [b] "r"(b), [c] "r"(c), [m] "r"(m)                                \
+                   : "ft0", "ft1", "ft3")
 /* insn rd, fs1, fs2 */
 #define FPV_CMP(insn, rm)                                                                          \
   __asm__ volatile(FPV_PRE "fmv.w.x ft0, %[a]\n\tfmv.w.x ft1, %[b]\n\t" insn                       \
@@ -44,10 +47,10 @@
                    : "ft0", "ft1")
 /* insn fd, rs1, rm */
 #define FPV_FROM_X(insn, rm)                                                                       \
-  __asm__ volatile(FPV_PRE insn " ft2, %[a]" rm "\n\tfmv.x.w %[r], ft2" FPV_POST                   \
+  __asm__ volatile(FPV_PRE FPV_UNUSED insn " ft2, %[a]" rm "\n\tfmv.x.w %[r], ft2" FPV_POST        \
                    : [r] "=&r"(r), [f] "=&r"(f)                                                    \
-                   : [a] "r"(a), [m] "r"(m)                                                        \
-                   : "ft2")
+                   : [a] "r"(a), [b] "r"(b), [c] "r"(c), [m] "r"(m)                                \
+                   : "ft0", "ft1", "ft2")
 /* insn rd, rs1, rs2 (M: fflags must stay clear) */
 #define FPV_X2(insn, rm)                                                                           \
   __asm__ volatile(FPV_PRE insn " %[r], %[a], %[b]" rm FPV_POST                                    \

@@ -142,17 +142,22 @@ uint32_t host_float_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
 }
 
 double host_double_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
-  // The integer conversions first: widening their bits as a float would raise NV for the
-  // integers whose bits are a signalling NaN's.
+  // Only the operands the operation reads are widened: widening a signalling NaN raises NV, so
+  // the integer conversions' bits and fsqrt's unused rs2 register (f[0]) must stay out of it.
   if (op == Arith::CVT_S_W || op == Arith::CVT_S_WU) {
     double r = op == Arith::CVT_S_W ? static_cast<double>(static_cast<int32_t>(a)) : a;
     GRUG_FP_BARRIER(r);
     return r;
   }
-  double da = as_float(a), db = as_float(b), dc = as_float(c);
+  double da = as_float(a);
   GRUG_FP_BARRIER(da);
+  if (op == Arith::SQRT) {
+    double r = std::sqrt(da);
+    GRUG_FP_BARRIER(r);
+    return r;
+  }
+  double db = as_float(b);
   GRUG_FP_BARRIER(db);
-  GRUG_FP_BARRIER(dc);
   double r;
   switch (op) {
   case Arith::ADD:
@@ -167,12 +172,12 @@ double host_double_op(Arith op, uint32_t a, uint32_t b, uint32_t c) {
   case Arith::DIV:
     r = da / db;
     break;
-  case Arith::SQRT:
-    r = std::sqrt(da);
-    break;
-  default:
+  default: {
+    double dc = as_float(c);
+    GRUG_FP_BARRIER(dc);
     r = std::fma(da, db, dc);
     break;
+  }
   }
   GRUG_FP_BARRIER(r);
   return r;

@@ -74,6 +74,26 @@ TEST(ArithRounded, IntegerConversionsOfNanPatternedIntegers) {
   EXPECT_EQ(fl, NX);
 }
 
+// fsqrt.s reads one operand: its rs2 register (f[0], passed as `b`) is not an operand even
+// when it holds a signalling NaN (the random instruction bodies found NV raised for it in RMM).
+TEST(ArithRounded, SqrtIgnoresItsUnusedOperands) {
+  for (unsigned rm : {RTZ, RDN, RUP, RMM}) {
+    uint32_t fl = 0;
+    EXPECT_EQ(arith_rounded(Arith::SQRT, 0x40800000u, 0x7f800001u, 0xff800001u, rm, fl),
+              0x40000000u)
+        << rm; // sqrt(4) = 2, exact
+    EXPECT_EQ(fl, 0u) << rm;
+  }
+  // The operand itself still signals.
+  uint32_t fl = 0;
+  EXPECT_EQ(arith_rounded(Arith::SQRT, 0x7f800001u, 0, 0, RMM, fl), CANONICAL_NAN);
+  EXPECT_EQ(fl, NV);
+  // So do an addition's two operands, and not the unused third.
+  fl = 0;
+  EXPECT_EQ(arith_rounded(Arith::ADD, 0x3f800000u, 0x3f800000u, 0x7f800001u, RMM, fl), 0x40000000u);
+  EXPECT_EQ(fl, 0u);
+}
+
 TEST(ToInt, SaturationAndRounding) {
   uint32_t fl = 0;
   EXPECT_EQ(to_int(0x4f000000u, RTZ, false, fl), 0x7fffffffu); // 2^31
