@@ -13,7 +13,8 @@ extern "C" {
 #endif
 
 #define ISA_RANDOM_BODIES 4u /* gen_isa_random.py: BODIES */
-#define ISA_RANDOM_THREADS 64u
+/* Two waves over the SIMT tests' 64 thread slots, the last warp partial. */
+#define ISA_RANDOM_THREADS 77u
 #define ISA_RANDOM_SCRATCH_WORDS 64u /* gen_isa_random.py: SCRATCH_WORDS */
 
 /* What a body leaves (gen_isa_random.py writes these offsets). The reserved registers' slots

@@ -1,6 +1,6 @@
 /// The ISA differential test (firmware/tests/isa_random.h): four bodies of 1500 random RV32IMF
 /// + Zicsr instructions (ALU, M, loads and stores of every width, F in every rounding mode,
-/// conversions, fcsr accesses, forward branches and jumps), run for 64 threads' initial
+/// conversions, fcsr accesses, forward branches and jumps), run for 77 threads' initial
 /// states on the host core, every final register, fcsr and scratch word against QEMU's.
 
 #include "models/cpu/elf_image.h"
@@ -59,7 +59,7 @@ TEST(IsaRandom, ComparisonNamesEveryDifference) {
   got[9 * ISA_RANDOM_BODIES + 3].fcsr = 0x10;
   got[0].scratch[63] = 1;
   const std::string diff = test::compare_isa_random(reference, got, "x");
-  EXPECT_NE(diff.find("x: 4 words in 3 of 256 states differ"), std::string::npos) << diff;
+  EXPECT_NE(diff.find("x: 4 words in 3 of 308 states differ"), std::string::npos) << diff;
   EXPECT_NE(diff.find("thread 5 body 2: x17: reference 0x00000000, x 0x00000007"),
             std::string::npos)
       << diff;

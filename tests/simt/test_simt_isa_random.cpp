@@ -1,8 +1,8 @@
-// The ISA differential test (firmware/tests/isa_random.h) on SIMT lanes: 64 threads run four
-// bodies of 1500 random instructions from their own initial states, so the bodies' random
-// forward branches diverge and reconverge the lanes all the time; every thread's final
-// registers, fcsr and scratch words must equal QEMU's. Both reconvergence policies, functional
-// and timed.
+// The ISA differential test (firmware/tests/isa_random.h) on SIMT lanes: 77 threads (two waves
+// over the 64 thread slots, the last warp partial) run four bodies of 1500 random instructions
+// from their own initial states, so the bodies' random forward branches diverge and reconverge
+// the lanes all the time; every thread's final registers, fcsr and scratch words must equal
+// QEMU's. Both reconvergence policies, functional and timed.
 #include "models/simt/simt_cluster.h"
 #include "tests/simt/simt_test_memory.h"
 #include "tests/support/isa_random_reference.h"
