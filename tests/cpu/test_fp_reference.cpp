@@ -2,39 +2,21 @@
 /// static and dynamic rounding mode, every M operation, 1024 operand sets each) on the host
 /// core, record for record against QEMU's softfloat (tests/support/fp_reference.h).
 
-#include "models/cpu/elf_image.h"
-#include "models/platform/elf_run.h"
+#include "tests/cpu/host_program.h"
 #include "tests/support/fp_reference.h"
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 #include <vector>
 
 namespace {
 
-const std::string HOST_ELF = GRUG_BINARY_DIR "/firmware/tests/fp_vectors_host.elf";
-
 TEST(FpReference, HostCoreMatchesQemuOnEveryRecord) {
   const std::vector<FpvRecord> reference = test::fp_reference_records();
-  const cpu::ElfImage elf = cpu::ElfImage::load_file(HOST_ELF);
-  const auto records = elf.symbol_address("fpv_records");
-  ASSERT_TRUE(records) << HOST_ELF << " has no fpv_records symbol";
-
-  platform::ElfRunOptions o;
-  o.elf_path = HOST_ELF;
-  o.config.set_from_string("uart.echo_stdout=false");
-  o.config.set_from_string("host.max_instructions=200000000");
-  o.dumps.push_back({*records, static_cast<uint32_t>(FPV_RECORDS * sizeof(FpvRecord))});
-  const platform::ElfRunResult r = platform::run_elf(o);
-  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
-  ASSERT_EQ(r.exit_code, 0);
-  ASSERT_EQ(r.dumps.size(), 1u);
-
-  std::vector<FpvRecord> got(FPV_RECORDS);
-  ASSERT_EQ(r.dumps[0].size(), got.size() * sizeof(FpvRecord));
-  std::memcpy(got.data(), r.dumps[0].data(), r.dumps[0].size());
+  const std::vector<FpvRecord> got =
+      test::run_host_program<FpvRecord>("fp_vectors_host", "fpv_records", FPV_RECORDS);
+  ASSERT_EQ(got.size(), size_t{FPV_RECORDS});
   const std::string diff = test::compare_fp_records(reference, got, "host core");
   EXPECT_TRUE(diff.empty()) << diff;
 }

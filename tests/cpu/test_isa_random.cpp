@@ -3,8 +3,7 @@
 /// conversions, fcsr accesses, forward branches and jumps), run for 77 threads' initial
 /// states on the host core, every final register, fcsr and scratch word against QEMU's.
 
-#include "models/cpu/elf_image.h"
-#include "models/platform/elf_run.h"
+#include "tests/cpu/host_program.h"
 #include "tests/support/isa_random_reference.h"
 
 #include <gtest/gtest.h>
@@ -15,27 +14,11 @@
 
 namespace {
 
-const std::string HOST_ELF = GRUG_BINARY_DIR "/firmware/tests/isa_random_host.elf";
-
 TEST(IsaRandom, HostCoreMatchesQemuOnEveryState) {
   const std::vector<IsaRandomState> reference = test::isa_random_reference();
-  const cpu::ElfImage elf = cpu::ElfImage::load_file(HOST_ELF);
-  const auto states = elf.symbol_address("isa_random_states");
-  ASSERT_TRUE(states) << HOST_ELF << " has no isa_random_states symbol";
-
-  platform::ElfRunOptions o;
-  o.elf_path = HOST_ELF;
-  o.config.set_from_string("uart.echo_stdout=false");
-  o.config.set_from_string("host.max_instructions=100000000");
-  o.dumps.push_back({*states, static_cast<uint32_t>(ISA_RANDOM_STATES * sizeof(IsaRandomState))});
-  const platform::ElfRunResult r = platform::run_elf(o);
-  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
-  ASSERT_EQ(r.exit_code, 0);
-  ASSERT_EQ(r.dumps.size(), 1u);
-
-  std::vector<IsaRandomState> got(ISA_RANDOM_STATES);
-  ASSERT_EQ(r.dumps[0].size(), got.size() * sizeof(IsaRandomState));
-  std::memcpy(got.data(), r.dumps[0].data(), r.dumps[0].size());
+  const std::vector<IsaRandomState> got = test::run_host_program<IsaRandomState>(
+      "isa_random_host", "isa_random_states", ISA_RANDOM_STATES);
+  ASSERT_EQ(got.size(), size_t{ISA_RANDOM_STATES});
   const std::string diff = test::compare_isa_random(reference, got, "host core");
   EXPECT_TRUE(diff.empty()) << diff;
   // The bodies ran: most states end with accrued flags (a body may clear them late), and the

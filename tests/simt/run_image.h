@@ -1,0 +1,52 @@
+#pragma once
+/// Runs a kernel image of the build's firmware/simt on the small test cluster
+/// (simt_test_memory.h) and reads its results back: what the ISA tests on SIMT lanes share.
+
+#include "models/simt/simt_cluster.h"
+#include "tests/simt/simt_test_memory.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace simt::test {
+
+struct ImageRun {
+  bool done = false;           ///< the launch completed (a gtest failure says why not)
+  std::vector<uint32_t> words; ///< the result words, read after the launch
+  SimtCluster::KernelSummary kernel;
+};
+
+/// Launches `threads` threads of firmware/simt/`image`.elf at its ELF entry with
+/// ARG_PTR = `results`, after filling the `words` result words there with `sentinel`.
+inline ImageRun run_image(const std::string& image, Reconvergence policy, bool timed,
+                          uint32_t threads, uint32_t results, uint32_t words,
+                          uint32_t sentinel = 0xa5a5a5a5u) {
+  SimtParams p = small_params(policy);
+  p.timed = timed;
+  SimtTestMemory mem(8u << 20, p.thread_slots() * p.stack_bytes);
+  auto elf = std::make_shared<const cpu::ElfImage>(
+      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/" + image + ".elf"));
+  mem.load(*elf);
+  SimtCluster cluster(p, mem, nullptr);
+  cluster.load_image(elf);
+  for (uint32_t w = 0; w < words; ++w)
+    mem.write32(results + 4 * w, sentinel);
+  cluster.launch(elf->entry(), results, threads);
+  cluster.run_to_completion();
+  ImageRun r;
+  r.done = cluster.state() == SimtCluster::State::DONE;
+  if (!r.done)
+    ADD_FAILURE() << image << ": the launch did not complete: "
+                  << (cluster.fault() ? cluster.fault()->report.to_string() : "no fault report");
+  r.words.resize(words);
+  for (uint32_t w = 0; w < words; ++w)
+    r.words[w] = mem.read32(results + 4 * w);
+  r.kernel = cluster.kernel();
+  return r;
+}
+
+} // namespace simt::test
