@@ -33,6 +33,9 @@ function(grug_isa_random_bodies var)
     COMMENT "Generating the random instruction bodies")
   set(${var} ${out} PARENT_SCOPE)
 endfunction()
+# The bodies' section at one address in every image that runs them, so that auipc and the
+# links of jal and jalr give the same values under QEMU, on the host core and on SIMT lanes.
+set(GRUG_ISA_RANDOM_LINK "-Wl,--section-start=.isa_random=0x80100000")
 
 add_subdirectory(drivers)
 add_subdirectory(tests)

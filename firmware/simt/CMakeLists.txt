@@ -25,3 +25,4 @@ grug_simt_kernel(simt_fp_vectors fp_vectors_kernel.c ${CMAKE_CURRENT_SOURCE_DIR}
 grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
 grug_simt_kernel(simt_isa_random isa_random_kernel.c
                  ${CMAKE_CURRENT_SOURCE_DIR}/../tests/isa_random.c ${ISA_RANDOM_BODIES_S})
+target_link_options(simt_isa_random PRIVATE ${GRUG_ISA_RANDOM_LINK})

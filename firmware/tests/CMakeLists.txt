@@ -19,6 +19,8 @@ grug_linux_user_program(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
 grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
 grug_firmware_program(isa_random_host isa_random_host.c isa_random.c ${ISA_RANDOM_BODIES_S})
 grug_linux_user_program(isa_random_linux isa_random_linux.c isa_random.c ${ISA_RANDOM_BODIES_S})
+target_link_options(isa_random_host PRIVATE ${GRUG_ISA_RANDOM_LINK})
+target_link_options(isa_random_linux PRIVATE ${GRUG_ISA_RANDOM_LINK})
 # Programs that must fault: tests/cpu checks the simulator's report.
 grug_firmware_program(fault_illegal fault_illegal.c)
 grug_firmware_program(fault_load fault_load.c)

@@ -3,13 +3,15 @@
 
 Each body is a function isa_random_body_<k>(const uint32_t* init, IsaRandomState* out): it saves
 the callee-saved registers, clears fcsr, loads every usable x and f register from init (x[32]
-then f[32]),
-runs BODY_INSNS random RV32IMF + Zicsr instructions, and stores the registers, fcsr and (by the
-instructions themselves) the scratch words into *out. The instructions are drawn so that they
-cannot trap and give the same results at any address: no auipc, no jal/jalr with a link, loads
-and stores aligned inside out->scratch (base s0), forward branches and jumps only (1 to 8
-instructions ahead), frm written only with valid modes. Reserved: sp, gp, tp, s0 (the scratch
-base) and a0 (out); every other register, x0 included, may be a destination.
+then f[32]), runs BODY_INSNS random RV32IMF + Zicsr instructions, and stores the registers,
+fcsr and (by the instructions themselves) the scratch words into *out. The instructions are
+drawn so that they cannot trap: loads and stores aligned inside out->scratch (base s0), jumps
+and branches forward only (1 to 8 instructions ahead, never between a computed jump and the
+instructions computing its target), frm written only with valid modes. The bodies are in
+section .isa_random, which every image that runs them places at one address
+(GRUG_ISA_RANDOM_LINK), so auipc and the links of jal and jalr are the same everywhere.
+Reserved: sp, gp, tp, s0 (the scratch base) and a0 (out); every other register, x0 included,
+may be a destination.
 
 Usage: gen_isa_random.py SEED OUT.S
 """
@@ -43,12 +45,40 @@ def f(rng):
     return rng.randrange(32)
 
 
-def instruction(rng, i, n, targets):
-    """One random instruction at index i of n; a forward branch adds its target to targets."""
+def group(rng, late):
+    """One random instruction, or a few that belong together (an indirect jump and the
+    instructions that compute its target), as slots: a string, ("to", text with {t}, distance,
+    link) for a jump to a label at least `distance` slots ahead, or ("jalr", ...) (resolve()).
+    Linking jumps and computed jumps only when `late` (the last tenth of the body): the SIMT
+    cluster's control-flow graph takes a linking jump for a call that returns to pc + 4 and a
+    computed jump that is no jump table for a return, so lanes apart at a branch whose paths
+    such a jump separates reconverge only at the function's return (docs/simt.md,
+    "Reconvergence"): correct, but they would stay apart for the rest of the body."""
     kind = rng.choices(
-        ["alui", "shifti", "lui", "alu", "m", "load", "store", "fload", "fstore", "farith",
-         "ffma", "fsimple", "fcvt", "fcmp", "csr", "branch", "jump"],
-        weights=[10, 4, 2, 10, 6, 6, 4, 3, 2, 10, 4, 5, 5, 3, 2, 7, 1])[0]
+        ["alui", "shifti", "lui", "auipc", "alu", "m", "load", "store", "fload", "fstore",
+         "farith", "ffma", "fsimple", "fcvt", "fcmp", "csr", "branch", "jump", "call", "jalr"],
+        weights=[10, 4, 2, 1, 10, 6, 6, 4, 3, 2, 10, 4, 5, 5, 3, 2, 7, 1] + ([8, 8] if late else [0, 0]))[0]
+    if kind in ("branch", "jump", "call"):
+        if kind == "jump":
+            text = "jal x0, {t}"
+        elif kind == "call":  # a forward jal that links (the link is pc + 4: the same in QEMU)
+            text = "jal x{link}, {t}"
+        else:
+            op = rng.choice(["beq", "bne", "blt", "bge", "bltu", "bgeu"])
+            text = f"{op} x{x(rng)}, x{x(rng)}, {{t}}"
+        return [("to", text, rng.randint(1, 8), x(rng))]
+    if kind == "jalr":
+        # auipc base, 0; andi step, src, 4; add base, base, step; jalr link, off(base): a
+        # computed jump that lands on one of two instructions depending on the lane's data.
+        base = rng.choice([r for r in XREGS if r != 0])
+        step = rng.choice([r for r in XREGS if r not in (0, base)])
+        return [f"auipc x{base}, 0", ("step", step, x(rng)), f"add x{base}, x{base}, x{step}",
+                ("jalr", x(rng), base, rng.randint(1, 8))]
+    return [single(rng, kind)]
+
+
+def single(rng, kind):
+    """One instruction of a kind that falls through."""
     if kind == "alui":
         op = rng.choice(["addi", "slti", "sltiu", "xori", "ori", "andi"])
         return f"{op} x{x(rng)}, x{x(rng)}, {imm12(rng)}"
@@ -57,6 +87,8 @@ def instruction(rng, i, n, targets):
         return f"{op} x{x(rng)}, x{x(rng)}, {rng.choice([0, 1, 31, rng.randrange(32)])}"
     if kind == "lui":
         return f"lui x{x(rng)}, {rng.choice([0, 0xfffff, 0x80000, rng.randrange(1 << 20)])}"
+    if kind == "auipc":
+        return f"auipc x{x(rng)}, {rng.choice([0, 0xfffff, 0x80000, rng.randrange(1 << 20)])}"
     if kind == "alu":
         op = rng.choice(["add", "sub", "sll", "slt", "sltu", "xor", "srl", "sra", "or", "and"])
         return f"{op} x{x(rng)}, x{x(rng)}, x{x(rng)}"
@@ -106,12 +138,45 @@ def instruction(rng, i, n, targets):
             f"csrrw x{x(rng)}, fflags, x{x(rng)}",
             f"csrrs x{x(rng)}, fcsr, x0",
         ])
-    target = min(i + rng.randint(1, 8), n)
-    targets.add(target)
-    if kind == "jump":
-        return f"jal x0, .L{target}"
-    op = rng.choice(["beq", "bne", "blt", "bge", "bltu", "bgeu"])
-    return f"{op} x{x(rng)}, x{x(rng)}, .L{target}"
+    raise ValueError(kind)
+
+
+def resolve(groups, n):
+    """The slots' text, with the labels jumped to: every target is the start of a group (never
+    between an indirect jump and the instructions computing its target) or the end, n."""
+    starts, slot = set(), 0
+    for g in groups:
+        starts.add(slot)
+        slot += len(g)
+    starts.add(n)
+    text, labels, slot = [], set(), 0
+    for g in groups:
+        first = slot
+        for item in g:
+            if isinstance(item, str):
+                text.append(item)
+            elif item[0] == "to":
+                t = min(u for u in starts if u >= min(slot + item[2], n))
+                labels.add(t)
+                text.append(item[1].format(t=f".L{t}", link=item[3]))
+            elif item[0] == "step":
+                text.append(None)  # written with the jalr, which knows whether it may step
+            else:
+                _, link, base, distance = item
+                # Two landing slots t and t + 4 bytes when both start groups, else one.
+                t = min(u for u in starts if u >= min(slot + distance, n))
+                two = [u for u in sorted(starts) if slot < u < n and u + 1 in starts]
+                two = [u for u in two if u <= slot + 8]
+                two = [u for u in two if u >= slot + distance] or two
+                step, src = g[1][1], g[1][2]
+                if two:
+                    t = two[0]
+                    text[first + 1] = f"andi x{step}, x{src}, 4"
+                else:
+                    text[first + 1] = f"andi x{step}, x0, 4"  # 0: one landing slot
+                text.append(f"jalr x{link}, {4 * (t - first)}(x{base})")
+            slot += 1
+    return text, labels
 
 
 def body(rng, k):
@@ -128,8 +193,14 @@ def body(rng, k):
         if r not in (0, 5):
             lines.append(f"    lw x{r}, {4 * r}(t0)")
     lines.append("    lw t0, 20(t0)")
-    targets = set()
-    insns = [instruction(rng, i, BODY_INSNS, targets) for i in range(BODY_INSNS)]
+    groups, slots = [], 0
+    while slots < BODY_INSNS:
+        g = group(rng, slots >= BODY_INSNS - BODY_INSNS // 10)
+        if slots + len(g) > BODY_INSNS:
+            continue
+        groups.append(g)
+        slots += len(g)
+    insns, targets = resolve(groups, BODY_INSNS)
     for i, insn in enumerate(insns):
         if i in targets:
             lines.append(f".L{i}:")
@@ -156,7 +227,7 @@ def main():
         sys.exit("usage: gen_isa_random.py SEED OUT.S")
     rng = random.Random(int(sys.argv[1]))
     out = [f"/* Generated by firmware/tests/gen_isa_random.py {sys.argv[1]}: do not edit. */",
-           "    .section .text.isa_random, \"ax\"", "    .option norvc", ""]
+           "    .section .isa_random, \"ax\"", "    .option norvc", ""]
     for k in range(BODIES):
         out += body(rng, k)
     with open(sys.argv[2], "w") as fh:
