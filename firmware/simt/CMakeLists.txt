@@ -21,6 +21,7 @@ grug_simt_kernel(simt_isa_rv32im isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../test
 grug_simt_kernel(simt_isa_fp isa_tests.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/fp.c)
 # The F and M differential vectors on SIMT lanes (tests/simt/test_simt_fp_reference.cpp).
 grug_simt_kernel(simt_fp_vectors fp_vectors_kernel.c ${CMAKE_CURRENT_SOURCE_DIR}/../tests/fp_vectors.c)
+grug_fp_vectors_salt(simt_fp_vectors)
 # The random instruction bodies on SIMT lanes (tests/simt/test_simt_isa_random.cpp).
 grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
 grug_simt_kernel(simt_isa_random isa_random_kernel.c

@@ -15,6 +15,8 @@ function(grug_linux_user_program name)
 endfunction()
 grug_firmware_program(fp_vectors_host fp_vectors_host.c fp_vectors.c)
 grug_linux_user_program(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
+grug_fp_vectors_salt(fp_vectors_host)
+grug_fp_vectors_salt(fp_vectors_linux)
 # The ISA differential test (isa_random.h): random instruction bodies, the same two ways.
 grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
 grug_firmware_program(isa_random_host isa_random_host.c isa_random.c ${ISA_RANDOM_BODIES_S})
