@@ -84,8 +84,6 @@ static FpvRecord fpv_exec(uint32_t g, uint32_t i) {
   const uint32_t op = fpv_group_op(g), v = fpv_group_variant(g), m = fpv_variant_frm(v);
   const uint32_t a = fpv_operand(op, i, 0), b = fpv_operand(op, i, 1), c = fpv_operand(op, i, 2);
   uint32_t r = 0, f = 0;
-  (void)b;
-  (void)c;
   switch (op) {
   case FPV_FADD:
     FPV_RM_CASES(FPV_F2, "fadd.s");

@@ -23,6 +23,7 @@ BODIES = 4  # isa_random.h: ISA_RANDOM_BODIES
 BODY_INSNS = 1500
 SCRATCH_WORDS = 64  # isa_random.h: ISA_RANDOM_SCRATCH_WORDS
 X_OFF, F_OFF, FCSR_OFF, SCRATCH_OFF = 0, 128, 256, 264  # IsaRandomState's layout
+INIT_F_OFF = 128  # init: x[32], then f[32]
 FRAME = 112
 
 RESERVED = {2, 3, 4, 8, 10}
@@ -46,9 +47,9 @@ def f(rng):
 
 
 def group(rng, late):
-    """One random instruction, or a few that belong together (an indirect jump and the
-    instructions that compute its target), as slots: a string, ("to", text with {t}, distance,
-    link) for a jump to a label at least `distance` slots ahead, or ("jalr", ...) (resolve()).
+    """One random instruction as a string, ("to", text with {t}, distance, link) for a jump to
+    a label at least `distance` slots ahead, or ("jalr", base, step, src, link, distance) for
+    the JALR_SLOTS instructions of a computed jump (resolve()).
     Linking jumps and computed jumps only when `late` (the last tenth of the body): the SIMT
     cluster's control-flow graph takes a linking jump for a call that returns to pc + 4 and a
     computed jump that is no jump table for a return, so lanes apart at a branch whose paths
@@ -57,7 +58,8 @@ def group(rng, late):
     kind = rng.choices(
         ["alui", "shifti", "lui", "auipc", "alu", "m", "load", "store", "fload", "fstore",
          "farith", "ffma", "fsimple", "fcvt", "fcmp", "csr", "branch", "jump", "call", "jalr"],
-        weights=[10, 4, 2, 1, 10, 6, 6, 4, 3, 2, 10, 4, 5, 5, 3, 2, 7, 1] + ([8, 8] if late else [0, 0]))[0]
+        weights=[10, 4, 2, 1, 10, 6, 6, 4, 3, 2, 10, 4, 5, 5, 3, 2, 7, 1]
+        + ([8, 8] if late else [0, 0]))[0]
     if kind in ("branch", "jump", "call"):
         if kind == "jump":
             text = "jal x0, {t}"
@@ -66,15 +68,22 @@ def group(rng, late):
         else:
             op = rng.choice(["beq", "bne", "blt", "bge", "bltu", "bgeu"])
             text = f"{op} x{x(rng)}, x{x(rng)}, {{t}}"
-        return [("to", text, rng.randint(1, 8), x(rng))]
+        return ("to", text, rng.randint(1, 8), x(rng))
     if kind == "jalr":
-        # auipc base, 0; andi step, src, 4; add base, base, step; jalr link, off(base): a
-        # computed jump that lands on one of two instructions depending on the lane's data.
         base = rng.choice([r for r in XREGS if r != 0])
         step = rng.choice([r for r in XREGS if r not in (0, base)])
-        return [f"auipc x{base}, 0", ("step", step, x(rng)), f"add x{base}, x{base}, x{step}",
-                ("jalr", x(rng), base, rng.randint(1, 8))]
-    return [single(rng, kind)]
+        src, link = x(rng), x(rng)
+        return ("jalr", base, step, src, link, rng.randint(1, 8))
+    return single(rng, kind)
+
+
+# auipc base, 0; andi step, src, 4; add base, base, step; jalr link, off(base): a computed
+# jump that lands on one of two instructions depending on the lane's data.
+JALR_SLOTS = 4
+
+
+def slots_of(item):
+    return JALR_SLOTS if isinstance(item, tuple) and item[0] == "jalr" else 1
 
 
 def single(rng, kind):
@@ -141,41 +150,35 @@ def single(rng, kind):
     raise ValueError(kind)
 
 
-def resolve(groups, n):
-    """The slots' text, with the labels jumped to: every target is the start of a group (never
-    between an indirect jump and the instructions computing its target) or the end, n."""
+def resolve(items, n):
+    """The slots' text, with the labels jumped to: every target is the start of an item (never
+    between a computed jump and the instructions computing its target) or the end, n."""
     starts, slot = set(), 0
-    for g in groups:
+    for item in items:
         starts.add(slot)
-        slot += len(g)
+        slot += slots_of(item)
     starts.add(n)
-    text, labels, slot = [], set(), 0
-    for g in groups:
-        first = slot
-        for item in g:
-            if isinstance(item, str):
-                text.append(item)
-            elif item[0] == "to":
-                t = min(u for u in starts if u >= min(slot + item[2], n))
-                labels.add(t)
-                text.append(item[1].format(t=f".L{t}", link=item[3]))
-            elif item[0] == "step":
-                text.append(None)  # written with the jalr, which knows whether it may step
-            else:
-                _, link, base, distance = item
-                # Two landing slots t and t + 4 bytes when both start groups, else one.
-                t = min(u for u in starts if u >= min(slot + distance, n))
-                two = [u for u in sorted(starts) if slot < u < n and u + 1 in starts]
-                two = [u for u in two if u <= slot + 8]
-                two = [u for u in two if u >= slot + distance] or two
-                step, src = g[1][1], g[1][2]
-                if two:
-                    t = two[0]
-                    text[first + 1] = f"andi x{step}, x{src}, 4"
-                else:
-                    text[first + 1] = f"andi x{step}, x0, 4"  # 0: one landing slot
-                text.append(f"jalr x{link}, {4 * (t - first)}(x{base})")
-            slot += 1
+    text, labels = [], set()
+    for item in items:
+        slot = len(text)
+        if isinstance(item, str):
+            text.append(item)
+        elif item[0] == "to":
+            t = min(u for u in starts if u >= min(slot + item[2], n))
+            labels.add(t)
+            text.append(item[1].format(t=f".L{t}", link=item[3]))
+        else:
+            _, base, step, src, link, distance = item
+            jalr = slot + JALR_SLOTS - 1
+            # Two landing slots t and t + 4 bytes when both start items, else one (step 0).
+            t = min(u for u in starts if u >= min(jalr + distance, n))
+            two = [u for u in sorted(starts)
+                   if jalr < u <= jalr + 8 and u < n and u + 1 in starts]
+            two = [u for u in two if u >= jalr + distance] or two
+            if two:
+                t = two[0]
+            text += [f"auipc x{base}, 0", f"andi x{step}, x{src if two else 0}, 4",
+                     f"add x{base}, x{base}, x{step}", f"jalr x{link}, {4 * (t - slot)}(x{base})"]
     return text, labels
 
 
@@ -186,21 +189,22 @@ def body(rng, k):
         lines.append(f"    sw x{r}, {4 * j}(sp)")
     for j, r in enumerate(CALLEE_F):
         lines.append(f"    fsw f{r}, {4 * (len(CALLEE_X) + j)}(sp)")
-    lines += ["    csrwi fcsr, 0", "    mv t0, a0", "    mv a0, a1", f"    addi s0, a0, {SCRATCH_OFF}"]
+    lines += ["    csrwi fcsr, 0", "    mv t0, a0", "    mv a0, a1",
+              f"    addi s0, a0, {SCRATCH_OFF}"]
     for r in range(32):
-        lines.append(f"    flw f{r}, {128 + 4 * r}(t0)")
+        lines.append(f"    flw f{r}, {INIT_F_OFF + 4 * r}(t0)")
     for r in XREGS:
         if r not in (0, 5):
             lines.append(f"    lw x{r}, {4 * r}(t0)")
     lines.append("    lw t0, 20(t0)")
-    groups, slots = [], 0
+    items, slots = [], 0
     while slots < BODY_INSNS:
-        g = group(rng, slots >= BODY_INSNS - BODY_INSNS // 10)
-        if slots + len(g) > BODY_INSNS:
+        item = group(rng, slots >= BODY_INSNS - BODY_INSNS // 10)
+        if slots + slots_of(item) > BODY_INSNS:
             continue
-        groups.append(g)
-        slots += len(g)
-    insns, targets = resolve(groups, BODY_INSNS)
+        items.append(item)
+        slots += slots_of(item)
+    insns, targets = resolve(items, BODY_INSNS)
     for i, insn in enumerate(insns):
         if i in targets:
             lines.append(f".L{i}:")

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,14 @@ struct ImageRun {
   bool done = false;           ///< the launch completed (a gtest failure says why not)
   std::vector<uint32_t> words; ///< the result words, read after the launch
   SimtCluster::KernelSummary kernel;
+
+  /// The result words as objects of type T, back to back.
+  template <typename T>
+  std::vector<T> as() const {
+    std::vector<T> out(words.size() * 4 / sizeof(T));
+    std::memcpy(out.data(), words.data(), out.size() * sizeof(T));
+    return out;
+  }
 };
 
 /// Launches `threads` threads of firmware/simt/`image`.elf at its ELF entry with

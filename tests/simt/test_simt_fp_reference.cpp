@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,8 +21,7 @@ void run_on_lanes(simt::Reconvergence policy, bool timed, uint32_t threads) {
       simt::test::run_image("simt_fp_vectors", policy, timed, threads, RECORDS,
                             static_cast<uint32_t>(FPV_RECORDS * sizeof(FpvRecord) / 4));
   ASSERT_TRUE(r.done);
-  std::vector<FpvRecord> got(FPV_RECORDS);
-  std::memcpy(got.data(), r.words.data(), got.size() * sizeof(FpvRecord));
+  const std::vector<FpvRecord> got = r.as<FpvRecord>();
   const std::string diff = test::compare_fp_records(reference, got, "SIMT lanes");
   EXPECT_TRUE(diff.empty()) << diff;
   EXPECT_GT(r.kernel.divergences, 0u); // the operand classes diverge the lanes

@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,8 +21,7 @@ void run_on_lanes(simt::Reconvergence policy, bool timed) {
       simt::test::run_image("simt_isa_random", policy, timed, ISA_RANDOM_THREADS, STATES,
                             static_cast<uint32_t>(ISA_RANDOM_STATES * sizeof(IsaRandomState) / 4));
   ASSERT_TRUE(r.done);
-  std::vector<IsaRandomState> got(ISA_RANDOM_STATES);
-  std::memcpy(got.data(), r.words.data(), got.size() * sizeof(IsaRandomState));
+  const std::vector<IsaRandomState> got = r.as<IsaRandomState>();
   const std::string diff = test::compare_isa_random(reference, got, "SIMT lanes");
   EXPECT_TRUE(diff.empty()) << diff;
   EXPECT_GT(r.kernel.divergences, 1000u); // the random branches split the warps

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include <cstring>
 #include <map>
 #include <utility>
 
@@ -43,11 +42,7 @@ std::string flag_names(uint32_t f) {
 } // namespace
 
 std::vector<FpvRecord> fp_reference_records() {
-  const std::vector<uint8_t> bytes =
-      qemu_output("fp_vectors_linux", FPV_RECORDS * sizeof(FpvRecord));
-  std::vector<FpvRecord> records(FPV_RECORDS);
-  std::memcpy(records.data(), bytes.data(), bytes.size());
-  return records;
+  return qemu_records<FpvRecord>("fp_vectors_linux", FPV_RECORDS);
 }
 
 std::string describe_fp_vector(uint32_t group, uint32_t vector) {

@@ -9,11 +9,7 @@
 namespace test {
 
 std::vector<IsaRandomState> isa_random_reference() {
-  const std::vector<uint8_t> bytes =
-      qemu_output("isa_random_linux", ISA_RANDOM_STATES * sizeof(IsaRandomState));
-  std::vector<IsaRandomState> states(ISA_RANDOM_STATES);
-  std::memcpy(states.data(), bytes.data(), bytes.size());
-  return states;
+  return qemu_records<IsaRandomState>("isa_random_linux", ISA_RANDOM_STATES);
 }
 
 std::string compare_isa_random(const std::vector<IsaRandomState>& reference,
