@@ -70,15 +70,15 @@ void check_in_memory(const std::string& option, const std::string& spec, uint64_
                     spec, address, address + size, uint64_t{PLATFORM_DRAM_BASE}, end));
 }
 
-/// --load ADDR=FILE: the file's bytes, to be written at ADDR.
-MemoryRange parse_load(const std::string& spec, std::vector<uint8_t>& bytes) {
+/// --load ADDR=FILE: the file's bytes, to be written at ADDR (a number or a symbol of `elf`).
+MemoryRange parse_load(const cpu::ElfImage& elf, const std::string& spec,
+                       std::vector<uint8_t>& bytes) {
   const size_t eq = spec.find('=');
-  const auto address =
-      eq == std::string::npos ? std::nullopt : parse_number(spec.substr(0, eq), UINT32_MAX);
-  if (!address || eq + 1 >= spec.size())
-    throw std::runtime_error(fmt::format("--load {}: expected ADDR=FILE (ADDR a number)", spec));
+  if (eq == std::string::npos || eq == 0 || eq + 1 >= spec.size())
+    throw std::runtime_error(
+        fmt::format("--load {}: expected ADDR=FILE (ADDR a number or a symbol)", spec));
   MemoryRange r;
-  r.address = *address;
+  r.address = resolve_address(elf, "--load " + spec + ": ADDR", spec.substr(0, eq));
   r.file = spec.substr(eq + 1);
   std::ifstream in(r.file, std::ios::binary);
   if (!in)
@@ -187,7 +187,7 @@ int run_kernel_command(const KernelOptions& o) {
   std::vector<std::pair<MemoryRange, std::vector<uint8_t>>> loads;
   for (const auto& spec : o.loads) {
     std::vector<uint8_t> bytes;
-    MemoryRange r = parse_load(spec, bytes);
+    MemoryRange r = parse_load(*elf, spec, bytes);
     check_in_memory("--load", spec, r.address, r.size, memory_size);
     loads.emplace_back(std::move(r), std::move(bytes));
   }
@@ -295,7 +295,8 @@ void add_kernel_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(1u, UINT32_MAX));
   cmd->add_option("--arg", opts->arg, "ARG_PTR (a0 of every thread): a symbol or an address");
   cmd->add_option("--load", opts->loads,
-                  "Copy FILE into memory at ADDR before the launch: ADDR=FILE");
+                  "Copy FILE into memory at ADDR (a number or a symbol) before the launch: "
+                  "ADDR=FILE");
   cmd->add_option("--dump", opts->dumps,
                   "Write BYTES of memory at ADDR (a number or a symbol) to FILE after the run, "
                   "a fault's included: ADDR:BYTES=FILE");

@@ -81,21 +81,21 @@ CliRun grugsim(const fs::path& dir, const std::string& args) {
 }
 
 /// k_all on `n` threads with KernelArgs and the inputs loaded from files, the results dumped,
-/// in folder `dir`.
-CliRun run_k_all_in(const fs::path& dir, uint32_t n, const std::string& extra) {
+/// in folder `dir`; `args`: where the KernelArgs go (--arg and --load), a number or a symbol.
+CliRun run_k_all_in(const fs::path& dir, uint32_t n, const std::string& extra,
+                    const std::string& args_at = std::to_string(ARGS)) {
   fs::create_directories(dir);
   std::vector<uint32_t> in(n);
   for (uint32_t t = 0; t < n; ++t)
     in[t] = input(t);
   write_words(dir / "in.bin", in);
   write_words(dir / "args.bin", {IN, OUT, n, 0});
-  const std::string args = "'" + KERNELS + "' --entry k_all_entry --threads " + std::to_string(n) +
-                           " --arg " + std::to_string(ARGS) + " --load " + std::to_string(ARGS) +
-                           "='" + (dir / "args.bin").string() + "' --load " + std::to_string(IN) +
-                           "='" + (dir / "in.bin").string() + "' --dump " + std::to_string(OUT) +
-                           ":" + std::to_string(n * KERNEL_RESULTS * 4) + "='" +
-                           (dir / "out.bin").string() + "' --stats '" +
-                           (dir / "stats.json").string() + "' " + extra;
+  const std::string args =
+      "'" + KERNELS + "' --entry k_all_entry --threads " + std::to_string(n) + " --arg " + args_at +
+      " --load " + args_at + "='" + (dir / "args.bin").string() + "' --load " + std::to_string(IN) +
+      "='" + (dir / "in.bin").string() + "' --dump " + std::to_string(OUT) + ":" +
+      std::to_string(n * KERNEL_RESULTS * 4) + "='" + (dir / "out.bin").string() + "' --stats '" +
+      (dir / "stats.json").string() + "' " + extra;
   return grugsim(dir, args);
 }
 
@@ -188,6 +188,21 @@ TEST(GrugsimKernel, RunsKAllAndDumpsItsResults) {
   ASSERT_EQ(r.status, 0) << r.err;
   expect_k_all_results(r, n);
   expect_summary(r, read_stats(r), n);
+}
+
+TEST(GrugsimKernel, LoadAndArgTakeASymbol) {
+  // The KernelArgs right after the image, at its _end symbol.
+  const uint32_t n = 40;
+  const fs::path dir = test_dir();
+  const CliRun r = run_k_all_in(dir, n, "", "_end");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_k_all_results(r, n);
+  const CliRun bad = grugsim(dir, "'" + KERNELS + "' --threads 1 --load no_such_symbol='" +
+                                      (dir / "args.bin").string() + "'");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("--load no_such_symbol="), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("'no_such_symbol': not a number and no such symbol in"), std::string::npos)
+      << bad.err;
 }
 
 TEST(GrugsimKernel, TimedModeGivesTheSameResults) {
@@ -354,7 +369,9 @@ TEST(GrugsimKernel, BadLoadNamesTheInput) {
   EXPECT_NE(r.err.find("is not inside global memory"), std::string::npos) << r.err;
   r = grugsim(dir, "'" + KERNELS + "' --threads 1 --load nonsense");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("--load nonsense: expected ADDR=FILE"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--load nonsense: expected ADDR=FILE (ADDR a number or a symbol)"),
+            std::string::npos)
+      << r.err;
   r = grugsim(dir, "'" + KERNELS + "' --threads 1 --dump 0x80000000=x.bin");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--dump 0x80000000=x.bin: expected ADDR:BYTES=FILE"), std::string::npos)
