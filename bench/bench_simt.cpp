@@ -12,7 +12,10 @@
 /// A functional or timed row is the median of --repeat launches of the kernel (default 5) on
 /// the same cluster (device) and memory (the image and inputs written again before each), after
 /// one launch that warms the host caches and the memory's pages; it also prints the fastest
-/// launch. The launches must count the same instructions and cycles.
+/// launch. The launches must count the same instructions and cycles. Each measured launch
+/// follows one native run of its kernel, and the row prints the median and range of the
+/// launches' ratios to the run just before them: the machine's slow stretches outlast a
+/// launch, so that ratio changes less with them than the seconds do.
 ///
 /// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
 ///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
@@ -184,7 +187,33 @@ struct Figures {
   double efficiency = 0, seconds = 0, load_latency = 0;
   uint32_t runs = 1;       // launches measured (seconds: their median)
   double best_seconds = 0; // the fastest of them
+  // Each launch's seconds over those of the native run just before it: median and range.
+  double ratio = 0, ratio_lo = 0, ratio_hi = 0;
+
+  /// Sets the measured figures from the launches' seconds and the native runs' before them.
+  void measured(std::vector<double> times, const std::vector<double>& native) {
+    if (times.empty())
+      return;
+    std::vector<double> r(times.size());
+    for (size_t i = 0; i < times.size(); ++i)
+      r[i] = times[i] / native[i];
+    std::sort(times.begin(), times.end());
+    std::sort(r.begin(), r.end());
+    runs = static_cast<uint32_t>(times.size());
+    seconds = times[times.size() / 2];
+    best_seconds = times.front();
+    ratio = r[r.size() / 2];
+    ratio_lo = r.front();
+    ratio_hi = r.back();
+  }
 };
+
+/// Host seconds of one native run of `k` on `threads` threads (results in `out`).
+double native_seconds(const Kernel& k, uint32_t threads, std::vector<uint32_t>& out) {
+  const auto t0 = Clock::now();
+  k.native(threads, out);
+  return seconds_since(t0);
+}
 
 void print_row(const std::string& kernel, const std::string& mode, const Figures& f,
                double native_s) {
@@ -193,8 +222,10 @@ void print_row(const std::string& kernel, const std::string& mode, const Figures
              kernel, mode, f.warp, f.lane, f.efficiency, f.cycles, f.seconds,
              double(f.lane) / f.seconds / 1e6, f.seconds / native_s);
   if (f.runs > 1)
-    fmt::print("{:7} {:19}: median of {} launches; fastest {:.3f} s, {:.1f} M lane-insn/s\n",
-               kernel, "", f.runs, f.best_seconds, double(f.lane) / f.best_seconds / 1e6);
+    fmt::print("{:7} {:19}: median of {} launches; fastest {:.3f} s, {:.1f} M lane-insn/s; "
+               "each against the native run before it: {:.1f}x ({:.1f}-{:.1f})\n",
+               kernel, "", f.runs, f.best_seconds, double(f.lane) / f.best_seconds / 1e6, f.ratio,
+               f.ratio_lo, f.ratio_hi);
 }
 
 /// The host side of the timed runs: launches kernels through a device's registers.
@@ -409,11 +440,13 @@ int sc_main(int argc, char* argv[]) {
       simt::SimtCluster cluster(p, mem, nullptr);
       cluster.load_image(k.elf);
       Figures f;
-      std::vector<double> times;
+      std::vector<double> times, native;
+      std::vector<uint32_t> scratch;
       bool done = true;
       for (uint32_t run = 0; run <= o.repeat && done; ++run) {
         k.elf->write_segments([&](uint32_t a, const uint8_t* d, uint32_t n) { w(a, d, n); });
         k.setup(w, o.threads);
+        const double native_before = native_seconds(k, o.threads, scratch);
         const auto t0 = Clock::now();
         cluster.launch(*k.elf->symbol_address(k.entry), ARGS, o.threads);
         cluster.run_to_completion();
@@ -433,15 +466,11 @@ int sc_main(int argc, char* argv[]) {
           ok = false;
         }
         times.push_back(seconds);
+        native.push_back(native_before);
       }
       if (!done)
         fmt::print(stderr, "bench_simt: {} did not complete\n", k.name);
-      std::sort(times.begin(), times.end());
-      if (!times.empty()) {
-        f.runs = static_cast<uint32_t>(times.size());
-        f.seconds = times[times.size() / 2];
-        f.best_seconds = times.front();
-      }
+      f.measured(times, native);
       const std::string mode =
           policy == simt::Reconvergence::IPDOM ? "functional ipdom" : "functional minsp_pc";
       ok &= done && check(
@@ -469,9 +498,11 @@ int sc_main(int argc, char* argv[]) {
       // Like a functional row: a warm-up launch, then the median of --repeat launches.
       Figures f;
       ok &= rig.run(0, k, o.threads, expect[i], f);
-      std::vector<double> times;
+      std::vector<double> times, native;
+      std::vector<uint32_t> scratch;
       for (uint32_t run = 0; run < o.repeat; ++run) {
         Figures g;
+        native.push_back(native_seconds(k, o.threads, scratch));
         ok &= rig.run(0, k, o.threads, expect[i], g);
         if (g.warp != f.warp || g.lane != f.lane || g.cycles != f.cycles ||
             g.load_latency != f.load_latency) {
@@ -481,10 +512,7 @@ int sc_main(int argc, char* argv[]) {
         }
         times.push_back(g.seconds);
       }
-      std::sort(times.begin(), times.end());
-      f.runs = static_cast<uint32_t>(times.size());
-      f.seconds = times[times.size() / 2];
-      f.best_seconds = times.front();
+      f.measured(times, native);
       print_row(k.name, fmt::format("timed q={}", o.quantum), f, native_s[i]);
       fmt::print("{:7} {:19}: mean load latency {:.1f} cycles\n", k.name, "", f.load_latency);
       if (!o.reference)
