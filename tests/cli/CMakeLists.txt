@@ -30,6 +30,30 @@ set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
+# The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).
+if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  set(GRUG_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  # Every series, breakdown and histogram of the Cornell run above, and its function profile.
+  add_test(NAME tools.plot_stats
+    COMMAND sh -c "rm -rf '${RUN_OUT}/plots' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/stats.json' && for f in series_rays_completed breakdown_firmware_lane_instructions histogram_grug_latency simt_functions; do test -s '${RUN_OUT}/plots/'$f.png || { echo missing $f.png; exit 1; }; done")
+  set_tests_properties(grugsim_run.writes_results PROPERTIES FIXTURES_SETUP cornell_run)
+  set_tests_properties(tools.plot_stats PROPERTIES FIXTURES_REQUIRED cornell_run)
+  # A file that is not a stats file is refused, naming it.
+  add_test(NAME tools.plot_stats_bad_input
+    COMMAND sh -c "'${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/config.json' 2>&1; test $? -ne 0")
+  set_tests_properties(tools.plot_stats_bad_input PROPERTIES FIXTURES_REQUIRED cornell_run
+    PASS_REGULAR_EXPRESSION "config\\.json: not a stats file")
+  # Both kernels at quanta 1 and 256 on a small frame: every run passes its checks and draws
+  # the image of the quantum-1 run; the table and the figure are written.
+  set(QUANTUM_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_quantum)
+  add_test(NAME tools.study_quantum
+    COMMAND sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
+  set_tests_properties(tools.study_quantum PROPERTIES PASS_REGULAR_EXPRESSION
+    "kdtree kernel, 32x32 rays, timed.*\n +256 +[0-9]+ +[-+][0-9.]+%")
+  set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
+                       PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
+endif()
+
 # `grugsim kernel` on the SIMT test kernels: results, stats, fault report, input errors.
 grug_add_gtest(test_cmd_kernel SOURCES test_cmd_kernel.cpp LIBS nlohmann_json::nlohmann_json)
 target_include_directories(test_cmd_kernel PRIVATE ${PROJECT_SOURCE_DIR})

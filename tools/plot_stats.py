@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""Plots of one run's statistics (docs/stats.md): reads a stats.json that `grugsim run`,
+`grugsim kernel` or `grugsim elf` wrote and draws, as PNG files in --out (default: a `plots`
+folder beside the stats file):
+  - every series (a line over its x unit; `rays.completed` is the paper's Fig. 7);
+  - every breakdown (a bar per part, with its share of the total);
+  - every histogram (its buckets, with count, mean, min and max, and the samples below and
+    above the buckets);
+  - the SIMT function profile, when the run has one: lane instructions of the --top functions
+    (default 20), each labelled with its SIMT efficiency.
+Prints the files it wrote. Needs matplotlib (tools/setup.sh installs it); under an interpreter
+without it, the script runs itself again with the project's .venv/bin/python.
+
+    tools/plot_stats.py STATS.json [--out DIR] [--top N]
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def import_pyplot():
+    try:
+        import matplotlib
+    except ImportError:
+        venv = os.path.join(ROOT, ".venv", "bin", "python")
+        if os.path.exists(venv) and os.path.realpath(sys.executable) != os.path.realpath(venv):
+            os.execv(venv, [venv] + sys.argv)
+        sys.exit("plot_stats: needs matplotlib: run tools/setup.sh (it installs Debian's and "
+                 "makes .venv)")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def file_name(kind, key):
+    return f"{kind}_{re.sub(r'[^A-Za-z0-9_-]+', '_', key)}.png"
+
+
+def title(key, stat):
+    desc = stat.get("desc", "")
+    return f"{key}\n{desc}" if desc else key
+
+
+def plot_series(plt, key, stat, path):
+    points = stat.get("points") or []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot([p[0] for p in points], [p[1] for p in points], marker="." if len(points) < 60 else None)
+    ax.set_xlabel(stat.get("x_unit", "x"))
+    ax.set_ylabel(stat.get("unit", ""))
+    ax.set_title(title(key, stat), fontsize=9)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_breakdown(plt, key, stat, path):
+    parts = stat.get("value") or {}
+    names = list(parts)
+    values = [parts[n] for n in names]
+    total = sum(values)
+    fig, ax = plt.subplots(figsize=(max(5, 0.7 * len(names) + 2), 4))
+    bars = ax.bar(range(len(names)), values, color="tab:blue")
+    for b, v in zip(bars, values):
+        if total:
+            ax.annotate(f"{100.0 * v / total:.1f}%", (b.get_x() + b.get_width() / 2, v),
+                        ha="center", va="bottom", fontsize=7)
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names, rotation=30 if len(names) > 4 else 0, ha="right" if len(names) > 4
+                       else "center", fontsize=8)
+    ax.set_ylabel(stat.get("unit", ""))
+    ax.set_title(title(key, stat) + f" (total {total:,})", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_histogram(plt, key, stat, path):
+    buckets = stat.get("buckets") or []
+    width = float(stat.get("bucket_width", 1))
+    lower = float(stat.get("lower", 0))
+    # Up to the last non-empty bucket (the rest would only stretch the axis).
+    last = max((i for i, c in enumerate(buckets) if c), default=-1)
+    shown = buckets[:last + 1]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    if shown:
+        ax.bar([lower + i * width for i in range(len(shown))], shown, width=width, align="edge",
+               color="tab:blue")
+        if max(shown) > 100 * max(1, min(c for c in shown if c)):
+            ax.set_yscale("log")
+    unit = stat.get("unit", "")
+    ax.set_xlabel(unit)
+    ax.set_ylabel("samples")
+    def num(name):
+        v = stat.get(name)
+        return v if isinstance(v, (int, float)) else 0
+
+    summary = (f"count {num('count'):,}  mean {num('mean'):.4g}  min {num('min'):.4g}  "
+               f"max {num('max'):.4g}")
+    outside = [f"{n} {stat.get(n)}" for n in ("underflow", "overflow", "nan") if stat.get(n)]
+    if outside:
+        summary += "  (" + ", ".join(outside) + ")"
+    ax.set_title(title(key, stat) + "\n" + summary, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def function_profile(stats):
+    """{function: (lane instructions, efficiency)} from simt.functions.<f>.* (or any prefix
+    ending in .functions)."""
+    prof = {}
+    for key, stat in stats.items():
+        m = re.match(r"^(.*\.functions)\.(.+)\.(lane_instructions|efficiency)$", key)
+        if m:
+            prof.setdefault((m.group(1), m.group(2)), {})[m.group(3)] = stat.get("value", 0)
+    return prof
+
+
+def plot_functions(plt, prof, top, path):
+    rows = sorted(((v.get("lane_instructions", 0), f, v.get("efficiency", 0))
+                   for (_, f), v in prof.items()), reverse=True)
+    rows = [r for r in rows if r[0] > 0][:top]
+    if not rows:
+        return False
+    rows.reverse()  # the largest at the top
+    fig, ax = plt.subplots(figsize=(8, 0.32 * len(rows) + 1.5))
+    bars = ax.barh(range(len(rows)), [r[0] for r in rows], color="tab:green")
+    for b, r in zip(bars, rows):
+        ax.annotate(f" eff {r[2]:.2f}", (b.get_width(), b.get_y() + b.get_height() / 2),
+                    va="center", fontsize=7)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels([r[1] for r in rows], fontsize=7)
+    ax.set_xlabel("lane instructions")
+    ax.set_title(f"SIMT function profile: the {len(rows)} functions with the most lane "
+                 "instructions\n(eff: SIMT efficiency, active lanes per issued warp instruction "
+                 "over the warp size)", fontsize=8)
+    ax.margins(x=0.15)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("stats", help="a stats.json")
+    ap.add_argument("--out", default="", help="folder of the PNG files")
+    ap.add_argument("--top", type=int, default=20, help="functions in the SIMT profile")
+    args = ap.parse_args()
+    try:
+        with open(args.stats) as f:
+            stats = json.load(f)
+    except OSError as e:
+        sys.exit(f"plot_stats: {args.stats}: {e.strerror}")
+    except ValueError as e:
+        sys.exit(f"plot_stats: {args.stats}: not JSON: {e}")
+    if not isinstance(stats, dict) or not stats or not all(
+            isinstance(v, dict) and isinstance(v.get("type"), str) for v in stats.values()):
+        sys.exit(f"plot_stats: {args.stats}: not a stats file (an object of statistics keyed by "
+                 "name)")
+    plt = import_pyplot()
+    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.stats)), "plots")
+    os.makedirs(out, exist_ok=True)
+    drawers = {"series": plot_series, "breakdown": plot_breakdown, "histogram": plot_histogram}
+    written = []
+    for key in sorted(stats):
+        stat = stats[key]
+        kind = stat.get("type")
+        if kind in drawers:
+            path = os.path.join(out, file_name(kind, key))
+            drawers[kind](plt, key, stat, path)
+            written.append(path)
+    prof = function_profile(stats)
+    if prof:
+        path = os.path.join(out, "simt_functions.png")
+        if plot_functions(plt, prof, args.top, path):
+            written.append(path)
+    for path in written:
+        print(f"wrote {path}")
+    if not written:
+        print(f"plot_stats: {args.stats} has no series, breakdown, histogram or function "
+              "profile to plot")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Quantum study (docs/timing.md, point 6): how far the SIMT cluster's quantum moves a timed
+frame from the reference, a quantum of one cycle (all cores in lockstep, every request in time
+order). Runs `grugsim run --mode timed` with each kernel at each `simt.quantum_cycles` and
+prints, against the quantum-1 run of the same kernel: simulated cycles, the SIMT cores' mean
+load latency, the GrUG unit's stall cycles (GrUG kernel), and the host time of the simulation
+(with its speed-up). Every run must pass grugsim's own checks, and its image must equal the
+reference's byte for byte (the quantum moves time, never a result); exit status 1 otherwise.
+With --plot FILE it also draws the errors and host times against the quantum.
+
+    tools/study_quantum.py [--build build/release] [--scene FILE] [--size 128]
+                           [--kernels grug kdtree] [--quanta 1 16 64 256 1024 4096]
+                           [--set KEY=VALUE ...] [--out DIR] [--plot FILE]
+"""
+import argparse
+import filecmp
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# (stats key, label, printed format) of the figures compared with the reference.
+FIGURES = [
+    ("sim.cycles", "cycles", "{:>11.0f}"),
+    ("simt.mem.mean_load_latency", "load latency", "{:>12.2f}"),
+    ("grug.stall_cycles", "GrUG stalls", "{:>11.0f}"),
+]
+
+
+def val(stats, key):
+    entry = stats.get(key)
+    return entry.get("value") if entry else None
+
+
+def run(args, kernel, quantum):
+    out = os.path.join(args.out, f"{kernel}_q{quantum}")
+    cmd = [os.path.join(args.build, "grugsim"), "run", "--mode", "timed", "--kernel", kernel,
+           "--width", str(args.size), "--height", str(args.size), "--out", out,
+           "--set", f"simt.quantum_cycles={quantum}"]
+    if args.scene:
+        cmd += ["--scene", args.scene]
+    for s in args.set:
+        cmd += ["--set", s]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        with open(os.path.join(out, "stats.json")) as f:
+            stats = json.load(f)
+    except (OSError, ValueError):
+        stats = {}
+    problem = None
+    if p.returncode != 0:
+        lines = (p.stderr.strip() or p.stdout.strip()).splitlines()
+        problem = f"grugsim exited with {p.returncode}" + (f": {lines[-1]}" if lines else "")
+    return out, stats, problem
+
+
+def error(value, ref):
+    if value is None or ref is None:
+        return None
+    return 100.0 * (value - ref) / ref if ref else 0.0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--scene", default="", help="glTF scene (default: the built-in one)")
+    ap.add_argument("--size", type=int, default=128, help="image width and height")
+    ap.add_argument("--kernels", nargs="+", default=["grug", "kdtree"],
+                    choices=["grug", "kdtree"])
+    ap.add_argument("--quanta", nargs="+", type=int, default=[1, 16, 64, 256, 1024, 4096])
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a config key for every run (repeatable)")
+    ap.add_argument("--out", default=os.path.join("out", "study_quantum"))
+    ap.add_argument("--plot", default="", metavar="FILE", help="write a figure (PNG)")
+    args = ap.parse_args()
+    if any(q < 1 for q in args.quanta):
+        ap.error("--quanta: every quantum is at least 1 cycle")
+    quanta = sorted(set(args.quanta) | {1})  # the reference is always run
+
+    failed = False
+    results = {}  # kernel -> [(quantum, figures dict, host seconds)]
+    for kernel in args.kernels:
+        print(f"{kernel} kernel, {args.size}x{args.size} rays, timed; errors against "
+              f"simt.quantum_cycles=1")
+        header = f"  {'quantum':>8}"
+        for _, label, _ in FIGURES:
+            header += f" {label:>12} {'error':>8}"
+        print(header + f" {'host s':>7} {'speed-up':>8}")
+        ref_out, ref_stats, problem = run(args, kernel, 1)
+        if problem:
+            print(f"  quantum 1: {problem}")
+            failed = True
+            continue
+        rows = []
+        for q in quanta:
+            out, stats, problem = (ref_out, ref_stats, None) if q == 1 else run(args, kernel, q)
+            if problem:
+                print(f"  {q:>8}: {problem}")
+                failed = True
+                continue
+            same_image = filecmp.cmp(os.path.join(out, "image.png"),
+                                     os.path.join(ref_out, "image.png"), shallow=False)
+            line = f"  {q:>8}"
+            figures = {}
+            for key, _, fmt in FIGURES:
+                v, r = val(stats, key), val(ref_stats, key)
+                e = error(v, r)
+                figures[key] = e
+                if v is None or (key.startswith("grug.") and kernel != "grug"):
+                    line += f" {'-':>12} {'':>8}"
+                else:
+                    line += " " + fmt.format(v).rjust(12) + f" {e:>+7.2f}%"
+            host, ref_host = val(stats, "sim.host_seconds"), val(ref_stats, "sim.host_seconds")
+            line += f" {host:>7.2f} {ref_host / host:>7.1f}x"
+            if not same_image:
+                line += "  IMAGE DIFFERS from the reference"
+                failed = True
+            print(line)
+            rows.append((q, figures, host))
+        results[kernel] = rows
+        print()
+
+    if args.plot and results:
+        plot(args, results)
+    return 1 if failed else 0
+
+
+def plot(args, results):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        sys.exit("study_quantum: --plot needs matplotlib (tools/setup.sh installs it; run this "
+                 "script with .venv/bin/python)")
+    fig, (ax_err, ax_time) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for kernel, rows in results.items():
+        qs = [q for q, _, _ in rows]
+        for key, label, _ in FIGURES:
+            if key.startswith("grug.") and kernel != "grug":
+                continue
+            ys = [f[key] for _, f, _ in rows]
+            if all(y is None for y in ys):
+                continue
+            ax_err.plot(qs, ys, marker="o", label=f"{kernel}: {label}")
+        ax_time.plot(qs, [h for _, _, h in rows], marker="o", label=kernel)
+    ax_err.axhline(0.0, color="grey", linewidth=0.8)
+    ax_err.set_xscale("log", base=2)
+    ax_err.set_xlabel("simt.quantum_cycles")
+    ax_err.set_ylabel("error against quantum 1 (%)")
+    ax_err.set_title("Timing error of the quantum")
+    ax_err.legend(fontsize=8)
+    ax_time.set_xscale("log", base=2)
+    ax_time.set_xlabel("simt.quantum_cycles")
+    ax_time.set_ylabel("host seconds of the simulation")
+    ax_time.set_title("Host time")
+    ax_time.legend(fontsize=8)
+    fig.suptitle(f"{args.size}x{args.size} rays, timed"
+                 + (f", {os.path.basename(args.scene)}" if args.scene else ""))
+    fig.tight_layout()
+    fig.savefig(args.plot, dpi=120)
+    print(f"wrote {args.plot}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
