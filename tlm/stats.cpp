@@ -73,6 +73,20 @@ void Histogram::check_shape(const std::string& who, double bucket_width, size_t 
     throw StatError(fmt::format("histogram '{}': lower bound must be finite, got {}", who, lower));
 }
 
+void Histogram::check_shape(const std::string& who, Log2Buckets shape) {
+  if (shape.buckets == 0 || shape.buckets > MAX_LOG2_BUCKETS)
+    throw StatError(fmt::format("histogram '{}': a log2 histogram needs 1 to {} buckets, got {}",
+                                who, MAX_LOG2_BUCKETS, shape.buckets));
+}
+
+Histogram::Histogram(std::string name, std::string unit, std::string desc, Log2Buckets shape)
+    : Stat(std::move(name), std::move(unit), std::move(desc)), m_lower(0.0), m_width(0.0),
+      m_log2(true) {
+  check_shape(this->name(), shape);
+  m_buckets.assign(shape.buckets, 0);
+  m_integer_limit = INTEGER_LIMIT;
+}
+
 Histogram::Histogram(std::string name, std::string unit, std::string desc, double bucket_width,
                      size_t buckets, double lower)
     : Stat(std::move(name), std::move(unit), std::move(desc)), m_lower(lower),
@@ -106,6 +120,17 @@ void Histogram::sample(double v, uint64_t count) {
     m_underflow += count;
     return;
   }
+  if (m_log2) {
+    int exponent = 0; // v in [2^(exponent-1), 2^exponent)
+    if (v >= 1.0 && std::isfinite(v))
+      std::frexp(v, &exponent);
+    const size_t bucket = std::isfinite(v) ? static_cast<size_t>(exponent) : m_buckets.size();
+    if (bucket >= m_buckets.size())
+      m_overflow += count;
+    else
+      m_buckets[bucket] += count;
+    return;
+  }
   const double position = (v - m_lower) / m_width;
   if (position >= static_cast<double>(m_buckets.size()))
     m_overflow += count;
@@ -128,8 +153,10 @@ nlohmann::json Histogram::to_json() const {
   j["min"] = m_count ? finite_or_null(m_min) : nullptr;
   j["max"] = m_count ? finite_or_null(m_max) : nullptr;
   j["mean"] = m_count ? finite_or_null(mean()) : nullptr;
+  j["scale"] = m_log2 ? "log2" : "linear";
   j["lower"] = m_lower;
-  j["bucket_width"] = m_width;
+  if (!m_log2)
+    j["bucket_width"] = m_width;
   j["buckets"] = m_buckets;
   j["underflow"] = m_underflow;
   j["overflow"] = m_overflow;
@@ -307,6 +334,13 @@ Histogram& StatGroup::histogram(std::string name, std::string unit, std::string 
   Histogram::check_shape(join_path(m_path, name), bucket_width, buckets, lower);
   return add_stat<Histogram>(std::move(name), std::move(unit), std::move(desc), bucket_width,
                              buckets, lower);
+}
+
+Histogram& StatGroup::log2_histogram(std::string name, std::string unit, std::string desc,
+                                     size_t buckets) {
+  Histogram::check_shape(join_path(m_path, name), Histogram::Log2Buckets{buckets});
+  return add_stat<Histogram>(std::move(name), std::move(unit), std::move(desc),
+                             Histogram::Log2Buckets{buckets});
 }
 
 void StatGroup::formula(std::string name, std::string unit, std::string desc,

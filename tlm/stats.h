@@ -97,16 +97,29 @@ private:
 };
 
 /// Fixed-width buckets: bucket i counts samples in [lower + i*width, lower + (i+1)*width);
-/// samples below `lower` count as underflow, at or above the last edge as overflow. count, sum,
-/// min, max and mean cover every sample except NaN, which only counts in nan_count().
+/// samples below `lower` count as underflow, at or above the last edge as overflow. Or log2
+/// buckets, for quantities that span decades (latencies): bucket 0 counts samples in [0, 1),
+/// bucket i >= 1 those in [2^(i-1), 2^i); negative samples count as underflow, samples at or
+/// above 2^(buckets-1) as overflow. count, sum, min, max and mean cover every sample except NaN,
+/// which only counts in nan_count().
 class Histogram final : public Stat {
 public:
+  /// The shape of a log2 histogram: its number of buckets (1 to MAX_LOG2_BUCKETS).
+  struct Log2Buckets {
+    size_t buckets;
+  };
+  static constexpr size_t MAX_LOG2_BUCKETS = 1025; // up to 2^1024, above every finite double
+
   /// Throws StatError naming `who` unless width > 0 and finite, buckets >= 1 and lower is finite.
   static void check_shape(const std::string& who, double bucket_width, size_t buckets,
                           double lower);
+  /// Throws StatError naming `who` unless 1 <= shape.buckets <= MAX_LOG2_BUCKETS.
+  static void check_shape(const std::string& who, Log2Buckets shape);
   /// Throws as check_shape() does, naming the histogram.
   Histogram(std::string name, std::string unit, std::string desc, double bucket_width,
             size_t buckets, double lower = 0.0);
+  /// A log2 histogram; throws as check_shape() does, naming it.
+  Histogram(std::string name, std::string unit, std::string desc, Log2Buckets shape);
 
   void sample(double v, uint64_t count = 1);
   /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
@@ -125,7 +138,8 @@ public:
       ++m_underflow;
       return;
     }
-    const uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
+    const uint64_t bucket = m_log2 ? (v ? 64 - static_cast<unsigned>(__builtin_clzll(v)) : 0)
+                                   : (v - m_lower_integer) >> m_width_shift;
     if (bucket >= m_buckets.size())
       ++m_overflow;
     else
@@ -140,7 +154,9 @@ public:
   double min() const { return m_count ? m_min : 0.0; }
   double max() const { return m_count ? m_max : 0.0; }
   double lower() const { return m_lower; }
+  /// 0 for a log2 histogram.
   double bucket_width() const { return m_width; }
+  bool log2() const { return m_log2; }
   const std::vector<uint64_t>& buckets() const { return m_buckets; }
   uint64_t underflow() const { return m_underflow; }
   uint64_t overflow() const { return m_overflow; }
@@ -156,6 +172,7 @@ private:
   static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;
   double m_width;
+  bool m_log2 = false;
   // sample_integer() below this (INTEGER_LIMIT, else 0): lower a whole number in [0, 2^52),
   // width a power of two in [1, 2^52]
   uint64_t m_integer_limit = 0;
@@ -244,6 +261,8 @@ public:
   /// Buckets start at `lower` instead of 0.
   Histogram& histogram(std::string name, std::string unit, std::string desc, double bucket_width,
                        size_t buckets, double lower);
+  /// Log2 buckets: [0, 1), [1, 2), [2, 4), ... (`buckets` of them).
+  Histogram& log2_histogram(std::string name, std::string unit, std::string desc, size_t buckets);
   void formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
   Series& series(std::string name, std::string unit, std::string desc, std::string x_unit);
   Breakdown& breakdown(std::string name, std::string unit, std::string desc);

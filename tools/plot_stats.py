@@ -79,21 +79,40 @@ def plot_breakdown(plt, key, stat, path):
     plt.close(fig)
 
 
+def si(v):
+    """1, 2, ..., 512, 1k, 2k, ..., 1M, ... for a log2 bucket's lower edge."""
+    for div, suffix in ((1 << 30, "G"), (1 << 20, "M"), (1 << 10, "k")):
+        if v >= div:
+            return f"{v // div}{suffix}"
+    return str(v)
+
+
 def plot_histogram(plt, key, stat, path):
     buckets = stat.get("buckets") or []
-    width = float(stat.get("bucket_width", 1))
-    lower = float(stat.get("lower", 0))
+    log2 = stat.get("scale") == "log2"
     # Up to the last non-empty bucket (the rest would only stretch the axis).
     last = max((i for i, c in enumerate(buckets) if c), default=-1)
     shown = buckets[:last + 1]
     fig, ax = plt.subplots(figsize=(7, 4))
     if shown:
-        ax.bar([lower + i * width for i in range(len(shown))], shown, width=width, align="edge",
-               color="tab:blue")
+        if log2:  # one bar per bucket, labelled with its lower edge: 0, 1, 2, 4, ...
+            first = min(i for i, c in enumerate(shown) if c)
+            shown = shown[first:]
+            ax.bar(range(len(shown)), shown, width=0.9, color="tab:blue")
+            ax.set_xticks(range(len(shown)))
+            ax.set_xticklabels([si(0 if i == 0 else 1 << (i - 1))
+                                for i in range(first, first + len(shown))],
+                               rotation=45 if len(shown) > 12 else 0, fontsize=7)
+        else:
+            width = float(stat.get("bucket_width", 1))
+            lower = float(stat.get("lower", 0))
+            ax.bar([lower + i * width for i in range(len(shown))], shown, width=width,
+                   align="edge", color="tab:blue")
         if max(shown) > 100 * max(1, min(c for c in shown if c)):
             ax.set_yscale("log")
     unit = stat.get("unit", "")
-    ax.set_xlabel(unit)
+    ax.set_xlabel(f"{unit} (log2 buckets: each from the value shown to twice it)" if log2
+                  else unit)
     ax.set_ylabel("samples")
     def num(name):
         v = stat.get(name)

@@ -134,8 +134,10 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
   m_stat_errors = &m_stats->counter("errors", "count", "lanes that raised an ERROR flag");
   m_stat_bus_errors =
       &m_stats->counter("bus_errors", "count", "line fetches answered with a bus error");
-  m_stat_latency = &m_stats->histogram("latency", "cycles",
-                                       "request latency, issue to last lane's result", 4, 64);
+  // Log2 buckets: a unit shared by 30 cores answers in tens of thousands of cycles, one per
+  // core in tens.
+  m_stat_latency = &m_stats->log2_histogram(
+      "latency", "cycles", "request latency, issue to last lane's result (log2 buckets)", 40);
   cache.formula("hit_rate", "ratio", "cache hits / lookups", [this] {
     const double lookups = static_cast<double>(m_stat_hits->value() + m_stat_misses->value());
     return lookups > 0 ? static_cast<double>(m_stat_hits->value()) / lookups : 0.0;

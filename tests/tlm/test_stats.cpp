@@ -120,6 +120,7 @@ TEST(Stats, HistogramBucketsUnderflowOverflow) {
   EXPECT_EQ(j["buckets"], json({2, 1, 3, 1}));
   EXPECT_EQ(j["underflow"], 1);
   EXPECT_EQ(j["overflow"], 2);
+  EXPECT_EQ(j["scale"], "linear");
   EXPECT_EQ(j["lower"], 0.0);
   EXPECT_EQ(j["bucket_width"], 10.0);
   EXPECT_EQ(j["min"], -0.5);
@@ -184,6 +185,73 @@ TEST(Stats, HistogramEmptyAndNan) {
   EXPECT_EQ(h.max(), 1.25);
 }
 
+TEST(Stats, Log2HistogramBuckets) {
+  vp::StatGroup g("grug");
+  vp::Histogram& h = g.log2_histogram("latency", "cycle", "Latency", 5); // up to 2^4
+  h.sample(0);                                                           // [0, 1)
+  h.sample(0.75);                                                        // [0, 1)
+  h.sample(1);                                                           // [1, 2)
+  h.sample(3.5);                                                         // [2, 4)
+  h.sample(4);                                                           // [4, 8)
+  h.sample(15.9);                                                        // [8, 16)
+  h.sample(16);                                                          // overflow
+  h.sample(-1);                                                          // underflow
+  h.sample(1e308);                                                       // overflow
+  h.sample(std::numeric_limits<double>::infinity());                     // overflow
+  h.sample(6, 2);                                                        // [4, 8), weight 2
+  EXPECT_TRUE(h.log2());
+  EXPECT_EQ(h.buckets(), (std::vector<uint64_t>{2, 1, 1, 3, 1}));
+  EXPECT_EQ(h.underflow(), 1u);
+  EXPECT_EQ(h.overflow(), 3u);
+  EXPECT_EQ(h.count(), 12u);
+  const json j = g.to_json()["grug.latency"];
+  EXPECT_EQ(j["scale"], "log2");
+  EXPECT_EQ(j["lower"], 0.0);
+  EXPECT_FALSE(j.contains("bucket_width"));
+  EXPECT_EQ(j["buckets"], json({2, 1, 1, 3, 1}));
+}
+
+TEST(Stats, Log2HistogramIntegerSamplesMatchDoubleSamples) {
+  vp::StatGroup g("");
+  vp::Histogram& a = g.log2_histogram("a", "cycle", "A", 64);
+  vp::Histogram& b = g.log2_histogram("b", "cycle", "B", 64);
+  std::vector<uint64_t> values{0,
+                               1,
+                               2,
+                               3,
+                               4,
+                               7,
+                               8,
+                               1000,
+                               1023,
+                               1024,
+                               uint64_t{1} << 40,
+                               (uint64_t{1} << 52) - 1,
+                               uint64_t{1} << 52,
+                               (uint64_t{1} << 53) + 2,
+                               uint64_t{1} << 62,
+                               (uint64_t{1} << 63) - 1,
+                               ~uint64_t{0}};
+  for (uint64_t k = 0; k < 64; ++k) {
+    values.push_back(uint64_t{1} << k);
+    values.push_back((uint64_t{1} << k) - 1);
+    values.push_back((uint64_t{1} << k) + 1);
+  }
+  for (const uint64_t v : values) {
+    a.sample_integer(v);
+    b.sample(static_cast<double>(v));
+  }
+  EXPECT_EQ(a.buckets(), b.buckets());
+  EXPECT_EQ(a.overflow(), b.overflow());
+  EXPECT_EQ(a.count(), b.count());
+  // Each power of two opens its bucket: 2^k lands in bucket k + 1.
+  vp::Histogram& c = g.log2_histogram("c", "cycle", "C", 64);
+  c.sample_integer(uint64_t{1} << 20);
+  EXPECT_EQ(c.buckets()[21], 1u);
+  c.sample_integer((uint64_t{1} << 20) - 1);
+  EXPECT_EQ(c.buckets()[20], 1u);
+}
+
 TEST(Stats, HistogramBadShapeNamesTheStat) {
   vp::StatGroup g("bus");
   EXPECT_THAT(stat_error([&] { g.histogram("h", "cycle", "H", 0.0, 4); }),
@@ -193,6 +261,10 @@ TEST(Stats, HistogramBadShapeNamesTheStat) {
               HasSubstr("'bus.h'"));
   EXPECT_THAT(stat_error([&] { g.histogram("h", "cycle", "H", 1.0, 0); }),
               HasSubstr("histogram 'bus.h': needs at least one bucket"));
+  EXPECT_THAT(stat_error([&] { g.log2_histogram("h", "cycle", "H", 0); }),
+              HasSubstr("histogram 'bus.h': a log2 histogram needs 1 to 1025 buckets, got 0"));
+  EXPECT_THAT(stat_error([&] { g.log2_histogram("h", "cycle", "H", 1026); }),
+              HasSubstr("got 1026"));
   EXPECT_THAT(stat_error([&] {
                 g.histogram("h", "cycle", "H", 1.0, 2, std::numeric_limits<double>::infinity());
               }),
