@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <time.h>
 
 namespace scene {
 
@@ -21,6 +22,13 @@ std::shared_ptr<const std::vector<uint8_t>> bytes_of(const std::vector<T>& v) {
   return out;
 }
 
+/// CPU time of the calling thread (another thread may build a GrUG structure meanwhile).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 GrugRegion region(const MemoryImage& img, const char* name) {
   const MemoryRegion* r = img.find(name);
   return GrugRegion{static_cast<uint32_t>(r->base), static_cast<uint32_t>(r->size)};
@@ -29,19 +37,28 @@ GrugRegion region(const MemoryImage& img, const char* name) {
 } // namespace
 
 CompiledScene SceneCompiler::compile(Scene loaded, const KdBuildParams& params) {
+  CompiledScene cs = prepare(std::move(loaded));
+  build_kd(cs, params);
+  return cs;
+}
+
+CompiledScene SceneCompiler::prepare(Scene loaded) {
   CompiledScene cs;
   cs.scene = std::move(loaded);
   if (cs.scene.triangles.size() >= GRUG_KD_MAX_CHILD)
     throw SceneError(cs.scene.source + ": too many triangles for 30-bit leaf counts");
   cs.norm = Normaliser::apply(cs.scene);
   cs.wald = WaldTriangle::make_all(cs.scene.triangles, &cs.degenerate);
+  return cs;
+}
+
+void SceneCompiler::build_kd(CompiledScene& cs, const KdBuildParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::clock_t c0 = std::clock();
+  const double c0 = thread_cpu_seconds();
   KdBuilder builder(cs.scene.triangles, params);
   cs.kd_root = builder.build_all(cs.degenerate, cs.kd, cs.kd_stats, &cs.kd_bounds);
   cs.kd_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  cs.kd_cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  return cs;
+  cs.kd_cpu_seconds = thread_cpu_seconds() - c0;
 }
 
 MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStructure& grug,

@@ -23,7 +23,7 @@ struct CompiledScene {
   KdStats kd_stats;
   Aabb kd_bounds;
   double kd_seconds = 0.0;     ///< wall clock
-  double kd_cpu_seconds = 0.0; ///< process CPU time (the build is single-threaded)
+  double kd_cpu_seconds = 0.0; ///< CPU time of the building thread
 
   uint64_t kd_memory_bytes() const {
     return kd.nodes.size() * sizeof(GrugKdNode) + kd.indices.size() * sizeof(uint32_t);
@@ -33,7 +33,13 @@ struct CompiledScene {
 
 class SceneCompiler {
 public:
+  /// prepare() and build_kd().
   static CompiledScene compile(Scene loaded, const KdBuildParams& params = {});
+  /// Normalises the scene and makes its Wald triangles and degenerate flags: all that the GrUG
+  /// builder needs (cs.scene.triangles, cs.degenerate), which build_kd() only reads.
+  static CompiledScene prepare(Scene loaded);
+  /// Builds the baseline kd-tree into cs.kd, kd_root, kd_stats and kd_bounds.
+  static void build_kd(CompiledScene& cs, const KdBuildParams& params = {});
   /// Regions "boot", "triangles", "kd_nodes", "kd_indices", "grug_hash", "grug_groups",
   /// "grug_nodes", "grug_indices" and the frame outputs "framebuffer", "image", "ray_stats"
   /// from 0x9000_0000; the boot descriptor asks the host program for `run_kernel`

@@ -33,6 +33,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -251,18 +252,25 @@ int run(RunOptions& o) {
   const bool grug_kernel = s.kernel == "grug";
   fmt::print("grugsim run: {} kernel on {}, {}x{} rays, {} mode\n", s.kernel, scene_path, s.width,
              s.height, soc.params().timed ? "timed" : "functional");
-  scene::CompiledScene cs = scene::SceneCompiler::compile(scene::GltfLoader::load_file(scene_path));
+  scene::CompiledScene cs = scene::SceneCompiler::prepare(scene::GltfLoader::load_file(scene_path));
+  // The GrUG structure needs only the normalised triangles, which the kd-tree build only reads:
+  // it builds on a second thread meanwhile (the same structures as one after the other).
+  std::future<scene::GrugStructure> grug_build;
+  if (grug_kernel)
+    grug_build = std::async(std::launch::async, [&cs, grid = s.grid] {
+      scene::GrugParams gp;
+      gp.grid = grid;
+      return scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
+    });
+  scene::SceneCompiler::build_kd(cs);
   scene::CameraSpec spec;
   std::string camera_source;
   const scene::Camera camera = o.camera.resolve(cs, s.width, s.height, spec, camera_source);
   scene::GrugStructure grug;
-  if (grug_kernel) {
-    scene::GrugParams gp;
-    gp.grid = s.grid;
-    grug = scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
-  } else {
+  if (grug_kernel)
+    grug = grug_build.get();
+  else
     grug.hash = std::make_shared<std::vector<uint8_t>>();
-  }
   const scene::MemoryImage image = scene::SceneCompiler::memory_image(
       cs, grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE);
 
