@@ -6,9 +6,13 @@ reference tracer, instructions per ray by group, down-traversal steps per ray, s
 cycles and host time; then the bunny comparison with the paper (2.15x fewer traversal
 instructions at grid 512, 32.5x fewer down-traversal steps). Exit status 1 when a run fails
 its checks (below 99.99 % agreement, any reference mismatch, or a run that did not complete).
+With --plot FILE it also draws, per scene, the lane instructions per ray of each run split by
+firmware group (traversal, intersection, GrUG software, other) and its down-traversal steps per
+ray (the paper's comparison of the kd-tree with GrUG at each grid).
 
     tools/study_frame.py [--build build/release] [--size 512] [--mode functional]
                          [--scenes a.glb b.glb ...] [--grids 128 256 512] [--out DIR]
+                         [--plot FILE]
 """
 import argparse
 import json
@@ -64,6 +68,7 @@ def main():
     ap.add_argument("--scenes", nargs="*", default=None)
     ap.add_argument("--grids", nargs="*", type=int, default=[128, 256, 512])
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "study_frame"))
+    ap.add_argument("--plot", default="", metavar="FILE", help="write a figure (PNG)")
     args = ap.parse_args()
     scenes = args.scenes or scenes_default()
     os.makedirs(args.out, exist_ok=True)
@@ -83,7 +88,8 @@ def main():
             agree, match = val(s, "embree.agree_fraction"), val(s, "reference.match_fraction")
             bad = code != 0 or agree < 0.9999 or match < 1.0
             failed += bad
-            results[name] = {"stats": s, "rays": rays, "lanes": lanes}
+            results[name] = {"stats": s, "rays": rays, "lanes": lanes, "scene": scene,
+                             "label": "kd-tree" if kernel == "kdtree" else f"GrUG {grid}"}
             print(f"{name:<26} {code:>4} {100 * agree:>9.4f} {100 * match:>8.4f} "
                   f"{lanes.get('traversal', 0) / rays:>9.1f} {lanes.get('intersection', 0) / rays:>9.1f} "
                   f"{lanes.get('grug_software', 0) / rays:>10.1f} "
@@ -104,7 +110,52 @@ def main():
         print(f"  traversal + GrUG software part:     {ratio(t_kd, t_gr + sw):6.2f}x fewer")
         print(f"  down-traversal steps:               {ratio(steps_kd, steps_gr):6.2f}x fewer")
     print(f"\n{failed} run(s) failed their checks" if failed else "\nevery run passed its checks")
+    if args.plot and results:
+        plot(args, results)
     return 1 if failed else 0
+
+
+GROUPS = [("traversal", "traversal"), ("intersection", "intersection"),
+          ("grug_software", "GrUG software"), ("other", "other")]
+
+
+def plot(args, results):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        sys.exit("study_frame: --plot needs matplotlib (tools/setup.sh installs it; run this "
+                 "script with .venv/bin/python)")
+    scenes = []
+    for r in results.values():
+        if r["scene"] not in scenes:
+            scenes.append(r["scene"])
+    fig, axes = plt.subplots(2, len(scenes), figsize=(3.2 * len(scenes) + 1, 7), squeeze=False)
+    for col, scene in enumerate(scenes):
+        runs = [r for r in results.values() if r["scene"] == scene]
+        labels = [r["label"] for r in runs]
+        ax = axes[0][col]
+        bottom = [0.0] * len(runs)
+        for key, name in GROUPS:
+            heights = [r["lanes"].get(key, 0) / r["rays"] for r in runs]
+            ax.bar(labels, heights, bottom=bottom, label=name)
+            bottom = [b + h for b, h in zip(bottom, heights)]
+        ax.set_title(os.path.splitext(os.path.basename(scene))[0], fontsize=9)
+        ax.tick_params(axis="x", labelrotation=45, labelsize=7)
+        if col == 0:
+            ax.set_ylabel("lane instructions per ray")
+            ax.legend(fontsize=7)
+        ax = axes[1][col]
+        ax.bar(labels, [val(r["stats"], "traversal.down_steps") / r["rays"] for r in runs],
+               color="tab:purple")
+        ax.tick_params(axis="x", labelrotation=45, labelsize=7)
+        if col == 0:
+            ax.set_ylabel("down-traversal steps per ray")
+    fig.suptitle(f"Frame study: {args.size}x{args.size} primary rays, {args.mode} mode")
+    fig.tight_layout()
+    fig.savefig(args.plot, dpi=110)
+    print(f"wrote {args.plot}")
 
 
 if __name__ == "__main__":

@@ -50,8 +50,14 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
   set_tests_properties(tools.study_quantum PROPERTIES PASS_REGULAR_EXPRESSION
     "kdtree kernel, 32x32 rays, timed.*\n +256 +[0-9]+ +[-+][0-9.]+%")
+  # The frame study on the Cornell box, both kernels, with its figure.
+  set(FRAME_STUDY_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_frame)
+  add_test(NAME tools.study_frame
+    COMMAND sh -c "rm -rf '${FRAME_STUDY_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_frame.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --grids 128 --out '${FRAME_STUDY_OUT}' --plot '${FRAME_STUDY_OUT}/frame.png' && test -s '${FRAME_STUDY_OUT}/frame.png'")
+  set_tests_properties(tools.study_frame PROPERTIES PASS_REGULAR_EXPRESSION
+    "cornell_box_grug128 +0 +100\\.0000 +100\\.0000.*every run passed its checks")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
-                       PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
+                       tools.study_frame PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 endif()
 
 # `grugsim kernel` on the SIMT test kernels: results, stats, fault report, input errors.
