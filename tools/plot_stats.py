@@ -19,21 +19,7 @@ import os
 import re
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def import_pyplot():
-    try:
-        import matplotlib
-    except ImportError:
-        venv = os.path.join(ROOT, ".venv", "bin", "python")
-        if os.path.exists(venv) and os.path.realpath(sys.executable) != os.path.realpath(venv):
-            os.execv(venv, [venv] + sys.argv)
-        sys.exit("plot_stats: needs matplotlib: run tools/setup.sh (it installs Debian's and "
-                 "makes .venv)")
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+import plot_common
 
 
 def file_name(kind, key):
@@ -183,7 +169,7 @@ def main():
             isinstance(v, dict) and isinstance(v.get("type"), str) for v in stats.values()):
         sys.exit(f"plot_stats: {args.stats}: not a stats file (an object of statistics keyed by "
                  "name)")
-    plt = import_pyplot()
+    plt = plot_common.pyplot("plot_stats")
     out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.stats)), "plots")
     os.makedirs(out, exist_ok=True)
     drawers = {"series": plot_series, "breakdown": plot_breakdown, "histogram": plot_histogram}

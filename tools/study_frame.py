@@ -21,6 +21,8 @@ import subprocess
 import sys
 import time
 
+import plot_common
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -71,6 +73,8 @@ def main():
     ap.add_argument("--plot", default="", metavar="FILE", help="write a figure (PNG)")
     args = ap.parse_args()
     scenes = args.scenes or scenes_default()
+    if args.plot:
+        plot_common.require("study_frame")  # before the runs
     os.makedirs(args.out, exist_ok=True)
 
     header = (f"{'run':<26} {'exit':>4} {'embree %':>9} {'ref %':>8} {'trav/ray':>9} "
@@ -120,13 +124,7 @@ GROUPS = [("traversal", "traversal"), ("intersection", "intersection"),
 
 
 def plot(args, results):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        sys.exit("study_frame: --plot needs matplotlib (tools/setup.sh installs it; run this "
-                 "script with .venv/bin/python)")
+    plt = plot_common.pyplot("study_frame")
     scenes = []
     for r in results.values():
         if r["scene"] not in scenes:

@@ -19,6 +19,8 @@ import os
 import subprocess
 import sys
 
+import plot_common
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # (stats key, label, printed format) of the figures compared with the reference.
@@ -79,6 +81,8 @@ def main():
     if any(q < 1 for q in args.quanta):
         ap.error("--quanta: every quantum is at least 1 cycle")
     quanta = sorted(set(args.quanta) | {1})  # the reference is always run
+    if args.plot:
+        plot_common.require("study_quantum")  # before the runs
 
     failed = False
     results = {}  # kernel -> [(quantum, figures dict, host seconds)]
@@ -129,13 +133,7 @@ def main():
 
 
 def plot(args, results):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        sys.exit("study_quantum: --plot needs matplotlib (tools/setup.sh installs it; run this "
-                 "script with .venv/bin/python)")
+    plt = plot_common.pyplot("study_quantum")
     fig, (ax_err, ax_time) = plt.subplots(1, 2, figsize=(11, 4.2))
     for kernel, rows in results.items():
         qs = [q for q, _, _ in rows]
