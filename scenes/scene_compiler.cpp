@@ -7,8 +7,7 @@
 
 #include <chrono>
 #include <cstring>
-#include <ctime>
-#include <time.h>
+#include <time.h> // clock_gettime (CLOCK_THREAD_CPUTIME_ID)
 
 namespace scene {
 
