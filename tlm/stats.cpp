@@ -84,7 +84,19 @@ Histogram::Histogram(std::string name, std::string unit, std::string desc, Log2B
       m_log2(true) {
   check_shape(this->name(), shape);
   m_buckets.assign(shape.buckets, 0);
-  m_integer_limit = INTEGER_LIMIT;
+}
+
+void Histogram::sample_log2(uint64_t v) {
+  const double d = static_cast<double>(v);
+  m_min = std::min(m_min, d);
+  m_max = std::max(m_max, d);
+  ++m_count;
+  m_sum += d;
+  const uint64_t bucket = v ? 64 - static_cast<unsigned>(__builtin_clzll(v)) : 0;
+  if (bucket >= m_buckets.size())
+    ++m_overflow;
+  else
+    ++m_buckets[bucket];
 }
 
 Histogram::Histogram(std::string name, std::string unit, std::string desc, double bucket_width,

@@ -123,10 +123,13 @@ public:
 
   void sample(double v, uint64_t count = 1);
   /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
-  /// same buckets, sum, min and max.
+  /// same buckets, sum, min and max. (A log2 histogram takes sample_log2(), out of this path.)
   void sample_integer(uint64_t v) {
     if (v >= m_integer_limit) {
-      sample(static_cast<double>(v));
+      if (m_log2)
+        sample_log2(v);
+      else
+        sample(static_cast<double>(v));
       return;
     }
     const double d = static_cast<double>(v);
@@ -138,8 +141,7 @@ public:
       ++m_underflow;
       return;
     }
-    const uint64_t bucket = m_log2 ? (v ? 64 - static_cast<unsigned>(__builtin_clzll(v)) : 0)
-                                   : (v - m_lower_integer) >> m_width_shift;
+    const uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
     if (bucket >= m_buckets.size())
       ++m_overflow;
     else
@@ -168,13 +170,16 @@ public:
   std::string value_text() const override;
 
 private:
+  /// sample_integer() of a log2 histogram: the bucket from the highest set bit (exact above
+  /// 2^53 too).
+  void sample_log2(uint64_t v);
   /// Whole numbers below this convert to double exactly, with exact differences.
   static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;
   double m_width;
   bool m_log2 = false;
   // sample_integer() below this (INTEGER_LIMIT, else 0): lower a whole number in [0, 2^52),
-  // width a power of two in [1, 2^52]
+  // width a power of two in [1, 2^52]; 0 for a log2 histogram
   uint64_t m_integer_limit = 0;
   uint64_t m_lower_integer = 0;
   unsigned m_width_shift = 0;

@@ -239,11 +239,20 @@ TEST(Stats, Log2HistogramIntegerSamplesMatchDoubleSamples) {
   }
   for (const uint64_t v : values) {
     a.sample_integer(v);
-    b.sample(static_cast<double>(v));
+    // (A double rounds 2^63 - 1 up to 2^63, the next bucket: the integer path does not.)
+    if (v < uint64_t{1} << 53)
+      b.sample(static_cast<double>(v));
   }
-  EXPECT_EQ(a.buckets(), b.buckets());
-  EXPECT_EQ(a.overflow(), b.overflow());
-  EXPECT_EQ(a.count(), b.count());
+  vp::Histogram& e = g.log2_histogram("e", "cycle", "E", 64);
+  for (const uint64_t v : values)
+    if (v < uint64_t{1} << 53)
+      e.sample_integer(v);
+  EXPECT_EQ(e.buckets(), b.buckets());
+  EXPECT_EQ(e.overflow(), b.overflow());
+  EXPECT_EQ(e.count(), b.count());
+  // Above 2^53 the integer path still finds the highest set bit: 2^63 - 1 is in bucket 63.
+  EXPECT_EQ(a.buckets()[63], 5u); // 2^62 (twice), 2^62 + 1, 2^63 - 1 (twice)
+  EXPECT_EQ(a.overflow(), 3u);    // 2^63, 2^63 + 1, 2^64 - 1
   // Each power of two opens its bucket: 2^k lands in bucket k + 1.
   vp::Histogram& c = g.log2_histogram("c", "cycle", "C", 64);
   c.sample_integer(uint64_t{1} << 20);
