@@ -413,11 +413,8 @@ int sc_main(int argc, char* argv[]) {
   std::vector<std::vector<uint32_t>> expect(kernels.size());
   for (size_t i = 0; i < kernels.size(); ++i) {
     std::vector<double> times; // the median of as many runs as a functional row has
-    for (uint32_t run = 0; run < o.repeat; ++run) {
-      const auto t0 = Clock::now();
-      kernels[i].native(o.threads, expect[i]);
-      times.push_back(seconds_since(t0));
-    }
+    for (uint32_t run = 0; run < o.repeat; ++run)
+      times.push_back(native_seconds(kernels[i], o.threads, expect[i]));
     std::sort(times.begin(), times.end());
     native_s[i] = times[times.size() / 2];
     fmt::print("{:7} native             : {} threads in {:.4f} s\n", kernels[i].name, o.threads,

@@ -31,6 +31,12 @@ def title(key, stat):
     return f"{key}\n{desc}" if desc else key
 
 
+def save(plt, fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_series(plt, key, stat, path):
     points = stat.get("points") or []
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -39,9 +45,7 @@ def plot_series(plt, key, stat, path):
     ax.set_ylabel(stat.get("unit", ""))
     ax.set_title(title(key, stat), fontsize=9)
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_breakdown(plt, key, stat, path):
@@ -60,9 +64,7 @@ def plot_breakdown(plt, key, stat, path):
                        else "center", fontsize=8)
     ax.set_ylabel(stat.get("unit", ""))
     ax.set_title(title(key, stat) + f" (total {total:,})", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def si(v):
@@ -110,9 +112,7 @@ def plot_histogram(plt, key, stat, path):
     if outside:
         summary += "  (" + ", ".join(outside) + ")"
     ax.set_title(title(key, stat) + "\n" + summary, fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def function_profile(stats):
@@ -145,9 +145,7 @@ def plot_functions(plt, prof, top, path):
                  "instructions\n(eff: SIMT efficiency, active lanes per issued warp instruction "
                  "over the warp size)", fontsize=8)
     ax.margins(x=0.15)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
     return True
 
 

@@ -23,11 +23,12 @@ import plot_common
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# (stats key, label, printed format) of the figures compared with the reference.
+# (stats key, label, printed format, the kernels it applies to) of the figures compared with
+# the reference.
 FIGURES = [
-    ("sim.cycles", "cycles", "{:>11.0f}"),
-    ("simt.mem.mean_load_latency", "load latency", "{:>12.2f}"),
-    ("grug.stall_cycles", "GrUG stalls", "{:>11.0f}"),
+    ("sim.cycles", "cycles", "{:>11.0f}", ("grug", "kdtree")),
+    ("simt.mem.mean_load_latency", "load latency", "{:>12.2f}", ("grug", "kdtree")),
+    ("grug.stall_cycles", "GrUG stalls", "{:>11.0f}", ("grug",)),
 ]
 
 
@@ -90,7 +91,7 @@ def main():
         print(f"{kernel} kernel, {args.size}x{args.size} rays, timed; errors against "
               f"simt.quantum_cycles=1")
         header = f"  {'quantum':>8}"
-        for _, label, _ in FIGURES:
+        for _, label, _, _ in FIGURES:
             header += f" {label:>12} {'error':>8}"
         print(header + f" {'host s':>7} {'speed-up':>8}")
         ref_out, ref_stats, problem = run(args, kernel, 1)
@@ -108,15 +109,14 @@ def main():
             same_image = filecmp.cmp(os.path.join(out, "image.png"),
                                      os.path.join(ref_out, "image.png"), shallow=False)
             line = f"  {q:>8}"
-            figures = {}
-            for key, _, fmt in FIGURES:
-                v, r = val(stats, key), val(ref_stats, key)
-                e = error(v, r)
-                figures[key] = e
-                if v is None or (key.startswith("grug.") and kernel != "grug"):
+            figures = {}  # key -> error in %, None where it does not apply
+            for key, _, fmt, kernels in FIGURES:
+                v = val(stats, key) if kernel in kernels else None
+                figures[key] = error(v, val(ref_stats, key))
+                if figures[key] is None:
                     line += f" {'-':>12} {'':>8}"
                 else:
-                    line += " " + fmt.format(v).rjust(12) + f" {e:>+7.2f}%"
+                    line += " " + fmt.format(v).rjust(12) + f" {figures[key]:>+7.2f}%"
             host, ref_host = val(stats, "sim.host_seconds"), val(ref_stats, "sim.host_seconds")
             line += f" {host:>7.2f} {ref_host / host:>7.1f}x"
             if not same_image:
@@ -137,9 +137,7 @@ def plot(args, results):
     fig, (ax_err, ax_time) = plt.subplots(1, 2, figsize=(11, 4.2))
     for kernel, rows in results.items():
         qs = [q for q, _, _ in rows]
-        for key, label, _ in FIGURES:
-            if key.startswith("grug.") and kernel != "grug":
-                continue
+        for key, label, _, _ in FIGURES:
             ys = [f[key] for _, f, _ in rows]
             if all(y is None for y in ys):
                 continue
