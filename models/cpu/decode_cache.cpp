@@ -36,6 +36,7 @@ DecodeCache::DecodeCache(uint32_t base, uint32_t size, FetchFn fetch)
 void DecodeCache::clear() {
   for (auto& p : m_pages)
     p.reset();
+  ++m_code_writes;
 }
 
 void DecodeCache::update_runs(uint32_t page, uint32_t last, bool all) {
@@ -74,6 +75,7 @@ void DecodeCache::refresh(uint32_t addr, unsigned size) {
     if (off >= m_size || !m_pages[off >> PAGE_BITS])
       continue;
     Decoded& d = m_pages[off >> PAGE_BITS][(off & (PAGE_SIZE - 1)) >> 2];
+    const uint32_t old_raw = d.raw, old_flags = d.flags;
     uint32_t word = 0;
     if (m_fetch(a, word)) {
       d = decode(word);
@@ -81,6 +83,8 @@ void DecodeCache::refresh(uint32_t addr, unsigned size) {
       d = Decoded{};
       d.flags = DECODED_FETCH_FAULT;
     }
+    if (d.raw != old_raw || d.flags != old_flags)
+      ++m_code_writes; // (a store of the same word, or into data that shares a code page: not)
     update_runs(off >> PAGE_BITS, (off & (PAGE_SIZE - 1)) >> 2, false);
   }
 }

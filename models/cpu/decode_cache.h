@@ -69,6 +69,9 @@ public:
   uint32_t base() const { return m_base; }
   uint32_t size() const { return m_size; }
   uint64_t pages_decoded() const { return m_pages_decoded; }
+  /// Counts the stores that changed a decoded word, and the clear()s: what was derived from
+  /// the decoded words (translated code) is stale when it changed.
+  uint64_t code_writes() const { return m_code_writes; }
 
 private:
   Decoded* fill(uint32_t page);
@@ -82,6 +85,7 @@ private:
   FetchFn m_fetch;
   std::vector<std::unique_ptr<Decoded[]>> m_pages;
   uint64_t m_pages_decoded = 0;
+  uint64_t m_code_writes = 0;
 };
 
 } // namespace cpu

@@ -5,6 +5,7 @@ add_library(grug_simt STATIC
   lane_memory.cpp
   post_dominators.cpp
   reconvergence_table.cpp
+  run_translator.cpp
   simt_cluster.cpp
   simt_core.cpp
   simt_device.cpp

@@ -123,6 +123,43 @@ public:
   /// Forgets every DMI page (after an invalidation).
   void invalidate();
   uint64_t lane_accesses() const { return m_lane_accesses; }
+
+  /// What translated runs compile in (RunTranslator): the stack translation, the segment and
+  /// the DMI pages (indexed by physical address >> GlobalMemory::PAGE_BITS; nullptr entries
+  /// are not mapped directly).
+  struct Layout {
+    uint32_t stack_base;
+    uint32_t stack_region;
+    uint32_t stack_low;
+    uint32_t slots;
+    unsigned seg_shift;
+    uint8_t* const* pages;
+  };
+  Layout layout() const {
+    return {m_stack_base, m_stack_region, m_stack_low, m_slots, m_seg_shift, m_pages.data()};
+  }
+  /// One load warp instruction of a translated run, counted as the direct path counts it:
+  /// `segs[i]` is the segment (physical address >> the segment shift) that lane i read, for
+  /// `n` lanes in lane order; returns its transactions (as end_insn()).
+  unsigned replay_load(const uint32_t* segs, unsigned n) {
+    m_lane_accesses += n;
+    uint32_t differ = 0;
+    for (unsigned i = 1; i < n; ++i)
+      differ |= segs[i] ^ segs[0];
+    if (__builtin_expect(!differ, 1)) {
+      // One segment (a shared word, or one offset of the lanes' stacks): one transaction, as
+      // begin_insn(), record_load() per lane and end_insn() count it.
+      m_seg_count = 0;
+      if (m_account)
+        m_memory.account(segs[0] << m_seg_shift, m_seg_bytes, true);
+      return 1;
+    }
+    begin_insn(false);
+    for (unsigned i = 0; i < n; ++i)
+      if (segs[i] != m_last_seg)
+        add_load_segment(segs[i]);
+    return end_insn();
+  }
   uint32_t segment_bytes() const { return m_seg_bytes; }
 
 private:

@@ -87,6 +87,8 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
                       });
   for (uint32_t c = 0; c < m_params.cores; ++c)
     m_cores.push_back(std::make_unique<SimtCore>(c, m_params));
+  if (m_params.translate && !m_params.timed && RunTranslator::available())
+    m_translator = std::make_unique<RunTranslator>(m_mem, m_dcache);
   m_timing_params = timing;
   m_timing_params.issue_cycles = m_params.issue_cycles();
   rebuild_profile(); // no image yet: everything counts as "unknown"
@@ -282,14 +284,9 @@ uint64_t SimtCluster::run_until(uint64_t until) {
 }
 
 WarpEnv SimtCluster::warp_env() {
-  return WarpEnv{m_dcache,
-                 m_mem,
-                 m_table,
-                 m_accel,
-                 m_params.reconvergence,
-                 m_threads,
-                 m_params.cores,
-                 m_params.warps_per_core};
+  return WarpEnv{m_dcache,  m_mem,          m_translator.get(),
+                 m_table,   m_accel,        m_params.reconvergence,
+                 m_threads, m_params.cores, m_params.warps_per_core};
 }
 
 uint64_t SimtCluster::run_functional(uint64_t budget) {

@@ -106,6 +106,8 @@ public:
   const ReconvergenceTable& table() const { return m_table; }
   LaneMemory& lane_memory() { return m_mem; }
   cpu::DecodeCache& decode_cache() { return m_dcache; }
+  /// Sequential runs translated to host code so far (simt.translate; 0 in timed mode).
+  uint64_t translated_runs() const { return m_translator ? m_translator->translated() : 0; }
   /// Drops DMI pointers and decoded code (after a DMI invalidation or a reload).
   void invalidate_memory();
   vp::StatGroup& stats() { return *m_stats; }
@@ -149,6 +151,7 @@ private:
   SimtParams m_params;
   cpu::DecodeCache m_dcache;
   LaneMemory m_mem;
+  std::unique_ptr<RunTranslator> m_translator; // functional mode, simt.translate
   GlobalMemory& m_memory;
   ReconvergenceTable m_table;
   std::shared_ptr<const cpu::ElfImage> m_image;

@@ -38,6 +38,10 @@ SimtParams SimtParams::from_config(vp::Config& c) {
       c, "simt.slice_instructions", p.slice_instructions,
       "functional mode: warp instructions a scheduled warp issues before the scheduler moves "
       "on (1: instruction-level round robin; larger keeps a warp's state in the host cache)");
+  p.translate = c.get<bool>(
+      "simt.translate", p.translate,
+      "functional mode: run the warps' sequential runs as x86-64 host code, lane after lane "
+      "(the same results and statistics as interpreting them; only on x86-64 Linux hosts)");
   const std::string policy =
       c.get_enum("simt.reconvergence", "ipdom", {"ipdom", "minsp_pc"},
                  "reconvergence policy: ipdom (immediate post-dominator stack) or minsp_pc");

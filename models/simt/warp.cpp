@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <stdexcept>
 #include <type_traits>
 
@@ -477,6 +478,50 @@ void Warp::step(const WarpEnv& env, uint64_t cycle, StepResult& r) {
   step_into(env, cycle, r);
 }
 
+uint32_t Warp::run_translated(const WarpEnv& env, uint32_t pc, uint32_t words, uint32_t len,
+                              const cpu::Decoded* d, uint64_t& transactions, StepResult& r) {
+  RunTranslator& tr = *env.translator;
+  RunTranslator::Run& t = tr.find(pc, words, d);
+  if (!t.count || t.count > len)
+    return 0;
+  if (t.uses_fp) {
+    // As LaneLoop::host_fp's group path: every live lane with FS Dirty and rounding RNE.
+    if (!m_fp.valid)
+      m_fp = summarize(m_lanes.data(), m_live);
+    if (!m_fp.on_rne)
+      return 0;
+  }
+  const uint32_t n = m_list.n;
+  uint32_t* const save = tr.save_table();
+  uint32_t* const segs = tr.segment_table();
+  const RunLanes lanes{m_list.state, m_list.slot, save, segs, env.mem.layout().pages, n};
+  if (t.host_fp)
+    cpu::fp::flags_begin(m_fp.host_common);
+  uint32_t gave_up = t.code(&lanes);
+  const bool flags = !gave_up && t.host_fp && cpu::fp::host_raised_outside(m_fp.host_common);
+  if (gave_up || flags) {
+    // The lanes that ran (all of them when a flag was raised) get back what the run wrote;
+    // the interpreter runs it, with per-lane flags or up to the fault.
+    const uint32_t ran = flags ? n : gave_up;
+    for (uint32_t i = 0; i < ran; ++i) {
+      auto* s = reinterpret_cast<unsigned char*>(m_list.state[i]);
+      for (uint32_t j = 0; j < t.saved; ++j)
+        std::memcpy(s + t.save_off[j], &save[i * t.saved + j], 4);
+    }
+    if (!flags && ++t.bails == RunTranslator::MAX_BAILS)
+      t.count = 0; // it gives up too often (a page without DMI): interpret it
+    return 0;
+  }
+  unsigned last = 0;
+  for (uint32_t j = 0; j < t.loads; ++j) {
+    last = env.mem.replay_load(segs + j * RunTranslator::MAX_LANES, n);
+    transactions += last;
+  }
+  if (t.last_load)
+    r.transactions = last;
+  return t.count;
+}
+
 StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
   if (env.mem.bus()) // its sequential runs take the direct path (LaneMemory::DirectLane)
     throw std::logic_error("simt::Warp::run: functional mode only (the memory is on its bus path)");
@@ -549,15 +594,21 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       const cpu::Decoded* d = m_selected_d;
       m_selected = false;
       uint32_t limit = n - k;
+      uint32_t words = run; // bounded as `limit` is but for the slice: what a translation covers
       if constexpr (IPDOM) {
         const Entry& top = m_stack.back();
-        if (top.depth == top.rpc_depth)
-          limit = top.rpc == RPC_RETURN ? 1 : std::min(limit, (top.rpc - pc) / 4);
+        if (top.depth == top.rpc_depth) {
+          const uint32_t to_rpc = top.rpc == RPC_RETURN ? 1 : (top.rpc - pc) / 4;
+          limit = std::min(limit, to_rpc);
+          words = std::min(words, to_rpc);
+        }
       } else {
         limit = std::min(limit, minsp_pc_run_bound(pc, mask));
       }
       enter(pc);
-      limit = std::min(limit, hi - (pc - t_prof_base) / 4);
+      const uint32_t in_profile_run = hi - (pc - t_prof_base) / 4;
+      limit = std::min(limit, in_profile_run);
+      words = std::min(words, in_profile_run);
       const uint32_t len = std::min(run, limit);
       uint32_t done = 0;
       uint8_t flags = 0;
@@ -568,8 +619,17 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           make_lane_list(mask);
         LaneLoop<true, LaneMemory::DirectLane> loop{d,    m_lanes.data(), m_list, m_live,
                                                     m_fp, env.mem,        nullptr};
+        // The run's translated prefix first, lane after lane (IPDOM: MinSP-PC's runs also end
+        // after a write of sp, which the translation does not know of); the interpreter goes on
+        // from the first word it left.
+        if (IPDOM && env.translator && len >= RunTranslator::MIN_LENGTH) {
+          done = run_translated(env, pc, words, len, d, transactions, r);
+          const uint32_t at = done < len ? done : done - 1; // (the last word, all translated)
+          pc += 4 * at;
+          d += at;
+        }
         flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
-        for (;;) {
+        for (; done < len;) {
           loop.d = d;
           if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
             break;

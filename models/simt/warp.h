@@ -9,6 +9,7 @@
 #include "models/simt/accel_port.h"
 #include "models/simt/lane_memory.h"
 #include "models/simt/reconvergence_table.h"
+#include "models/simt/run_translator.h"
 #include "models/simt/simt_params.h"
 
 #include <cstdint>
@@ -30,6 +31,7 @@ inline uint32_t lanes_in(uint32_t mask) {
 struct WarpEnv {
   cpu::DecodeCache& dcache;
   LaneMemory& mem;
+  RunTranslator* translator; ///< functional mode: translated sequential runs; nullptr: none
   const ReconvergenceTable& table;
   AccelPort* accel;
   Reconvergence policy;
@@ -192,6 +194,12 @@ private:
   /// step_into() at cycle 0 for run(), out of its sequential-run loop (which then keeps the
   /// host registers to itself).
   __attribute__((noinline)) void step_out_of_line(const WarpEnv& env, StepResult& r);
+  /// The translated prefix of the run of `words` words at `pc` (`d`), run on the lanes of
+  /// m_list when it has at most `len` instructions (the slice's bound): how many instructions
+  /// it ran (0: none, the lanes are as they were); their transactions are added to
+  /// `transactions`, and r.transactions is the last one's.
+  uint32_t run_translated(const WarpEnv& env, uint32_t pc, uint32_t words, uint32_t len,
+                          const cpu::Decoded* d, uint64_t& transactions, StepResult& r);
   /// Executes `d` at `pc` on the lanes of `mask` (memory, accelerator, instret): the part of
   /// a step between selection and reconvergence. false after a fault (`r` is the FAULT).
   /// `loop` is the lane loop (warp.cpp) for `d` on the lanes of `mask` (the lane list's).

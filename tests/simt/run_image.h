@@ -19,6 +19,8 @@ struct ImageRun {
   bool done = false;           ///< the launch completed (a gtest failure says why not)
   std::vector<uint32_t> words; ///< the result words, read after the launch
   SimtCluster::KernelSummary kernel;
+  std::string stats;       ///< the cluster's statistics (JSON) after the launch
+  uint64_t translated = 0; ///< runs the cluster translated to host code
 
   /// The result words as objects of type T, back to back.
   template <typename T>
@@ -30,12 +32,14 @@ struct ImageRun {
 };
 
 /// Launches `threads` threads of firmware/simt/`image`.elf at its ELF entry with
-/// ARG_PTR = `results`, after filling the `words` result words there with `sentinel`.
+/// ARG_PTR = `results`, after filling the `words` result words there with `sentinel`;
+/// `translate`: simt.translate.
 inline ImageRun run_image(const std::string& image, Reconvergence policy, bool timed,
                           uint32_t threads, uint32_t results, uint32_t words,
-                          uint32_t sentinel = 0xa5a5a5a5u) {
+                          uint32_t sentinel = 0xa5a5a5a5u, bool translate = true) {
   SimtParams p = small_params(policy);
   p.timed = timed;
+  p.translate = translate;
   SimtTestMemory mem(8u << 20, p.thread_slots() * p.stack_bytes);
   auto elf = std::make_shared<const cpu::ElfImage>(
       cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/" + image + ".elf"));
@@ -55,6 +59,8 @@ inline ImageRun run_image(const std::string& image, Reconvergence policy, bool t
   for (uint32_t w = 0; w < words; ++w)
     r.words[w] = mem.read32(results + 4 * w);
   r.kernel = cluster.kernel();
+  r.stats = cluster.stats().to_json().dump();
+  r.translated = cluster.translated_runs();
   return r;
 }
 

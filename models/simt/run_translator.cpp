@@ -1,0 +1,944 @@
+#include "models/simt/run_translator.h"
+
+#include "firmware/include/simt.h"
+#include "models/cpu/fpu.h"
+#include "models/simt/global_memory.h"
+#include "models/simt/lane_memory.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#if defined(__x86_64__) && defined(__linux__)
+#define GRUG_TRANSLATE 1
+#include <sys/mman.h>
+#include <unistd.h>
+#else
+#define GRUG_TRANSLATE 0
+#endif
+
+namespace simt {
+
+namespace {
+
+using cpu::Decoded;
+using cpu::Op;
+
+/// x86-64 general registers (low 3 bits and REX bit).
+enum Reg : uint8_t { RAX, RCX, RDX, RBX, RSP, RBP, RSI, RDI, R8, R9, R10, R11, R12, R13, R14, R15 };
+/// Condition codes (Jcc / SETcc low nibble).
+enum Cond : uint8_t { B = 2, AE = 3, E = 4, NE = 5, BE = 6, A = 7, P = 0xa, L = 0xc };
+
+/// A memory operand [base + index * scale + disp].
+struct Mem {
+  Reg base;
+  int32_t disp = 0;
+  int index = -1;
+  unsigned scale = 1;
+};
+
+/// The few x86-64 instruction forms translated runs need, encoded into a byte buffer.
+class Emitter {
+public:
+  std::vector<uint8_t> code;
+
+  void byte(unsigned b) { code.push_back(static_cast<uint8_t>(b)); }
+  void u32(uint32_t v) {
+    for (int i = 0; i < 4; ++i)
+      byte(v >> (8 * i));
+  }
+  size_t here() const { return code.size(); }
+
+  /// REX prefix for a reg field `r` and a memory operand (or an r/m register `m`).
+  void rex(bool w, unsigned r, const Mem& m) {
+    const unsigned x = m.index >= 0 ? static_cast<unsigned>(m.index) : 0;
+    const unsigned v = 0x40 | (w ? 8 : 0) | ((r >> 3) << 2) | ((x >> 3) << 1) | (m.base >> 3);
+    if (v != 0x40)
+      byte(v);
+  }
+  void rex_rr(bool w, unsigned r, unsigned m) {
+    const unsigned v = 0x40 | (w ? 8 : 0) | ((r >> 3) << 2) | (m >> 3);
+    if (v != 0x40)
+      byte(v);
+  }
+  /// ModRM (+ SIB, displacement) of reg field `r` and memory operand `m`.
+  void modrm(unsigned r, const Mem& m) {
+    const unsigned base = m.base & 7;
+    const bool sib = m.index >= 0 || base == 4;
+    unsigned mod = 2;
+    if (m.disp == 0 && base != 5)
+      mod = 0;
+    else if (m.disp >= -128 && m.disp <= 127)
+      mod = 1;
+    byte((mod << 6) | ((r & 7) << 3) | (sib ? 4 : base));
+    if (sib) {
+      const unsigned ss = m.scale == 8 ? 3 : m.scale == 4 ? 2 : m.scale == 2 ? 1 : 0;
+      const unsigned idx = m.index >= 0 ? (static_cast<unsigned>(m.index) & 7) : 4;
+      byte((ss << 6) | (idx << 3) | base);
+    }
+    if (mod == 1)
+      byte(static_cast<uint8_t>(m.disp));
+    else if (mod == 2)
+      u32(static_cast<uint32_t>(m.disp));
+  }
+  /// [prefix] [REX] opcode bytes, ModRM for (r, m).
+  void op_mem(unsigned prefix, bool w, std::initializer_list<uint8_t> op, unsigned r,
+              const Mem& m) {
+    if (prefix)
+      byte(prefix);
+    rex(w, r, m);
+    for (uint8_t b : op)
+      byte(b);
+    modrm(r, m);
+  }
+  void op_rr(unsigned prefix, bool w, std::initializer_list<uint8_t> op, unsigned r, unsigned m) {
+    if (prefix)
+      byte(prefix);
+    rex_rr(w, r, m);
+    for (uint8_t b : op)
+      byte(b);
+    byte(0xc0 | ((r & 7) << 3) | (m & 7));
+  }
+
+  void load32(Reg r, const Mem& m) { op_mem(0, false, {0x8b}, r, m); }
+  void load64(Reg r, const Mem& m) { op_mem(0, true, {0x8b}, r, m); }
+  void store32(const Mem& m, Reg r) { op_mem(0, false, {0x89}, r, m); }
+  void store_imm32(const Mem& m, uint32_t v) {
+    op_mem(0, false, {0xc7}, 0, m);
+    u32(v);
+  }
+  void mov_rr32(Reg dst, Reg src) { op_rr(0, false, {0x89}, src, dst); }
+  void mov_imm32(Reg r, uint32_t v) {
+    if (r >= 8)
+      byte(0x41);
+    byte(0xb8 + (r & 7));
+    u32(v);
+  }
+  /// add/or/and/sub/xor/cmp r32, m32 (`opc` 0x03 0x0b 0x23 0x2b 0x33 0x3b).
+  void alu_mem(uint8_t opc, Reg r, const Mem& m) { op_mem(0, false, {opc}, r, m); }
+  /// add/or/and/sub/xor/cmp dst, src (register forms 0x01 0x09 0x21 0x29 0x31 0x39).
+  void alu_rr(uint8_t opc, Reg dst, Reg src, bool w = false) { op_rr(0, w, {opc}, src, dst); }
+  /// /n of 0x81 (add 0, or 1, and 4, sub 5, xor 6, cmp 7) with an immediate.
+  void alu_imm(unsigned n, Reg r, uint32_t imm, bool w = false) {
+    const auto s = static_cast<int32_t>(imm);
+    if (s >= -128 && s <= 127) {
+      op_rr(0, w, {0x83}, n, r);
+      byte(imm);
+    } else {
+      op_rr(0, w, {0x81}, n, r);
+      u32(imm);
+    }
+  }
+  /// shl 4, shr 5, sar 7 by an immediate / by cl.
+  void shift_imm(unsigned n, Reg r, unsigned count, bool w = false) {
+    op_rr(0, w, {0xc1}, n, r);
+    byte(count);
+  }
+  void shift_cl(unsigned n, Reg r) { op_rr(0, false, {0xd3}, n, r); }
+  void imul_mem(Reg r, const Mem& m) { op_mem(0, false, {0x0f, 0xaf}, r, m); }
+  void imul_imm(Reg dst, Reg src, uint32_t imm) {
+    op_rr(0, false, {0x69}, dst, src);
+    u32(imm);
+  }
+  void imul_rr64(Reg dst, Reg src) { op_rr(0, true, {0x0f, 0xaf}, dst, src); }
+  void movsxd(Reg r, const Mem& m) { op_mem(0, true, {0x63}, r, m); }
+  void movzx8(Reg r, const Mem& m) { op_mem(0, false, {0x0f, 0xb6}, r, m); }
+  void movsx8(Reg r, const Mem& m) { op_mem(0, false, {0x0f, 0xbe}, r, m); }
+  void movzx16(Reg r, const Mem& m) { op_mem(0, false, {0x0f, 0xb7}, r, m); }
+  void movsx16(Reg r, const Mem& m) { op_mem(0, false, {0x0f, 0xbf}, r, m); }
+  void lea(Reg r, const Mem& m, bool w = false) { op_mem(0, w, {0x8d}, r, m); }
+  /// setcc on the low byte of eax/ecx/edx/ebx (no REX needed).
+  void setcc(Cond c, Reg r) { op_rr(0, false, {0x0f, static_cast<uint8_t>(0x90 + c)}, 0, r); }
+  void test_imm(Reg r, uint32_t imm) {
+    op_rr(0, false, {0xf7}, 0, r);
+    u32(imm);
+  }
+  void test_rr(Reg a, Reg b, bool w = false) { op_rr(0, w, {0x85}, b, a); }
+  void div(Reg r, bool is_signed) { op_rr(0, false, {0xf7}, is_signed ? 7 : 6, r); }
+  void cdq() { byte(0x99); }
+  void inc(Reg r) { op_rr(0, false, {0xff}, 0, r); }
+  void push(Reg r) {
+    if (r >= 8)
+      byte(0x41);
+    byte(0x50 + (r & 7));
+  }
+  void pop(Reg r) {
+    if (r >= 8)
+      byte(0x41);
+    byte(0x58 + (r & 7));
+  }
+  void ret() { byte(0xc3); }
+
+  // SSE (xmm0..xmm7 only).
+  void movd_load(unsigned x, const Mem& m) { op_mem(0x66, false, {0x0f, 0x6e}, x, m); }
+  void movd_store(const Mem& m, unsigned x) { op_mem(0x66, false, {0x0f, 0x7e}, x, m); }
+  /// addss 0x58, mulss 0x59, subss 0x5c, divss 0x5e, sqrtss 0x51: xmm `x` op= m32.
+  void ss_mem(uint8_t opc, unsigned x, const Mem& m) { op_mem(0xf3, false, {0x0f, opc}, x, m); }
+  void ucomiss_mem(unsigned x, const Mem& m) { op_mem(0, false, {0x0f, 0x2e}, x, m); }
+  void ucomiss_rr(unsigned a, unsigned b) { op_rr(0, false, {0x0f, 0x2e}, a, b); }
+  void cvtsi2ss_mem(unsigned x, const Mem& m) { op_mem(0xf3, false, {0x0f, 0x2a}, x, m); }
+  void cvtsi2ss_r64(unsigned x, Reg r) { op_rr(0xf3, true, {0x0f, 0x2a}, x, r); }
+  void xorps(unsigned a, unsigned b) { op_rr(0, false, {0x0f, 0x57}, a, b); }
+
+  void movaps(unsigned dst, unsigned src) { op_rr(0, false, {0x0f, 0x28}, dst, src); }
+  /// movd r32 <- xmm / xmm <- r32.
+  void movd_from_xmm(Reg r, unsigned x) { op_rr(0x66, false, {0x0f, 0x7e}, x, r); }
+  void movd_to_xmm(unsigned x, Reg r) { op_rr(0x66, false, {0x0f, 0x6e}, x, r); }
+  void ss_rr(uint8_t opc, unsigned x, unsigned y) { op_rr(0xf3, false, {0x0f, opc}, x, y); }
+  void cvtsi2ss_r32(unsigned x, Reg r) { op_rr(0xf3, false, {0x0f, 0x2a}, x, r); }
+
+  /// A forward jump (patched by bind()); returns its rel32's position.
+  size_t jcc(Cond c) {
+    byte(0x0f);
+    byte(0x80 + c);
+    u32(0);
+    return here() - 4;
+  }
+  size_t jmp() {
+    byte(0xe9);
+    u32(0);
+    return here() - 4;
+  }
+  /// A backward conditional jump to `target`.
+  void jcc_to(Cond c, size_t target) {
+    byte(0x0f);
+    byte(0x80 + c);
+    u32(static_cast<uint32_t>(static_cast<int64_t>(target) - static_cast<int64_t>(here() + 4)));
+  }
+  /// Points the jump whose rel32 is at `at` to `target` (default: here).
+  void bind(size_t at, size_t target) {
+    const auto rel =
+        static_cast<uint32_t>(static_cast<int64_t>(target) - static_cast<int64_t>(at + 4));
+    std::memcpy(&code[at], &rel, 4);
+  }
+  void bind(size_t at) { bind(at, here()); }
+};
+
+// Register roles in translated code. Everything else a lane needs lives below the stack
+// pointer (the red zone: translated code calls nothing).
+constexpr Reg LANE_STATE = RBX;  // the lane's HartState
+constexpr Reg SEGS = RBP;        // the lane's column of the segment table
+constexpr Reg PAGES = R13;       // the DMI pages
+constexpr int32_t RZ_SLOT = -8;  // [rsp - 8]: the lane's thread slot
+constexpr int32_t RZ_SAVE = -16; // the lane's save row
+constexpr int32_t RZ_LANE = -24; // the lane index
+constexpr int32_t RZ_ARGS = -32; // RunLanes*
+/// Host registers that hold guest x registers across a lane's run (RAX, RCX, RDX: scratch).
+constexpr Reg X_HOST[] = {RSI, RDI, R8, R9, R10, R11, R12, R14, R15};
+/// xmm0 is scratch; xmm1..15 hold guest f registers.
+constexpr unsigned F_HOST_FIRST = 1, F_HOST_COUNT = 15;
+
+constexpr int32_t x_off(unsigned r) {
+  return static_cast<int32_t>(offsetof(cpu::HartState, x) + 4 * r);
+}
+constexpr int32_t f_off(unsigned r) {
+  return static_cast<int32_t>(offsetof(cpu::HartState, f) + 4 * r);
+}
+Mem rz(int32_t off) {
+  return {RSP, off};
+}
+
+/// Whether `op` is translated, and what it needs.
+enum class Kind { NONE, INT, LOAD, FLOAD, FP_HOST, FP_OTHER };
+
+Kind kind_of(const Decoded& d) {
+  switch (d.op) {
+  case Op::LUI:
+  case Op::AUIPC:
+  case Op::ADDI:
+  case Op::SLTI:
+  case Op::SLTIU:
+  case Op::XORI:
+  case Op::ORI:
+  case Op::ANDI:
+  case Op::SLLI:
+  case Op::SRLI:
+  case Op::SRAI:
+  case Op::ADD:
+  case Op::SUB:
+  case Op::SLL:
+  case Op::SLT:
+  case Op::SLTU:
+  case Op::XOR:
+  case Op::SRL:
+  case Op::SRA:
+  case Op::OR:
+  case Op::AND:
+  case Op::FENCE:
+  case Op::FENCE_I:
+  case Op::MUL:
+  case Op::MULH:
+  case Op::MULHSU:
+  case Op::MULHU:
+  case Op::DIV:
+  case Op::DIVU:
+  case Op::REM:
+  case Op::REMU:
+    return Kind::INT;
+  case Op::LB:
+  case Op::LH:
+  case Op::LW:
+  case Op::LBU:
+  case Op::LHU:
+    return Kind::LOAD;
+  case Op::FLW:
+    return Kind::FLOAD;
+  case Op::FADD_S:
+  case Op::FSUB_S:
+  case Op::FMUL_S:
+  case Op::FDIV_S:
+  case Op::FSQRT_S:
+  case Op::FCVT_S_W:
+  case Op::FCVT_S_WU:
+    // Rounded on the host FPU: RNE only (the dynamic mode is checked per run).
+    return d.rm == cpu::fp::RNE || d.rm == cpu::fp::DYN ? Kind::FP_HOST : Kind::NONE;
+  case Op::FSGNJ_S:
+  case Op::FSGNJN_S:
+  case Op::FSGNJX_S:
+  case Op::FMIN_S:
+  case Op::FMAX_S:
+  case Op::FMV_X_W:
+  case Op::FMV_W_X:
+  case Op::FEQ_S:
+  case Op::FLT_S:
+  case Op::FLE_S:
+    return Kind::FP_OTHER;
+  default:
+    return Kind::NONE;
+  }
+}
+
+/// The registers a translated instruction reads and writes: index 0..32 for x, 64 + n for f,
+/// -1 for none.
+struct Operands {
+  int rd = -1, rs1 = -1, rs2 = -1;
+};
+constexpr int F = 64;
+
+Operands operands(const Decoded& d) {
+  const int x1 = d.rs1, x2 = d.rs2, xd = d.rd, f1 = F + d.rs1, f2 = F + d.rs2, fd = F + d.rd;
+  switch (d.op) {
+  case Op::LUI:
+  case Op::AUIPC:
+    return {xd, -1, -1};
+  case Op::ADDI:
+  case Op::SLTI:
+  case Op::SLTIU:
+  case Op::XORI:
+  case Op::ORI:
+  case Op::ANDI:
+  case Op::SLLI:
+  case Op::SRLI:
+  case Op::SRAI:
+  case Op::LB:
+  case Op::LH:
+  case Op::LW:
+  case Op::LBU:
+  case Op::LHU:
+    return {xd, x1, -1};
+  case Op::FENCE:
+  case Op::FENCE_I:
+    return {};
+  case Op::FLW:
+  case Op::FCVT_S_W:
+  case Op::FCVT_S_WU:
+  case Op::FMV_W_X:
+    return {fd, x1, -1};
+  case Op::FSQRT_S:
+    return {fd, f1, -1};
+  case Op::FMV_X_W:
+    return {xd, f1, -1};
+  case Op::FADD_S:
+  case Op::FSUB_S:
+  case Op::FMUL_S:
+  case Op::FDIV_S:
+  case Op::FSGNJ_S:
+  case Op::FSGNJN_S:
+  case Op::FSGNJX_S:
+  case Op::FMIN_S:
+  case Op::FMAX_S:
+    return {fd, f1, f2};
+  case Op::FEQ_S:
+  case Op::FLT_S:
+  case Op::FLE_S:
+    return {xd, f1, f2};
+  default: // the integer register-register operations
+    return {xd, x1, x2};
+  }
+}
+
+/// A guest register's home during the run: a host register (GPR or xmm) or its HartState word.
+struct Loc {
+  bool in_reg;
+  unsigned reg; // a Reg (x) or an xmm number (f)
+  Mem mem;
+};
+
+/// Emits the code of one run for one lane (LANE_STATE, SEGS, the red zone set); `bail`
+/// collects the jumps to the give-up exit.
+class RunEmitter {
+public:
+  RunEmitter(Emitter& e, const LaneMemory::Layout& layout, std::vector<size_t>& bail)
+      : e(e), m(layout), bail(bail) {
+    std::fill(std::begin(m_host), std::end(m_host), -1);
+  }
+
+  /// Gives guest register `g` (0..31 x, F + n f) host register `host` for the run.
+  void assign(int g, int host) { m_host[g] = static_cast<int8_t>(host); }
+  Loc loc(int g) const {
+    if (m_host[g] >= 0)
+      return {true, static_cast<unsigned>(m_host[g]), {}};
+    return {false, 0, {LANE_STATE, g >= F ? f_off(g - F) : x_off(g)}};
+  }
+  Loc X(unsigned r) const { return loc(static_cast<int>(r)); }
+  Loc Fr(unsigned r) const { return loc(F + static_cast<int>(r)); }
+
+  // Moves between a scratch GPR and a guest register.
+  void get(Reg dst, const Loc& l) {
+    if (l.in_reg)
+      e.mov_rr32(dst, static_cast<Reg>(l.reg));
+    else
+      e.load32(dst, l.mem);
+  }
+  void put(const Loc& l, Reg src) {
+    if (l.in_reg)
+      e.mov_rr32(static_cast<Reg>(l.reg), src);
+    else
+      e.store32(l.mem, src);
+  }
+  /// A guest f register to/from a scratch GPR (its bits).
+  void get_f(Reg dst, const Loc& l) {
+    if (l.in_reg)
+      e.movd_from_xmm(dst, l.reg);
+    else
+      e.load32(dst, l.mem);
+  }
+  void put_f(const Loc& l, Reg src) {
+    if (l.in_reg)
+      e.movd_to_xmm(l.reg, src);
+    else
+      e.store32(l.mem, src);
+  }
+  /// A guest f register to/from xmm `x`.
+  void get_x(unsigned x, const Loc& l) {
+    if (l.in_reg)
+      e.movaps(x, l.reg);
+    else
+      e.movd_load(x, l.mem);
+  }
+  void put_x(const Loc& l, unsigned x) {
+    if (l.in_reg)
+      e.movaps(l.reg, x);
+    else
+      e.movd_store(l.mem, x);
+  }
+  /// r32 op= guest register (the r32, r/m32 opcode forms: add 03, or 0b, and 23, sub 2b,
+  /// xor 33, cmp 3b; imul 0f af).
+  void alu(uint8_t opc, Reg dst, const Loc& l) {
+    if (l.in_reg)
+      e.op_rr(0, false, {opc}, dst, l.reg);
+    else
+      e.alu_mem(opc, dst, l.mem);
+  }
+  void ss(uint8_t opc, unsigned x, const Loc& l) {
+    if (l.in_reg)
+      e.ss_rr(opc, x, l.reg);
+    else
+      e.ss_mem(opc, x, l.mem);
+  }
+  void ucomiss(unsigned x, const Loc& l) {
+    if (l.in_reg)
+      e.ucomiss_rr(x, l.reg);
+    else
+      e.ucomiss_mem(x, l.mem);
+  }
+
+  void insn(const Decoded& d, uint32_t pc, unsigned load_index) {
+    const uint32_t imm = static_cast<uint32_t>(d.imm);
+    switch (d.op) {
+    case Op::LUI:
+    case Op::AUIPC:
+      e.mov_imm32(RAX, d.op == Op::LUI ? imm : pc + imm);
+      return put(X(d.rd), RAX);
+    case Op::ADDI:
+      return alu_imm(0, d, imm);
+    case Op::XORI:
+      return alu_imm(6, d, imm);
+    case Op::ORI:
+      return alu_imm(1, d, imm);
+    case Op::ANDI:
+      return alu_imm(4, d, imm);
+    case Op::SLTI:
+    case Op::SLTIU:
+      e.alu_rr(0x31, RCX, RCX); // xor ecx, ecx (before the compare's flags)
+      get(RAX, X(d.rs1));
+      e.alu_imm(7, RAX, imm);
+      e.setcc(d.op == Op::SLTI ? L : B, RCX);
+      return put(X(d.rd), RCX);
+    case Op::SLLI:
+    case Op::SRLI:
+    case Op::SRAI:
+      get(RAX, X(d.rs1));
+      e.shift_imm(d.op == Op::SLLI ? 4 : d.op == Op::SRLI ? 5 : 7, RAX, d.rs2);
+      return put(X(d.rd), RAX);
+    case Op::ADD:
+      return alu3(0x03, d);
+    case Op::SUB:
+      return alu3(0x2b, d);
+    case Op::XOR:
+      return alu3(0x33, d);
+    case Op::OR:
+      return alu3(0x0b, d);
+    case Op::AND:
+      return alu3(0x23, d);
+    case Op::SLL:
+    case Op::SRL:
+    case Op::SRA:
+      // x86 masks a 32-bit shift count to 5 bits, as RV32 does.
+      get(RCX, X(d.rs2));
+      get(RAX, X(d.rs1));
+      e.shift_cl(d.op == Op::SLL ? 4 : d.op == Op::SRL ? 5 : 7, RAX);
+      return put(X(d.rd), RAX);
+    case Op::SLT:
+    case Op::SLTU:
+      e.alu_rr(0x31, RCX, RCX);
+      get(RAX, X(d.rs1));
+      alu(0x3b, RAX, X(d.rs2));
+      e.setcc(d.op == Op::SLT ? L : B, RCX);
+      return put(X(d.rd), RCX);
+    case Op::FENCE:
+    case Op::FENCE_I: // (the decode cache is kept coherent on every store)
+      return;
+    case Op::MUL:
+      get(RAX, X(d.rs1));
+      imul(RAX, X(d.rs2));
+      return put(X(d.rd), RAX);
+    case Op::MULH:
+    case Op::MULHSU:
+    case Op::MULHU:
+      // The 64-bit product of the sign- or zero-extended operands (|a| <= 2^31, b < 2^32 for
+      // MULHSU: it fits), its high word.
+      get(RAX, X(d.rs1));
+      if (d.op != Op::MULHU)
+        e.op_rr(0, true, {0x63}, RAX, RAX); // movsxd rax, eax
+      get(RCX, X(d.rs2));
+      if (d.op == Op::MULH)
+        e.op_rr(0, true, {0x63}, RCX, RCX);
+      e.imul_rr64(RAX, RCX);
+      e.shift_imm(5, RAX, 32, true);
+      return put(X(d.rd), RAX);
+    case Op::DIV:
+    case Op::DIVU:
+    case Op::REM:
+    case Op::REMU: {
+      // A zero divisor or INT32_MIN / -1 gives up (the interpreter has RISC-V's results).
+      const bool is_signed = d.op == Op::DIV || d.op == Op::REM;
+      get(RCX, X(d.rs2));
+      get(RAX, X(d.rs1));
+      e.test_rr(RCX, RCX);
+      bail.push_back(e.jcc(E));
+      if (is_signed) {
+        e.alu_imm(7, RCX, ~0u);
+        const size_t ok = e.jcc(NE);
+        e.alu_imm(7, RAX, 0x80000000u);
+        bail.push_back(e.jcc(E));
+        e.bind(ok);
+        e.cdq();
+      } else {
+        e.alu_rr(0x31, RDX, RDX);
+      }
+      e.div(RCX, is_signed);
+      return put(X(d.rd), d.op == Op::DIV || d.op == Op::DIVU ? RAX : RDX);
+    }
+    case Op::LB:
+      return load(
+          d, load_index, 1, [&](Reg r, const Mem& a) { e.movsx8(r, a); }, false);
+    case Op::LBU:
+      return load(
+          d, load_index, 1, [&](Reg r, const Mem& a) { e.movzx8(r, a); }, false);
+    case Op::LH:
+      return load(
+          d, load_index, 2, [&](Reg r, const Mem& a) { e.movsx16(r, a); }, false);
+    case Op::LHU:
+      return load(
+          d, load_index, 2, [&](Reg r, const Mem& a) { e.movzx16(r, a); }, false);
+    case Op::LW:
+      return load(
+          d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, false);
+    case Op::FLW:
+      return load(
+          d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, true);
+    case Op::FADD_S:
+      return fp_arith(0x58, d);
+    case Op::FSUB_S:
+      return fp_arith(0x5c, d);
+    case Op::FMUL_S:
+      return fp_arith(0x59, d);
+    case Op::FDIV_S:
+      return fp_arith(0x5e, d);
+    case Op::FSQRT_S:
+      e.xorps(0, 0);
+      ss(0x51, 0, Fr(d.rs1));
+      return store_canonical(d.rd);
+    case Op::FCVT_S_W:
+      e.xorps(0, 0);
+      if (X(d.rs1).in_reg)
+        e.cvtsi2ss_r32(0, static_cast<Reg>(X(d.rs1).reg));
+      else
+        e.cvtsi2ss_mem(0, X(d.rs1).mem);
+      return put_x(Fr(d.rd), 0); // (never a NaN)
+    case Op::FCVT_S_WU:
+      get(RAX, X(d.rs1)); // zero-extended: the 64-bit conversion rounds it once
+      e.xorps(0, 0);
+      e.cvtsi2ss_r64(0, RAX);
+      return put_x(Fr(d.rd), 0);
+    case Op::FSGNJ_S:
+    case Op::FSGNJN_S:
+    case Op::FSGNJX_S:
+      get_f(RAX, Fr(d.rs1));
+      get_f(RCX, Fr(d.rs2));
+      if (d.op == Op::FSGNJN_S)
+        e.alu_imm(6, RCX, ~0u); // not
+      e.alu_imm(4, RCX, 0x80000000u);
+      if (d.op != Op::FSGNJX_S)
+        e.alu_imm(4, RAX, 0x7fffffffu);
+      e.alu_rr(d.op == Op::FSGNJX_S ? 0x31 : 0x09, RAX, RCX);
+      return put_f(Fr(d.rd), RAX);
+    case Op::FMV_X_W:
+      get_f(RAX, Fr(d.rs1));
+      return put(X(d.rd), RAX);
+    case Op::FMV_W_X:
+      get(RAX, X(d.rs1));
+      return put_f(Fr(d.rd), RAX);
+    case Op::FEQ_S:
+    case Op::FLT_S:
+    case Op::FLE_S:
+      // A NaN operand gives up (its flags are the interpreter's); ucomiss raises no IEEE flag
+      // on ordered operands.
+      e.alu_rr(0x31, RCX, RCX);
+      get_x(0, Fr(d.rs1));
+      ucomiss(0, Fr(d.rs2)); // ordered: CF a < b, ZF a == b
+      bail.push_back(e.jcc(P));
+      e.setcc(d.op == Op::FEQ_S ? E : d.op == Op::FLT_S ? B : BE, RCX);
+      return put(X(d.rd), RCX);
+    case Op::FMIN_S:
+    case Op::FMAX_S: {
+      // A NaN operand gives up; equal operands (+0 and -0, or the same value): fmin takes the
+      // sign of either (or), fmax of both (and).
+      const bool is_max = d.op == Op::FMAX_S;
+      get_x(0, Fr(d.rs1));
+      ucomiss(0, Fr(d.rs2));
+      bail.push_back(e.jcc(P));
+      get_f(RAX, Fr(d.rs1)); // (moves keep the flags)
+      get_f(RCX, Fr(d.rs2));
+      const size_t ne = e.jcc(NE);
+      e.alu_rr(is_max ? 0x21 : 0x09, RAX, RCX);
+      const size_t done = e.jmp();
+      e.bind(ne);
+      // rs1 < rs2 (below): fmin keeps rax, fmax takes rcx; above: the other way.
+      const size_t keep = e.jcc(is_max ? A : B);
+      e.mov_rr32(RAX, RCX);
+      e.bind(keep);
+      e.bind(done);
+      return put_f(Fr(d.rd), RAX);
+    }
+    default:
+      throw std::logic_error("RunEmitter: an instruction that kind_of() does not translate");
+    }
+  }
+
+private:
+  void imul(Reg dst, const Loc& l) {
+    if (l.in_reg)
+      e.op_rr(0, false, {0x0f, 0xaf}, dst, l.reg);
+    else
+      e.imul_mem(dst, l.mem);
+  }
+  void alu3(uint8_t opc, const Decoded& d) {
+    get(RAX, X(d.rs1));
+    alu(opc, RAX, X(d.rs2));
+    put(X(d.rd), RAX);
+  }
+  void alu_imm(unsigned n, const Decoded& d, uint32_t imm) {
+    get(RAX, X(d.rs1));
+    if (n != 0 || imm != 0)
+      e.alu_imm(n, RAX, imm);
+    put(X(d.rd), RAX);
+  }
+  /// xmm0 = f[rs1] op f[rs2]; a NaN result canonical.
+  void fp_arith(uint8_t opc, const Decoded& d) {
+    get_x(0, Fr(d.rs1));
+    ss(opc, 0, Fr(d.rs2));
+    store_canonical(d.rd);
+  }
+  void store_canonical(unsigned rd) {
+    e.ucomiss_rr(0, 0); // (a result is never a signalling NaN: no flag)
+    const size_t nan = e.jcc(P);
+    put_x(Fr(rd), 0);
+    const size_t done = e.jmp();
+    e.bind(nan);
+    e.mov_imm32(RAX, cpu::fp::CANONICAL_NAN);
+    put_f(Fr(rd), RAX);
+    e.bind(done);
+  }
+  /// The lane's access of `size` bytes at x[rs1] + imm: alignment, the stack translation
+  /// (LaneMemory::translate), the segment into the table, the DMI page; `read(reg, mem)`
+  /// loads the value into reg, put into x[rd] or f[rd].
+  template <typename Read>
+  void load(const Decoded& d, unsigned load_index, unsigned size, Read&& read, bool to_f) {
+    get(RAX, X(d.rs1));
+    if (d.imm)
+      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
+    if (size > 1) {
+      e.test_imm(RAX, size - 1);
+      bail.push_back(e.jcc(NE));
+    }
+    // off = a - SIMT_STACK_VBASE; outside the region: the address itself.
+    e.lea(RCX, {RAX, static_cast<int32_t>(0u - SIMT_STACK_VBASE)});
+    e.alu_imm(7, RCX, m.stack_region);
+    const size_t global = e.jcc(AE);
+    e.alu_imm(5, RCX, m.stack_low); // o = off - low; below: a stack overflow
+    bail.push_back(e.jcc(B));
+    // paddr = base + ((o >> 2) * slots + slot) * 4 + (o & 3)
+    e.mov_rr32(RAX, RCX);
+    e.shift_imm(5, RAX, 2);
+    e.imul_imm(RAX, RAX, m.slots);
+    e.alu_mem(0x03, RAX, rz(RZ_SLOT));
+    e.shift_imm(4, RAX, 2);
+    if (size < 4) {
+      e.alu_imm(4, RCX, 3);
+      e.alu_rr(0x01, RAX, RCX);
+    }
+    e.alu_imm(0, RAX, m.stack_base);
+    e.bind(global);
+    // The segment, for LaneMemory::replay_load().
+    e.mov_rr32(RDX, RAX);
+    e.shift_imm(5, RDX, m.seg_shift);
+    e.store32({SEGS, static_cast<int32_t>(load_index * RunTranslator::MAX_LANES * 4)}, RDX);
+    // The DMI page (none: give up, the interpreter takes the slow path).
+    e.mov_rr32(RDX, RAX);
+    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
+    e.load64(RDX, {PAGES, 0, RDX, 8});
+    e.test_rr(RDX, RDX, true);
+    bail.push_back(e.jcc(E));
+    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
+    read(RCX, Mem{RDX, 0, RAX, 1});
+    if (to_f)
+      put_f(Fr(d.rd), RCX);
+    else
+      put(X(d.rd), RCX);
+  }
+
+  Emitter& e;
+  const LaneMemory::Layout& m;
+  std::vector<size_t>& bail;
+  int8_t m_host[F + 32];
+};
+
+} // namespace
+
+bool RunTranslator::available() {
+  return GRUG_TRANSLATE != 0;
+}
+
+RunTranslator::RunTranslator(const LaneMemory& memory, const cpu::DecodeCache& dcache)
+    : m_memory(memory), m_dcache(dcache), m_runs(RUNS) {
+#if GRUG_TRANSLATE
+  // Two views of one memory file: the code is written through one and run through the other,
+  // so no page is ever writable and executable (W^X) and installing needs no system call.
+  const int fd = memfd_create("grug-runs", MFD_CLOEXEC);
+  if (fd < 0)
+    return;
+  if (ftruncate(fd, static_cast<off_t>(ARENA_BYTES)) == 0) {
+    void* w = mmap(nullptr, ARENA_BYTES, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+    void* x = mmap(nullptr, ARENA_BYTES, PROT_READ | PROT_EXEC, MAP_SHARED, fd, 0);
+    if (w != MAP_FAILED && x != MAP_FAILED) {
+      m_write = static_cast<uint8_t*>(w);
+      m_arena = static_cast<uint8_t*>(x);
+    } else {
+      if (w != MAP_FAILED)
+        munmap(w, ARENA_BYTES);
+      if (x != MAP_FAILED)
+        munmap(x, ARENA_BYTES);
+    }
+  }
+  close(fd);
+#endif
+}
+
+RunTranslator::~RunTranslator() {
+#if GRUG_TRANSLATE
+  if (m_arena) {
+    munmap(m_arena, ARENA_BYTES);
+    munmap(m_write, ARENA_BYTES);
+  }
+#endif
+}
+
+RunTranslator::Code RunTranslator::install(const std::vector<uint8_t>& code) {
+  if (!m_arena || m_used + code.size() > ARENA_BYTES)
+    return nullptr;
+  std::memcpy(m_write + m_used, code.data(), code.size());
+  const auto fn = reinterpret_cast<Code>(m_arena + m_used);
+  m_used = (m_used + code.size() + 63) / 64 * 64;
+  return fn;
+}
+
+void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Decoded* d,
+                              uint64_t gen) {
+  Run t;
+  t.pc = pc;
+  t.len = len;
+  t.generation = gen;
+  r = t; // (not translated, until it is)
+  if (!m_arena)
+    return;
+  // The prefix of the run that is translated: up to the first word it does not handle, and
+  // within the table sizes. Per guest register: uses, and whether the run reads it before it
+  // writes it.
+  unsigned count = 0, loads = 0, saved = 0;
+  unsigned uses[F + 32] = {};
+  bool read_first[F + 32] = {}, written_reg[F + 32] = {};
+  for (; count < len; ++count) {
+    const Decoded& w = d[count];
+    const Kind k = kind_of(w);
+    if (k == Kind::NONE)
+      break;
+    const bool is_load = k == Kind::LOAD || k == Kind::FLOAD;
+    if (is_load && loads == MAX_LOADS)
+      break;
+    const Operands o = operands(w);
+    const bool fresh = o.rd >= 0 && o.rd != cpu::X_SINK && !written_reg[o.rd];
+    if (fresh && saved == MAX_SAVED)
+      break;
+    for (int s : {o.rs1, o.rs2})
+      if (s >= 0) {
+        ++uses[s];
+        read_first[s] |= !written_reg[s];
+      }
+    if (fresh) {
+      written_reg[o.rd] = true;
+      t.save_off[saved++] = static_cast<uint16_t>(o.rd >= F ? f_off(static_cast<unsigned>(o.rd - F))
+                                                            : x_off(static_cast<unsigned>(o.rd)));
+    }
+    if (o.rd >= 0)
+      ++uses[o.rd];
+    loads += is_load;
+    t.host_fp |= k == Kind::FP_HOST;
+    t.uses_fp |= k == Kind::FP_HOST || k == Kind::FP_OTHER || k == Kind::FLOAD;
+  }
+  if (count < MIN_LENGTH)
+    return;
+
+  const LaneMemory::Layout layout = m_memory.layout();
+  Emitter e;
+  std::vector<size_t> bail;
+  RunEmitter body(e, layout, bail);
+  // Host registers for the most used guest registers (x0 and the sink stay in memory).
+  std::vector<int> xs, fs;
+  for (int g = 1; g < 32; ++g)
+    if (uses[g])
+      xs.push_back(g);
+  for (int g = F; g < F + 32; ++g)
+    if (uses[g])
+      fs.push_back(g);
+  const auto by_uses = [&](int a, int b) { return uses[a] != uses[b] ? uses[a] > uses[b] : a < b; };
+  std::sort(xs.begin(), xs.end(), by_uses);
+  std::sort(fs.begin(), fs.end(), by_uses);
+  xs.resize(std::min(xs.size(), std::size(X_HOST)));
+  fs.resize(std::min<size_t>(fs.size(), F_HOST_COUNT));
+  for (size_t i = 0; i < xs.size(); ++i)
+    body.assign(xs[i], X_HOST[i]);
+  for (size_t i = 0; i < fs.size(); ++i)
+    body.assign(fs[i], static_cast<int>(F_HOST_FIRST + i));
+
+  // Prologue: the callee-saved registers; the arguments in the red zone.
+  for (Reg reg : {RBX, RBP, R12, R13, R14, R15})
+    e.push(reg);
+  e.op_mem(0, true, {0x89}, RDI, rz(RZ_ARGS));
+  e.load64(PAGES, {RDI, static_cast<int32_t>(offsetof(RunLanes, pages))});
+  e.load64(RAX, {RDI, static_cast<int32_t>(offsetof(RunLanes, save))});
+  e.op_mem(0, true, {0x89}, RAX, rz(RZ_SAVE));
+  e.load64(SEGS, {RDI, static_cast<int32_t>(offsetof(RunLanes, segs))});
+  e.store_imm32(rz(RZ_LANE), 0);
+  const size_t loop = e.here();
+  // The lane: its state and slot; its registers into host registers; the registers the run
+  // writes, saved.
+  e.load64(RCX, rz(RZ_ARGS));
+  e.load32(RAX, rz(RZ_LANE));
+  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, state))});
+  e.load64(LANE_STATE, {RDX, 0, RAX, 8});
+  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, slot))});
+  e.load32(RDX, {RDX, 0, RAX, 4});
+  e.store32(rz(RZ_SLOT), RDX);
+  for (int g : xs)
+    if (read_first[g] || written_reg[g])
+      body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
+  for (int g : fs)
+    if (read_first[g] || written_reg[g])
+      body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F)}});
+  e.load64(RAX, rz(RZ_SAVE));
+  for (unsigned i = 0; i < saved; ++i) {
+    e.load32(RCX, {LANE_STATE, t.save_off[i]});
+    e.store32({RAX, static_cast<int32_t>(4 * i)}, RCX);
+  }
+  if (saved) {
+    e.lea(RAX, {RAX, static_cast<int32_t>(4 * saved)}, true);
+    e.op_mem(0, true, {0x89}, RAX, rz(RZ_SAVE));
+  }
+  unsigned li = 0;
+  for (unsigned i = 0; i < count; ++i) {
+    const Kind k = kind_of(d[i]);
+    body.insn(d[i], pc + 4 * i, li);
+    li += k == Kind::LOAD || k == Kind::FLOAD;
+  }
+  // The registers the run wrote, back from host registers.
+  for (int g : xs)
+    if (written_reg[g])
+      body.put({false, 0, {LANE_STATE, x_off(g)}}, static_cast<Reg>(body.loc(g).reg));
+  for (int g : fs)
+    if (written_reg[g])
+      body.put_x({false, 0, {LANE_STATE, f_off(g - F)}}, body.loc(g).reg);
+  // The next lane.
+  e.alu_imm(0, SEGS, 4, true);
+  e.load32(RAX, rz(RZ_LANE));
+  e.inc(RAX);
+  e.store32(rz(RZ_LANE), RAX);
+  e.load64(RCX, rz(RZ_ARGS));
+  e.alu_mem(0x3b, RAX, {RCX, static_cast<int32_t>(offsetof(RunLanes, n))});
+  e.jcc_to(B, loop);
+  e.alu_rr(0x31, RAX, RAX);
+  const size_t out = e.here();
+  for (Reg reg : {R15, R14, R13, R12, RBP, RBX})
+    e.pop(reg);
+  e.ret();
+  // Give up: 1 + the lane.
+  const size_t give_up = e.here();
+  e.load32(RAX, rz(RZ_LANE));
+  e.inc(RAX);
+  e.bind(e.jmp(), out);
+  for (size_t at : bail)
+    e.bind(at, give_up);
+
+  Code code = install(e.code);
+  if (!code && m_arena) {
+    // The arena is full: every translation goes (each is made again on its next use).
+    std::fill(m_runs.begin(), m_runs.end(), Run{});
+    m_used = 0;
+    code = install(e.code);
+  }
+  if (!code) {
+    r = t;
+    return;
+  }
+  t.count = count;
+  t.loads = loads;
+  t.saved = saved;
+  t.code = code;
+  const Kind last = kind_of(d[count - 1]);
+  t.last_load = last == Kind::LOAD || last == Kind::FLOAD;
+  r = t;
+  ++m_translated;
+}
+
+} // namespace simt
