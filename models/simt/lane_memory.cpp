@@ -146,14 +146,17 @@ void LaneMemory::write_segments() {
     const bool holes = std::memchr(enable, 0, s.hi - s.lo) != nullptr;
     uint64_t done = 0;
     m_error = AccessError{};
-    if (m_memory.transaction((s.seg << m_seg_shift) + s.lo, &m_seg_data[base + s.lo],
-                             holes ? enable : nullptr, s.hi - s.lo, true, m_cycle + i, done,
-                             m_error) != cpu::MemStatus::OK) {
+    const uint32_t addr = (s.seg << m_seg_shift) + s.lo;
+    if (m_memory.transaction(addr, &m_seg_data[base + s.lo], holes ? enable : nullptr, s.hi - s.lo,
+                             true, m_cycle + i, done, m_error) != cpu::MemStatus::OK) {
       m_store_failed = true;
       m_failed_slot = s.slot;
       return;
     }
     m_done = std::max(m_done, done);
+    // Written: a store into decoded code re-decodes the words of the span (whole words).
+    const uint32_t first = addr & ~3u, end = (addr + (s.hi - s.lo) + 3) & ~3u;
+    m_dcache.on_store(first, end - first);
   }
 }
 

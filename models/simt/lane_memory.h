@@ -68,15 +68,18 @@ public:
       uint32_t p;
       if (!m.translate(slot, a, p))
         return m.stack_fault(slot, a);
-      m.m_dcache.on_store(p, sizeof(T));
+      // (Bus path: the decode cache hears of the store when its segment is written.)
       if (MAY_BUS && __builtin_expect(m.m_bus, 0))
         return m.bus_store(slot, p, &v, sizeof(T));
       m.record(p, sizeof(T));
-      if (uint8_t* page = m.page(p)) {
+      cpu::MemStatus st = cpu::MemStatus::OK;
+      if (uint8_t* page = m.page(p))
         std::memcpy(page + (p & PAGE_MASK), &v, sizeof(T));
-        return cpu::MemStatus::OK;
-      }
-      return m.slow(p, &v, sizeof(T), true);
+      else
+        st = m.slow(p, &v, sizeof(T), true);
+      // After the write: a store into decoded code re-decodes the words it wrote.
+      m.m_dcache.on_store(p, sizeof(T));
+      return st;
     }
   };
   using Lane = LaneOf<true>;

@@ -283,6 +283,20 @@ TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectAtTheNextInstruction) {
   }
 }
 
+// The same with one thread: no later lane's store re-decodes the word after the first one wrote
+// it (the decode cache hears of a store after its write, on the bus path when its segment is
+// written).
+TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectWithOneLane) {
+  for (const bool timed : {false, true}) {
+    auto p = small_params(simt::Reconvergence::IPDOM);
+    p.timed = timed;
+    Rig rig(p, "simt_patch_kernel.elf");
+    rig.run("k_patch", 1, 1);
+    ASSERT_EQ(rig.cluster.state(), SimtCluster::State::DONE);
+    EXPECT_EQ(rig.mem.read32(OUT), 2u) << (timed ? " timed" : "");
+  }
+}
+
 TEST(SimtKernels, IdentityCsrsAndPrivateStacks) {
   Rig rig(small_params(simt::Reconvergence::IPDOM));
   const uint32_t n = 40;
