@@ -19,8 +19,9 @@
 ///
 /// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
 ///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
-///                   [--mode functional|timed] [--repeat N]
-/// (--policy: the functional runs of one policy only; --mode: only functional or timed runs).
+///                   [--mode functional|timed] [--repeat N] [--interpreted]
+/// (--policy: the functional runs of one policy only; --mode: only functional or timed runs;
+/// --interpreted: also the IPDOM functional row with simt.translate off, "functional interp.").
 
 #include "firmware/include/platform_map.h"
 #include "firmware/simt/bench_funcs.h"
@@ -44,6 +45,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -79,6 +81,7 @@ struct Options {
   uint32_t width = 192;
   uint64_t quantum = simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES;
   bool reference = false;
+  bool interpreted = false; // also the IPDOM functional row with simt.translate off
   uint32_t ref_threads = 7680;
   std::string only;
   std::string policy;  // functional runs: empty for both
@@ -366,6 +369,8 @@ bool parse(int argc, char* argv[], Options& o) {
                            : o.ref_threads) = static_cast<uint32_t>(v);
     } else if (a == "--reference") {
       o.reference = true;
+    } else if (a == "--interpreted") {
+      o.interpreted = true;
     } else if (a == "--kernel") {
       const char* s = value();
       if (!s || (std::string(s) != "rays" && std::string(s) != "all")) {
@@ -388,7 +393,7 @@ bool parse(int argc, char* argv[], Options& o) {
       fmt::print(stderr,
                  "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference] "
                  "[--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc] "
-                 "[--mode functional|timed] [--repeat N]\n");
+                 "[--mode functional|timed] [--repeat N] [--interpreted]\n");
       return false;
     }
   }
@@ -424,12 +429,18 @@ int sc_main(int argc, char* argv[]) {
   // Functional: the cluster on flat DMI memory, as fast as it goes.
   for (size_t i = 0; i < kernels.size(); ++i) {
     const Kernel& k = kernels[i];
-    for (const auto policy : {simt::Reconvergence::IPDOM, simt::Reconvergence::MINSP_PC}) {
+    // (IPDOM, translated runs); --interpreted: (IPDOM, simt.translate off) too; (MinSP-PC).
+    const std::pair<simt::Reconvergence, bool> rows[] = {{simt::Reconvergence::IPDOM, true},
+                                                         {simt::Reconvergence::IPDOM, false},
+                                                         {simt::Reconvergence::MINSP_PC, true}};
+    for (const auto& [policy, translate] : rows) {
       if (o.mode == "timed" ||
-          (!o.policy.empty() && (o.policy == "ipdom") != (policy == simt::Reconvergence::IPDOM)))
+          (!o.policy.empty() && (o.policy == "ipdom") != (policy == simt::Reconvergence::IPDOM)) ||
+          (!translate && !o.interpreted))
         continue;
       simt::SimtParams p;
       p.reconvergence = policy;
+      p.translate = translate;
       FlatMemory mem(16u << 20, p.thread_slots() * p.stack_bytes);
       const Writer w = [&](uint32_t a, const void* d, uint32_t n) {
         std::memcpy(mem.locate(a, n), d, n);
@@ -468,8 +479,9 @@ int sc_main(int argc, char* argv[]) {
       if (!done)
         fmt::print(stderr, "bench_simt: {} did not complete\n", k.name);
       f.measured(times, native);
-      const std::string mode =
-          policy == simt::Reconvergence::IPDOM ? "functional ipdom" : "functional minsp_pc";
+      const std::string mode = policy == simt::Reconvergence::MINSP_PC ? "functional minsp_pc"
+                               : translate                             ? "functional ipdom"
+                                                                       : "functional interp.";
       ok &= done && check(
                         k, expect[i],
                         [&](uint32_t a) {

@@ -23,6 +23,15 @@
 
 namespace simt {
 
+/// A lane's store that a translated run found the address and the DMI page of, for
+/// LaneMemory::replay_store() (the emitted code writes these fields: keep the layout).
+struct StagedStore {
+  uint8_t* host;  ///< where the bytes go
+  uint32_t paddr; ///< the physical address
+  uint32_t value; ///< the value, its low bytes for a byte or halfword store
+};
+static_assert(sizeof(StagedStore) == 16, "translated code indexes StagedStore by lane * 16");
+
 class LaneMemory {
 public:
   LaneMemory(const SimtParams& params, GlobalMemory& memory, cpu::DecodeCache& dcache);
@@ -161,6 +170,18 @@ public:
     for (unsigned i = 0; i < n; ++i)
       if (segs[i] != m_last_seg)
         add_load_segment(segs[i]);
+    return end_insn();
+  }
+  /// One store warp instruction of a translated run, `size` bytes per lane, done as the direct
+  /// path does it (DirectLane::store()) lane after lane: the coalescer's record, the write, the
+  /// decode cache told; returns its transactions (as end_insn()).
+  unsigned replay_store(const StagedStore* s, unsigned n, unsigned size) {
+    begin_insn(true);
+    for (unsigned i = 0; i < n; ++i) {
+      record(s[i].paddr, size);
+      std::memcpy(s[i].host, &s[i].value, size); // (little-endian: the low bytes)
+      m_dcache.on_store(s[i].paddr, size);
+    }
     return end_insn();
   }
   uint32_t segment_bytes() const { return m_seg_bytes; }

@@ -216,13 +216,14 @@ public:
 
 // Register roles in translated code. Everything else a lane needs lives below the stack
 // pointer (the red zone: translated code calls nothing).
-constexpr Reg LANE_STATE = RBX;  // the lane's HartState
-constexpr Reg SEGS = RBP;        // the lane's column of the segment table
-constexpr Reg PAGES = R13;       // the DMI pages
-constexpr int32_t RZ_SLOT = -8;  // [rsp - 8]: the lane's thread slot
-constexpr int32_t RZ_SAVE = -16; // the lane's save row
-constexpr int32_t RZ_LANE = -24; // the lane index
-constexpr int32_t RZ_ARGS = -32; // RunLanes*
+constexpr Reg LANE_STATE = RBX;   // the lane's HartState
+constexpr Reg SEGS = RBP;         // the lane's column of the segment table
+constexpr Reg PAGES = R13;        // the DMI pages
+constexpr int32_t RZ_SLOT = -8;   // [rsp - 8]: the lane's thread slot
+constexpr int32_t RZ_SAVE = -16;  // the lane's save row
+constexpr int32_t RZ_LANE = -24;  // the lane index
+constexpr int32_t RZ_ARGS = -32;  // RunLanes*
+constexpr int32_t RZ_STORE = -40; // the lane's StagedStore
 /// Host registers that hold guest x registers across a lane's run (RAX, RCX, RDX: scratch).
 constexpr Reg X_HOST[] = {RSI, RDI, R8, R9, R10, R11, R12, R14, R15};
 /// xmm0 is scratch; xmm1..15 hold guest f registers.
@@ -308,6 +309,21 @@ Kind kind_of(const Decoded& d) {
   }
 }
 
+/// The bytes a store writes (0: not a store).
+unsigned store_size(const Decoded& d) {
+  switch (d.op) {
+  case Op::SB:
+    return 1;
+  case Op::SH:
+    return 2;
+  case Op::SW:
+  case Op::FSW:
+    return 4;
+  default:
+    return 0;
+  }
+}
+
 /// The registers a translated instruction reads and writes: index 0..32 for x, 64 + n for f,
 /// -1 for none.
 struct Operands {
@@ -362,6 +378,12 @@ Operands operands(const Decoded& d) {
   case Op::FLT_S:
   case Op::FLE_S:
     return {xd, f1, f2};
+  case Op::SB:
+  case Op::SH:
+  case Op::SW:
+    return {-1, x1, x2};
+  case Op::FSW:
+    return {-1, x1, f2};
   default: // the integer register-register operations
     return {xd, x1, x2};
   }
@@ -693,24 +715,7 @@ private:
       e.test_imm(RAX, size - 1);
       bail.push_back(e.jcc(NE));
     }
-    // off = a - SIMT_STACK_VBASE; outside the region: the address itself.
-    e.lea(RCX, {RAX, static_cast<int32_t>(0u - SIMT_STACK_VBASE)});
-    e.alu_imm(7, RCX, m.stack_region);
-    const size_t global = e.jcc(AE);
-    e.alu_imm(5, RCX, m.stack_low); // o = off - low; below: a stack overflow
-    bail.push_back(e.jcc(B));
-    // paddr = base + ((o >> 2) * slots + slot) * 4 + (o & 3)
-    e.mov_rr32(RAX, RCX);
-    e.shift_imm(5, RAX, 2);
-    e.imul_imm(RAX, RAX, m.slots);
-    e.alu_mem(0x03, RAX, rz(RZ_SLOT));
-    e.shift_imm(4, RAX, 2);
-    if (size < 4) {
-      e.alu_imm(4, RCX, 3);
-      e.alu_rr(0x01, RAX, RCX);
-    }
-    e.alu_imm(0, RAX, m.stack_base);
-    e.bind(global);
+    translate_address(size, bail);
     // The segment, for LaneMemory::replay_load().
     e.mov_rr32(RDX, RAX);
     e.shift_imm(5, RDX, m.seg_shift);
@@ -727,6 +732,67 @@ private:
       put_f(Fr(d.rd), RCX);
     else
       put(X(d.rd), RCX);
+  }
+
+public:
+  /// The run's last instruction, a store of `size` bytes: staged in the lane's StagedStore
+  /// (RZ_STORE), or, when the lane cannot stage it (misaligned, stack overflow, no DMI page),
+  /// RunLanes::store_refused set and the lane goes on (the interpreter runs the store).
+  void store(const Decoded& d, unsigned size) {
+    std::vector<size_t> refuse;
+    get(RAX, X(d.rs1));
+    if (d.imm)
+      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
+    if (size > 1) {
+      e.test_imm(RAX, size - 1);
+      refuse.push_back(e.jcc(NE));
+    }
+    translate_address(size, refuse);
+    e.mov_rr32(RDX, RAX);
+    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
+    e.load64(RDX, {PAGES, 0, RDX, 8});
+    e.test_rr(RDX, RDX, true);
+    refuse.push_back(e.jcc(E));
+    e.load64(RCX, rz(RZ_STORE));
+    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
+    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
+    e.alu_rr(0x01, RDX, RAX, true); // the host address
+    e.op_mem(0, true, {0x89}, RDX, {RCX, static_cast<int32_t>(offsetof(StagedStore, host))});
+    if (d.op == Op::FSW)
+      get_f(RAX, Fr(d.rs2));
+    else
+      get(RAX, X(d.rs2));
+    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, value))}, RAX);
+    const size_t done = e.jmp();
+    for (size_t at : refuse)
+      e.bind(at);
+    e.load64(RCX, rz(RZ_ARGS));
+    e.store_imm32({RCX, static_cast<int32_t>(offsetof(RunLanes, store_refused))}, 1);
+    e.bind(done);
+  }
+
+private:
+  /// eax: a virtual address -> its physical one (LaneMemory::translate); a stack overflow jumps
+  /// to one of `out`.
+  void translate_address(unsigned size, std::vector<size_t>& out) {
+    // off = a - SIMT_STACK_VBASE; outside the region: the address itself.
+    e.lea(RCX, {RAX, static_cast<int32_t>(0u - SIMT_STACK_VBASE)});
+    e.alu_imm(7, RCX, m.stack_region);
+    const size_t global = e.jcc(AE);
+    e.alu_imm(5, RCX, m.stack_low); // o = off - low; below: a stack overflow
+    out.push_back(e.jcc(B));
+    // paddr = base + ((o >> 2) * slots + slot) * 4 + (o & 3)
+    e.mov_rr32(RAX, RCX);
+    e.shift_imm(5, RAX, 2);
+    e.imul_imm(RAX, RAX, m.slots);
+    e.alu_mem(0x03, RAX, rz(RZ_SLOT));
+    e.shift_imm(4, RAX, 2);
+    if (size < 4) {
+      e.alu_imm(4, RCX, 3);
+      e.alu_rr(0x01, RAX, RCX);
+    }
+    e.alu_imm(0, RAX, m.stack_base);
+    e.bind(global);
   }
 
   Emitter& e;
@@ -827,6 +893,18 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     t.host_fp |= k == Kind::FP_HOST;
     t.uses_fp |= k == Kind::FP_HOST || k == Kind::FP_OTHER || k == Kind::FLOAD;
   }
+  // The store that ends the run, staged (it needs its operands; it writes no register).
+  const unsigned stored = count < len ? store_size(d[count]) : 0;
+  if (stored) {
+    const Operands o = operands(d[count]);
+    for (int reg : {o.rs1, o.rs2}) {
+      ++uses[reg];
+      read_first[reg] |= !written_reg[reg];
+    }
+    t.uses_fp |= d[count].op == Op::FSW;
+    t.store_size = static_cast<uint8_t>(stored);
+    ++count;
+  }
   if (count < MIN_LENGTH)
     return;
 
@@ -871,6 +949,12 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, slot))});
   e.load32(RDX, {RDX, 0, RAX, 4});
   e.store32(rz(RZ_SLOT), RDX);
+  if (stored) {
+    e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, store))});
+    e.shift_imm(4, RAX, 4, true); // lane * sizeof(StagedStore)
+    e.alu_rr(0x01, RDX, RAX, true);
+    e.op_mem(0, true, {0x89}, RDX, rz(RZ_STORE));
+  }
   for (int g : xs)
     if (read_first[g] || written_reg[g])
       body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
@@ -887,11 +971,13 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     e.op_mem(0, true, {0x89}, RAX, rz(RZ_SAVE));
   }
   unsigned li = 0;
-  for (unsigned i = 0; i < count; ++i) {
+  for (unsigned i = 0; i < count - (stored ? 1 : 0); ++i) {
     const Kind k = kind_of(d[i]);
     body.insn(d[i], pc + 4 * i, li);
     li += k == Kind::LOAD || k == Kind::FLOAD;
   }
+  if (stored)
+    body.store(d[count - 1], stored);
   // The registers the run wrote, back from host registers.
   for (int g : xs)
     if (written_reg[g])
@@ -936,7 +1022,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   t.saved = saved;
   t.code = code;
   const Kind last = kind_of(d[count - 1]);
-  t.last_load = last == Kind::LOAD || last == Kind::FLOAD;
+  t.last_load = !stored && (last == Kind::LOAD || last == Kind::FLOAD);
   r = t;
   ++m_translated;
 }

@@ -6,9 +6,12 @@
 /// A translated run is one host function that runs the run's instructions lane after lane: the
 /// dispatch, the decoded fields and the lane memory's constants are in the code. It is exact
 /// because of what the run loop guarantees (docs/simt.md, "Translated runs"):
-///  - a run ends after its first store and the translation stops before it, so a translated
-///    run only reads memory, and lane after lane reads what lockstep reads;
-///  - every load stores its segment in a table that LaneMemory::replay_loads() counts after the
+///  - a run ends after its first store and so does a translation, so a translated run only
+///    reads memory, lane after lane what lockstep reads, up to its last instruction; when that
+///    is a store, each lane stages it (address, DMI page, value) and LaneMemory::replay_store()
+///    writes them after every lane ran (every lane's store after every lane's loads, as in
+///    lockstep), or the interpreter runs it when some lane could not stage it;
+///  - every load stores its segment in a table that LaneMemory::replay_load() counts after the
 ///    lanes, with the coalescer's own rule and in its lane order;
 ///  - anything the code does not handle itself (a misaligned or faulting address, a page
 ///    without DMI, a stack overflow, a NaN compare operand, a division by zero or overflow, a
@@ -21,6 +24,7 @@
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/hart_state.h"
 #include "models/cpu/isa.h"
+#include "models/simt/lane_memory.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -29,8 +33,6 @@
 
 namespace simt {
 
-class LaneMemory;
-
 /// The arguments of a translated run (the emitted code reads them at these offsets).
 struct RunLanes {
   cpu::HartState* const* state; ///< the lanes' states, in lane order
@@ -38,7 +40,9 @@ struct RunLanes {
   uint32_t* save;               ///< [lane][saved register]: what the run overwrites
   uint32_t* segs;               ///< [load][lane] (stride MAX_LANES): each load's segment
   uint8_t* const* pages;        ///< LaneMemory's DMI pages (nullptr: not mapped directly)
+  StagedStore* store;           ///< [lane]: the run's last instruction, a store, staged
   uint32_t n;                   ///< lanes
+  uint32_t store_refused;       ///< set by the code: some lane's store cannot be staged
 };
 
 class RunTranslator {
@@ -46,7 +50,7 @@ public:
   static constexpr unsigned MAX_LANES = 32;
   static constexpr unsigned MAX_LOADS = 64; ///< loads per translated run
   static constexpr unsigned MAX_SAVED = 64; ///< registers (x and f) a run may write
-  static constexpr unsigned MIN_LENGTH = 2; ///< shorter prefixes stay interpreted
+  static constexpr unsigned MIN_LENGTH = 4; ///< shorter prefixes stay interpreted
   static constexpr unsigned MAX_BAILS = 64; ///< give-ups (not flag ones) before a run stays
                                             ///< interpreted
   /// 0: every lane ran the run; else 1 + the lane index that gave up (lanes up to it ran).
@@ -62,6 +66,7 @@ public:
     bool host_fp = false;   ///< has host-FPU arithmetic: the host flags are checked after it
     bool uses_fp = false;   ///< has F instructions: needs every live lane with FS Dirty, RNE
     bool last_load = false; ///< its last instruction is a load
+    uint8_t store_size = 0; ///< its last instruction is a store of this many bytes (0: none)
     uint32_t bails = 0;
     Code code = nullptr;
     uint16_t save_off[MAX_SAVED] = {}; ///< HartState byte offsets of the saved registers
@@ -98,6 +103,7 @@ public:
   /// The tables a translated run fills (RunLanes::save and ::segs), shared by every warp.
   uint32_t* save_table() { return m_save.data(); }
   uint32_t* segment_table() { return m_segs.data(); }
+  StagedStore* store_table() { return m_stores.data(); }
 
   /// Runs translated so far (a run translated again after a code change counts again).
   uint64_t translated() const { return m_translated; }
@@ -117,6 +123,7 @@ private:
   std::vector<uint8_t> m_last_way = std::vector<uint8_t>(size_t{1} << SET_BITS);
   std::vector<uint32_t> m_save = std::vector<uint32_t>(size_t{MAX_LANES} * MAX_SAVED);
   std::vector<uint32_t> m_segs = std::vector<uint32_t>(size_t{MAX_LOADS} * MAX_LANES);
+  std::vector<StagedStore> m_stores = std::vector<StagedStore>(MAX_LANES);
   uint8_t* m_arena = nullptr; ///< the code, executable view
   uint8_t* m_write = nullptr; ///< the same memory, writable view
   size_t m_used = 0;

@@ -494,7 +494,8 @@ uint32_t Warp::run_translated(const WarpEnv& env, uint32_t pc, uint32_t words, u
   const uint32_t n = m_list.n;
   uint32_t* const save = tr.save_table();
   uint32_t* const segs = tr.segment_table();
-  const RunLanes lanes{m_list.state, m_list.slot, save, segs, env.mem.layout().pages, n};
+  RunLanes lanes{m_list.state,           m_list.slot,      save, segs,
+                 env.mem.layout().pages, tr.store_table(), n,    0};
   if (t.host_fp)
     cpu::fp::flags_begin(m_fp.host_common);
   uint32_t gave_up = t.code(&lanes);
@@ -519,6 +520,14 @@ uint32_t Warp::run_translated(const WarpEnv& env, uint32_t pc, uint32_t words, u
   }
   if (t.last_load)
     r.transactions = last;
+  if (t.store_size) {
+    // Every lane staged the run's store: written now, after every lane's loads; else the
+    // interpreter runs it.
+    if (lanes.store_refused)
+      return t.count - 1;
+    r.transactions = env.mem.replay_store(lanes.store, n, t.store_size);
+    transactions += r.transactions;
+  }
   return t.count;
 }
 
@@ -622,14 +631,16 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
         // The run's translated prefix first, lane after lane (IPDOM: MinSP-PC's runs also end
         // after a write of sp, which the translation does not know of); the interpreter goes on
         // from the first word it left.
+        bool ended = false; // the translation ran the whole run (to its end or its store)
         if (IPDOM && env.translator && len >= RunTranslator::MIN_LENGTH) {
           done = run_translated(env, pc, words, len, d, transactions, r);
-          const uint32_t at = done < len ? done : done - 1; // (the last word, all translated)
+          ended = done == len || (done && (d[done - 1].flags & OP_STORE));
+          const uint32_t at = ended ? done - 1 : done; // the last word run, or the next one
           pc += 4 * at;
           d += at;
         }
         flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
-        for (; done < len;) {
+        for (; !ended;) {
           loop.d = d;
           if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
             break;

@@ -140,6 +140,7 @@ struct Bench {
                           }};
   simt::LaneMemory lm{params, mem, dcache};
   simt::RunTranslator tr{lm, dcache};
+  bool refused = false; ///< the last run's store could not be staged
 
   explicit Bench(const std::vector<uint32_t>& words) {
     for (size_t i = 0; i < words.size(); ++i)
@@ -157,85 +158,138 @@ struct Bench {
       state.push_back(&lanes[i]);
       slot.push_back(static_cast<uint32_t>(i));
     }
-    const simt::RunLanes a{state.data(),      slot.data(),
-                           tr.save_table(),   tr.segment_table(),
-                           lm.layout().pages, static_cast<uint32_t>(lanes.size())};
-    return r.code(&a);
+    simt::RunLanes a{state.data(),
+                     slot.data(),
+                     tr.save_table(),
+                     tr.segment_table(),
+                     lm.layout().pages,
+                     tr.store_table(),
+                     static_cast<uint32_t>(lanes.size()),
+                     0};
+    const uint32_t gave_up = r.code(&a);
+    refused = a.store_refused != 0;
+    return gave_up;
   }
 };
 
-// addi a0, a0, 1 / slli a1, a0, 3 / sub a2, a1, a0 (a2 = 7 (a0 + 1))
-constexpr uint32_t ADDI_A0 = 0x00150513u, SLLI_A1 = 0x00351593u, SUB_A2 = 0x40a58633u;
+// addi a0, a0, 1 / slli a1, a0, 3 / sub a2, a1, a0 (a2 = 7 (a0 + 1)) / addi a3, a2, 5
+constexpr uint32_t ADDI_A0 = 0x00150513u, SLLI_A1 = 0x00351593u, SUB_A2 = 0x40a58633u,
+                   ADDI_A3 = 0x00560693u;
 constexpr uint32_t ADDI_A0_2 = 0x00250513u; // addi a0, a0, 2
+constexpr uint32_t LW_A1 = 0x00052583u;     // lw a1, 0(a0)
+constexpr uint32_t ADDI_A2 = 0x00158613u;   // addi a2, a1, 1
+constexpr uint32_t SW_A2 = 0x00c72023u;     // sw a2, 0(a4)
+constexpr uint32_t DATA = 0x80010000u;
+
+/// Maps the page of `addr` directly (translated code reads only the lane memory's DMI pages:
+/// the interpreter's first access maps them).
+void map_page(Bench& b, uint32_t addr) {
+  b.lm.begin_insn(false);
+  uint32_t v = 0;
+  simt::LaneMemory::Lane lane{b.lm, 0};
+  ASSERT_EQ(lane.load<uint32_t>(addr, v), cpu::MemStatus::OK);
+  b.lm.end_insn();
+}
 
 TEST(TranslatedRuns, LanesRunTheTranslationAndItIsDroppedWhenItsCodeChanges) {
   if (!simt::RunTranslator::available())
     GTEST_SKIP() << "no translation on this host";
-  Bench b({ADDI_A0, SLLI_A1, SUB_A2});
+  Bench b({ADDI_A0, SLLI_A1, SUB_A2, ADDI_A3});
   std::vector<cpu::HartState> lanes(5);
   for (uint32_t i = 0; i < lanes.size(); ++i)
     lanes[i].x[10] = 10 * i;
   simt::RunTranslator::Run* r = nullptr;
-  ASSERT_EQ(b.run(3, lanes, &r), 0u);
-  EXPECT_EQ(r->count, 3u);
-  EXPECT_EQ(r->saved, 3u); // a0, a1, a2
+  ASSERT_EQ(b.run(4, lanes, &r), 0u);
+  EXPECT_EQ(r->count, 4u);
+  EXPECT_EQ(r->saved, 4u); // a0, a1, a2, a3
   for (uint32_t i = 0; i < lanes.size(); ++i) {
     EXPECT_EQ(lanes[i].x[10], 10 * i + 1) << i;
     EXPECT_EQ(lanes[i].x[11], 8 * (10 * i + 1)) << i;
     EXPECT_EQ(lanes[i].x[12], 7 * (10 * i + 1)) << i;
+    EXPECT_EQ(lanes[i].x[13], 7 * (10 * i + 1) + 5) << i;
   }
   EXPECT_EQ(b.tr.translated(), 1u);
   // Found again; a store of the same word changes no code and keeps it.
   b.mem.write32(Bench::CODE, ADDI_A0);
   b.dcache.on_store(Bench::CODE, 4);
-  ASSERT_EQ(b.run(3, lanes, &r), 0u);
+  ASSERT_EQ(b.run(4, lanes, &r), 0u);
   EXPECT_EQ(b.tr.translated(), 1u);
   // A new word: translated again, from the new code.
   b.mem.write32(Bench::CODE, ADDI_A0_2);
   b.dcache.on_store(Bench::CODE, 4);
-  ASSERT_EQ(b.run(3, lanes, &r), 0u);
+  ASSERT_EQ(b.run(4, lanes, &r), 0u);
   EXPECT_EQ(b.tr.translated(), 2u);
   for (uint32_t i = 0; i < lanes.size(); ++i)
     EXPECT_EQ(lanes[i].x[10], 10 * i + 4) << i; // + 1, + 1, + 2
+  // Shorter than MIN_LENGTH: interpreted.
+  EXPECT_EQ(b.run(simt::RunTranslator::MIN_LENGTH - 1, lanes, &r), ~0u);
+  EXPECT_EQ(r->count, 0u);
 }
 
 TEST(TranslatedRuns, ALaneThatCannotGoOnGivesUpWithTheRegistersItWillOverwriteSaved) {
   if (!simt::RunTranslator::available())
     GTEST_SKIP() << "no translation on this host";
-  // addi a0, a0, 1 / lw a1, 0(a0) / addi a2, a1, 1: lane 2's a0 + 1 is misaligned.
-  Bench b({ADDI_A0, 0x00052583u, 0x00158613u});
+  // addi a0, a0, 1 / lw a1, 0(a0) / addi a2, a1, 1 / addi a3, a2, 5: lane 2's a0 + 1 is
+  // misaligned.
+  Bench b({ADDI_A0, LW_A1, ADDI_A2, ADDI_A3});
   std::vector<cpu::HartState> lanes(4);
   for (uint32_t i = 0; i < lanes.size(); ++i) {
-    lanes[i].x[10] = i == 2 ? 0x80010001u : 0x80010003u; // + 1: aligned but in lane 2
+    lanes[i].x[10] = i == 2 ? DATA + 1 : DATA + 3; // + 1: aligned but in lane 2
     lanes[i].x[11] = 100 + i;
     lanes[i].x[12] = 200 + i;
   }
-  b.mem.write32(0x80010004u, 0x12345678u);
-  // The page mapped directly (translated code only reads the lane memory's DMI pages: the
-  // interpreter's first access maps them).
-  b.lm.begin_insn(false);
-  uint32_t v = 0;
-  simt::LaneMemory::Lane lane{b.lm, 0};
-  ASSERT_EQ(lane.load<uint32_t>(0x80010004u, v), cpu::MemStatus::OK);
-  b.lm.end_insn();
+  b.mem.write32(DATA + 4, 0x12345678u);
+  map_page(b, DATA);
   simt::RunTranslator::Run* r = nullptr;
-  EXPECT_EQ(b.run(3, lanes, &r), 3u); // 1 + the lane that gave up
-  ASSERT_EQ(r->saved, 3u);
-  // Lanes 0 and 1 ran it; each lane saved a0, a1, a2 as they were before it started.
+  EXPECT_EQ(b.run(4, lanes, &r), 3u); // 1 + the lane that gave up
+  ASSERT_EQ(r->saved, 4u);
+  // Lanes 0 and 1 ran it; each lane saved a0, a1, a2, a3 as they were before it started.
   for (uint32_t i = 0; i < 2; ++i) {
     EXPECT_EQ(lanes[i].x[11], 0x12345678u) << i;
-    EXPECT_EQ(lanes[i].x[12], 0x12345679u) << i;
+    EXPECT_EQ(lanes[i].x[13], 0x12345679u + 5) << i;
   }
   const uint32_t* save = b.tr.save_table();
   for (uint32_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(save[i * 3 + 1], 100 + i) << i; // (the order of first writes: a0, a1, a2)
-    EXPECT_EQ(save[i * 3 + 2], 200 + i) << i;
+    EXPECT_EQ(save[i * 4 + 1], 100 + i) << i; // (in the order of first writes: a0, a1, a2, a3)
+    EXPECT_EQ(save[i * 4 + 2], 200 + i) << i;
   }
   EXPECT_EQ(lanes[3].x[11], 103u); // not reached
   // The segment of each lane that loaded (a direct-path segment number).
-  const uint32_t seg = 0x80010004u >> __builtin_ctz(b.params.segment_bytes);
+  const uint32_t seg = (DATA + 4) >> __builtin_ctz(b.params.segment_bytes);
   EXPECT_EQ(b.tr.segment_table()[0], seg);
   EXPECT_EQ(b.tr.segment_table()[1], seg);
+}
+
+TEST(TranslatedRuns, TheStoreThatEndsARunIsStagedNotWritten) {
+  if (!simt::RunTranslator::available())
+    GTEST_SKIP() << "no translation on this host";
+  // addi a0 / slli a1 / sub a2 / sw a2, 0(a4): each lane stages its a2 for its a4.
+  Bench b({ADDI_A0, SLLI_A1, SUB_A2, SW_A2});
+  map_page(b, DATA);
+  std::vector<cpu::HartState> lanes(3);
+  for (uint32_t i = 0; i < lanes.size(); ++i) {
+    lanes[i].x[10] = i;
+    lanes[i].x[14] = DATA + 8 * i;
+  }
+  simt::RunTranslator::Run* r = nullptr;
+  ASSERT_EQ(b.run(4, lanes, &r), 0u);
+  EXPECT_EQ(r->count, 4u);
+  EXPECT_EQ(r->store_size, 4u);
+  EXPECT_FALSE(b.refused);
+  const simt::StagedStore* st = b.tr.store_table();
+  for (uint32_t i = 0; i < lanes.size(); ++i) {
+    EXPECT_EQ(b.mem.read32(DATA + 8 * i), 0u) << i; // not written: staged
+    EXPECT_EQ(st[i].paddr, DATA + 8 * i) << i;
+    EXPECT_EQ(st[i].value, 7 * (i + 1)) << i;
+  }
+  // Written by the lane memory, lane after lane, one transaction (one 64-byte segment).
+  EXPECT_EQ(b.lm.replay_store(st, 3, 4), 1u);
+  for (uint32_t i = 0; i < lanes.size(); ++i)
+    EXPECT_EQ(b.mem.read32(DATA + 8 * i), 7 * (i + 1)) << i;
+  // A misaligned address in one lane: the others run the run, and no lane's store is taken.
+  lanes[1].x[14] = DATA + 2;
+  ASSERT_EQ(b.run(4, lanes, &r), 0u);
+  EXPECT_TRUE(b.refused);
 }
 
 } // namespace
