@@ -224,6 +224,7 @@ constexpr int32_t RZ_SAVE = -16;  // the lane's save row
 constexpr int32_t RZ_LANE = -24;  // the lane index
 constexpr int32_t RZ_ARGS = -32;  // RunLanes*
 constexpr int32_t RZ_STORE = -40; // the lane's StagedStore
+constexpr uint8_t SP_FIELD = 2;   // a word whose rd field is sp
 /// Host registers that hold guest x registers across a lane's run (RAX, RCX, RDX: scratch).
 constexpr Reg X_HOST[] = {RSI, RDI, R8, R9, R10, R11, R12, R14, R15};
 /// xmm0 is scratch; xmm1..15 hold guest f registers.
@@ -807,8 +808,9 @@ bool RunTranslator::available() {
   return GRUG_TRANSLATE != 0;
 }
 
-RunTranslator::RunTranslator(const LaneMemory& memory, const cpu::DecodeCache& dcache)
-    : m_memory(memory), m_dcache(dcache), m_runs(RUNS) {
+RunTranslator::RunTranslator(const LaneMemory& memory, const cpu::DecodeCache& dcache,
+                             bool end_after_sp)
+    : m_memory(memory), m_dcache(dcache), m_end_after_sp(end_after_sp), m_runs(RUNS) {
 #if GRUG_TRANSLATE
   // Two views of one memory file: the code is written through one and run through the other,
   // so no page is ever writable and executable (W^X) and installing needs no system call.
@@ -863,6 +865,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   // within the table sizes. Per guest register: uses, and whether the run reads it before it
   // writes it.
   unsigned count = 0, loads = 0, saved = 0;
+  bool ended_at_sp = false;
   unsigned uses[F + 32] = {};
   bool read_first[F + 32] = {}, written_reg[F + 32] = {};
   for (; count < len; ++count) {
@@ -892,9 +895,14 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     loads += is_load;
     t.host_fp |= k == Kind::FP_HOST;
     t.uses_fp |= k == Kind::FP_HOST || k == Kind::FP_OTHER || k == Kind::FLOAD;
+    if (m_end_after_sp && w.rd == SP_FIELD) {
+      ended_at_sp = true; // (an f2 destination too, as the run loop counts it)
+      ++count;
+      break;
+    }
   }
   // The store that ends the run, staged (it needs its operands; it writes no register).
-  const unsigned stored = count < len ? store_size(d[count]) : 0;
+  const unsigned stored = count < len && !ended_at_sp ? store_size(d[count]) : 0;
   if (stored) {
     const Operands o = operands(d[count]);
     for (int reg : {o.rs1, o.rs2}) {

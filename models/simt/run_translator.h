@@ -77,7 +77,10 @@ public:
   static bool available();
 
   /// `memory`'s stack translation, segment size and DMI pages are compiled into the code.
-  RunTranslator(const LaneMemory& memory, const cpu::DecodeCache& dcache);
+  /// `end_after_sp`: a translation ends after the first word whose rd field is sp (MinSP-PC's
+  /// runs do: a write of sp changes the lanes' priority).
+  RunTranslator(const LaneMemory& memory, const cpu::DecodeCache& dcache,
+                bool end_after_sp = false);
   ~RunTranslator();
   RunTranslator(const RunTranslator&) = delete;
   RunTranslator& operator=(const RunTranslator&) = delete;
@@ -119,6 +122,7 @@ private:
 
   const LaneMemory& m_memory;
   const cpu::DecodeCache& m_dcache;
+  bool m_end_after_sp;
   std::vector<Run> m_runs;
   std::vector<uint8_t> m_last_way = std::vector<uint8_t>(size_t{1} << SET_BITS);
   std::vector<uint32_t> m_save = std::vector<uint32_t>(size_t{MAX_LANES} * MAX_SAVED);

@@ -88,7 +88,8 @@ SimtCluster::SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::Sta
   for (uint32_t c = 0; c < m_params.cores; ++c)
     m_cores.push_back(std::make_unique<SimtCore>(c, m_params));
   if (m_params.translate && !m_params.timed && RunTranslator::available())
-    m_translator = std::make_unique<RunTranslator>(m_mem, m_dcache);
+    m_translator = std::make_unique<RunTranslator>(
+        m_mem, m_dcache, m_params.reconvergence == Reconvergence::MINSP_PC);
   m_timing_params = timing;
   m_timing_params.issue_cycles = m_params.issue_cycles();
   rebuild_profile(); // no image yet: everything counts as "unknown"

@@ -612,7 +612,9 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           words = std::min(words, to_rpc);
         }
       } else {
-        limit = std::min(limit, minsp_pc_run_bound(pc, mask));
+        const uint32_t to_others = minsp_pc_run_bound(pc, mask);
+        limit = std::min(limit, to_others);
+        words = std::min(words, to_others);
       }
       enter(pc);
       const uint32_t in_profile_run = hi - (pc - t_prof_base) / 4;
@@ -628,13 +630,13 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           make_lane_list(mask);
         LaneLoop<true, LaneMemory::DirectLane> loop{d,    m_lanes.data(), m_list, m_live,
                                                     m_fp, env.mem,        nullptr};
-        // The run's translated prefix first, lane after lane (IPDOM: MinSP-PC's runs also end
-        // after a write of sp, which the translation does not know of); the interpreter goes on
-        // from the first word it left.
-        bool ended = false; // the translation ran the whole run (to its end or its store)
-        if (IPDOM && env.translator && len >= RunTranslator::MIN_LENGTH) {
+        // The run's translated prefix first, lane after lane (MinSP-PC: its translator ends
+        // them after a write of sp too); the interpreter goes on from the first word it left.
+        bool ended = false; // the translation ran the whole run (to its end, store or sp write)
+        if (env.translator && len >= RunTranslator::MIN_LENGTH) {
           done = run_translated(env, pc, words, len, d, transactions, r);
-          ended = done == len || (done && (d[done - 1].flags & OP_STORE));
+          ended = done == len ||
+                  (done && ((d[done - 1].flags & OP_STORE) || (!IPDOM && d[done - 1].rd == SP)));
           const uint32_t at = ended ? done - 1 : done; // the last word run, or the next one
           pc += 4 * at;
           d += at;

@@ -1,7 +1,8 @@
 // Translated sequential runs (models/simt/run_translator.h) against the interpreter: every
-// kernel run with simt.translate on and off must leave the same memory and the same statistics,
-// bit for bit, and fault with the same report; the translations must be used (runs were
-// translated) and dropped when the code they came from changes.
+// kernel run with simt.translate on and off, under both reconvergence policies, must leave the
+// same memory and the same statistics, bit for bit, and fault with the same report; the
+// translations must be used (runs were translated) and dropped when the code they came from
+// changes.
 #include "firmware/include/simt.h"
 #include "firmware/simt/kernel_funcs.h"
 #include "firmware/tests/fp_vectors.h"
@@ -38,8 +39,9 @@ struct Outcome {
 };
 
 Outcome run_test_kernel(const std::string& kernel, uint32_t threads, bool translate,
-                        uint64_t max_instructions = 0) {
-  auto p = small_params(Reconvergence::IPDOM);
+                        uint64_t max_instructions = 0,
+                        Reconvergence policy = Reconvergence::IPDOM) {
+  auto p = small_params(policy);
   p.translate = translate;
   p.max_instructions = max_instructions;
   SimtTestMemory mem(4u << 20, p.thread_slots() * p.stack_bytes);
@@ -72,15 +74,19 @@ Outcome run_test_kernel(const std::string& kernel, uint32_t threads, bool transl
 TEST(TranslatedRuns, TestKernelsLeaveWhatTheInterpreterLeaves) {
   if (!simt::RunTranslator::available())
     GTEST_SKIP() << "no translation on this host";
-  for (const char* kernel : {"k_all", "k_identity"}) {
-    const Outcome a = run_test_kernel(kernel, 100, true), b = run_test_kernel(kernel, 100, false);
-    ASSERT_EQ(a.state, SimtCluster::State::DONE) << kernel << ": " << a.report;
-    ASSERT_EQ(b.state, SimtCluster::State::DONE) << kernel << ": " << b.report;
-    EXPECT_GT(a.translated, 0u) << kernel;
-    EXPECT_EQ(b.translated, 0u) << kernel;
-    EXPECT_EQ(a.out, b.out) << kernel;
-    EXPECT_EQ(a.stats, b.stats) << kernel;
-  }
+  for (const auto policy : {Reconvergence::IPDOM, Reconvergence::MINSP_PC})
+    for (const char* kernel : {"k_all", "k_identity"}) {
+      const Outcome a = run_test_kernel(kernel, 100, true, 0, policy);
+      const Outcome b = run_test_kernel(kernel, 100, false, 0, policy);
+      const std::string what =
+          std::string(kernel) + (policy == Reconvergence::IPDOM ? "" : " minsp_pc");
+      ASSERT_EQ(a.state, SimtCluster::State::DONE) << what << ": " << a.report;
+      ASSERT_EQ(b.state, SimtCluster::State::DONE) << what << ": " << b.report;
+      EXPECT_GT(a.translated, 0u) << what;
+      EXPECT_EQ(b.translated, 0u) << what;
+      EXPECT_EQ(a.out, b.out) << what;
+      EXPECT_EQ(a.stats, b.stats) << what;
+    }
 }
 
 TEST(TranslatedRuns, FaultsAreReportedAsTheInterpreterReportsThem) {
@@ -103,14 +109,17 @@ TEST(TranslatedRuns, FaultsAreReportedAsTheInterpreterReportsThem) {
 /// An image of firmware/simt run with translation on and off (run_image's arguments).
 void expect_image_as_interpreted(const std::string& image, uint32_t threads, uint32_t results,
                                  uint32_t words) {
-  const auto a = simt::test::run_image(image, Reconvergence::IPDOM, false, threads, results, words,
-                                       0xa5a5a5a5u, true);
-  const auto b = simt::test::run_image(image, Reconvergence::IPDOM, false, threads, results, words,
-                                       0xa5a5a5a5u, false);
-  ASSERT_TRUE(a.done && b.done) << image;
-  EXPECT_GT(a.translated, 0u) << image;
-  EXPECT_EQ(a.words, b.words) << image;
-  EXPECT_EQ(a.stats, b.stats) << image;
+  for (const auto policy : {Reconvergence::IPDOM, Reconvergence::MINSP_PC}) {
+    const std::string what = image + (policy == Reconvergence::IPDOM ? "" : " minsp_pc");
+    const auto a =
+        simt::test::run_image(image, policy, false, threads, results, words, 0xa5a5a5a5u, true);
+    const auto b =
+        simt::test::run_image(image, policy, false, threads, results, words, 0xa5a5a5a5u, false);
+    ASSERT_TRUE(a.done && b.done) << what;
+    EXPECT_GT(a.translated, 0u) << what;
+    EXPECT_EQ(a.words, b.words) << what;
+    EXPECT_EQ(a.stats, b.stats) << what;
+  }
 }
 
 TEST(TranslatedRuns, IsaImagesLeaveWhatTheInterpreterLeaves) {
