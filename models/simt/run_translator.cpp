@@ -179,6 +179,19 @@ public:
   void cvtsi2ss_mem(unsigned x, const Mem& m) { op_mem(0xf3, false, {0x0f, 0x2a}, x, m); }
   void cvtsi2ss_r64(unsigned x, Reg r) { op_rr(0xf3, true, {0x0f, 0x2a}, x, r); }
   void xorps(unsigned a, unsigned b) { op_rr(0, false, {0x0f, 0x57}, a, b); }
+  /// vfm*213ss x, v, r/m (VEX.LIG.66.0F38.W0 `opc`): x = +-(x * v) +- r/m.
+  void vex_fma213(uint8_t opc, unsigned x, unsigned v, const Mem* m, unsigned rm_reg) {
+    const unsigned b = m ? static_cast<unsigned>(m->base) : rm_reg;
+    const unsigned xi = m && m->index >= 0 ? static_cast<unsigned>(m->index) : 0;
+    byte(0xc4);
+    byte(((~x >> 3) & 1) << 7 | ((~xi >> 3) & 1) << 6 | ((~b >> 3) & 1) << 5 | 0x02);
+    byte(((~v & 15) << 3) | 0x01); // W0, L0, pp 66
+    byte(opc);
+    if (m)
+      modrm(x, *m);
+    else
+      byte(0xc0 | ((x & 7) << 3) | (rm_reg & 7));
+  }
 
   void movaps(unsigned dst, unsigned src) { op_rr(0, false, {0x0f, 0x28}, dst, src); }
   /// movd r32 <- xmm / xmm <- r32.
@@ -227,8 +240,15 @@ constexpr int32_t RZ_STORE = -40; // the lane's StagedStore
 constexpr uint8_t SP_FIELD = 2;   // a word whose rd field is sp
 /// Host registers that hold guest x registers across a lane's run (RAX, RCX, RDX: scratch).
 constexpr Reg X_HOST[] = {RSI, RDI, R8, R9, R10, R11, R12, R14, R15};
-/// xmm0 is scratch; xmm1..15 hold guest f registers.
-constexpr unsigned F_HOST_FIRST = 1, F_HOST_COUNT = 15;
+/// xmm0 and xmm15 are scratch; xmm1..14 hold guest f registers.
+constexpr unsigned F_HOST_FIRST = 1, F_HOST_COUNT = 14, XMM_SCRATCH2 = 15;
+
+/// Whether the host has the fused multiply-add instructions (the same single rounding and
+/// flags as the interpreter's std::fma, which uses them too where they exist).
+bool host_has_fma() {
+  static const bool has = __builtin_cpu_supports("fma");
+  return has;
+}
 
 constexpr int32_t x_off(unsigned r) {
   return static_cast<int32_t>(offsetof(cpu::HartState, x) + 4 * r);
@@ -285,6 +305,13 @@ Kind kind_of(const Decoded& d) {
     return Kind::LOAD;
   case Op::FLW:
     return Kind::FLOAD;
+  case Op::FMADD_S:
+  case Op::FMSUB_S:
+  case Op::FNMSUB_S:
+  case Op::FNMADD_S:
+    if (!host_has_fma())
+      return Kind::NONE;
+    [[fallthrough]];
   case Op::FADD_S:
   case Op::FSUB_S:
   case Op::FMUL_S:
@@ -328,7 +355,7 @@ unsigned store_size(const Decoded& d) {
 /// The registers a translated instruction reads and writes: index 0..32 for x, 64 + n for f,
 /// -1 for none.
 struct Operands {
-  int rd = -1, rs1 = -1, rs2 = -1;
+  int rd = -1, rs1 = -1, rs2 = -1, rs3 = -1;
 };
 constexpr int F = 64;
 
@@ -365,6 +392,11 @@ Operands operands(const Decoded& d) {
     return {fd, f1, -1};
   case Op::FMV_X_W:
     return {xd, f1, -1};
+  case Op::FMADD_S:
+  case Op::FMSUB_S:
+  case Op::FNMSUB_S:
+  case Op::FNMADD_S:
+    return {fd, f1, f2, F + d.rs3};
   case Op::FADD_S:
   case Op::FSUB_S:
   case Op::FMUL_S:
@@ -591,6 +623,14 @@ public:
     case Op::FLW:
       return load(
           d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, true);
+    case Op::FMADD_S:
+      return fp_fma(0xa9, d); // a * b + c
+    case Op::FMSUB_S:
+      return fp_fma(0xab, d); // a * b - c
+    case Op::FNMSUB_S:
+      return fp_fma(0xad, d); // -(a * b) + c: x86's vfnmadd
+    case Op::FNMADD_S:
+      return fp_fma(0xaf, d); // -(a * b) - c: x86's vfnmsub
     case Op::FADD_S:
       return fp_arith(0x58, d);
     case Op::FSUB_S:
@@ -693,6 +733,24 @@ private:
     get_x(0, Fr(d.rs1));
     ss(opc, 0, Fr(d.rs2));
     store_canonical(d.rd);
+  }
+  /// xmm0 = f[rs1] * f[rs2] +- f[rs3] with one rounding. A NaN result gives up: the
+  /// interpreter adds NV for inf * 0 with a quiet NaN addend, which the host does not raise.
+  void fp_fma(uint8_t opc, const Decoded& d) {
+    get_x(0, Fr(d.rs1));
+    const Loc b = Fr(d.rs2), c = Fr(d.rs3);
+    unsigned v = XMM_SCRATCH2;
+    if (b.in_reg)
+      v = b.reg;
+    else
+      e.movd_load(XMM_SCRATCH2, b.mem);
+    if (c.in_reg)
+      e.vex_fma213(opc, 0, v, nullptr, c.reg);
+    else
+      e.vex_fma213(opc, 0, v, &c.mem, 0);
+    e.ucomiss_rr(0, 0);
+    bail.push_back(e.jcc(P));
+    put_x(Fr(d.rd), 0);
   }
   void store_canonical(unsigned rd) {
     e.ucomiss_rr(0, 0); // (a result is never a signalling NaN: no flag)
@@ -880,7 +938,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     const bool fresh = o.rd >= 0 && o.rd != cpu::X_SINK && !written_reg[o.rd];
     if (fresh && saved == MAX_SAVED)
       break;
-    for (int s : {o.rs1, o.rs2})
+    for (int s : {o.rs1, o.rs2, o.rs3})
       if (s >= 0) {
         ++uses[s];
         read_first[s] |= !written_reg[s];
