@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace simt {
@@ -78,11 +79,27 @@ public:
       t = std::max(t, w.ready[u.src[i]]);
     return t;
   }
-  /// Reserves the issue port for one warp instruction of `warp` at or after `earliest`.
+  /// Reserves the issue port for one warp instruction of `warp` at or after `earliest`, in the
+  /// first free cycles (the port's gaps included).
   vp::ReservationTimeline::Grant reserve(uint32_t warp, uint64_t earliest) {
+    if (__builtin_expect(m_in_order, 0))
+      throw std::logic_error("CoreTiming::reserve: the port is issued in order");
     const vp::ReservationTimeline::Grant g = m_port.reserve(earliest, m_params.issue_cycles);
     m_warps[warp].next = g.end;
     return g;
+  }
+  /// Reserves the issue port for one warp instruction of `warp` at `start` >= port_end(): a
+  /// core that issues in cycle order (the cluster's picker), for which the port is one counter
+  /// (the grant reserve(warp, start) gives there, without keeping busy intervals). A port is
+  /// issued either this way or through reserve() (std::logic_error when mixed).
+  vp::ReservationTimeline::Grant reserve_in_order(uint32_t warp, uint64_t start) {
+    if (__builtin_expect(start < m_in_order_end || m_port.live_intervals() != 0, 0))
+      throw std::logic_error("CoreTiming::reserve_in_order: before the port's end");
+    m_in_order = true;
+    m_in_order_end = start + m_params.issue_cycles;
+    m_in_order_busy += m_params.issue_cycles;
+    m_warps[warp].next = m_in_order_end;
+    return {start, m_in_order_end};
   }
   /// Writes the result time of `d` issued in `grant`: the latency table's, a load's
   /// `load_done` when not 0 (the memory's answer), else the memory latency plus one cycle per
@@ -116,12 +133,9 @@ public:
   uint64_t finish_cycle() const { return m_finish; }
   /// When `warp` can issue its next instruction at the earliest (in-order).
   uint64_t warp_next(uint32_t warp) const { return m_warps[warp].next; }
-  uint64_t busy_cycles() const { return m_port.busy_cycles(); }
-  /// Issue in time order: no later reservation starts before `cycle` (the port forgets the
-  /// busy intervals before it).
-  void forget_before(uint64_t cycle) { m_port.prune(cycle); }
+  uint64_t busy_cycles() const { return m_port.busy_cycles() + m_in_order_busy; }
   /// One past the last reserved issue cycle (issue in time order: the port's next free cycle).
-  uint64_t port_end() const { return m_port.last_end(); }
+  uint64_t port_end() const { return m_in_order ? m_in_order_end : m_port.last_end(); }
 
 private:
   struct WarpState {
@@ -131,6 +145,9 @@ private:
   const RegUse& use(const cpu::Decoded& d) const { return m_uses->get(d); }
   const TimingParams& m_params;
   vp::ReservationTimeline m_port;
+  bool m_in_order = false;     // issued through reserve_in_order() (m_port unused)
+  uint64_t m_in_order_end = 0; // then: one past the last reserved cycle
+  uint64_t m_in_order_busy = 0;
   std::vector<WarpState> m_warps;
   std::shared_ptr<UseTable> m_uses;
   std::array<cpu::TimingClass, static_cast<size_t>(cpu::Op::COUNT)> m_classes{}; // by operation

@@ -413,8 +413,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       }
       rr = pick;
       next[pick] = NOT_READY;
-      timing.forget_before(start); // this core issues in cycle order
-      const vp::ReservationTimeline::Grant g = timing.reserve(pick, start);
+      // This core issues in cycle order: its port is one counter.
+      const vp::ReservationTimeline::Grant g = timing.reserve_in_order(pick, start);
       w.step(env, g.end - 1, r);
       if (r.kind == StepResult::Kind::FAULT) {
         stop_with_fault(w, r);
