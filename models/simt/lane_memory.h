@@ -161,7 +161,6 @@ public:
     if (__builtin_expect(!differ, 1)) {
       // One segment (a shared word, or one offset of the lanes' stacks): one transaction, as
       // begin_insn(), record_load() per lane and end_insn() count it.
-      m_seg_count = 0;
       if (m_account)
         m_memory.account(segs[0] << m_seg_shift, m_seg_bytes, true);
       return 1;

@@ -169,7 +169,7 @@ public:
   }
   void ret() { byte(0xc3); }
 
-  // SSE (xmm0..xmm7 only).
+  // SSE (xmm0..xmm15: REX as for the general registers).
   void movd_load(unsigned x, const Mem& m) { op_mem(0x66, false, {0x0f, 0x6e}, x, m); }
   void movd_store(const Mem& m, unsigned x) { op_mem(0x66, false, {0x0f, 0x7e}, x, m); }
   /// addss 0x58, mulss 0x59, subss 0x5c, divss 0x5e, sqrtss 0x51: xmm `x` op= m32.
@@ -762,29 +762,15 @@ private:
     put_f(Fr(rd), RAX);
     e.bind(done);
   }
-  /// The lane's access of `size` bytes at x[rs1] + imm: alignment, the stack translation
-  /// (LaneMemory::translate), the segment into the table, the DMI page; `read(reg, mem)`
-  /// loads the value into reg, put into x[rd] or f[rd].
+  /// The lane's load of `size` bytes at x[rs1] + imm (access()), its segment into the table;
+  /// `read(reg, mem)` loads the value into reg, put into x[rd] or f[rd].
   template <typename Read>
   void load(const Decoded& d, unsigned load_index, unsigned size, Read&& read, bool to_f) {
-    get(RAX, X(d.rs1));
-    if (d.imm)
-      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
-    if (size > 1) {
-      e.test_imm(RAX, size - 1);
-      bail.push_back(e.jcc(NE));
-    }
-    translate_address(size, bail);
+    access(d, size, bail);
     // The segment, for LaneMemory::replay_load().
-    e.mov_rr32(RDX, RAX);
-    e.shift_imm(5, RDX, m.seg_shift);
-    e.store32({SEGS, static_cast<int32_t>(load_index * RunTranslator::MAX_LANES * 4)}, RDX);
-    // The DMI page (none: give up, the interpreter takes the slow path).
-    e.mov_rr32(RDX, RAX);
-    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
-    e.load64(RDX, {PAGES, 0, RDX, 8});
-    e.test_rr(RDX, RDX, true);
-    bail.push_back(e.jcc(E));
+    e.mov_rr32(RCX, RAX);
+    e.shift_imm(5, RCX, m.seg_shift);
+    e.store32({SEGS, static_cast<int32_t>(load_index * RunTranslator::MAX_LANES * 4)}, RCX);
     e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
     read(RCX, Mem{RDX, 0, RAX, 1});
     if (to_f)
@@ -799,19 +785,7 @@ public:
   /// RunLanes::store_refused set and the lane goes on (the interpreter runs the store).
   void store(const Decoded& d, unsigned size) {
     std::vector<size_t> refuse;
-    get(RAX, X(d.rs1));
-    if (d.imm)
-      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
-    if (size > 1) {
-      e.test_imm(RAX, size - 1);
-      refuse.push_back(e.jcc(NE));
-    }
-    translate_address(size, refuse);
-    e.mov_rr32(RDX, RAX);
-    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
-    e.load64(RDX, {PAGES, 0, RDX, 8});
-    e.test_rr(RDX, RDX, true);
-    refuse.push_back(e.jcc(E));
+    access(d, size, refuse);
     e.load64(RCX, rz(RZ_STORE));
     e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
     e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
@@ -831,6 +805,23 @@ public:
   }
 
 private:
+  /// The lane's access of `size` bytes at x[rs1] + imm: eax its physical address, rdx its DMI
+  /// page; a misaligned address, a stack overflow or a page without DMI jumps to one of `out`.
+  void access(const Decoded& d, unsigned size, std::vector<size_t>& out) {
+    get(RAX, X(d.rs1));
+    if (d.imm)
+      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
+    if (size > 1) {
+      e.test_imm(RAX, size - 1);
+      out.push_back(e.jcc(NE));
+    }
+    translate_address(size, out);
+    e.mov_rr32(RDX, RAX);
+    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
+    e.load64(RDX, {PAGES, 0, RDX, 8});
+    e.test_rr(RDX, RDX, true);
+    out.push_back(e.jcc(E));
+  }
   /// eax: a virtual address -> its physical one (LaneMemory::translate); a stack overflow jumps
   /// to one of `out`.
   void translate_address(unsigned size, std::vector<size_t>& out) {
@@ -926,6 +917,13 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   bool ended_at_sp = false;
   unsigned uses[F + 32] = {};
   bool read_first[F + 32] = {}, written_reg[F + 32] = {};
+  const auto count_reads = [&](const Operands& o) {
+    for (int reg : {o.rs1, o.rs2, o.rs3})
+      if (reg >= 0) {
+        ++uses[reg];
+        read_first[reg] |= !written_reg[reg];
+      }
+  };
   for (; count < len; ++count) {
     const Decoded& w = d[count];
     const Kind k = kind_of(w);
@@ -938,11 +936,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     const bool fresh = o.rd >= 0 && o.rd != cpu::X_SINK && !written_reg[o.rd];
     if (fresh && saved == MAX_SAVED)
       break;
-    for (int s : {o.rs1, o.rs2, o.rs3})
-      if (s >= 0) {
-        ++uses[s];
-        read_first[s] |= !written_reg[s];
-      }
+    count_reads(o);
     if (fresh) {
       written_reg[o.rd] = true;
       t.save_off[saved++] = static_cast<uint16_t>(o.rd >= F ? f_off(static_cast<unsigned>(o.rd - F))
@@ -962,11 +956,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   // The store that ends the run, staged (it needs its operands; it writes no register).
   const unsigned stored = count < len && !ended_at_sp ? store_size(d[count]) : 0;
   if (stored) {
-    const Operands o = operands(d[count]);
-    for (int reg : {o.rs1, o.rs2}) {
-      ++uses[reg];
-      read_first[reg] |= !written_reg[reg];
-    }
+    count_reads(operands(d[count]));
     t.uses_fp |= d[count].op == Op::FSW;
     t.store_size = static_cast<uint8_t>(stored);
     ++count;
@@ -1021,11 +1011,12 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     e.alu_rr(0x01, RDX, RAX, true);
     e.op_mem(0, true, {0x89}, RDX, rz(RZ_STORE));
   }
+  // (A register the run writes before it reads it needs no load: every write is taken.)
   for (int g : xs)
-    if (read_first[g] || written_reg[g])
+    if (read_first[g])
       body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
   for (int g : fs)
-    if (read_first[g] || written_reg[g])
+    if (read_first[g])
       body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F)}});
   e.load64(RAX, rz(RZ_SAVE));
   for (unsigned i = 0; i < saved; ++i) {

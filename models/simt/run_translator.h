@@ -61,7 +61,7 @@ public:
     uint32_t pc = 0;
     uint32_t len = 0;
     uint32_t count = 0;     ///< 0: not translated (the run is interpreted)
-    uint32_t loads = 0;     ///< memory instructions among the `count`
+    uint32_t loads = 0;     ///< loads among the `count` (the table's rows)
     uint32_t saved = 0;     ///< registers each lane saves
     bool host_fp = false;   ///< has host-FPU arithmetic: the host flags are checked after it
     bool uses_fp = false;   ///< has F instructions: needs every live lane with FS Dirty, RNE

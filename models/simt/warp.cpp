@@ -602,24 +602,17 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       uint32_t pc = m_selected_pc;
       const cpu::Decoded* d = m_selected_d;
       m_selected = false;
-      uint32_t limit = n - k;
-      uint32_t words = run; // bounded as `limit` is but for the slice: what a translation covers
+      uint32_t bound; // the policy's and the profile run's bound (what a translation covers)
       if constexpr (IPDOM) {
         const Entry& top = m_stack.back();
-        if (top.depth == top.rpc_depth) {
-          const uint32_t to_rpc = top.rpc == RPC_RETURN ? 1 : (top.rpc - pc) / 4;
-          limit = std::min(limit, to_rpc);
-          words = std::min(words, to_rpc);
-        }
+        bound = top.depth != top.rpc_depth ? ~0u : top.rpc == RPC_RETURN ? 1 : (top.rpc - pc) / 4;
       } else {
-        const uint32_t to_others = minsp_pc_run_bound(pc, mask);
-        limit = std::min(limit, to_others);
-        words = std::min(words, to_others);
+        bound = minsp_pc_run_bound(pc, mask);
       }
       enter(pc);
-      const uint32_t in_profile_run = hi - (pc - t_prof_base) / 4;
-      limit = std::min(limit, in_profile_run);
-      words = std::min(words, in_profile_run);
+      bound = std::min(bound, hi - (pc - t_prof_base) / 4);
+      const uint32_t limit = std::min(n - k, bound); // and the slice's
+      const uint32_t words = std::min(run, bound);
       const uint32_t len = std::min(run, limit);
       uint32_t done = 0;
       uint8_t flags = 0;
