@@ -62,9 +62,10 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
       config, "grug.register_latency", p.register_latency, 0, 1000, "cycles per register access"));
   p.instances = parse_instances(config.get_enum(
       "grug.instances", to_string(p.instances), {"shared", "per_core"},
-      "shared: one GrUG pipeline and hash-table cache for every core (the paper's); per_core: "
-      "each issuing core gets its own pipeline and cache of the same geometry, behind the one "
-      "register block and bus port"));
+      "per_core: each issuing core gets its own pipeline and hash-table cache (the paper's "
+      "'stand-alone processing block inside of a processor', Table II's cache per processor "
+      "core), behind the one register block and bus port; shared: one pipeline and cache for "
+      "every core (a study option)"));
   p.cache.size_bytes = checked_key(config, "grug.cache.size", p.cache.size_bytes, 4,
                                    uint64_t{1} << 30, "hash-table cache capacity in bytes");
   p.cache.ways = static_cast<uint32_t>(

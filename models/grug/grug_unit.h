@@ -13,13 +13,15 @@
 // waits, a miss to a line already in flight merges, and the pipeline stalls only when every
 // MSHR is busy.
 //
-// Instances (grug.instances): `shared` (the paper's) is one pipeline and one hash-table cache
-// that every core's requests go through; `per_core` gives each issuing core (TravRequest::source)
-// its own pipeline and cache of the same geometry, created on that core's first request, so the
-// unit need not know the core count. Either way it is one device: one register block (enable,
-// configuration, invalidate and soft reset apply to every instance, STATUS.BUSY is set while
-// any instance is busy), performance counters and stats summed over the instances, and every
-// instance's line fetches go through the one `out` socket, where they compete with each other.
+// Instances (grug.instances): `per_core` (the default, the paper's reading: a "stand-alone
+// processing block inside of a processor", Table II's 64 KB cache per processor core) gives each
+// issuing core (TravRequest::source) its own pipeline and cache of the same geometry, created on
+// that core's first request, so the unit need not know the core count; `shared` is one pipeline
+// and one hash-table cache that every core's requests go through. Either way it is one device: one
+// register block (enable, configuration, invalidate and soft reset apply to every instance,
+// STATUS.BUSY is set while any instance is busy), performance counters and stats summed over the
+// instances, and every instance's line fetches go through the one `out` socket, where they compete
+// with each other.
 //
 // Loosely timed: requests are computed when they arrive, in host order, against a reservation
 // timeline of pipeline slots, so requests from several cores (bind any number of
@@ -50,8 +52,8 @@ namespace grug {
 
 /// How the cores' requests map onto pipelines (grug.instances).
 enum class GrugInstances {
-  SHARED,  ///< one pipeline and cache for every core (the paper's)
-  PER_CORE ///< one pipeline and cache per issuing core, created on its first request
+  SHARED,  ///< one pipeline and cache for every core (a study option)
+  PER_CORE ///< one pipeline and cache per issuing core, created on its first request (default)
 };
 
 /// Parses "shared" / "per_core"; throws std::invalid_argument naming the value otherwise.
@@ -66,7 +68,7 @@ struct GrugUnitParams {
   uint32_t hit_latency = 1;      ///< cycles from cache lookup to result on a hit
   uint32_t mshrs = 0;            ///< 0: blocking cache (paper); else outstanding misses
   uint32_t register_latency = 1; ///< cycles per MMIO register access
-  GrugInstances instances = GrugInstances::SHARED;
+  GrugInstances instances = GrugInstances::PER_CORE;
   HashCacheConfig cache;
   sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
 

@@ -671,16 +671,16 @@ TEST(GrugUnit, PerCoreRefusesASourceBeyondTheInstanceLimit) {
   });
 }
 
-TEST(GrugUnit, InstancesKeyDefaultsToShared) {
-  EXPECT_EQ(grug::GrugUnitParams{}.instances, grug::GrugInstances::SHARED);
+TEST(GrugUnit, InstancesKeyDefaultsToPerCore) {
+  EXPECT_EQ(grug::GrugUnitParams{}.instances, grug::GrugInstances::PER_CORE);
   vp::Config defaults;
   EXPECT_EQ(grug::GrugUnitParams::from_config(defaults, CYCLE).instances,
-            grug::GrugInstances::SHARED);
-  vp::Config per_core;
-  per_core.set_from_string("grug.instances=per_core");
-  EXPECT_EQ(grug::GrugUnitParams::from_config(per_core, CYCLE).instances,
             grug::GrugInstances::PER_CORE);
-  EXPECT_NO_THROW(per_core.check_unused());
+  vp::Config shared;
+  shared.set_from_string("grug.instances=shared");
+  EXPECT_EQ(grug::GrugUnitParams::from_config(shared, CYCLE).instances,
+            grug::GrugInstances::SHARED);
+  EXPECT_NO_THROW(shared.check_unused());
   vp::Config bad;
   bad.set_from_string("grug.instances=private");
   try {
