@@ -17,19 +17,19 @@ uint32_t GrugTracer::unit_cell(const Ray& ray, float t, uint32_t grid_log2) {
 }
 
 Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* steps) const {
-  static const float SCENE_LO[3] = {-1.0f, -1.0f, -1.0f};
-  static const float SCENE_HI[3] = {1.0f, 1.0f, 1.0f};
   Hit hit;
   float inv_d[3];
   grug_inverse(ray.d, inv_d);
   float t_min, t_abs_max;
-  if (!grug_clip(ray.o, ray.d, inv_d, SCENE_LO, SCENE_HI, &t_min, &t_abs_max))
+  if (!KdTracer::clip_box(ray, inv_d, &m_bounds.lo.x, &m_bounds.hi.x, t_min, t_abs_max))
     return hit;
+  GrugRay r;
+  grug_ray_init(&r, ray.o, ray.d, inv_d);
   while (t_min < t_abs_max) {
     const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2);
     const uint32_t index = m_g.entry(cell);
     const GrugGroup& group = m_g.groups[index];
-    const float t_max = grug_group_tmax(ray.o, ray.d, inv_d, &group, t_min);
+    const float t_max = grug_ray_exit(&r, &group, t_min);
     ++c.groups;
     if (steps)
       steps->push_back(GrugStep{t_min, t_max, cell, index});

@@ -2,8 +2,9 @@
 /// Reference GrUG traversal (paper Algorithm 1), computing exactly what the GrUG unit and the
 /// firmware kernel compute: the unit's fused projection and bit-accurate hash
 /// (models/grug/grug_projection.h, grug_hash.h) for the group at tmin, and the firmware's own
-/// scene clip, tmax and progress rule (firmware/include/grug_traverse.h) and kd-subtree
-/// traversal (firmware/include/kd_traverse.h). See docs/scene.md, "Reference tracers".
+/// scene clip (the kd-tree kernel's slab clip to the scene box), tmax and progress rule
+/// (firmware/include/grug_traverse.h) and kd-subtree traversal (firmware/include/kd_traverse.h).
+/// See docs/scene.md, "Reference tracers".
 
 #include "scenes/grug_builder.h"
 #include "scenes/kd_tracer.h"
@@ -22,8 +23,10 @@ struct GrugStep {
 
 class GrugTracer {
 public:
-  GrugTracer(const GrugStructure& g, const std::vector<GrugWaldTriangle>& tris)
-      : m_g(g), m_kd(g.subtrees.nodes, g.subtrees.indices, tris) {}
+  /// `bounds`: the scene box the ray is clipped to first (the normalised triangles' bounds,
+  /// CompiledScene::kd_bounds, as the kernels get it in the boot descriptor).
+  GrugTracer(const GrugStructure& g, const std::vector<GrugWaldTriangle>& tris, const Aabb& bounds)
+      : m_g(g), m_kd(g.subtrees.nodes, g.subtrees.indices, tris), m_bounds(bounds) {}
 
   /// Cell id the unit hashes for o + t * d (grug::project_axis, grug::hash_axis_512 with the
   /// low bits dropped for grids below 512).
@@ -35,6 +38,7 @@ public:
 private:
   const GrugStructure& m_g;
   KdTracer m_kd;
+  Aabb m_bounds;
 };
 
 } // namespace scene

@@ -7,9 +7,10 @@
    (kd_traverse.h, wald_intersect.h, grug_traverse.h), so both give the same triangle and t
    bit for bit. The statistics group instructions by the function they execute in, by name
    prefix (models/frame/frame_run.h): trav_/kd_ traversal, isect_/wald_ intersection,
-   grugsw_/grug_ the GrUG software part (the scene-box entry, the post-GrUG box read and
-   tmax); the rest (ray generation, shading, stores) is "other". The wrappers below are never
-   inlined, so no instruction is counted in a group it does not belong to. */
+   grugsw_/grug_ the GrUG software part (Algorithm 1's loop, the post-GrUG box read and
+   tmax); both kernels clip the ray to the scene box with the same trav_clip. The rest (ray
+   generation, shading, stores) is "other". The wrappers below are never inlined, so no instruction
+   is counted in a group it does not belong to. */
 #include "frame_kernels.h"
 
 #include "grug_insn.h"
@@ -42,17 +43,39 @@ NOINLINE static int trav_kd(const GrugKdNode* nodes, const uint32_t* indices,
   return kd_traverse(nodes, indices, tris, root, o, d, inv_d, t0, t1, t_lo, t_hi, hit, c);
 }
 
-NOINLINE static int grugsw_clip(const float o[3], const float d[3], const float inv_d[3],
-                                float* t_enter, float* t_exit) {
-  static const float SCENE_LO[3] = {-1.0f, -1.0f, -1.0f};
-  static const float SCENE_HI[3] = {1.0f, 1.0f, 1.0f};
-  return grug_clip(o, d, inv_d, SCENE_LO, SCENE_HI, t_enter, t_exit);
-}
-
-/* The software part after each grug.trav: read the returned group's box, compute tmax. */
-NOINLINE static float grugsw_tmax(const float o[3], const float d[3], const float inv_d[3],
-                                  const GrugGroup* group, float tmin) {
-  return grug_group_tmax(o, d, inv_d, group, tmin);
+/* Algorithm 1 after the scene-box clip: while tmin < tabsmax, grug.trav names the group at
+   tmin, its box gives tmax (the group record's far faces and an exact slab exit,
+   grug_ray_exit), the group's subtree is traversed over [tmin, tmax], and on a miss
+   tmin <- tmax. This function is the GrUG software part: the loop, the box reads and tmax. */
+NOINLINE static int grugsw_traverse(const GrugBootDescriptor* bd, const float o[3],
+                                    const float d[3], const float inv_d[3], float tmin,
+                                    float tabsmax, GrugHit* hit, KdTraverseCounts* c,
+                                    uint32_t* groups) {
+  const GrugKdNode* nodes = (const GrugKdNode*)bd->grug_nodes.base;
+  const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
+  const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
+  GrugRay ray;
+  grug_ray_init(&ray, o, d, inv_d);
+  grug_set_origin(o[0], o[1], o[2]);
+  grug_set_direction(d[0], d[1], d[2]);
+  uint32_t n = 0;
+  int found = 0;
+  while (tmin < tabsmax) {
+    const uint32_t address = grug_trav(tmin);
+    if (address == GRUG_INSN_NO_GROUP)
+      break; /* the unit could not answer (disabled, NaN/inf, bus error): ERROR says why */
+    const GrugGroup* group = (const GrugGroup*)address;
+    const float tmax = grug_ray_exit(&ray, group, tmin);
+    ++n;
+    if (group->tri_count > 0 &&
+        trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, tmin, tmax, hit, c)) {
+      found = 1;
+      break;
+    }
+    tmin = tmax;
+  }
+  *groups = n;
+  return found;
 }
 
 /* The primary ray of pixel (x, y), evaluated exactly as scene::Camera::primary_ray
@@ -134,25 +157,8 @@ void frame_grug(void* arg) {
   KdTraverseCounts c = {0, 0, 0};
   uint32_t groups = 0;
   float tmin, tabsmax;
-  if (grugsw_clip(o, d, inv_d, &tmin, &tabsmax)) {
-    const GrugKdNode* nodes = (const GrugKdNode*)bd->grug_nodes.base;
-    const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
-    const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
-    grug_set_origin(o[0], o[1], o[2]);
-    grug_set_direction(d[0], d[1], d[2]);
-    /* Algorithm 1: the unit names the group at tmin; tmax is where the ray leaves its box. */
-    while (tmin < tabsmax) {
-      const uint32_t address = grug_trav(tmin);
-      if (address == GRUG_INSN_NO_GROUP)
-        break; /* the unit could not answer (disabled, NaN/inf, bus error): ERROR says why */
-      const GrugGroup* group = (const GrugGroup*)address;
-      const float tmax = grugsw_tmax(o, d, inv_d, group, tmin);
-      ++groups;
-      if (group->tri_count > 0 &&
-          trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, tmin, tmax, &hit, &c))
-        break;
-      tmin = tmax;
-    }
-  }
+  /* The scene-box clip is the kd-tree kernel's, counted in the same group (traversal). */
+  if (trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &tmin, &tabsmax))
+    grugsw_traverse(bd, o, d, inv_d, tmin, tabsmax, &hit, &c, &groups);
   write_results(bd, pixel, &hit, &c, groups, d, y);
 }

@@ -193,14 +193,17 @@ static inline int grug_clip(const float o[3], const float d[3], const float inv_
   return t0 < t1;
 }
 
-/* tmax of the group the unit returned for tmin: the end of the ray's interval in the group's
-   box (the 24-byte box at the start of GrugGroup), i.e. the smallest t at which the projection
-   has crossed one of the far faces. This is also the next tmin. The axis with the smallest
-   slab estimate is searched first; another axis costs one projection unless it crosses
-   earlier. Always > tmin: for a group holding p(tmin) by construction, and raised to the next
-   float otherwise (inconsistent scene data), so no input loops forever. +inf if d == 0. */
-static inline float grug_group_tmax(const float o[3], const float d[3], const float inv_d[3],
-                                    const GrugGroup* g, float tmin) {
+/* tmax of the group the unit returned for tmin, by definition and search: the end of the
+   ray's interval in the group's box (the 24-byte box at the start of GrugGroup), i.e. the
+   smallest t at which the projection has crossed one of the far faces. The axis with the
+   smallest slab estimate is searched; each other axis costs one projection, and a search only
+   when it crosses earlier (crossings are monotone in t, so this equals searching every axis).
+   Always > tmin: for a group holding p(tmin) by construction, and raised to the next float
+   otherwise (inconsistent scene data), so no input loops forever. +inf if d == 0. Not inlined:
+   grug_ray_exit's two-projection check settles almost every call without it. */
+__attribute__((noinline)) static float grug_group_tmax_search(const float o[3], const float d[3],
+                                                              const float inv_d[3],
+                                                              const GrugGroup* g, float tmin) {
   /* Straight-line per axis (no arrays indexed by the chosen axis: on RV32 those live on the
      stack and cost more than the projections). */
   const float o0 = o[0], o1 = o[1], o2 = o[2];
@@ -241,6 +244,106 @@ static inline float grug_group_tmax(const float o[3], const float d[3], const fl
   if (!(t > tmin))
     t = grug_traverse_float((grug_traverse_bits(tmin) & 0x7FFFFFFFu) + 1u);
   return t;
+}
+
+/* What the exit needs of a ray, set once per ray by grug_ray_init so that the loop after each
+   grug.trav only loads the group's three far faces (the paper's post-GrUG step: the group
+   record, its box, a slab tmax) and checks the slab value with two projections per axis. Per
+   axis: the byte offset of the far face in GrugGroup (lo for d < 0, else hi), the slab
+   estimate's reciprocal (1 / d; +inf for d == 0, whose estimate (hi - o) * inf is then +inf)
+   and up = d >= 0, so that "p(t) has crossed the far face" is (p < face) != up for every
+   axis: an axis with d == 0 keeps p = o < hi and never crosses. */
+typedef struct GrugRay {
+  const float* o; /* the ray's arrays, for the search */
+  const float* d;
+  const float* inv_d;
+  float o0, o1, o2, d0, d1, d2;
+  float inv_far0, inv_far1, inv_far2; /* 1 / d, +inf where d == 0 */
+  uint32_t far0, far1, far2;          /* byte offsets of the far faces in GrugGroup */
+  uint32_t up0, up1, up2;             /* d >= 0 */
+} GrugRay;
+
+/* Straight-line per axis, scalars only: the kernel keeps the whole record in registers. */
+static inline void grug_ray_init(GrugRay* r, const float o[3], const float d[3],
+                                 const float inv_d[3]) {
+  r->o = o;
+  r->d = d;
+  r->inv_d = inv_d;
+  r->o0 = o[0];
+  r->o1 = o[1];
+  r->o2 = o[2];
+  r->d0 = d[0];
+  r->d1 = d[1];
+  r->d2 = d[2];
+  r->inv_far0 = d[0] == 0.0f ? __builtin_inff() : inv_d[0];
+  r->inv_far1 = d[1] == 0.0f ? __builtin_inff() : inv_d[1];
+  r->inv_far2 = d[2] == 0.0f ? __builtin_inff() : inv_d[2];
+  r->far0 = d[0] < 0.0f ? 0u : 12u; /* lo[0] : hi[0] */
+  r->far1 = d[1] < 0.0f ? 4u : 16u;
+  r->far2 = d[2] < 0.0f ? 8u : 20u;
+  r->up0 = d[0] >= 0.0f;
+  r->up1 = d[1] >= 0.0f;
+  r->up2 = d[2] >= 0.0f;
+}
+
+/* Whether p(t) has crossed any of the far faces f0, f1, f2: false below the exact exit, true
+   from it on (each axis is monotone in t). */
+static inline uint32_t grug_ray_left(const GrugRay* r, float f0, float f1, float f2, float t) {
+  const uint32_t c0 = (uint32_t)(grug_project(r->o0, r->d0, t) < f0) ^ r->up0;
+  const uint32_t c1 = (uint32_t)(grug_project(r->o1, r->d1, t) < f1) ^ r->up1;
+  const uint32_t c2 = (uint32_t)(grug_project(r->o2, r->d2, t) < f2) ^ r->up2;
+  return c0 | c1 | c2;
+}
+
+/* Floats the exit check walks from the slab estimate before it gives up to the search. */
+#define GRUG_RAY_EXIT_WALK 4
+
+/* grug_group_tmax_search's result (exact, > tmin), for a ray prepared by grug_ray_init. A float
+   t is the exit exactly when the ray has left the box at t and not at the float below it
+   (grug_ray_left is monotone). The smallest slab estimate is within a few floats of the exit:
+   walk from it, down while the float below has left too, else up until one has left (three
+   projections a step; usually one or two steps), and only a walk longer than
+   GRUG_RAY_EXIT_WALK (or an estimate <= tmin, infinite or NaN) runs the search. */
+static inline float grug_ray_exit(const GrugRay* r, const GrugGroup* g, float tmin) {
+  const char* base = (const char*)g;
+  const float f0 = *(const float*)(const void*)(base + r->far0);
+  const float f1 = *(const float*)(const void*)(base + r->far1);
+  const float f2 = *(const float*)(const void*)(base + r->far2);
+  float t = (f0 - r->o0) * r->inv_far0;
+  const float e1 = (f1 - r->o1) * r->inv_far1;
+  const float e2 = (f2 - r->o2) * r->inv_far2;
+  if (e1 < t)
+    t = e1;
+  if (e2 < t)
+    t = e2;
+  if (t > tmin && t < __builtin_inff()) {
+    uint32_t bits = grug_traverse_bits(t);
+    if (grug_ray_left(r, f0, f1, f2, t)) {
+      for (int i = 0; i < GRUG_RAY_EXIT_WALK; ++i) {
+        const float below = grug_traverse_float(bits - 1u);
+        if (!(below > tmin))
+          break;
+        if (!grug_ray_left(r, f0, f1, f2, below))
+          return grug_traverse_float(bits);
+        --bits;
+      }
+    } else {
+      for (int i = 0; i < GRUG_RAY_EXIT_WALK; ++i) {
+        ++bits;
+        if (grug_ray_left(r, f0, f1, f2, grug_traverse_float(bits)))
+          return grug_traverse_float(bits);
+      }
+    }
+  }
+  return grug_group_tmax_search(r->o, r->d, r->inv_d, g, tmin);
+}
+
+/* grug_ray_exit for a ray given as arrays (tests and one-off callers). */
+static inline float grug_group_tmax(const float o[3], const float d[3], const float inv_d[3],
+                                    const GrugGroup* g, float tmin) {
+  GrugRay r;
+  grug_ray_init(&r, o, d, inv_d);
+  return grug_ray_exit(&r, g, tmin);
 }
 
 #endif

@@ -304,7 +304,7 @@ int run(RunOptions& o) {
     const scene::KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
     std::optional<scene::GrugTracer> gt;
     if (grug_kernel)
-      gt.emplace(grug, cs.wald);
+      gt.emplace(grug, cs.wald, cs.kd_bounds);
     for (size_t i = 0; i < rays.size(); ++i) {
       scene::TraceCounters c;
       const scene::Hit h =

@@ -187,7 +187,7 @@ int run_scene(const SceneOptions& o) {
     const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, g, camera);
     out[key + "image_bytes"] = image.end() - scene::MemoryImage::DEFAULT_BASE;
     if (o.verify) {
-      const scene::GrugTracer tracer(g, cs.wald);
+      const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
       scene::Agreement agree("grug" + std::to_string(grid), cs.scene.triangles);
       scene::TraceCounters counters;
       const auto t1 = std::chrono::steady_clock::now();

@@ -23,7 +23,6 @@ using namespace scene;
 
 // tests/scene/traverse_check.c: the firmware headers compiled as C.
 extern "C" {
-int grug_traverse_c_clip(const float o[3], const float d[3], float* t_enter, float* t_exit);
 float grug_traverse_c_group_tmax(const float o[3], const float d[3], const GrugGroup* g,
                                  float tmin);
 int grug_traverse_c_kd(const GrugKdNode* nodes, const uint32_t* indices,
@@ -123,7 +122,7 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
     GrugParams params;
     params.grid = n;
     const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.degenerate, params);
-    const GrugTracer tracer(g, cs.wald);
+    const GrugTracer tracer(g, cs.wald, cs.kd_bounds);
     const KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
     // The unit: projection and hash; the cell's axis indices; whether p is in [-1, 1)^3.
     const auto unit_point = [](const Ray& r, float t, float p[3]) {
@@ -186,9 +185,16 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
           ASSERT_NE(st.group, steps[i - 1].group);
         }
       }
+      // The loop starts at the scene-box clip of the kd-tree kernel (the triangles' bounds)
+      // and runs until tmin reaches the clip's exit.
+      float inv_d[3];
+      KdTracer::inverse(r, inv_d);
       float t_enter = 0.0f;
       float t_exit = 0.0f;
-      ASSERT_EQ(grug_traverse_c_clip(r.o, r.d, &t_enter, &t_exit) != 0, !steps.empty());
+      const bool meets =
+          KdTracer::clip_box(r, inv_d, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, t_enter, t_exit) &&
+          t_enter < t_exit;
+      ASSERT_EQ(meets, !steps.empty());
       if (steps.empty())
         continue;
       ASSERT_EQ(grug::float_bits(steps.front().t_min), grug::float_bits(t_enter));
@@ -196,14 +202,8 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
         continue;
       // A ray that missed everything went from the scene entry to its exit.
       ++traversed;
-      ASSERT_EQ(grug::float_bits(steps.back().t_max), grug::float_bits(t_exit));
-      float p[3];
-      if (steps.front().t_min > 0.0f) {
-        unit_point(r, std::nextafter(steps.front().t_min, 0.0f), p);
-        EXPECT_FALSE(in_scene(p)) << "the entry is the first t inside the scene";
-      }
-      unit_point(r, steps.back().t_max, p);
-      EXPECT_FALSE(in_scene(p)) << "the last exit leaves the scene";
+      ASSERT_LT(steps.back().t_min, t_exit);
+      ASSERT_GE(steps.back().t_max, t_exit);
     }
     EXPECT_GT(traversed, 500u);
     EXPECT_GT(c_kd_hits, 20u);
@@ -241,7 +241,7 @@ void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, doub
     GrugParams p;
     p.grid = grid;
     const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.degenerate, p);
-    const GrugTracer gt(g, cs.wald);
+    const GrugTracer gt(g, cs.wald, cs.kd_bounds);
     Agreement ag("grug", cs.scene.triangles);
     for (size_t i = 0; i < rays.size(); ++i)
       ag.compare(static_cast<uint32_t>(i), rays[i], gt.trace(rays[i], c), ref[i], &embree);

@@ -3,14 +3,6 @@
 #include "firmware/include/grug_traverse.h"
 #include "firmware/include/kd_traverse.h"
 
-int grug_traverse_c_clip(const float o[3], const float d[3], float* t_enter, float* t_exit) {
-  static const float lo[3] = {-1.0f, -1.0f, -1.0f};
-  static const float hi[3] = {1.0f, 1.0f, 1.0f};
-  float inv_d[3];
-  grug_inverse(d, inv_d);
-  return grug_clip(o, d, inv_d, lo, hi, t_enter, t_exit);
-}
-
 float grug_traverse_c_group_tmax(const float o[3], const float d[3], const GrugGroup* g,
                                  float tmin) {
   float inv_d[3];
