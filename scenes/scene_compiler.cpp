@@ -61,7 +61,8 @@ void SceneCompiler::build_kd(CompiledScene& cs, const KdBuildParams& params) {
 }
 
 MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStructure& grug,
-                                        const Camera& camera, uint32_t run_kernel) {
+                                        const Camera& camera, uint32_t run_kernel,
+                                        const std::vector<uint32_t>& ray_list) {
   if (run_kernel != GRUG_RUN_KERNEL_KDTREE && run_kernel != GRUG_RUN_KERNEL_GRUG)
     throw SceneError(fmt::format("run kernel {} is neither kd-tree ({}) nor GrUG ({})", run_kernel,
                                  GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG));
@@ -78,6 +79,12 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   img.add_zero("framebuffer", pixels * sizeof(GrugHit));
   img.add_zero("image", pixels * sizeof(uint32_t));
   img.add_zero("ray_stats", pixels * sizeof(GrugRayStats));
+  for (uint32_t p : ray_list)
+    if (p >= pixels)
+      throw SceneError(fmt::format("ray list: pixel {} outside the {}x{} image", p, camera.width(),
+                                   camera.height()));
+  if (!ray_list.empty())
+    img.add("ray_list", bytes_of(ray_list));
 
   GrugBootDescriptor d{};
   d.magic = GRUG_BOOT_MAGIC;
@@ -95,6 +102,10 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   d.image = region(img, "image");
   d.ray_stats = region(img, "ray_stats");
   d.run_kernel = run_kernel;
+  d.ray_count =
+      ray_list.empty() ? static_cast<uint32_t>(pixels) : static_cast<uint32_t>(ray_list.size());
+  if (!ray_list.empty())
+    d.ray_list = region(img, "ray_list");
   d.kd_root = cs.kd_root;
   d.group_count = static_cast<uint32_t>(grug.groups.size());
   d.grid_log2 = grug.grid_log2;

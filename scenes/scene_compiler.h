@@ -43,9 +43,11 @@ public:
   /// Regions "boot", "triangles", "kd_nodes", "kd_indices", "grug_hash", "grug_groups",
   /// "grug_nodes", "grug_indices" and the frame outputs "framebuffer", "image", "ray_stats"
   /// from 0x9000_0000; the boot descriptor asks the host program for `run_kernel`
-  /// (GRUG_RUN_KERNEL_*, grug_layout.h).
+  /// (GRUG_RUN_KERNEL_*, grug_layout.h). A non-empty `ray_list` (pixel indices, each below
+  /// the image's pixel count) adds region "ray_list": the kernels then trace those pixels only.
   static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
-                                  const Camera& camera, uint32_t run_kernel = GRUG_RUN_KERNEL_GRUG);
+                                  const Camera& camera, uint32_t run_kernel = GRUG_RUN_KERNEL_GRUG,
+                                  const std::vector<uint32_t>& ray_list = {});
 };
 
 } // namespace scene

@@ -39,6 +39,10 @@ static const char* check_descriptor(const GrugBootDescriptor* bd) {
       !region_holds(&bd->image, rays, sizeof(uint32_t)) ||
       !region_holds(&bd->ray_stats, rays, sizeof(GrugRayStats)))
     return "an output region is smaller than the image";
+  if (bd->ray_list.base ? bd->ray_count == 0 || bd->ray_count > rays ||
+                              !region_holds(&bd->ray_list, bd->ray_count, sizeof(uint32_t))
+                        : bd->ray_count != rays)
+    return "ray count does not fit the image or the ray list";
   if (bd->run_kernel != GRUG_RUN_KERNEL_KDTREE && bd->run_kernel != GRUG_RUN_KERNEL_GRUG)
     return "unknown run_kernel";
   if (bd->run_kernel == GRUG_RUN_KERNEL_GRUG &&
@@ -84,7 +88,7 @@ int main(void) {
     return FRAME_EXIT_DESCRIPTOR;
   }
   const int use_grug = bd->run_kernel == GRUG_RUN_KERNEL_GRUG;
-  const uint32_t rays = bd->image_width * bd->image_height;
+  const uint32_t rays = bd->ray_count;
 
   GrugDevice grug;
   if (use_grug && !start_grug(&grug, bd))
@@ -100,8 +104,8 @@ int main(void) {
     printf("frame: SIMT cluster: %s\n", simt_status_name(s));
     return FRAME_EXIT_DEVICE;
   }
-  printf("frame: %s kernel, %lux%lu rays on %lu cores x %lu warps x %lu threads\n",
-         use_grug ? "GrUG" : "kd-tree", U(bd->image_width), U(bd->image_height),
+  printf("frame: %s kernel, %lu rays of a %lux%lu image on %lu cores x %lu warps x %lu threads\n",
+         use_grug ? "GrUG" : "kd-tree", U(rays), U(bd->image_width), U(bd->image_height),
          U(simt.geometry.cores), U(simt.geometry.warps_per_core), U(simt.geometry.warp_size));
 
   const uint32_t entry = (uint32_t)(uintptr_t)(use_grug ? frame_grug_entry : frame_kdtree_entry);

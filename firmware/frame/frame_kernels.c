@@ -78,6 +78,12 @@ NOINLINE static int grugsw_traverse(const GrugBootDescriptor* bd, const float o[
   return found;
 }
 
+/* The pixel this thread traces: its id, or its entry of the ray list. */
+static uint32_t frame_pixel(const GrugBootDescriptor* bd) {
+  const uint32_t t = simt_thread_id();
+  return bd->ray_list.base ? ((const uint32_t*)bd->ray_list.base)[t] : t;
+}
+
 /* The primary ray of pixel (x, y), evaluated exactly as scene::Camera::primary_ray
    (grug_layout.h: ((corner + fx * du) + fy * dv) per component, no fused operation). */
 static void raygen(const GrugBootDescriptor* bd, uint32_t x, uint32_t y, float o[3], float d[3]) {
@@ -128,7 +134,7 @@ static void write_results(const GrugBootDescriptor* bd, uint32_t pixel, const Gr
 SIMT_KERNEL(frame_kdtree);
 void frame_kdtree(void* arg) {
   const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
-  const uint32_t pixel = simt_thread_id();
+  const uint32_t pixel = frame_pixel(bd);
   const uint32_t x = pixel % bd->image_width;
   const uint32_t y = pixel / bd->image_width;
   float o[3], d[3], inv_d[3];
@@ -147,7 +153,7 @@ void frame_kdtree(void* arg) {
 SIMT_KERNEL(frame_grug);
 void frame_grug(void* arg) {
   const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
-  const uint32_t pixel = simt_thread_id();
+  const uint32_t pixel = frame_pixel(bd);
   const uint32_t x = pixel % bd->image_width;
   const uint32_t y = pixel / bd->image_width;
   float o[3], d[3], inv_d[3];

@@ -37,7 +37,7 @@
 #endif
 
 #define GRUG_BOOT_MAGIC 0x47555247u /* "GRUG" little-endian */
-#define GRUG_LAYOUT_VERSION 2u
+#define GRUG_LAYOUT_VERSION 3u
 #define GRUG_REGION_ALIGN 64u /* every region starts on a 64-byte boundary */
 
 #define GRUG_KD_LEAF 3u
@@ -131,7 +131,9 @@ typedef struct GrugBootDescriptor {
   GrugRegion image;     /* shaded pixels (RGBA8), written by the frame kernels */
   GrugRegion ray_stats; /* GrugRayStats per ray */
   uint32_t run_kernel;  /* GRUG_RUN_KERNEL_*: the kernel the host program launches */
-  uint32_t reserved;
+  uint32_t ray_count;   /* threads to launch: image_width * image_height, or ray_list's length */
+  GrugRegion ray_list;  /* absent (base 0): thread t traces pixel t; else uint32_t pixel
+                           indices, thread t traces pixel ray_list[t] (e.g. the visible rays) */
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
@@ -152,6 +154,7 @@ GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, norm_center) == 176, "normalisat
 GRUG_STATIC_ASSERT(sizeof(GrugRayStats) == 16, "ray stats are 16 bytes");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image) == 192, "frame outputs");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, run_kernel) == 208, "run choice");
-GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 216, "boot descriptor is 216 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, ray_list) == 216, "ray list after the count");
+GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 224, "boot descriptor is 224 bytes");
 
 #endif

@@ -61,6 +61,7 @@ struct RunOptions {
 struct RunSettings {
   std::string scene;
   std::string kernel;
+  bool visible_only;
   uint32_t grid;
   uint32_t width, height;
   double agree_threshold;
@@ -76,6 +77,10 @@ struct RunSettings {
     s.kernel = c.get_enum("run.kernel", "grug", {"kdtree", "grug"},
                           "kdtree: traverse the whole kd-tree from the root (baseline); grug: "
                           "the paper's Algorithm 1 with the GrUG unit");
+    s.visible_only =
+        c.get_enum("run.rays", "all", {"all", "visible"},
+                   "all: one ray per pixel; visible: only the pixels whose primary "
+                   "ray hits the scene (Embree), as the paper's figures count") == "visible";
     s.grid = c.get<uint32_t>("run.grid", 512, "GrUG grid size: 128, 256 or 512 cells per axis");
     if (s.grid != 128 && s.grid != 256 && s.grid != 512)
       throw vp::ConfigError(
@@ -266,13 +271,26 @@ int run(RunOptions& o) {
   scene::CameraSpec spec;
   std::string camera_source;
   const scene::Camera camera = o.camera.resolve(cs, s.width, s.height, spec, camera_source);
+  // Embree traces every primary ray: the ground truth, and the visible pixels for run.rays.
+  const std::vector<scene::Ray> all_rays = camera.primary_rays();
+  const scene::EmbreeTracer embree(cs.scene.triangles);
+  std::vector<scene::Hit> truth(all_rays.size());
+  std::vector<uint32_t> traced; // pixel of each traced ray
+  for (size_t i = 0; i < all_rays.size(); ++i) {
+    truth[i] = embree.trace(all_rays[i]);
+    if (!s.visible_only || truth[i].hit())
+      traced.push_back(static_cast<uint32_t>(i));
+  }
+  if (traced.empty())
+    throw std::runtime_error("run.rays=visible: no primary ray hits the scene");
   scene::GrugStructure grug;
   if (grug_kernel)
     grug = grug_build.get();
   else
     grug.hash = std::make_shared<std::vector<uint8_t>>();
   const scene::MemoryImage image = scene::SceneCompiler::memory_image(
-      cs, grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE);
+      cs, grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE,
+      s.visible_only ? traced : std::vector<uint32_t>{});
 
   vp::StatGroup& st_scene = stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += cs.scene.triangles.size();
@@ -284,20 +302,31 @@ int run(RunOptions& o) {
   st_scene.counter("image_bytes", "byte", "bytes of the scene's memory image") +=
       image.end() - scene::MemoryImage::DEFAULT_BASE;
 
-  // The frame on the platform.
-  const uint64_t n = uint64_t{s.width} * s.height;
-  Progress progress(s.kernel + " frame", n);
-  const frame::FrameOutputs fo = frame::run_frame(
+  // The frame on the platform; its per-ray outputs then keep the traced pixels only.
+  Progress progress(s.kernel + " frame", traced.size());
+  frame::FrameOutputs fo = frame::run_frame(
       soc, image, firmware, [&](uint64_t done, uint64_t cycles) { progress.update(done, cycles); });
   progress.finish();
+  if (s.visible_only) {
+    std::vector<GrugHit> hits(traced.size());
+    std::vector<GrugRayStats> work(traced.size());
+    for (size_t i = 0; i < traced.size(); ++i) {
+      hits[i] = fo.hits[traced[i]];
+      work[i] = fo.ray_stats[traced[i]];
+    }
+    fo.hits = std::move(hits);
+    fo.ray_stats = std::move(work);
+  }
+  std::vector<scene::Ray> rays(traced.size());
+  for (size_t i = 0; i < traced.size(); ++i)
+    rays[i] = all_rays[traced[i]];
   const bool completed = fo.exited && fo.exit_code == 0;
   if (!completed)
     fmt::print(stderr, "grugsim run: the frame did not complete: {}\n",
                fo.fault ? fo.fault->to_string()
                         : fmt::format("the host program exited with code {}", fo.exit_code));
 
-  // Every ray: the native reference tracer of the same algorithm, and Embree.
-  const std::vector<scene::Ray> rays = camera.primary_rays();
+  // Every traced ray: the native reference tracer of the same algorithm, and Embree.
   ReferenceCheck ref;
   const auto t_ref = std::chrono::steady_clock::now();
   if (s.reference) {
@@ -310,18 +339,17 @@ int run(RunOptions& o) {
       const scene::Hit h =
           grug_kernel ? gt->trace(rays[i], c)
                       : kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], c);
-      ref.compare(static_cast<uint32_t>(i), fo.hits[i], fo.ray_stats[i], h, c);
+      ref.compare(traced[i], fo.hits[i], fo.ray_stats[i], h, c);
     }
   }
   const double ref_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ref).count();
-  const scene::EmbreeTracer embree(cs.scene.triangles);
   scene::Agreement agree(s.kernel, cs.scene.triangles);
   uint64_t hit_rays = 0;
   scene::TraceCounters work;
   for (size_t i = 0; i < rays.size(); ++i) {
     const scene::Hit ours{fo.hits[i].t, fo.hits[i].tri_id};
-    agree.compare(static_cast<uint32_t>(i), rays[i], ours, embree.trace(rays[i]), &embree);
+    agree.compare(traced[i], rays[i], ours, truth[traced[i]], &embree);
     hit_rays += ours.hit();
     work.inner_steps += fo.ray_stats[i].inner_steps;
     work.leaves += fo.ray_stats[i].leaves;
@@ -392,7 +420,10 @@ int run(RunOptions& o) {
   if (grug_kernel)
     fmt::print("  {:<30} {} ({} groups, subtree depth {})\n", "grid", s.grid, grug.groups.size(),
                grug.subtree_stats.depth);
-  fmt::print("  {:<30} {} of {}\n", "rays hit", hit_rays, rays.size());
+  fmt::print("  {:<30} {} of {}{}\n", "rays hit", hit_rays, rays.size(),
+             s.visible_only ? fmt::format(" (run.rays=visible: the visible rays of {} pixels)",
+                                          all_rays.size())
+                            : "");
   fmt::print("  {:<30} {}\n", "simulated cycles", fo.cycles);
   fmt::print("  {:<30} {:.0f} ({:.3f} efficiency)\n", "SIMT lane instructions",
              stat("simt.lane_instructions"), stat("simt.efficiency"));
