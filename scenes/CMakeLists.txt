@@ -13,6 +13,7 @@ add_library(grug_scene STATIC
   normaliser.cpp
   scene.cpp
   scene_compiler.cpp
+  view_table.cpp
   wald_triangle.cpp
 )
 target_include_directories(grug_scene PUBLIC ${PROJECT_SOURCE_DIR})

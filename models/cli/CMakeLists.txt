@@ -19,3 +19,6 @@ endif()
 # The built-in default scene of `grugsim run`, beside the executable.
 configure_file(${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb
                ${PROJECT_BINARY_DIR}/scenes/stanford_bunny.glb COPYONLY)
+# The per-scene default views (run.views), beside the executable.
+configure_file(${PROJECT_SOURCE_DIR}/scenes/views.json ${PROJECT_BINARY_DIR}/scenes/views.json
+               COPYONLY)

@@ -1,6 +1,19 @@
 #include "models/cli/camera_options.h"
 
+#include "scenes/view_table.h"
+
+#include <filesystem>
+
 namespace cli {
+
+std::string builtin_view_table() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec)
+    return {};
+  const std::filesystem::path table = exe.parent_path() / "scenes" / "views.json";
+  return std::filesystem::exists(table, ec) ? table.string() : std::string();
+}
 
 void CameraOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--camera-pos", position, "camera position x,y,z (scene units)")
@@ -13,11 +26,26 @@ void CameraOptions::add_to(CLI::App& cmd) {
       ->check(CLI::Range(0.01f, 179.0f));
 }
 
-scene::Camera CameraOptions::resolve(const scene::CompiledScene& cs, uint32_t width,
-                                     uint32_t height, scene::CameraSpec& spec,
-                                     std::string& source) const {
-  spec = cs.scene.camera ? *cs.scene.camera : scene::Camera::frame(cs.kd_bounds);
-  source = overridden() ? "command line" : cs.scene.camera ? "glTF" : "default";
+scene::Camera CameraOptions::resolve(const scene::CompiledScene& cs, const std::string& scene_path,
+                                     const std::string& views, uint32_t width, uint32_t height,
+                                     scene::CameraSpec& spec, std::string& source) const {
+  std::optional<scene::CameraSpec> listed;
+  if (!cs.scene.camera && !views.empty())
+    listed = scene::ViewTable::load_file(views).find(scene_path);
+  if (cs.scene.camera) {
+    spec = *cs.scene.camera;
+    source = "glTF";
+  } else if (listed) {
+    spec = *listed;
+    spec.position = cs.norm.to_normalised(spec.position);
+    spec.target = cs.norm.to_normalised(spec.target);
+    source = "view table";
+  } else {
+    spec = scene::Camera::frame(cs.kd_bounds);
+    source = "framed";
+  }
+  if (overridden())
+    source = "command line";
   if (position.size() == 3)
     spec.position = cs.norm.to_normalised({position[0], position[1], position[2]});
   if (target.size() == 3)

@@ -66,6 +66,7 @@ struct RunSettings {
   uint32_t width, height;
   double agree_threshold;
   std::string firmware;
+  std::string views;
   bool reference;
   uint32_t series_points;
 
@@ -100,6 +101,10 @@ struct RunSettings {
     s.firmware = c.get<std::string>("run.firmware", "",
                                     "frame firmware ELF (host program + kernels); empty: "
                                     "firmware/frame/frame.elf beside the executable");
+    s.views = c.get<std::string>(
+        "run.views", "",
+        "per-scene default views, a JSON table by scene file name (docs/scene.md); empty: the "
+        "built-in scenes/views.json beside the executable; none: frame every scene from outside");
     s.reference = c.get<bool>("run.reference", true,
                               "compare every ray with the native reference tracer of the same "
                               "algorithm (a mismatch makes the exit status 1)");
@@ -270,7 +275,11 @@ int run(RunOptions& o) {
   scene::SceneCompiler::build_kd(cs);
   scene::CameraSpec spec;
   std::string camera_source;
-  const scene::Camera camera = o.camera.resolve(cs, s.width, s.height, spec, camera_source);
+  const std::string views = s.views.empty()     ? builtin_view_table()
+                            : s.views == "none" ? std::string()
+                                                : s.views;
+  const scene::Camera camera =
+      o.camera.resolve(cs, scene_path, views, s.width, s.height, spec, camera_source);
   // Embree traces every primary ray: the ground truth, and the visible pixels for run.rays.
   const std::vector<scene::Ray> all_rays = camera.primary_rays();
   const scene::EmbreeTracer embree(cs.scene.triangles);

@@ -74,7 +74,8 @@ int run_scene(const SceneOptions& o) {
 
   scene::CameraSpec spec;
   std::string camera_source;
-  const scene::Camera camera = o.camera.resolve(cs, o.width, o.height, spec, camera_source);
+  const scene::Camera camera =
+      o.camera.resolve(cs, o.file, builtin_view_table(), o.width, o.height, spec, camera_source);
 
   fmt::print("scene {}\n", o.file);
   fmt::print("  triangles          {} ({} degenerate, never hit)\n", n_tris, n_degenerate);
