@@ -58,6 +58,34 @@ struct RunOptions {
   CameraOptions camera;
 };
 
+/// The kd-tree builder's SAH parameters (kd.*), for the baseline tree and the GrUG builder's
+/// constrained tree and group subtrees alike (docs/scene.md).
+scene::KdBuildParams kd_params_from(vp::Config& c) {
+  scene::KdBuildParams p;
+  const auto positive = [&](const char* key, float def, const char* desc) {
+    const double v = c.get<double>(key, def, desc);
+    if (!(v > 0.0 && v <= 1e6))
+      throw vp::ConfigError(
+          fmt::format("config key '{}': expected a value in (0, 1e6], got {}", key, v));
+    return static_cast<float>(v);
+  };
+  p.traversal_cost =
+      positive("kd.traversal_cost", p.traversal_cost, "SAH cost of one traversal step (K_T)");
+  p.intersect_cost =
+      positive("kd.intersect_cost", p.intersect_cost, "SAH cost of one ray-triangle test (K_I)");
+  p.empty_bonus = positive("kd.empty_bonus", p.empty_bonus,
+                           "SAH cost factor of a split with an empty side (1: no bonus)");
+  if (p.empty_bonus > 1.0f)
+    throw vp::ConfigError(fmt::format(
+        "config key 'kd.empty_bonus': expected a value in (0, 1], got {}", p.empty_bonus));
+  p.max_depth = c.get<int32_t>("kd.max_depth", p.max_depth,
+                               "deepest leaf of a tree; -1: 8 + 1.3 log2 N for N triangles");
+  if (p.max_depth < -1 || p.max_depth > 60)
+    throw vp::ConfigError(
+        fmt::format("config key 'kd.max_depth': expected -1 or 0..60, got {}", p.max_depth));
+  return p;
+}
+
 struct RunSettings {
   std::string scene;
   std::string kernel;
@@ -67,6 +95,7 @@ struct RunSettings {
   double agree_threshold;
   std::string firmware;
   std::string views;
+  scene::KdBuildParams kd;
   bool reference;
   uint32_t series_points;
 
@@ -105,6 +134,7 @@ struct RunSettings {
         "run.views", "",
         "per-scene default views, a JSON table by scene file name (docs/scene.md); empty: the "
         "built-in scenes/views.json beside the executable; none: frame every scene from outside");
+    s.kd = kd_params_from(c);
     s.reference = c.get<bool>("run.reference", true,
                               "compare every ray with the native reference tracer of the same "
                               "algorithm (a mismatch makes the exit status 1)");
@@ -267,12 +297,13 @@ int run(RunOptions& o) {
   // it builds on a second thread meanwhile (the same structures as one after the other).
   std::future<scene::GrugStructure> grug_build;
   if (grug_kernel)
-    grug_build = std::async(std::launch::async, [&cs, grid = s.grid] {
+    grug_build = std::async(std::launch::async, [&cs, grid = s.grid, kd = s.kd] {
       scene::GrugParams gp;
       gp.grid = grid;
+      gp.kd = kd;
       return scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
     });
-  scene::SceneCompiler::build_kd(cs);
+  scene::SceneCompiler::build_kd(cs, s.kd);
   scene::CameraSpec spec;
   std::string camera_source;
   const std::string views = s.views.empty()     ? builtin_view_table()

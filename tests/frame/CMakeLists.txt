@@ -13,3 +13,11 @@ foreach(scene bart_kitchen bart_robots)
       LABELS quick TIMEOUT 120 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
   endforeach()
 endforeach()
+
+# The kd-tree builder's keys: a shallower tree changes the baseline's work; a bad value is an
+# error naming the key (exit status 1 or 2, nothing traced).
+set(KD_KEYS_OUT ${CMAKE_CURRENT_BINARY_DIR}/kd_keys)
+add_test(NAME grugsim_run.kd_keys
+  COMMAND sh -c "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --kernel kdtree --width 32 --height 32 --set kd.max_depth=4 --out '${KD_KEYS_OUT}' || exit 1; /usr/bin/python3 -c \"import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if s['scene.kdtree_depth']['value'] == 4 else 1)\" '${KD_KEYS_OUT}/stats.json' || { echo 'kd.max_depth=4 did not give a depth-4 tree'; exit 1; }; out=$('$<TARGET_FILE:grugsim>' run --set kd.max_depth=61 --out '${KD_KEYS_OUT}_bad' 2>&1); s=$?; echo \"$out\"; test $s -ne 0 && echo \"$out\" | grep -qF \"config key 'kd.max_depth': expected -1 or 0..60, got 61\"")
+set_tests_properties(grugsim_run.kd_keys PROPERTIES
+  LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
