@@ -208,9 +208,16 @@ public:
       for (uint32_t i = 0; i < len; ++i)
         std::memcpy(row.data() + size_t{i} * eb,
                     eb == 4 ? static_cast<const void*>(&v32) : static_cast<const void*>(&v16), eb);
+      if (m_out.cell_order == grug::CellOrder::XMAJOR) { // a group's z runs are contiguous
+        for (uint32_t ix = c.lo[0]; ix < c.hi[0]; ++ix)
+          for (uint32_t iy = c.lo[1]; iy < c.hi[1]; ++iy)
+            std::memcpy(data + m_out.cell_id(ix, iy, c.lo[2]) * eb, row.data(), row.size());
+        continue;
+      }
       for (uint32_t ix = c.lo[0]; ix < c.hi[0]; ++ix)
         for (uint32_t iy = c.lo[1]; iy < c.hi[1]; ++iy)
-          std::memcpy(data + m_out.cell_id(ix, iy, c.lo[2]) * eb, row.data(), row.size());
+          for (uint32_t iz = c.lo[2]; iz < c.hi[2]; ++iz)
+            std::memcpy(data + m_out.cell_id(ix, iy, iz) * eb, row.data(), eb);
     }
   }
 
@@ -252,6 +259,7 @@ GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
     throw SceneError(fmt::format("GrUG grid {}: must be a power of two from 2 to 512", g));
   GrugStructure out;
   out.grid = g;
+  out.cell_order = params.cell_order;
   while ((1u << out.grid_log2) < g)
     ++out.grid_log2;
   Constrained c(tris, params, out);

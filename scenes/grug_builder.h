@@ -2,9 +2,10 @@
 /// GrUG structure (paper III.B): a SAH kd-tree whose split planes snap to the uniform grid's
 /// cell boundaries; its leaves are the GrUG groups (cell-aligned boxes, no gaps, no overlaps),
 /// each with its own unconstrained kd subtree; the hash table maps every grid cell to its
-/// group (x-major cell id, see grug_layout.h).
+/// group (x-major or Morton cell id, see grug_layout.h).
 
 #include "firmware/include/grug_layout.h"
+#include "models/grug/grug_hash.h"
 #include "scenes/kd_builder.h"
 
 #include <cstdint>
@@ -18,6 +19,7 @@ enum class HashEntrySize { AUTO, TWO, FOUR };
 struct GrugParams {
   uint32_t grid = 512; ///< cells per axis: 128, 256 or 512 (any power of two 2..512)
   HashEntrySize entry = HashEntrySize::AUTO;
+  grug::CellOrder cell_order = grug::CellOrder::XMAJOR; ///< hash-table index order
   KdBuildParams kd; ///< costs for both the constrained tree and the subtrees
 };
 
@@ -25,6 +27,7 @@ struct GrugStructure {
   uint32_t grid = 0;
   uint32_t grid_log2 = 0;
   uint32_t entry_bytes = 0;
+  grug::CellOrder cell_order = grug::CellOrder::XMAJOR;
   std::vector<GrugGroup> groups;
   KdArrays subtrees;                          ///< nodes and ids of every group's subtree
   std::shared_ptr<std::vector<uint8_t>> hash; ///< grid^3 entries of entry_bytes
@@ -33,7 +36,7 @@ struct GrugStructure {
   uint64_t empty_groups = 0;
 
   uint64_t cell_id(uint32_t ix, uint32_t iy, uint32_t iz) const {
-    return (uint64_t{ix} << (2 * grid_log2)) | (uint64_t{iy} << grid_log2) | iz;
+    return grug::cell_id_log2(ix, iy, iz, grid_log2, cell_order);
   }
   uint32_t entry(uint64_t cell) const;
   uint64_t memory_bytes() const;

@@ -6,14 +6,14 @@
 
 namespace scene {
 
-uint32_t GrugTracer::unit_cell(const Ray& ray, float t, uint32_t grid_log2) {
+uint32_t GrugTracer::unit_cell(const Ray& ray, float t, uint32_t grid_log2, grug::CellOrder order) {
   const unsigned drop = grug::HASH_AXIS_BITS - grid_log2;
-  uint32_t cell = 0;
+  uint32_t index[3];
   for (int k = 0; k < 3; ++k) {
     const float p = grug::project_axis(ray.o[k], ray.d[k], t);
-    cell = cell << grid_log2 | grug::hash_axis_512(grug::float_bits(p)).index >> drop;
+    index[k] = grug::hash_axis_512(grug::float_bits(p)).index >> drop;
   }
-  return cell;
+  return grug::cell_id_log2(index[0], index[1], index[2], grid_log2, order);
 }
 
 Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* steps) const {
@@ -26,7 +26,7 @@ Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* s
   GrugRay r;
   grug_ray_init(&r, ray.o, ray.d, inv_d);
   while (t_min < t_abs_max) {
-    const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2);
+    const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2, m_g.cell_order);
     const uint32_t index = m_g.entry(cell);
     const GrugGroup& group = m_g.groups[index];
     const float t_max = grug_ray_exit(&r, &group, t_min);

@@ -29,8 +29,9 @@ public:
       : m_g(g), m_kd(g.subtrees.nodes, g.subtrees.indices, tris), m_bounds(bounds) {}
 
   /// Cell id the unit hashes for o + t * d (grug::project_axis, grug::hash_axis_512 with the
-  /// low bits dropped for grids below 512).
-  static uint32_t unit_cell(const Ray& ray, float t, uint32_t grid_log2);
+  /// low bits dropped for grids below 512, then grug::cell_id in `order`).
+  static uint32_t unit_cell(const Ray& ray, float t, uint32_t grid_log2,
+                            grug::CellOrder order = grug::CellOrder::XMAJOR);
 
   /// Closest hit; with `steps`, every iteration of the loop is appended to it.
   Hit trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* steps = nullptr) const;

@@ -110,6 +110,7 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   d.group_count = static_cast<uint32_t>(grug.groups.size());
   d.grid_log2 = grug.grid_log2;
   d.hash_entry_bytes = grug.entry_bytes;
+  d.cell_order = static_cast<uint32_t>(grug.cell_order);
   for (int k = 0; k < 3; ++k) {
     d.scene_lo[k] = cs.kd_bounds.lo[k];
     d.scene_hi[k] = cs.kd_bounds.hi[k];

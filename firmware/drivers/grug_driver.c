@@ -41,6 +41,8 @@ const char* grug_status_name(GrugStatus status) {
     return "GRUG_ERR_REFUSED";
   case GRUG_ERR_TIMEOUT:
     return "GRUG_ERR_TIMEOUT";
+  case GRUG_ERR_CELL_ORDER:
+    return "GRUG_ERR_CELL_ORDER";
   }
   return "GRUG_ERR_?";
 }
@@ -87,6 +89,8 @@ GrugStatus grug_check_config(const GrugConfig* config) {
     return GRUG_ERR_HASH_BASE;
   if (config->group_table_base == 0 || config->group_table_base % GRUG_GROUP_TABLE_ALIGN != 0)
     return GRUG_ERR_GROUP_BASE;
+  if (config->cell_order != GRUG_CELL_ORDER_XMAJOR && config->cell_order != GRUG_CELL_ORDER_MORTON)
+    return GRUG_ERR_CELL_ORDER;
   return GRUG_OK;
 }
 
@@ -99,7 +103,8 @@ GrugStatus grug_configure(GrugDevice* dev, const GrugConfig* config) {
   if (status != GRUG_OK)
     return status;
   mmio_write(&dev->regs->CONFIG, MAKE_FIELD(config->grid_log2, CONFIG, GRID_LOG2) |
-                                     MAKE_FIELD(config->entry_bytes, CONFIG, ENTRY_BYTES));
+                                     MAKE_FIELD(config->entry_bytes, CONFIG, ENTRY_BYTES) |
+                                     MAKE_FIELD(config->cell_order, CONFIG, CELL_ORDER));
   mmio_write(&dev->regs->HASH_TABLE_BASE,
              MAKE_FIELD(config->hash_table_base, HASH_TABLE_BASE, ADDR));
   mmio_write(&dev->regs->GROUP_TABLE_BASE,
@@ -113,6 +118,7 @@ GrugStatus grug_read_config(const GrugDevice* dev, GrugConfig* config) {
   const uint32_t value = mmio_read(&dev->regs->CONFIG);
   config->grid_log2 = FIELD(value, CONFIG, GRID_LOG2);
   config->entry_bytes = FIELD(value, CONFIG, ENTRY_BYTES);
+  config->cell_order = FIELD(value, CONFIG, CELL_ORDER);
   config->hash_table_base = FIELD(mmio_read(&dev->regs->HASH_TABLE_BASE), HASH_TABLE_BASE, ADDR);
   config->group_table_base = FIELD(mmio_read(&dev->regs->GROUP_TABLE_BASE), GROUP_TABLE_BASE, ADDR);
   return GRUG_OK;

@@ -21,6 +21,7 @@
 #define GRUG_DRIVER_H
 
 #include "generated/grug_regs.h"
+#include "grug_layout.h" /* GRUG_CELL_ORDER_* */
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -65,6 +66,7 @@ typedef enum GrugStatus {
   GRUG_ERR_ENABLED = 8,     /* configuration change while the unit is enabled */
   GRUG_ERR_REFUSED = 9,     /* the unit refused CTRL.ENABLE (it set ERROR.CONFIG_INVALID) */
   GRUG_ERR_TIMEOUT = 10,    /* STATUS.BUSY still set after the allowed number of polls */
+  GRUG_ERR_CELL_ORDER = 11, /* cell_order neither GRUG_CELL_ORDER_XMAJOR nor _MORTON */
 } GrugStatus;
 
 /* Called by grug_service_errors with the ERROR flags that were set (before they are cleared). */
@@ -83,6 +85,8 @@ typedef struct GrugConfig {
   uint32_t entry_bytes;      /* hash-table entry size: 2 or 4 */
   uint32_t hash_table_base;  /* byte address, aligned to entry_bytes, non-zero */
   uint32_t group_table_base; /* byte address, aligned to 4, non-zero */
+  uint32_t cell_order;       /* GRUG_CELL_ORDER_XMAJOR (0, the paper's) or GRUG_CELL_ORDER_MORTON:
+                                how the hash table is indexed (CONFIG.CELL_ORDER) */
 } GrugConfig;
 
 /* The performance counters (32 bits, wrapping). */

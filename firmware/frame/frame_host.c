@@ -55,7 +55,7 @@ static int start_grug(GrugDevice* grug, const GrugBootDescriptor* bd) {
   GrugStatus s = grug_init(grug, PLATFORM_GRUG_REGS_BASE);
   if (s == GRUG_OK) {
     const GrugConfig config = {bd->grid_log2, bd->hash_entry_bytes, bd->grug_hash.base,
-                               bd->grug_groups.base};
+                               bd->grug_groups.base, bd->cell_order};
     s = grug_configure(grug, &config);
   }
   if (s == GRUG_OK)

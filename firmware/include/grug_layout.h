@@ -47,6 +47,11 @@
 
 #define GRUG_NO_HIT 0xFFFFFFFFu /* GrugHit.tri_id of a ray that hit nothing */
 
+/* Hash-table index order (GrugBootDescriptor.cell_order, the unit's CONFIG.CELL_ORDER): x-major
+   as above, or Morton: bit i of iz, iy, ix at 3i, 3i + 1, 3i + 2. */
+#define GRUG_CELL_ORDER_XMAJOR 0u
+#define GRUG_CELL_ORDER_MORTON 1u
+
 /* GrugBootDescriptor.run_kernel: which frame kernel the host program launches. */
 #define GRUG_RUN_KERNEL_KDTREE 0u /* stack-based kd-tree traversal from the root (baseline) */
 #define GRUG_RUN_KERNEL_GRUG 1u   /* the paper's Algorithm 1 with the GrUG instruction */
@@ -134,6 +139,8 @@ typedef struct GrugBootDescriptor {
   uint32_t ray_count;   /* threads to launch: image_width * image_height, or ray_list's length */
   GrugRegion ray_list;  /* absent (base 0): thread t traces pixel t; else uint32_t pixel
                            indices, thread t traces pixel ray_list[t] (e.g. the visible rays) */
+  uint32_t cell_order;  /* GRUG_CELL_ORDER_*: how grug_hash is indexed */
+  uint32_t reserved;
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
@@ -155,6 +162,6 @@ GRUG_STATIC_ASSERT(sizeof(GrugRayStats) == 16, "ray stats are 16 bytes");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image) == 192, "frame outputs");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, run_kernel) == 208, "run choice");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, ray_list) == 216, "ray list after the count");
-GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 224, "boot descriptor is 224 bytes");
+GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 232, "boot descriptor is 232 bytes");
 
 #endif

@@ -124,7 +124,8 @@ int main(void) {
   CHECK(cache.size_bytes % (cache.ways * cache.line_bytes) == 0);
 
   /* A valid configuration. */
-  const GrugConfig valid = {GRID_LOG2, 2, (uint32_t)(uintptr_t)hash_table, group_address(0)};
+  const GrugConfig valid = {GRID_LOG2, 2, (uint32_t)(uintptr_t)hash_table, group_address(0),
+                            GRUG_CELL_ORDER_XMAJOR};
   CHECK(grug_configure(&dev, &valid) == GRUG_OK);
   GrugConfig readback;
   CHECK(grug_read_config(&dev, &readback) == GRUG_OK);

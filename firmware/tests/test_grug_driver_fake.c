@@ -53,7 +53,7 @@ int main(void) {
   CHECK(fake.CACHE_CTRL == GRUG_REGS__CACHE_CTRL__INVALIDATE_bm);
 
   /* ENABLE that never shows in STATUS is reported as refused. */
-  const GrugConfig config = {8, 4, 0x90000000u, 0x90100000u};
+  const GrugConfig config = {8, 4, 0x90000000u, 0x90100000u, GRUG_CELL_ORDER_XMAJOR};
   CHECK(grug_configure(&dev, &config) == GRUG_OK);
   CHECK(fake.CONFIG ==
         ((8u << GRUG_REGS__CONFIG__GRID_LOG2_bp) | (4u << GRUG_REGS__CONFIG__ENTRY_BYTES_bp)));

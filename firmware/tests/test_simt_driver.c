@@ -319,7 +319,7 @@ int main(void) {
   /* Another source's interrupt during a wait with mstatus.MIE set: its handler runs (and
      releases the kernel), the SIMT completion still goes to simt_wait. */
   CHECK(grug_init(&grug, PLATFORM_GRUG_REGS_BASE) == GRUG_OK);
-  const GrugConfig config = {7, 2, HASH_TABLE_BASE, addr(&groups[0])};
+  const GrugConfig config = {7, 2, HASH_TABLE_BASE, addr(&groups[0]), GRUG_CELL_ORDER_XMAJOR};
   CHECK(grug_configure(&grug, &config) == GRUG_OK);
   CHECK(grug_enable(&grug) == GRUG_OK);
   CHECK(grug_enable_interrupts(&grug, GRUG_ERROR_RANGE) == GRUG_OK);

@@ -91,6 +91,7 @@ struct RunSettings {
   std::string kernel;
   bool visible_only;
   uint32_t grid;
+  grug::CellOrder cell_order;
   uint32_t width, height;
   double agree_threshold;
   std::string firmware;
@@ -115,6 +116,12 @@ struct RunSettings {
     if (s.grid != 128 && s.grid != 256 && s.grid != 512)
       throw vp::ConfigError(
           fmt::format("config key 'run.grid': expected 128, 256 or 512, got {}", s.grid));
+    s.cell_order = c.get_enum("run.cell_order", "xmajor", {"xmajor", "morton"},
+                              "GrUG hash-table index order (the unit's CONFIG.CELL_ORDER): xmajor, "
+                              "the axis indices concatenated (the paper's); morton, their bits "
+                              "interleaved, so a cache line holds a cube of cells") == "morton"
+                       ? grug::CellOrder::MORTON
+                       : grug::CellOrder::XMAJOR;
     s.width = c.get<uint32_t>("run.width", 512, "image width in pixels (one ray per pixel)");
     s.height = c.get<uint32_t>("run.height", 512, "image height in pixels");
     if (s.width == 0 || s.height == 0 || s.width > 4096 || s.height > 4096)
@@ -297,12 +304,14 @@ int run(RunOptions& o) {
   // it builds on a second thread meanwhile (the same structures as one after the other).
   std::future<scene::GrugStructure> grug_build;
   if (grug_kernel)
-    grug_build = std::async(std::launch::async, [&cs, grid = s.grid, kd = s.kd] {
-      scene::GrugParams gp;
-      gp.grid = grid;
-      gp.kd = kd;
-      return scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
-    });
+    grug_build =
+        std::async(std::launch::async, [&cs, grid = s.grid, kd = s.kd, order = s.cell_order] {
+          scene::GrugParams gp;
+          gp.grid = grid;
+          gp.cell_order = order;
+          gp.kd = kd;
+          return scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
+        });
   scene::SceneCompiler::build_kd(cs, s.kd);
   scene::CameraSpec spec;
   std::string camera_source;

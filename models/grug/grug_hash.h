@@ -151,26 +151,50 @@ constexpr AxisHash hash_axis(uint32_t bits, GridSize grid) {
   return AxisHash{full.index >> (HASH_AXIS_BITS - grid.log2()), full.errors};
 }
 
-/// Cell id from the three axis indices, x-major: ix << 2b | iy << b | iz (b = grid log2).
-/// The scene compiler fills the hash table in this order.
-constexpr uint32_t cell_id(uint32_t ix, uint32_t iy, uint32_t iz, GridSize grid) {
-  const unsigned b = grid.log2();
-  const uint32_t mask = grid.cells_per_axis() - 1u;
-  return (ix & mask) << (2 * b) | (iy & mask) << b | (iz & mask);
+/// How the axis indices form the cell id (register CONFIG.CELL_ORDER, the same values).
+enum class CellOrder : uint32_t {
+  XMAJOR = 0, ///< ix << 2b | iy << b | iz: the indices concatenated (the paper's)
+  MORTON = 1  ///< the bits interleaved: bit i of iz, iy, ix at 3i, 3i + 1, 3i + 2
+};
+
+/// Cell id from the three axis indices of a 2^b grid (b <= 10, any size the scene compiler
+/// builds; the unit's are 7..9); the scene compiler fills the hash table in the same order.
+/// Morton keeps the id below 2^3b as x-major does.
+constexpr uint32_t cell_id_log2(uint32_t ix, uint32_t iy, uint32_t iz, unsigned b,
+                                CellOrder order = CellOrder::XMAJOR) {
+  const uint32_t mask = (1u << b) - 1u;
+  ix &= mask;
+  iy &= mask;
+  iz &= mask;
+  if (order == CellOrder::XMAJOR)
+    return ix << (2 * b) | iy << b | iz;
+  uint32_t id = 0;
+  for (unsigned i = 0; i < b; ++i)
+    id |= ((iz >> i) & 1u) << (3 * i) | ((iy >> i) & 1u) << (3 * i + 1) |
+          ((ix >> i) & 1u) << (3 * i + 2);
+  return id;
+}
+
+/// cell_id_log2 for the unit's grid.
+constexpr uint32_t cell_id(uint32_t ix, uint32_t iy, uint32_t iz, GridSize grid,
+                           CellOrder order = CellOrder::XMAJOR) {
+  return cell_id_log2(ix, iy, iz, grid.log2(), order);
 }
 
 /// The three axis pipelines and the concatenation: the cell id of the point with bit patterns
 /// (x, y, z).
-constexpr CellHash hash_cell(uint32_t x_bits, uint32_t y_bits, uint32_t z_bits, GridSize grid) {
+constexpr CellHash hash_cell(uint32_t x_bits, uint32_t y_bits, uint32_t z_bits, GridSize grid,
+                             CellOrder order = CellOrder::XMAJOR) {
   const AxisHash x = hash_axis(x_bits, grid);
   const AxisHash y = hash_axis(y_bits, grid);
   const AxisHash z = hash_axis(z_bits, grid);
-  return CellHash{cell_id(x.index, y.index, z.index, grid), x.errors | y.errors | z.errors};
+  return CellHash{cell_id(x.index, y.index, z.index, grid, order), x.errors | y.errors | z.errors};
 }
 
 /// hash_cell of a point given as floats.
-inline CellHash hash_point(float x, float y, float z, GridSize grid) {
-  return hash_cell(float_bits(x), float_bits(y), float_bits(z), grid);
+inline CellHash hash_point(float x, float y, float z, GridSize grid,
+                           CellOrder order = CellOrder::XMAJOR) {
+  return hash_cell(float_bits(x), float_bits(y), float_bits(z), grid, order);
 }
 
 } // namespace grug

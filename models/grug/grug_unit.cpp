@@ -405,6 +405,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
   const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
   const GridSize grid(config.field(rdl::CONFIG_GRID_LOG2_MASK)); // validated at enable
   const uint32_t entry_bytes = config.field(rdl::CONFIG_ENTRY_BYTES_MASK);
+  const auto order = static_cast<CellOrder>(config.field(rdl::CONFIG_CELL_ORDER_MASK));
   const uint64_t hash_base = regs.find(rdl::HASH_TABLE_BASE_OFFSET)->get();
   const uint64_t group_base = regs.find(rdl::GROUP_TABLE_BASE_OFFSET)->get();
   constexpr uint64_t PIPE = PROJECTION_PIPELINE_DEPTH + HASH_PIPELINE_DEPTH;
@@ -435,7 +436,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
       const CellHash h =
           hash_cell(float_bits(project_axis(ray.origin[0], ray.direction[0], t)),
                     float_bits(project_axis(ray.origin[1], ray.direction[1], t)),
-                    float_bits(project_axis(ray.origin[2], ray.direction[2], t)), grid);
+                    float_bits(project_axis(ray.origin[2], ray.direction[2], t)), grid, order);
       response.cell[lane] = h.cell;
       response.errors[lane] = h.errors;
       const uint64_t at = lookup + beat_stall;

@@ -21,3 +21,10 @@ add_test(NAME grugsim_run.kd_keys
   COMMAND sh -c "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --kernel kdtree --width 32 --height 32 --set kd.max_depth=4 --out '${KD_KEYS_OUT}' || exit 1; /usr/bin/python3 -c \"import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if s['scene.kdtree_depth']['value'] == 4 else 1)\" '${KD_KEYS_OUT}/stats.json' || { echo 'kd.max_depth=4 did not give a depth-4 tree'; exit 1; }; out=$('$<TARGET_FILE:grugsim>' run --set kd.max_depth=61 --out '${KD_KEYS_OUT}_bad' 2>&1); s=$?; echo \"$out\"; test $s -ne 0 && echo \"$out\" | grep -qF \"config key 'kd.max_depth': expected -1 or 0..60, got 61\"")
 set_tests_properties(grugsim_run.kd_keys PROPERTIES
   LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+# The Morton cell order end to end: the builder fills, the driver configures and the unit
+# hashes in that order; every ray still matches the reference (which hashes the same way).
+add_test(NAME grugsim_run.morton_cell_order
+  COMMAND sh -c "out=$('$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --grid 128 --width 64 --height 64 --set run.cell_order=morton --out '${CMAKE_CURRENT_BINARY_DIR}/morton' 2>&1); s=$?; echo \"$out\"; test $s -eq 0 && echo \"$out\" | grep -qE 'match with native reference +100.0000%' && grep -q '\"cell_order\": \"morton\"' '${CMAKE_CURRENT_BINARY_DIR}/morton/config.json'")
+set_tests_properties(grugsim_run.morton_cell_order PROPERTIES
+  LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")

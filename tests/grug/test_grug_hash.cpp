@@ -267,3 +267,28 @@ TEST(GrugHash, ErrorNames) {
 }
 
 } // namespace
+
+TEST(GrugHash, MortonCellIdInterleavesTheAxisBitsAndIsABijection) {
+  const grug::GridSize grid(7);
+  // Bit i of iz, iy, ix at 3i, 3i + 1, 3i + 2.
+  EXPECT_EQ(grug::cell_id(1, 0, 0, grid, grug::CellOrder::MORTON), 4u);
+  EXPECT_EQ(grug::cell_id(0, 1, 0, grid, grug::CellOrder::MORTON), 2u);
+  EXPECT_EQ(grug::cell_id(0, 0, 1, grid, grug::CellOrder::MORTON), 1u);
+  EXPECT_EQ(grug::cell_id(127, 127, 127, grid, grug::CellOrder::MORTON), (1u << 21) - 1u);
+  EXPECT_EQ(grug::cell_id(0b1010, 0b0110, 0b0011, grid, grug::CellOrder::MORTON),
+            0b100'010'111'001u);
+  // Every cell gets its own id below 2^21, as x-major does; a 2x2x2 block of cells with even
+  // corner fills 8 consecutive ids (one 16-byte run of 2-byte entries).
+  std::vector<uint8_t> seen(1u << 21, 0);
+  for (uint32_t x = 0; x < 128; ++x)
+    for (uint32_t y = 0; y < 128; ++y)
+      for (uint32_t z = 0; z < 128; ++z) {
+        const uint32_t id = grug::cell_id(x, y, z, grid, grug::CellOrder::MORTON);
+        ASSERT_LT(id, 1u << 21);
+        ASSERT_EQ(seen[id]++, 0) << x << "," << y << "," << z;
+        if (x % 2 == 0 && y % 2 == 0 && z % 2 == 0) {
+          ASSERT_EQ(grug::cell_id(x + 1, y + 1, z + 1, grid, grug::CellOrder::MORTON), id + 7u);
+        }
+      }
+  EXPECT_EQ(grug::cell_id(3, 2, 1, grid), 3u << 14 | 2u << 7 | 1u); // default: x-major
+}

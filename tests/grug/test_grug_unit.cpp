@@ -189,8 +189,9 @@ TEST(GrugUnit, ResetValuesAndAccessRulesOfEveryRegister) {
     EXPECT_EQ(s.read(rdl::ID_OFFSET), 0x47525547u);
     // Read-write configuration takes the field bits only.
     s.write(rdl::CONFIG_OFFSET, 0xFFFFFFFFu);
-    EXPECT_EQ(s.read(rdl::CONFIG_OFFSET),
-              rdl::CONFIG_GRID_LOG2_MASK | rdl::CONFIG_ENTRY_BYTES_MASK);
+    EXPECT_EQ(s.read(rdl::CONFIG_OFFSET), rdl::CONFIG_GRID_LOG2_MASK |
+                                              rdl::CONFIG_ENTRY_BYTES_MASK |
+                                              rdl::CONFIG_CELL_ORDER_MASK);
     s.write(rdl::HASH_TABLE_BASE_OFFSET, 0x90001000u);
     EXPECT_EQ(s.read(rdl::HASH_TABLE_BASE_OFFSET), 0x90001000u);
     s.write(rdl::INT_ENABLE_OFFSET, 0xFFu);

@@ -65,6 +65,10 @@ extern "C" {
 #define GRUG_REGS__CONFIG__ENTRY_BYTES_bp 8
 #define GRUG_REGS__CONFIG__ENTRY_BYTES_bw 3
 #define GRUG_REGS__CONFIG__ENTRY_BYTES_reset 0x4
+#define GRUG_REGS__CONFIG__CELL_ORDER_bm 0x1000
+#define GRUG_REGS__CONFIG__CELL_ORDER_bp 12
+#define GRUG_REGS__CONFIG__CELL_ORDER_bw 1
+#define GRUG_REGS__CONFIG__CELL_ORDER_reset 0x0
 
 // reg - grug_regs.HASH_TABLE_BASE
 #define GRUG_REGS__HASH_TABLE_BASE__ADDR_bm 0xffffffff

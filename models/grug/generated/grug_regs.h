@@ -56,6 +56,8 @@ inline constexpr uint32_t CONFIG_GRID_LOG2_MASK = 0x0000000f; // RW
 inline constexpr unsigned CONFIG_GRID_LOG2_LSB = 0;
 inline constexpr uint32_t CONFIG_ENTRY_BYTES_MASK = 0x00000700; // RW
 inline constexpr unsigned CONFIG_ENTRY_BYTES_LSB = 8;
+inline constexpr uint32_t CONFIG_CELL_ORDER_MASK = 0x00001000; // RW
+inline constexpr unsigned CONFIG_CELL_ORDER_LSB = 12;
 
 // HASH_TABLE_BASE: Hash table base
 inline constexpr std::size_t HASH_TABLE_BASE_INDEX = 5;
@@ -193,6 +195,7 @@ inline constexpr vp::FieldSpec INT_ENABLE_FIELDS[] = {
 inline constexpr vp::FieldSpec CONFIG_FIELDS[] = {
     {"GRID_LOG2", 0, 4, vp::Access::RW, false, 0x9u},
     {"ENTRY_BYTES", 8, 3, vp::Access::RW, false, 0x4u},
+    {"CELL_ORDER", 12, 1, vp::Access::RW, false, 0x0u},
 };
 inline constexpr vp::FieldSpec HASH_TABLE_BASE_FIELDS[] = {
     {"ADDR", 0, 32, vp::Access::RW, false, 0x0u},
