@@ -1,4 +1,5 @@
-/* The trap handler itself traps: a double fault, reported by the simulator. */
+/* The trap handler itself traps, at its first word and forever: no progress is possible, and
+   the simulator reports a runaway (host.max_repeated_traps; docs/isa.md "Faults"). */
 #include <stdint.h>
 
 void bad_handler(void);

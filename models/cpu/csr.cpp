@@ -104,6 +104,10 @@ bool csr_read(const HartState& s, uint32_t csr, uint32_t& v) {
     v = s.mhartid;
     return true;
   default:
+    if (csr::is_pmp(csr)) {
+      v = 0; // no PMP entries: read-only zero
+      return true;
+    }
     return s.csr_ext && s.csr_ext->read_csr(s, csr, v);
   }
 }
@@ -164,6 +168,8 @@ bool csr_write(HartState& s, uint32_t csr, uint32_t v) {
     s.instret = merge(s.instret + 1, v, csr == csr::MINSTRETH) - 1;
     return true;
   default:
+    if (csr::is_pmp(csr))
+      return true; // WARL read-only zero: the write is ignored
     return s.csr_ext && s.csr_ext->write_csr(s, csr, v);
   }
 }

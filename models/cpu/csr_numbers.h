@@ -23,6 +23,19 @@ GRUG_CPU_CSRS(CSR_ENUM)
 #undef CSR_ENUM
 } // namespace csr
 
+namespace csr {
+/// Physical memory protection (privileged spec 1.12, 3.7): pmpcfg0..15 and pmpaddr0..63. The
+/// hart has no PMP entries, so every one of them is WARL read-only zero: reads give 0, writes
+/// are ignored (they do not trap).
+constexpr uint32_t PMPCFG0 = 0x3a0;
+constexpr uint32_t PMPCFG_COUNT = 16;
+constexpr uint32_t PMPADDR0 = 0x3b0;
+constexpr uint32_t PMPADDR_COUNT = 64;
+constexpr bool is_pmp(uint32_t num) {
+  return (num - PMPCFG0) < PMPCFG_COUNT || (num - PMPADDR0) < PMPADDR_COUNT;
+}
+} // namespace csr
+
 namespace mstatus {
 constexpr uint32_t MIE = 1u << 3;
 constexpr uint32_t MPIE = 1u << 7;

@@ -36,7 +36,7 @@ struct HartState {
   uint32_t mhartid = 0;
   uint64_t instret = 0;      ///< retired instructions (minstret)
   uint64_t cycle_offset = 0; ///< mcycle = instret + cycle_offset (CPI 1 plus slept cycles)
-  bool in_trap = false;      ///< between trap entry and mret: a second exception is a double fault
+  bool in_trap = false;      ///< an exception was taken and no mret has run since
   CsrExtension* csr_ext = nullptr;
 
   /// Architectural reset: registers zero, FPU off, pc at `reset_pc`.

@@ -7,10 +7,12 @@
 
 namespace cpu {
 
-/// An exception nobody can handle: mtvec is still 0 (no handler installed), or a second
-/// exception arrives before the handler of the first returned with mret (double fault).
+/// An exception nobody can handle: mtvec is still 0 (no handler installed). Any other
+/// exception is taken, also one raised before the previous handler returned with mret (the
+/// privileged spec has no double-fault rule in machine mode; the host core's runaway detector
+/// stops a trap that repeats without progress, HostCore::Params::max_repeated_traps).
 inline bool exception_unhandled(const HartState& s) {
-  return s.mtvec == 0 || s.in_trap;
+  return s.mtvec == 0;
 }
 
 /// Takes a trap at s.pc: mepc, mcause, mtval, mstatus.MPIE <- MIE, MIE <- 0, pc <- mtvec

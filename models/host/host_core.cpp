@@ -59,6 +59,10 @@ HostCore::Params HostCore::Params::from_config(vp::Config& config, const sc_core
   p.max_instructions = config.get<uint64_t>(
       "host.max_instructions", p.max_instructions,
       "stop the run with a runaway fault after this many host-core instructions (0: no limit)");
+  p.max_repeated_traps = config.get<uint32_t>(
+      "host.max_repeated_traps", p.max_repeated_traps,
+      "stop the run with a runaway fault when the same exception (mcause) at the same pc is "
+      "taken this many times in a row with no mret between them (0: never)");
   p.trace_path = config.get<std::string>(
       "host.trace", p.trace_path,
       "file that receives one line per instruction the host core retires (index, pc, word, "
@@ -114,6 +118,7 @@ void HostCore::reset(uint32_t pc) {
   m_fault.reset();
   m_exit_code = 0;
   m_exit_requested = false;
+  m_repeated_traps = 0;
   m_ray = grug::RayRegisters{};
 }
 
@@ -319,29 +324,40 @@ cpu::MemStatus HostCore::tohost_written() {
 template cpu::ExecResult HostCore::execute_loop<false>(uint64_t budget, uint64_t& executed);
 
 void HostCore::handle_trap(const cpu::ExecResult& r) {
+  // Every exception is taken (also inside a handler, before its mret), except with no handler
+  // at all and the same one repeating at one pc with no mret between: that cannot progress.
+  const uint32_t cause = static_cast<uint32_t>(r.cause);
+  const bool repeat = m_hart.in_trap && m_hart.pc == m_last_trap_pc && cause == m_last_trap_cause;
+  m_repeated_traps = repeat ? m_repeated_traps + 1 : 1;
+  m_last_trap_pc = m_hart.pc;
+  m_last_trap_cause = cause;
+  const bool runaway =
+      m_params.max_repeated_traps != 0 && m_repeated_traps >= m_params.max_repeated_traps;
+  const bool unhandled = cpu::exception_unhandled(m_hart) || runaway;
   if (m_trace) {
-    const std::string taken = cpu::exception_unhandled(m_hart)
-                                  ? std::string("not handled: the run stops")
-                                  : fmt::format("handler 0x{:08x}", m_hart.mtvec & ~3u);
+    const std::string taken = unhandled ? std::string("not handled: the run stops")
+                                        : fmt::format("handler 0x{:08x}", m_hart.mtvec & ~3u);
     fmt::print(m_trace.get(), "# trap at 0x{:08x}: {} (mcause {}), tval 0x{:08x}; {}\n", m_hart.pc,
-               cpu::exception_name(r.cause), static_cast<uint32_t>(r.cause), r.tval, taken);
+               cpu::exception_name(r.cause), cause, r.tval, taken);
   }
   if (r.cause == cpu::Exception::LOAD_ACCESS || r.cause == cpu::Exception::STORE_ACCESS ||
       r.cause == cpu::Exception::INSN_ACCESS) {
     if (m_bus_error.empty())
       m_bus_error = fmt::format("no memory at 0x{:08x}", r.tval);
   }
-  if (cpu::exception_unhandled(m_hart)) {
-    std::string detail = m_hart.mtvec == 0 ? "no trap handler (mtvec = 0)"
-                                           : fmt::format("double fault: trap raised inside the "
-                                                         "handler of mcause {} at mepc 0x{:08x}",
-                                                         m_hart.mcause, m_hart.mepc);
+  if (unhandled) {
+    std::string detail =
+        m_hart.mtvec == 0
+            ? std::string("no trap handler (mtvec = 0)")
+            : fmt::format("runaway: the same trap (mcause {}) at this pc taken {} times in a row "
+                          "with no mret between them (host.max_repeated_traps); mtvec 0x{:08x}",
+                          cause, m_repeated_traps, m_hart.mtvec);
     if (!m_bus_error.empty())
       detail += "; " + m_bus_error;
     fault(r.cause, r.tval, detail);
   } else {
     ++m_stat_traps;
-    cpu::enter_trap(m_hart, static_cast<uint32_t>(r.cause), r.tval);
+    cpu::enter_trap(m_hart, cause, r.tval);
   }
   m_bus_error.clear();
 }

@@ -41,15 +41,19 @@ public:
     uint32_t accel_source = 0;
     sc_core::sc_time clock_period = sc_core::sc_time(1, sc_core::SC_NS);
     sc_core::sc_time quantum = sc_core::sc_time(1, sc_core::SC_US);
-    uint64_t max_instructions = 0;    ///< 0: no limit; else a runaway fault when reached
+    uint64_t max_instructions = 0; ///< 0: no limit; else a runaway fault when reached
+    /// Runaway detector for traps that cannot make progress: the same exception (mcause) at
+    /// the same pc taken this many times in a row with no mret between them is a runaway
+    /// fault (host.max_repeated_traps); 0: never.
+    uint32_t max_repeated_traps = 1000;
     uint32_t code_base = 0x80000000u; ///< range the predecode cache covers
     uint32_t code_size = 0x80000000u;
     /// Instruction trace: one line per retired instruction (cpu::trace_line()) and per trap,
     /// interrupt and instruction-limit stop; empty: none.
     std::string trace_path;
 
-    /// Declares and reads the host.* keys (quantum_ns, max_instructions, trace); `cycle` is the
-    /// platform clock.
+    /// Declares and reads the host.* keys (quantum_ns, max_instructions, max_repeated_traps,
+    /// trace); `cycle` is the platform clock.
     static Params from_config(vp::Config& config, const sc_core::sc_time& cycle);
   };
   enum class Stop { RUNNING, EXIT, FAULT, LIMIT };
@@ -127,6 +131,11 @@ private:
   std::shared_ptr<const cpu::ElfImage> m_elf;
   sc_core::sc_event m_irq_event;
   std::string m_bus_error;
+  // The runaway detector (Params::max_repeated_traps): pc and mcause of the last exception
+  // taken, and how often in a row it was taken with no mret between.
+  uint32_t m_last_trap_pc = 0;
+  uint32_t m_last_trap_cause = 0;
+  uint32_t m_repeated_traps = 0;
   Stop m_stop = Stop::RUNNING;
   int m_exit_code = 0;
   bool m_exit_requested = false; // request_exit() was called: the requester stops the simulation

@@ -48,3 +48,7 @@ set_tests_properties(grugsim_elf.dump_outside_memory PROPERTIES PASS_REGULAR_EXP
 set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.runaway
                      grugsim_elf.trace grugsim_elf.dump grugsim_elf.dump_after_fault grugsim_elf.dump_unknown_symbol
                      grugsim_elf.dump_outside_memory PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+# The reset sequence of a conformance suite (mtvec at the next instruction, CSRs an M-mode-only
+# hart lacks, PMP WARL, no mret between the traps) runs to its tohost exit.
+grug_cli_test(grugsim_elf.reset_csrs 0 "^reset sequence: 4 CSR writes trapped, PMP reads 0$"
+              elf ${PROJECT_BINARY_DIR}/firmware/tests/test_reset_csrs.elf)

@@ -1,6 +1,7 @@
 /// exec() on plain HartStates: the same Decoded runs on several lanes' states (as a SIMT
 /// warp does), traps leave the state untouched, memory goes through the interface.
 
+#include "models/cpu/csr.h"
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/exec.h"
 #include "models/cpu/trap.h"
@@ -80,12 +81,32 @@ TEST(Exec, TrapsReportCauseAndLeaveRegisters) {
   EXPECT_EQ(s.pc, 0x400u);
   EXPECT_EQ(s.mepc, 0x200u);
   EXPECT_EQ(s.mstatus & (cpu::mstatus::MIE | cpu::mstatus::MPIE), cpu::mstatus::MPIE);
-  EXPECT_TRUE(cpu::exception_unhandled(s)); // a second one now is a double fault
+  EXPECT_TRUE(s.in_trap);
+  EXPECT_FALSE(cpu::exception_unhandled(s)); // a second one before mret is taken too
   s.pc = 0x400;
   const cpu::ExecResult m = cpu::exec(cpu::decode(0x30200073u), s, mem); // mret
   EXPECT_EQ(m.next_pc, 0x200u);
   EXPECT_EQ(s.mstatus & cpu::mstatus::MIE, cpu::mstatus::MIE);
-  EXPECT_FALSE(cpu::exception_unhandled(s));
+  EXPECT_FALSE(s.in_trap);
+  s.mtvec = 0;
+  EXPECT_TRUE(cpu::exception_unhandled(s)); // no handler
+}
+
+// An M-mode-only hart with no PMP entries: the PMP CSRs are WARL read-only zero (no trap);
+// the supervisor and delegation CSRs and mnstatus do not exist (illegal instruction).
+TEST(Csr, PmpIsReadOnlyZeroAndAbsentCsrsAreIllegal) {
+  cpu::HartState s;
+  for (uint32_t num : {0x3a0u, 0x3a3u, 0x3afu, 0x3b0u, 0x3bfu, 0x3efu}) {
+    EXPECT_TRUE(cpu::csr_write(s, num, 0xffffffffu)) << std::hex << num;
+    uint32_t v = 1;
+    EXPECT_TRUE(cpu::csr_read(s, num, v)) << std::hex << num;
+    EXPECT_EQ(v, 0u) << std::hex << num;
+  }
+  for (uint32_t num : {0x180u, 0x302u, 0x303u, 0x744u, 0x3f0u}) {
+    uint32_t v = 0;
+    EXPECT_FALSE(cpu::csr_read(s, num, v)) << std::hex << num;
+    EXPECT_FALSE(cpu::csr_write(s, num, 0)) << std::hex << num;
+  }
 }
 
 TEST(Exec, DivisionEdgeCases) {

@@ -56,6 +56,15 @@ TEST(HostFirmware, PrintfOnUartAndTohostExit) {
   EXPECT_EQ(r.stats.at("host.instructions").at("value").get<uint64_t>(), r.instructions);
 }
 
+TEST(HostFirmware, ResetSequenceTrapsIntoTheNextInstructionWithoutMret) {
+  const platform::ElfRunResult r = run("test_reset_csrs");
+  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
+  EXPECT_EQ(r.exit_code, 0) << r.uart_text;
+  EXPECT_EQ(r.uart_text, "reset sequence: 4 CSR writes trapped, PMP reads 0\n");
+  // satp, medeleg, mideleg, mnstatus and the ecall: each taken, none a fault.
+  EXPECT_EQ(r.stats.at("host.traps").at("value").get<uint64_t>(), 5u);
+}
+
 TEST(HostFaults, IllegalInstructionReport) {
   const platform::ElfRunResult r = run("fault_illegal");
   ASSERT_EQ(r.stop, host::HostCore::Stop::FAULT);
@@ -78,12 +87,30 @@ TEST(HostFaults, UnmappedLoadReport) {
   EXPECT_NE(r.fault->detail.find("unmapped"), std::string::npos) << r.fault->detail;
 }
 
-TEST(HostFaults, DoubleFaultReport) {
+// A handler that traps at its first instruction cannot make progress: after the ecall the
+// illegal word at bad_handler traps into itself, host.max_repeated_traps times in a row.
+TEST(HostFaults, RepeatedTrapIsARunaway) {
   const platform::ElfRunResult r = run("fault_double");
+  ASSERT_EQ(r.stop, host::HostCore::Stop::FAULT);
   ASSERT_TRUE(r.fault);
+  EXPECT_EQ(r.fault->kind, "illegal instruction");
   EXPECT_EQ(r.fault->where, "bad_handler");
-  EXPECT_NE(r.fault->detail.find("double fault"), std::string::npos) << r.fault->detail;
-  EXPECT_NE(r.fault->detail.find("mcause 11"), std::string::npos) << r.fault->detail;
+  EXPECT_NE(r.fault->detail.find("runaway: the same trap (mcause 2) at this pc taken 1000 times"),
+            std::string::npos)
+      << r.fault->detail;
+  // The ecall and 999 illegal-instruction traps were taken; the 1000th stops the run.
+  EXPECT_EQ(r.stats.at("host.traps").at("value").get<uint64_t>(), 1000u);
+}
+
+TEST(HostFaults, RepeatedTrapLimitIsAConfigKey) {
+  platform::ElfRunOptions o;
+  o.elf_path = firmware("fault_double");
+  o.config.set_from_string("host.max_repeated_traps=3");
+  o.config.set_from_string("uart.echo_stdout=false");
+  const platform::ElfRunResult r = platform::run_elf(o);
+  ASSERT_TRUE(r.fault);
+  EXPECT_NE(r.fault->detail.find("taken 3 times in a row"), std::string::npos) << r.fault->detail;
+  EXPECT_EQ(r.stats.at("host.traps").at("value").get<uint64_t>(), 3u);
 }
 
 TEST(HostFaults, RunawayStopsAtTheLimit) {
