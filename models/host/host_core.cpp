@@ -272,8 +272,12 @@ cpu::MemStatus HostCore::slow_access(uint32_t addr, void* data, unsigned size, b
                               size, addr, response_name(tx.get_response_status()));
     return cpu::MemStatus::FAULT;
   }
-  if (is_write)
+  if (is_write) {
     m_dcache.on_store(addr, size);
+    // The HTIF words are watched on this path too (timed mode has no DMI).
+    if (addr - m_tohost < 8)
+      return tohost_written();
+  }
   return cpu::MemStatus::OK_SYNC;
 }
 

@@ -52,3 +52,14 @@ set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.
 # hart lacks, PMP WARL, no mret between the traps) runs to its tohost exit.
 grug_cli_test(grugsim_elf.reset_csrs 0 "^reset sequence: 4 CSR writes trapped, PMP reads 0$"
               elf ${PROJECT_BINARY_DIR}/firmware/tests/test_reset_csrs.elf)
+# Every exit path in every platform mode: the program's output and its exit status.
+foreach(mode functional timed)
+  grug_cli_test(grugsim_elf.hello_${mode} 0 "^hello 42 grug 3.25$"
+                elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
+  grug_cli_test(grugsim_elf.exit_tohost_${mode} 3 "^exit 3 through tohost$"
+                elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_tohost.elf)
+  grug_cli_test(grugsim_elf.exit_simctl_${mode} 3 "^exit 3 through sim-control$"
+                elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_simctl.elf)
+  grug_cli_test(grugsim_elf.rv32im_${mode} 0 "instructions in"
+                elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
+endforeach()
