@@ -23,6 +23,57 @@ struct ElfCloser {
   void operator()(Elf* e) const { elf_end(e); }
 };
 
+/// The section header table and the sections it describes must lie in the file: libelf
+/// stops at a damaged table without an error, and the symbols (tohost with them) would be
+/// silently lost. No table at all (e_shoff 0, e_shnum 0) is fine: a stripped file.
+void check_section_headers(const std::vector<uint8_t>& bytes, const Elf32_Ehdr& eh,
+                           const std::string& name) {
+  if (eh.e_shoff == 0 && eh.e_shnum == 0)
+    return;
+  const uint64_t size = bytes.size();
+  if (eh.e_shoff == 0)
+    fail(name, fmt::format("e_shnum is {} but e_shoff is 0: no section header table", eh.e_shnum));
+  if (eh.e_shoff < sizeof(Elf32_Ehdr))
+    fail(name, fmt::format("e_shoff 0x{:x} points into the ELF header", eh.e_shoff));
+  if (eh.e_shentsize != sizeof(Elf32_Shdr))
+    fail(name, fmt::format("e_shentsize is {}, expected {}", eh.e_shentsize, sizeof(Elf32_Shdr)));
+  const auto shdr = [&](uint64_t i) {
+    Elf32_Shdr sh;
+    std::memcpy(&sh, bytes.data() + eh.e_shoff + i * sizeof(Elf32_Shdr), sizeof(sh));
+    return sh;
+  };
+  uint64_t count = eh.e_shnum;
+  if (count == 0) { // extended numbering: section 0's sh_size holds the count
+    if (uint64_t{eh.e_shoff} + sizeof(Elf32_Shdr) > size)
+      fail(name, fmt::format("e_shoff 0x{:x}: section header 0 runs past the end of the file ({} "
+                             "bytes): truncated",
+                             eh.e_shoff, size));
+    count = shdr(0).sh_size;
+  }
+  if (uint64_t{eh.e_shoff} + count * sizeof(Elf32_Shdr) > size)
+    fail(name, fmt::format("e_shoff 0x{:x} + {} section headers of {} bytes run past the end of "
+                           "the file ({} bytes): truncated",
+                           eh.e_shoff, count, sizeof(Elf32_Shdr), size));
+  if (eh.e_shstrndx != SHN_UNDEF && eh.e_shstrndx != SHN_XINDEX && eh.e_shstrndx >= count)
+    fail(name, fmt::format("e_shstrndx {} is not a section (e_shnum {})", eh.e_shstrndx, count));
+  for (uint64_t i = 1; i < count; ++i) {
+    const Elf32_Shdr sh = shdr(i);
+    if (sh.sh_type != SHT_NOBITS && sh.sh_type != SHT_NULL &&
+        uint64_t{sh.sh_offset} + sh.sh_size > size)
+      fail(name, fmt::format("section {} (sh_type {}): sh_offset 0x{:x} + sh_size 0x{:x} runs past "
+                             "the end of the file ({} bytes): truncated",
+                             i, sh.sh_type, sh.sh_offset, sh.sh_size, size));
+    if (sh.sh_type == SHT_SYMTAB) {
+      if (sh.sh_entsize != sizeof(Elf32_Sym))
+        fail(name, fmt::format("symbol table (section {}): sh_entsize is {}, expected {}", i,
+                               sh.sh_entsize, sizeof(Elf32_Sym)));
+      if (sh.sh_link == 0 || sh.sh_link >= count || shdr(sh.sh_link).sh_type != SHT_STRTAB)
+        fail(name, fmt::format("symbol table (section {}): sh_link {} is not a string table", i,
+                               sh.sh_link));
+    }
+  }
+}
+
 } // namespace
 
 ElfImage ElfImage::load_file(const std::string& path) {
@@ -71,6 +122,10 @@ ElfImage ElfImage::load_memory(const std::vector<uint8_t>& bytes, const std::str
     fail(name, fmt::format("e_phoff 0x{:x} + {} program headers run past the end of the file "
                            "({} bytes): truncated",
                            eh->e_phoff, eh->e_phnum, bytes.size()));
+
+  if (eh->e_phoff < sizeof(Elf32_Ehdr))
+    fail(name, fmt::format("e_phoff 0x{:x} points into the ELF header", eh->e_phoff));
+  check_section_headers(bytes, *eh, name);
 
   ElfImage img;
   img.m_name = name;

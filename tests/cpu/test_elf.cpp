@@ -136,6 +136,89 @@ TEST(ElfImage, RejectsDamagedFiles) {
   EXPECT_EQ(load_error(b).rfind("damaged.elf: ", 0), 0u);
 }
 
+// A file cut inside (or before) its section header table, or with a garbage e_shoff, e_shnum,
+// e_shentsize, e_shstrndx, e_phoff or e_phnum, is an error naming the file and the field: the
+// loader must not drop the symbols (and tohost with them) and carry on.
+TEST(ElfImage, RejectsDamagedSectionHeaders) {
+  const std::vector<uint8_t> good = read_elf();
+  ASSERT_GT(good.size(), 1000u);
+  const uint32_t shoff = header(const_cast<std::vector<uint8_t>&>(good))->e_shoff;
+  const uint32_t shnum = header(const_cast<std::vector<uint8_t>&>(good))->e_shnum;
+  ASSERT_GT(shoff, 0u);
+  ASSERT_GT(shnum, 2u);
+  ASSERT_EQ(uint64_t{shoff} + shnum * sizeof(Elf32_Shdr), good.size()); // the table ends the file
+  const auto expect_error = [](const std::vector<uint8_t>& b, const std::string& what) {
+    const std::string err = load_error(b);
+    EXPECT_EQ(err.rfind("damaged.elf: ", 0), 0u) << err;
+    EXPECT_NE(err.find(what), std::string::npos) << err;
+  };
+
+  for (const size_t cut : {good.size() - 1, good.size() - sizeof(Elf32_Shdr) - 3,
+                           size_t{shoff} + sizeof(Elf32_Shdr) + 1, size_t{shoff}}) {
+    auto b = good;
+    b.resize(cut);
+    SCOPED_TRACE(cut);
+    expect_error(b, "section headers of 40 bytes run past the end of the file");
+    expect_error(b, "truncated");
+  }
+  // Cut before the table's start: the sections themselves run past the end too.
+  auto b = good;
+  b.resize(shoff - 16);
+  expect_error(b, "e_shoff 0x");
+
+  b = good;
+  header(b)->e_shoff = 0xfffffff0u;
+  expect_error(b, "e_shoff 0xfffffff0 + ");
+  b = good;
+  header(b)->e_shoff = 8;
+  expect_error(b, "e_shoff 0x8 points into the ELF header");
+  b = good;
+  header(b)->e_shoff = 0;
+  expect_error(b, "e_shoff is 0");
+  b = good;
+  header(b)->e_shnum = 0xfff0;
+  expect_error(b, "65520 section headers");
+  b = good;
+  header(b)->e_shentsize = 32;
+  expect_error(b, "e_shentsize is 32, expected 40");
+  b = good;
+  header(b)->e_shstrndx = static_cast<uint16_t>(shnum + 5);
+  expect_error(b, "e_shstrndx");
+  b = good;
+  header(b)->e_phnum = 0xfff0;
+  expect_error(b, "program headers run past the end of the file");
+  b = good;
+  header(b)->e_phoff = 4;
+  expect_error(b, "e_phoff 0x4 points into the ELF header");
+
+  // A symbol table whose bytes (or string table link) are not in the file.
+  const auto symtab = [&](std::vector<uint8_t>& bytes) -> Elf32_Shdr* {
+    auto* sh = reinterpret_cast<Elf32_Shdr*>(bytes.data() + shoff);
+    for (uint32_t i = 0; i < shnum; ++i)
+      if (sh[i].sh_type == SHT_SYMTAB)
+        return &sh[i];
+    return nullptr;
+  };
+  b = good;
+  ASSERT_NE(symtab(b), nullptr);
+  symtab(b)->sh_offset = static_cast<uint32_t>(good.size()) - 8;
+  expect_error(b, "sh_offset");
+  b = good;
+  symtab(b)->sh_link = shnum + 1;
+  expect_error(b, "is not a string table");
+  b = good;
+  symtab(b)->sh_entsize = 3;
+  expect_error(b, "sh_entsize is 3");
+
+  // A stripped file (no section header table at all) still loads.
+  b = good;
+  header(b)->e_shoff = 0;
+  header(b)->e_shnum = 0;
+  header(b)->e_shstrndx = 0;
+  b.resize(shoff);
+  EXPECT_EQ(load_error(b), "");
+}
+
 TEST(ElfImage, RandomCorruptionNeverCrashes) {
   // Fixed seed: flip bytes in the headers and tables, truncate at random; every outcome is a
   // loaded image or an ElfError naming the file.
