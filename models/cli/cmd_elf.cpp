@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cli {
@@ -24,22 +25,20 @@ constexpr int FAULT_STATUS = 255;
 
 struct ElfOptions {
   std::string file;
-  uint64_t max_instructions = 0;
   std::string stats_file;
-  std::string trace_file;
   std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
-  std::vector<std::string> sets;
+  std::vector<std::string> flag_sets;                      ///< from --max-instructions, --trace
+  std::vector<std::string> sets;                           ///< --set, applied last
+  std::vector<std::pair<std::string, std::string>> counts; ///< (option, value) to check
 };
 
 int run_elf_command(const ElfOptions& o) {
   platform::ElfRunOptions opts;
   opts.elf_path = o.file;
-  apply_config(opts.config, o.config_files, {}, o.sets);
-  if (o.max_instructions)
-    opts.config.set_from_string(fmt::format("host.max_instructions={}", o.max_instructions));
-  if (!o.trace_file.empty())
-    opts.config.set_from_string("host.trace=" + o.trace_file);
+  for (const auto& [option, value] : o.counts)
+    parse_count(option, value, 0, UINT64_MAX, "no limit");
+  apply_config(opts.config, o.config_files, o.flag_sets, o.sets);
   std::vector<DumpSpec> dumps;
   if (!o.dumps.empty()) {
     const cpu::ElfImage elf = cpu::ElfImage::load_file(o.file);
@@ -82,13 +81,20 @@ void add_elf_command(CLI::App& app, Action& action) {
   cmd->add_option("file", opts->file, "ELF executable linked at 0x80000000")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--max-instructions", opts->max_instructions,
-                  "Stop with a runaway fault after N instructions (0: no limit)");
+  cmd->add_option_function<std::string>(
+      "--max-instructions",
+      [opts](const std::string& v) {
+        opts->counts.push_back({"--max-instructions", v});
+        opts->flag_sets.push_back("host.max_instructions=" + v);
+      },
+      "Stop with a runaway fault after N instructions (config key host.max_instructions; 0: no "
+      "limit)");
   cmd->add_option("--stats", opts->stats_file, "Write statistics as JSON to FILE");
-  cmd->add_option("--trace", opts->trace_file,
-                  "Write an instruction trace to FILE: one line per retired instruction (index, "
-                  "pc, word, disassembly, register and memory written) and per trap, interrupt "
-                  "and limit stop (config key host.trace)");
+  cmd->add_option_function<std::string>(
+      "--trace", [opts](const std::string& v) { opts->flag_sets.push_back("host.trace=" + v); },
+      "Write an instruction trace to FILE: one line per retired instruction (index, pc, word, "
+      "disassembly, register and memory written) and per trap, interrupt and limit stop (config "
+      "key host.trace)");
   cmd->add_option("--dump", opts->dumps,
                   "Write BYTES of memory at ADDR (a number or a symbol) to FILE after the run, "
                   "a fault's included: ADDR:BYTES=FILE (repeatable)");

@@ -11,6 +11,7 @@
 #include "models/cpu/elf_image.h"
 #include "models/platform/platform.h"
 #include "models/simt/generated/simt_regs.h"
+#include "models/simt/simt_cluster.h"
 #include "tlm/config.h"
 #include "tlm/stats.h"
 
@@ -42,14 +43,15 @@ constexpr int FAULT_STATUS = 255;
 
 struct KernelOptions {
   std::string file;
-  std::string entry; ///< symbol or address; empty: the ELF entry
-  uint32_t threads = 0;
+  std::string entry;   ///< symbol or address; empty: the ELF entry
+  std::string threads; ///< checked before the run: 1 to SimtCluster::MAX_LAUNCH_THREADS
   std::string arg = "0";
   std::vector<std::string> loads; ///< ADDR=FILE
   std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
-  std::vector<std::string> flag_sets; ///< from --mode, --max-instructions, --trace
-  std::vector<std::string> sets;      ///< --set, applied last
+  std::vector<std::string> flag_sets;        ///< from --mode, --max-instructions, --trace
+  std::vector<std::string> sets;             ///< --set, applied last
+  std::vector<std::string> max_instructions; ///< --max-instructions values, checked first
   std::string stats_file;
 };
 
@@ -169,6 +171,10 @@ private:
 };
 
 int run_kernel_command(const KernelOptions& o) {
+  const uint32_t threads = static_cast<uint32_t>(
+      parse_count("--threads", o.threads, 1, simt::SimtCluster::MAX_LAUNCH_THREADS));
+  for (const std::string& v : o.max_instructions)
+    parse_count("--max-instructions", v, 0, UINT64_MAX, "no limit");
   vp::Config config;
   apply_config(config, o.config_files, o.flag_sets, o.sets);
 
@@ -176,7 +182,7 @@ int run_kernel_command(const KernelOptions& o) {
   KernelLauncher::Launch launch;
   launch.entry = o.entry.empty() ? elf->entry() : resolve_address(*elf, "--entry", o.entry);
   launch.arg = resolve_address(*elf, "--arg", o.arg);
-  launch.threads = o.threads;
+  launch.threads = threads;
 
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
@@ -290,9 +296,11 @@ void add_kernel_command(CLI::App& app, Action& action) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--entry", opts->entry,
                   "Kernel entry: a symbol (k_all_entry) or an address (default: the ELF entry)");
-  cmd->add_option("--threads", opts->threads, "Threads to launch (THREAD_COUNT)")
-      ->required()
-      ->check(CLI::Range(1u, UINT32_MAX));
+  cmd->add_option_function<std::string>(
+         "--threads", [opts](const std::string& v) { opts->threads = v; },
+         fmt::format("Threads to launch (THREAD_COUNT), 1 to {}",
+                     simt::SimtCluster::MAX_LAUNCH_THREADS))
+      ->required();
   cmd->add_option("--arg", opts->arg, "ARG_PTR (a0 of every thread): a symbol or an address");
   cmd->add_option("--load", opts->loads,
                   "Copy FILE into memory at ADDR (a number or a symbol) before the launch: "
@@ -303,9 +311,12 @@ void add_kernel_command(CLI::App& app, Action& action) {
   cmd->add_option_function<std::string>(
       "--mode", [opts](const std::string& v) { opts->flag_sets.push_back("platform.mode=" + v); },
       "functional or timed (config key platform.mode)");
-  cmd->add_option_function<uint64_t>(
+  cmd->add_option_function<std::string>(
       "--max-instructions",
-      [opts](uint64_t n) { opts->flag_sets.push_back(fmt::format("simt.max_instructions={}", n)); },
+      [opts](const std::string& v) {
+        opts->max_instructions.push_back(v);
+        opts->flag_sets.push_back("simt.max_instructions=" + v);
+      },
       "Warp instructions before a runaway fault (config key simt.max_instructions; 0: no limit)");
   cmd->add_option_function<std::string>(
       "--trace", [opts](const std::string& v) { opts->flag_sets.push_back("simt.trace=" + v); },

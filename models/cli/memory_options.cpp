@@ -10,7 +10,8 @@
 namespace cli {
 
 std::optional<uint64_t> parse_number(const std::string& text, uint64_t max) {
-  if (text.empty() || text[0] == '-' || text[0] == '+')
+  // A digit first: std::stoull would skip spaces and accept a sign (wrapping "-1" to 2^64-1).
+  if (text.empty() || text[0] < '0' || text[0] > '9')
     return std::nullopt;
   try {
     size_t used = 0;
@@ -21,6 +22,16 @@ std::optional<uint64_t> parse_number(const std::string& text, uint64_t max) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+uint64_t parse_count(const std::string& option, const std::string& text, uint64_t min, uint64_t max,
+                     const std::string& meaning_of_zero) {
+  const std::optional<uint64_t> v = parse_number(text, max);
+  if (v && *v >= min)
+    return *v;
+  throw std::runtime_error(fmt::format(
+      "{} '{}': expected an integer from {} to {}{}", option, text, min, max,
+      meaning_of_zero.empty() ? std::string() : fmt::format(" (0: {})", meaning_of_zero)));
 }
 
 uint32_t resolve_address(const cpu::ElfImage& elf, const std::string& option,

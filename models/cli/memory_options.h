@@ -1,5 +1,5 @@
 #pragma once
-/// Command-line addresses and memory dumps shared by `grugsim elf` and `grugsim kernel`.
+/// Command-line addresses, counts and memory dumps shared by `grugsim elf` and `grugsim kernel`.
 
 #include "models/cpu/elf_image.h"
 
@@ -11,6 +11,12 @@ namespace cli {
 
 /// A number in C syntax (0x.. hex, else decimal) no larger than `max`, or nothing.
 std::optional<uint64_t> parse_number(const std::string& text, uint64_t max);
+
+/// A count option's value: a number (decimal or 0x hex, no sign) in [min, max]; anything else
+/// (negative, out of range, not a number) throws std::runtime_error naming the option, the
+/// value and the accepted range. `meaning_of_zero` ("no limit") is added to the message.
+uint64_t parse_count(const std::string& option, const std::string& text, uint64_t min, uint64_t max,
+                     const std::string& meaning_of_zero = "");
 
 /// An address given as a number or an ELF symbol; the error names the option and the input.
 uint32_t resolve_address(const cpu::ElfImage& elf, const std::string& option,

@@ -187,7 +187,7 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   m_groups = (threads + m_params.warp_size - 1) / m_params.warp_size;
   m_next_group = 0;
   m_completions.clear();
-  m_completions.reserve(threads);
+  m_completions.reserve(std::min(threads, MAX_LAUNCH_THREADS)); // not 32 GiB for 2^32 - 1
   m_mem.set_bus(m_params.timed && m_memory.timed_transactions());
   m_mem.set_accounting(m_memory.counts_traffic());
   m_timing.clear();

@@ -33,6 +33,10 @@ namespace simt {
 class SimtCluster {
 public:
   enum class State : uint8_t { IDLE, RUNNING, DONE, FAULT };
+  /// The most threads a command line asks one launch for (`grugsim kernel --threads`): a
+  /// 4096 x 4096 frame, the largest `grugsim run` renders. The model keeps 8 bytes per thread
+  /// (completions()); a larger THREAD_COUNT from firmware runs, growing that record as it goes.
+  static constexpr uint32_t MAX_LAUNCH_THREADS = 4096u * 4096u;
   /// Where and why a kernel stopped; `cause` uses the FAULT_INFO.CAUSE encoding.
   struct Fault {
     uint32_t core = 0;

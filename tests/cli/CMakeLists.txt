@@ -64,3 +64,54 @@ endif()
 grug_add_gtest(test_cmd_kernel SOURCES test_cmd_kernel.cpp LIBS nlohmann_json::nlohmann_json)
 target_include_directories(test_cmd_kernel PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_cmd_kernel grugsim)
+
+# Counts on the command line follow their config keys' rule: a negative or out-of-range value is
+# an error naming the flag (exit status 1), never "no limit"; 0 is the keys' "no limit".
+set(GRUG_HELLO_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
+set(GRUG_KERNELS_ELF ${PROJECT_BINARY_DIR}/firmware/simt/simt_test_kernels.elf)
+set(GRUG_COUNT_RANGE "expected an integer from 0 to 18446744073709551615 \\(0: no limit\\)")
+grug_cli_test(grugsim_elf.max_instructions_minus_one 1
+              "^grugsim: error: --max-instructions .-1.: ${GRUG_COUNT_RANGE}$"
+              elf --max-instructions -1 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_minus_1000 1
+              "^grugsim: error: --max-instructions .-1000.: ${GRUG_COUNT_RANGE}$"
+              elf --max-instructions=-1000 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_two_to_the_64 1
+              "^grugsim: error: --max-instructions .18446744073709551616.: ${GRUG_COUNT_RANGE}$"
+              elf --max-instructions 18446744073709551616 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_not_a_number 1
+              "^grugsim: error: --max-instructions .12abc.: ${GRUG_COUNT_RANGE}$"
+              elf --max-instructions 12abc ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_set_minus_one 1
+              "config key .host.max_instructions. \\(--set\\): invalid value .-1. for type uint64: out of range"
+              elf --set host.max_instructions=-1 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_zero_is_no_limit 0 "^hello 42 grug 3.25$"
+              elf --max-instructions 0 ${GRUG_HELLO_ELF})
+# The flag is a shorthand for the key, and --set is applied after it.
+grug_cli_test(grugsim_elf.max_instructions_set_wins 255 "runaway: 100 instructions executed"
+              elf --max-instructions 0 --set host.max_instructions=100 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_elf.max_instructions_limit 255 "runaway: 100 instructions executed"
+              elf --max-instructions 100 ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_kernel.max_instructions_minus_one 1
+              "^grugsim: error: --max-instructions .-1.: ${GRUG_COUNT_RANGE}$"
+              kernel --threads 32 --max-instructions -1 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_kernel.max_instructions_set_minus_one 1
+              "config key .simt.max_instructions. \\(--set\\): invalid value .-1. for type uint64: out of range"
+              kernel --threads 32 --set simt.max_instructions=-1 ${GRUG_KERNELS_ELF})
+# --threads is bounded (4096 x 4096): 2^32 - 1 threads is an error, not std::bad_alloc.
+set(GRUG_THREADS_RANGE "expected an integer from 1 to 16777216$")
+grug_cli_test(grugsim_kernel.threads_too_many 1
+              "^grugsim: error: --threads .4294967295.: ${GRUG_THREADS_RANGE}"
+              kernel --threads 4294967295 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_kernel.threads_one_too_many 1
+              "^grugsim: error: --threads .16777217.: ${GRUG_THREADS_RANGE}"
+              kernel --threads 16777217 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_kernel.threads_negative 1
+              "^grugsim: error: --threads .-4.: ${GRUG_THREADS_RANGE}"
+              kernel --threads -4 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_kernel.threads_zero 1
+              "^grugsim: error: --threads .0.: ${GRUG_THREADS_RANGE}"
+              kernel --threads 0 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_run.width_negative 1
+              "config key .run.width. \\(--set\\): invalid value .-1. for type uint32: out of range"
+              run --width -1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
