@@ -116,7 +116,9 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
   st.reads = &g.counter("reads", "transactions", "read transactions");
   st.writes = &g.counter("writes", "transactions", "write transactions");
   st.bytes = &g.counter("bytes", "bytes", "bytes transferred");
-  st.errors = &g.counter("errors", "transactions", "transactions to unmapped addresses");
+  st.errors = &g.counter("errors", "transactions",
+                         "transactions answered with an error response (an unmapped address, "
+                         "a region's end crossed, or an error from the target)");
   st.queue_cycles = &g.histogram("queue_cycles", "cycles",
                                  "cycles from request to bus grant (contention)", 4, 64);
   m_initiator_stats.push_back(st);
@@ -243,6 +245,8 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
   tx.set_address(addr - r->base + r->offset);
   (*m_ports[r->port].socket)->b_transport(tx, delay);
   tx.set_address(addr);
+  if (__builtin_expect(tx.is_response_error(), 0))
+    ++*st.errors; // the target answered with an error (read-only register, bad size, ...)
 }
 
 void Router::reject(int id, tlm::tlm_generic_payload& tx, const Region* r) {

@@ -10,6 +10,7 @@ grug_firmware_program(test_reset_csrs reset_csrs.c trap_vector.S)
 grug_firmware_program(test_exit_tohost exit_code.c)
 target_compile_definitions(test_exit_tohost PRIVATE EXIT_TOHOST)
 grug_firmware_program(test_exit_simctl exit_code.c)
+grug_firmware_program(test_bus_errors bus_errors.c trap_vector.S)
 # The F and M differential vectors (fp_vectors.h): on the host core, and under QEMU's Linux
 # user mode as the reference (no runtime: its own _start, Linux system calls for the output).
 # grug_linux_user_program(NAME SOURCES...): such a reference program (linux_user.c's _start).

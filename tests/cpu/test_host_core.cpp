@@ -65,6 +65,15 @@ TEST(HostFirmware, ResetSequenceTrapsIntoTheNextInstructionWithoutMret) {
   EXPECT_EQ(r.stats.at("host.traps").at("value").get<uint64_t>(), 5u);
 }
 
+// Error responses from a target (not only unmapped addresses) count in bus.host.errors.
+TEST(HostFirmware, TargetErrorResponsesCountInTheBusStats) {
+  const platform::ElfRunResult r = run("test_bus_errors");
+  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.stats.at("bus.host.errors").at("value").get<uint64_t>(), 2u);
+  EXPECT_EQ(r.stats.at("host.traps").at("value").get<uint64_t>(), 2u);
+}
+
 TEST(HostFaults, IllegalInstructionReport) {
   const platform::ElfRunResult r = run("fault_illegal");
   ASSERT_EQ(r.stop, host::HostCore::Stop::FAULT);

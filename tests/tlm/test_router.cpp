@@ -30,6 +30,8 @@ public:
   uint64_t last_address = ~uint64_t{0};
   unsigned last_length = 0;
   unsigned calls = 0;
+  /// Offsets at or above this one answer TLM_COMMAND_ERROR_RESPONSE.
+  uint64_t error_from = ~uint64_t{0};
 
   explicit ProbeTarget(const sc_core::sc_module_name& name) : sc_core::sc_module(name), in("in") {
     in.register_b_transport(this, &ProbeTarget::b_transport);
@@ -43,7 +45,8 @@ private:
     ++calls;
     last_address = tx.get_address();
     last_length = tx.get_data_length();
-    tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    tx.set_response_status(tx.get_address() >= error_from ? tlm::TLM_COMMAND_ERROR_RESPONSE
+                                                          : tlm::TLM_OK_RESPONSE);
   }
   unsigned transport_dbg(tlm::tlm_generic_payload& tx) {
     last_address = tx.get_address();
@@ -123,6 +126,40 @@ TEST(Router, UnmappedAddressIsAnAddressErrorWithOneLogLine) {
   EXPECT_EQ(uart.calls, 0u);
   EXPECT_EQ(counter(bus.stats(), "cpu0.errors"), 2u);
   EXPECT_EQ(counter(bus.stats(), "cpu0.requests"), 2u);
+}
+
+// An error the target answers counts in the initiator's errors like an unmapped address does;
+// the transaction still counts as a request, a read or write and its bytes.
+TEST(Router, TargetErrorResponsesCountPerInitiator) {
+  Router bus("bus", shared_bus(8, 1));
+  ProbeTarget regs("regs");
+  regs.error_from = 0x100;
+  ScriptInitiator cpu("cpu"), dma("dma");
+  bus.map("regs", 0x1000'0000, 0x1000, regs.in);
+  cpu.out.bind(bus.initiator_socket("cpu0"));
+  dma.out.bind(bus.initiator_socket("dma"));
+  vp::Log::get().set_console_level(vp::LogLevel::ERROR);
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t v = 0;
+    sc_time d;
+    EXPECT_EQ(c.access(true, 0x1000'0100, &v, 4, d), tlm::TLM_COMMAND_ERROR_RESPONSE);
+    EXPECT_EQ(c.access(false, 0x1000'0200, &v, 4, d), tlm::TLM_COMMAND_ERROR_RESPONSE);
+    EXPECT_EQ(c.access(false, 0x1000'0000, &v, 4, d), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(c.access(false, 0x5000'0000, &v, 4, d), tlm::TLM_ADDRESS_ERROR_RESPONSE);
+  };
+  dma.script = [&](ScriptInitiator& c) {
+    uint32_t v = 0;
+    sc_time d;
+    EXPECT_EQ(c.access(false, 0x1000'0004, &v, 4, d), tlm::TLM_OK_RESPONSE);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(regs.calls, 4u);
+  EXPECT_EQ(counter(bus.stats(), "cpu0.errors"), 3u);
+  EXPECT_EQ(counter(bus.stats(), "cpu0.requests"), 4u);
+  EXPECT_EQ(counter(bus.stats(), "cpu0.writes"), 1u);
+  EXPECT_EQ(counter(bus.stats(), "cpu0.reads"), 2u);
+  EXPECT_EQ(counter(bus.stats(), "dma.errors"), 0u);
+  EXPECT_EQ(counter(bus.stats(), "dma.requests"), 1u);
 }
 
 TEST(Router, TargetSeesTheOffsetWithinItsRegion) {
