@@ -200,6 +200,23 @@ void Memory::index_regions() {
   }
 }
 
+namespace {
+/// Whether the `n` bytes at `p` are all zero (eight at a time).
+bool all_zero(const uint8_t* p, uint64_t n) {
+  uint64_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    if (w)
+      return false;
+  }
+  for (; i < n; ++i)
+    if (p[i])
+      return false;
+  return true;
+}
+} // namespace
+
 uint8_t* Memory::page_for_write(uint64_t page) {
   auto& p = m_pages[static_cast<size_t>(page)];
   if (!p) {
@@ -213,7 +230,10 @@ void Memory::copy_in(uint64_t addr, const uint8_t* src, uint64_t size) {
   while (size > 0) {
     const uint64_t off = addr & (PAGE_SIZE - 1);
     const uint64_t n = std::min(size, PAGE_SIZE - off);
-    std::memcpy(page_for_write(addr >> PAGE_BITS) + off, src, static_cast<size_t>(n));
+    // Zeros into an untouched page change nothing it reads: it stays unallocated (a loader's
+    // zero-filled segment, bss, costs no memory).
+    if (m_pages[static_cast<size_t>(addr >> PAGE_BITS)] || !all_zero(src, n))
+      std::memcpy(page_for_write(addr >> PAGE_BITS) + off, src, static_cast<size_t>(n));
     addr += n;
     src += n;
     size -= n;

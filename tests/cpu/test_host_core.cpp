@@ -11,8 +11,11 @@
 
 #include "models/cpu/isa.h"
 
+#include <elf.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -129,6 +132,55 @@ TEST(HostFaults, RunawayStopsAtTheLimit) {
   ASSERT_TRUE(r.fault);
   EXPECT_EQ(r.fault->kind, "instruction limit reached");
   EXPECT_EQ(r.fault->where.rfind("main", 0), 0u) << r.fault->where;
+}
+
+/// A hand-made ELF: 12 bytes of code at 0x80000000 (EXIT <- 7 through sim-control, then spin)
+/// in one PT_LOAD whose p_memsz is 1.5 GiB, the rest zero-filled bss.
+std::string write_huge_bss_elf() {
+  const uint32_t code[] = {
+      0x100002b7u, // lui t0, 0x10000 (sim-control)
+      0x00700313u, // li t1, 7
+      0x0062a223u, // sw t1, 4(t0) (EXIT)
+      0x0000006fu, // j .
+  };
+  Elf32_Ehdr eh{};
+  std::memcpy(eh.e_ident, ELFMAG, SELFMAG);
+  eh.e_ident[EI_CLASS] = ELFCLASS32;
+  eh.e_ident[EI_DATA] = ELFDATA2LSB;
+  eh.e_ident[EI_VERSION] = EV_CURRENT;
+  eh.e_type = ET_EXEC;
+  eh.e_machine = EM_RISCV;
+  eh.e_version = EV_CURRENT;
+  eh.e_entry = 0x80000000u;
+  eh.e_phoff = sizeof(Elf32_Ehdr);
+  eh.e_ehsize = sizeof(Elf32_Ehdr);
+  eh.e_phentsize = sizeof(Elf32_Phdr);
+  eh.e_phnum = 1;
+  Elf32_Phdr ph{};
+  ph.p_type = PT_LOAD;
+  ph.p_offset = sizeof(Elf32_Ehdr) + sizeof(Elf32_Phdr);
+  ph.p_vaddr = ph.p_paddr = 0x80000000u;
+  ph.p_filesz = sizeof(code);
+  ph.p_memsz = 0x60000000u; // 1.5 GiB
+  ph.p_flags = PF_R | PF_W | PF_X;
+  ph.p_align = 4;
+  const std::string path = std::string(GRUG_BINARY_DIR) + "/tests/cpu/huge_bss.elf";
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(&eh), sizeof(eh));
+  out.write(reinterpret_cast<const char*>(&ph), sizeof(ph));
+  out.write(reinterpret_cast<const char*>(code), sizeof(code));
+  return path;
+}
+
+// Loading a zero-filled segment allocates no memory pages: the run touches one 64 KiB page
+// (its code), not the 24576 of the 1.5 GiB bss.
+TEST(HostCore, HugeBssAllocatesNoPages) {
+  platform::ElfRunOptions o;
+  o.elf_path = write_huge_bss_elf();
+  const platform::ElfRunResult r = platform::run_elf(o);
+  ASSERT_EQ(r.stop, host::HostCore::Stop::EXIT) << (r.fault ? r.fault->to_string() : "");
+  EXPECT_EQ(r.exit_code, 7);
+  EXPECT_EQ(r.stats.at("memory.pages").at("value").get<double>(), 1.0);
 }
 
 /// Raises the external interrupt line at 10 us.

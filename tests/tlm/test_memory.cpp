@@ -286,6 +286,39 @@ TEST(Memory, SparseBackingAllocatesOnlyTouchedPages) {
   EXPECT_EQ(mem.pages_allocated(), 2u);
 }
 
+// Zeros written to untouched pages (a loader's zero-filled segment) allocate nothing; written
+// to an allocated page they overwrite it; one non-zero byte allocates its page.
+TEST(Memory, ZerosIntoUntouchedPagesAllocateNothing) {
+  Memory mem("mem", paper_memory());
+  const std::vector<uint8_t> zeros(3 * Memory::PAGE_SIZE + 100, 0);
+  mem.write(0x1234, zeros.data(), zeros.size());
+  EXPECT_EQ(mem.pages_allocated(), 0u);
+  std::vector<uint8_t> mixed = zeros;
+  mixed[Memory::PAGE_SIZE + 7] = 0x5a; // in the second page
+  mem.write(0x40000000, mixed.data(), mixed.size());
+  EXPECT_EQ(mem.pages_allocated(), 1u);
+  uint8_t b = 0;
+  mem.read(0x40000000 + Memory::PAGE_SIZE + 7, &b, 1);
+  EXPECT_EQ(b, 0x5a);
+  mem.write(0x40000000, zeros.data(), zeros.size()); // clears the allocated page
+  mem.read(0x40000000 + Memory::PAGE_SIZE + 7, &b, 1);
+  EXPECT_EQ(b, 0);
+  EXPECT_EQ(mem.pages_allocated(), 1u);
+  // The debug transport (what the ELF loader uses) follows the same rule.
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  std::vector<uint8_t> big(1 << 20, 0);
+  cpu.script = [&](ScriptInitiator& c) {
+    for (uint64_t a = 0x10000000; a < 0x10000000 + (64u << 20); a += big.size())
+      EXPECT_EQ(c.debug(true, a, big.data(), static_cast<unsigned>(big.size())), big.size());
+    sc_time d;
+    uint32_t v = 0;
+    EXPECT_EQ(c.access(true, 0x20000000, &v, 4, d), tlm::TLM_OK_RESPONSE); // a zero store
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(mem.pages_allocated(), 1u);
+}
+
 TEST(Memory, CountsBytesPerLabelledRegion) {
   Memory mem("mem", paper_memory());
   mem.label_region("firmware", 0x0, 0x1000);
