@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
@@ -10,18 +11,16 @@
 namespace cli {
 
 std::optional<uint64_t> parse_number(const std::string& text, uint64_t max) {
-  // A digit first: std::stoull would skip spaces and accept a sign (wrapping "-1" to 2^64-1).
-  if (text.empty() || text[0] < '0' || text[0] > '9')
+  // Decimal, or hexadecimal after 0x, as the config keys read numbers: no sign, no spaces and
+  // no octal (std::stoull's base 0 read "010" as 8 and wrapped "-1" to 2^64 - 1).
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const char* first = text.data() + (hex ? 2 : 0);
+  const char* last = text.data() + text.size();
+  uint64_t v = 0;
+  const auto [ptr, ec] = std::from_chars(first, last, v, hex ? 16 : 10);
+  if (first == last || ec != std::errc() || ptr != last || v > max)
     return std::nullopt;
-  try {
-    size_t used = 0;
-    const uint64_t v = std::stoull(text, &used, 0);
-    if (used != text.size() || v > max)
-      return std::nullopt;
-    return v;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  return v;
 }
 
 uint64_t parse_count(const std::string& option, const std::string& text, uint64_t min, uint64_t max,

@@ -9,7 +9,7 @@
 
 namespace cli {
 
-/// A number in C syntax (0x.. hex, else decimal) no larger than `max`, or nothing.
+/// A number, decimal or 0x.. hexadecimal (no sign, no spaces), no larger than `max`, or nothing.
 std::optional<uint64_t> parse_number(const std::string& text, uint64_t max);
 
 /// A count option's value: a number (decimal or 0x hex, no sign) in [min, max]; anything else

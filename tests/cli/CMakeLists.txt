@@ -112,6 +112,14 @@ grug_cli_test(grugsim_kernel.threads_negative 1
 grug_cli_test(grugsim_kernel.threads_zero 1
               "^grugsim: error: --threads .0.: ${GRUG_THREADS_RANGE}"
               kernel --threads 0 ${GRUG_KERNELS_ELF})
+# Numbers are decimal or 0x hexadecimal, as in the config keys: a leading 0 is not octal
+# (0100000000 would be 16777216 in octal, inside the range).
+grug_cli_test(grugsim_kernel.threads_leading_zero_is_decimal 1
+              "^grugsim: error: --threads .0100000000.: ${GRUG_THREADS_RANGE}"
+              kernel --threads 0100000000 ${GRUG_KERNELS_ELF})
+grug_cli_test(grugsim_kernel.threads_hex 1
+              "^grugsim: error: --threads .0x1000001.: ${GRUG_THREADS_RANGE}"
+              kernel --threads 0x1000001 ${GRUG_KERNELS_ELF})
 grug_cli_test(grugsim_run.width_negative 1
               "config key .run.width. \\(--set\\): invalid value .-1. for type uint32: out of range"
               run --width -1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
