@@ -43,6 +43,10 @@ function(grug_cli_test name status pattern)
                        ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 endfunction()
 
+# ${GRUG_EXPECT_RUN} STATUS REGEX COMMAND...: a command-line test that checks both the exit
+# status and the combined output (PASS_REGULAR_EXPRESSION alone ignores the exit status).
+set(GRUG_EXPECT_RUN sh ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_run.sh)
+
 add_subdirectory(tlm)
 add_subdirectory(cpu)
 add_subdirectory(grug)

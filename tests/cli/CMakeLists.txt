@@ -7,24 +7,26 @@ add_test(NAME grugsim_run.writes_results
   COMMAND sh -c "rm -rf '${RUN_OUT}' && '$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --width 64 --height 64 --grid 128 --out '${RUN_OUT}' && for f in image.png stats.json config.json agreement.json; do test -s '${RUN_OUT}'/$f || { echo missing $f; exit 1; }; done && grep -q '\"embree.agree_fraction\"' '${RUN_OUT}/stats.json' && grep -q '\"grid\": 128' '${RUN_OUT}/config.json'")
 # Both kernels on the teapot.
 add_test(NAME grugsim_run.kdtree_kernel
-  COMMAND grugsim run --scene ${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb --kernel kdtree
-          --width 64 --height 64 --out ${CMAKE_CURRENT_BINARY_DIR}/run_teapot_kd)
-set_tests_properties(grugsim_run.kdtree_kernel PROPERTIES PASS_REGULAR_EXPRESSION
-  "agreement with Embree +100\\.0000%")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "agreement with Embree +100\\.0000%"
+          $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb
+          --kernel kdtree --width 64 --height 64 --out ${CMAKE_CURRENT_BINARY_DIR}/run_teapot_kd)
 # A misspelt key is an error naming it and the nearest known key; nothing is traced.
 add_test(NAME grugsim_run.unknown_key_message
-  COMMAND sh -c "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --set run.gird=128 --out '${CMAKE_CURRENT_BINARY_DIR}/run_bad' 2>&1; test $? -ne 0")
-set_tests_properties(grugsim_run.unknown_key_message PROPERTIES PASS_REGULAR_EXPRESSION
-  "unknown config key 'run.gird' \\(did you mean 'run.grid'\\?\\)")
+  COMMAND ${GRUG_EXPECT_RUN} 1 "unknown config key 'run.gird' \\(did you mean 'run.grid'\\?\\)"
+          $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
+          --set run.gird=128
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 # A bad value names the key.
 add_test(NAME grugsim_run.bad_grid
-  COMMAND sh -c "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --grid 100 --out '${CMAKE_CURRENT_BINARY_DIR}/run_bad' 2>&1; test $? -ne 0")
-set_tests_properties(grugsim_run.bad_grid PROPERTIES PASS_REGULAR_EXPRESSION
-  "config key 'run.grid': expected 128, 256 or 512, got 100")
+  COMMAND ${GRUG_EXPECT_RUN} 1 "config key 'run.grid': expected 128, 256 or 512, got 100"
+          $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
+          --grid 100
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 # A malformed scene file is an error naming the file.
 add_test(NAME grugsim_run.bad_scene
-  COMMAND sh -c "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/SOURCES.md' --out '${CMAKE_CURRENT_BINARY_DIR}/run_bad' 2>&1; test $? -ne 0")
-set_tests_properties(grugsim_run.bad_scene PROPERTIES PASS_REGULAR_EXPRESSION "SOURCES\\.md")
+  COMMAND ${GRUG_EXPECT_RUN} 1 "SOURCES\\.md"
+          $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/SOURCES.md --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+
 
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
@@ -40,22 +42,22 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   set_tests_properties(tools.plot_stats PROPERTIES FIXTURES_REQUIRED cornell_run)
   # A file that is not a stats file is refused, naming it.
   add_test(NAME tools.plot_stats_bad_input
-    COMMAND sh -c "'${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/config.json' 2>&1; test $? -ne 0")
-  set_tests_properties(tools.plot_stats_bad_input PROPERTIES FIXTURES_REQUIRED cornell_run
-    PASS_REGULAR_EXPRESSION "config\\.json: not a stats file")
+    COMMAND ${GRUG_EXPECT_RUN} nonzero "config\\.json: not a stats file"
+            ${GRUG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_stats.py ${RUN_OUT}/config.json)
+  set_tests_properties(tools.plot_stats_bad_input PROPERTIES FIXTURES_REQUIRED cornell_run)
   # Both kernels at quanta 1 and 256 on a small frame: every run passes its checks and draws
   # the image of the quantum-1 run; the table and the figure are written.
   set(QUANTUM_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_quantum)
   add_test(NAME tools.study_quantum
-    COMMAND sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
-  set_tests_properties(tools.study_quantum PROPERTIES PASS_REGULAR_EXPRESSION
-    "kdtree kernel, 32x32 rays, timed.*\n +256 +[0-9]+ +[-+][0-9.]+%")
+    COMMAND ${GRUG_EXPECT_RUN} 0
+            "kdtree kernel, 32x32 rays, timed.*\\n +256 +[0-9]+ +[-+][0-9.]+%"
+            sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
   # The frame study on the Cornell box, both kernels, with its figure.
   set(FRAME_STUDY_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_frame)
   add_test(NAME tools.study_frame
-    COMMAND sh -c "rm -rf '${FRAME_STUDY_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_frame.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --grids 128 --out '${FRAME_STUDY_OUT}' --plot '${FRAME_STUDY_OUT}/frame.png' && test -s '${FRAME_STUDY_OUT}/frame.png'")
-  set_tests_properties(tools.study_frame PROPERTIES PASS_REGULAR_EXPRESSION
-    "cornell_box_grug128 +0 +100\\.0000 +100\\.0000.*every run passed its checks")
+    COMMAND ${GRUG_EXPECT_RUN} 0
+            "cornell_box_grug128 +0 +100\\.0000 +100\\.0000.*every run passed its checks"
+            sh -c "rm -rf '${FRAME_STUDY_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_frame.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --grids 128 --out '${FRAME_STUDY_OUT}' --plot '${FRAME_STUDY_OUT}/frame.png' && test -s '${FRAME_STUDY_OUT}/frame.png'")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
                        tools.study_frame PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 endif()

@@ -15,13 +15,13 @@ endif()
 add_test(NAME grugsim_elf.exit_code
          COMMAND grugsim elf ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
 add_test(NAME grugsim_elf.fault_report
-         COMMAND grugsim elf ${PROJECT_BINARY_DIR}/firmware/tests/fault_illegal.elf)
-set_tests_properties(grugsim_elf.fault_report PROPERTIES PASS_REGULAR_EXPRESSION
-  "host hart 0: illegal instruction at 0x[0-9a-f]+ \\(write_hartid\\+0x4\\): 0xf1401073 csrrw zero, mhartid, zero")
+         COMMAND ${GRUG_EXPECT_RUN} 255
+         "host hart 0: illegal instruction at 0x[0-9a-f]+ \\(write_hartid\\+0x4\\): 0xf1401073 csrrw zero, mhartid, zero"
+         $<TARGET_FILE:grugsim> elf ${PROJECT_BINARY_DIR}/firmware/tests/fault_illegal.elf)
 add_test(NAME grugsim_elf.runaway
-         COMMAND grugsim elf --max-instructions 1000 ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
-set_tests_properties(grugsim_elf.runaway PROPERTIES PASS_REGULAR_EXPRESSION
-  "instruction limit reached.*runaway: 1000 instructions")
+         COMMAND ${GRUG_EXPECT_RUN} 255 "instruction limit reached.*runaway: 1000 instructions"
+         $<TARGET_FILE:grugsim> elf --max-instructions 1000
+         ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
 # --trace: one line per retired instruction, up to the limit.
 set(GRUG_ELF_TRACE ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
 add_test(NAME grugsim_elf.trace
@@ -38,13 +38,15 @@ add_test(NAME grugsim_elf.dump_after_fault
          COMMAND sh -c "rm -f '${GRUG_ELF_FAULT_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'main:8=${GRUG_ELF_FAULT_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf'; test $? -eq 255 && test $(wc -c < '${GRUG_ELF_FAULT_DUMP}') -eq 8")
 # A dump of an unknown symbol, and one outside global memory, are refused before the run.
 add_test(NAME grugsim_elf.dump_unknown_symbol
-         COMMAND grugsim elf --dump nosuch:4=x.bin ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
-set_tests_properties(grugsim_elf.dump_unknown_symbol PROPERTIES PASS_REGULAR_EXPRESSION
-  "--dump nosuch:4=x.bin: ADDR 'nosuch': not a number and no such symbol in .*test_hello.elf")
+         COMMAND ${GRUG_EXPECT_RUN} 1
+         "--dump nosuch:4=x.bin: ADDR 'nosuch': not a number and no such symbol in .*test_hello.elf"
+         $<TARGET_FILE:grugsim> elf --dump nosuch:4=x.bin
+         ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
 add_test(NAME grugsim_elf.dump_outside_memory
-         COMMAND grugsim elf --dump 0x1000:4=x.bin ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
-set_tests_properties(grugsim_elf.dump_outside_memory PROPERTIES PASS_REGULAR_EXPRESSION
-  "--dump: memory dump \\[0x1000, 0x1004\\) of .*test_hello.elf is not inside global memory \\[0x80000000, 0x[0-9a-f]+\\)")
+         COMMAND ${GRUG_EXPECT_RUN} 1
+         "--dump: memory dump \\[0x1000, 0x1004\\) of .*test_hello.elf is not inside global memory \\[0x80000000, 0x[0-9a-f]+\\)"
+         $<TARGET_FILE:grugsim> elf --dump 0x1000:4=x.bin
+         ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
 set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.runaway
                      grugsim_elf.trace grugsim_elf.dump grugsim_elf.dump_after_fault grugsim_elf.dump_unknown_symbol
                      grugsim_elf.dump_outside_memory PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
