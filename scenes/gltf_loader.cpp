@@ -8,6 +8,7 @@
 #include <glm/mat4x4.hpp>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -54,6 +55,36 @@ void check_glb_container(const std::vector<uint8_t>& bytes, const std::string& n
       throw SceneError(fmt::format("{}: glb chunk 0.length: empty JSON chunk", name));
     offset += 8 + uint64_t{chunk_length};
   }
+}
+
+/// Refuses JSON that nests arrays and objects deeper than GltfLoader::MAX_JSON_DEPTH (counted
+/// outside strings, escapes honoured): the parser recurses per level and would overflow the
+/// stack. `what` names the JSON ("the JSON", "glb chunk 0 (JSON)").
+void check_json_depth(const uint8_t* json, size_t size, const std::string& name, const char* what) {
+  uint64_t depth = 0, deepest = 0, deepest_at = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < size; ++i) {
+    const uint8_t c = json[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i; // the escaped byte cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > deepest) {
+        deepest = depth;
+        deepest_at = i;
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  if (deepest > GltfLoader::MAX_JSON_DEPTH)
+    throw SceneError(fmt::format("{}: {} nests arrays and objects {} levels deep (at byte {}); "
+                                 "the limit is {}",
+                                 name, what, deepest, deepest_at, GltfLoader::MAX_JSON_DEPTH));
 }
 
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
@@ -437,9 +468,12 @@ Scene GltfLoader::load_memory(const std::vector<uint8_t>& bytes, const std::stri
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) {
     check_glb_container(bytes, name);
+    const size_t json_bytes = std::min<size_t>(read_u32(bytes.data() + 12), bytes.size() - 20);
+    check_json_depth(bytes.data() + 20, json_bytes, name, "glb chunk 0 (JSON)");
     ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                      static_cast<unsigned>(bytes.size()), base_dir);
   } else {
+    check_json_depth(bytes.data(), bytes.size(), name, "the JSON");
     ok =
         loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                    static_cast<unsigned>(bytes.size()), base_dir);

@@ -18,6 +18,9 @@ public:
   /// Scenes with more triangles are refused (instancing could otherwise multiply a small
   /// file into an unbounded triangle list).
   static constexpr uint64_t MAX_TRIANGLES = uint64_t{1} << 25;
+  /// Deepest nesting of JSON arrays and objects accepted; deeper files are refused before
+  /// the JSON parser (which recurses per level) sees them. glTF itself needs about 6.
+  static constexpr uint32_t MAX_JSON_DEPTH = 128;
 
   /// Loads every mesh of the default scene with node transforms applied.
   static Scene load_file(const std::string& path);

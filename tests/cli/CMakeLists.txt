@@ -28,8 +28,22 @@ add_test(NAME grugsim_run.bad_scene
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/SOURCES.md --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 
 
+# Issue 19: no wrong answer, no crash, no silent loss. Each case checks the exit status and
+# the message (tests/support/expect_run.sh).
+set(GRUG_BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+set(GRUG_BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(GRUG_CORNELL ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb)
+# JSON nested 30,000 deep (60 KB) overflowed the parser's stack (SIGSEGV): refused first.
+foreach(ext gltf glb)
+  add_test(NAME grugsim_scene.deep_json_${ext}
+    COMMAND ${GRUG_EXPECT_RUN} 1
+            "deep\\.${ext}: (the JSON|glb chunk 0 \\(JSON\\)) nests arrays and objects 30001 levels deep \\(at byte [0-9]+\\); the limit is 128"
+            sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
+endforeach()
+
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
+                     grugsim_scene.deep_json_gltf grugsim_scene.deep_json_glb
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).

@@ -53,9 +53,14 @@ public:
   }
   nlohmann::json& json() { return m_json; }
 
-  std::vector<uint8_t> glb() {
+  std::vector<uint8_t> glb() { return glb_with_json(json_text()); }
+  /// The JSON document as text (with its asset and buffer entries).
+  std::string json_text() {
     finish();
-    std::string js = m_json.dump();
+    return m_json.dump();
+  }
+  /// A glb of JSON text `js` (e.g. json_text() edited) and this builder's buffer.
+  std::vector<uint8_t> glb_with_json(std::string js) const {
     while (js.size() % 4)
       js.push_back(' ');
     std::vector<uint8_t> bin = m_bin;

@@ -277,6 +277,43 @@ TEST(GltfLoader, CorruptedBytesNeverCrash) {
   EXPECT_GT(errors, 0);
 }
 
+/// The quad scene with `"extras": [[[...]]]` nested `depth` deep, as JSON text.
+std::string deeply_nested_quad(GlbBuilder& b, size_t depth) {
+  b.json()["extras"] = "NEST";
+  std::string text = b.json_text();
+  const size_t at = text.find("\"NEST\"");
+  return text.replace(at, 6, std::string(depth, '[') + std::string(depth, ']'));
+}
+
+TEST(GltfLoader, DeepJsonNestingIsRefusedBeforeParsing) {
+  // 30,000 levels (30,001 with the root object) overflowed the parser's stack (SIGSEGV); the limit
+  // is checked first.
+  for (const bool glb : {false, true}) {
+    GlbBuilder b = scene_test::quad_scene();
+    const std::string text = deeply_nested_quad(b, 30000);
+    const std::vector<uint8_t> bytes =
+        glb ? b.glb_with_json(text) : std::vector<uint8_t>(text.begin(), text.end());
+    const std::string name = glb ? "deep.glb" : "deep.gltf";
+    try {
+      GltfLoader::load_memory(bytes, name, "");
+      FAIL() << "expected a SceneError for " << name;
+    } catch (const SceneError& e) {
+      const std::string err = e.what();
+      EXPECT_NE(err.find(name + ": "), std::string::npos) << err;
+      EXPECT_NE(err.find("30001 levels deep"), std::string::npos) << err;
+      EXPECT_NE(err.find("the limit is 128"), std::string::npos) << err;
+    }
+  }
+  // At the limit the file loads; brackets inside strings do not count.
+  GlbBuilder at_limit = scene_test::quad_scene();
+  const std::string text = deeply_nested_quad(at_limit, GltfLoader::MAX_JSON_DEPTH - 1);
+  EXPECT_EQ(GltfLoader::load_memory(at_limit.glb_with_json(text), "ok.glb", "").triangles.size(),
+            2u);
+  GlbBuilder strings = scene_test::quad_scene();
+  strings.json()["extras"] = std::string(1000, '[') + "\"{";
+  EXPECT_EQ(load(strings.glb()).triangles.size(), 2u);
+}
+
 TEST(GltfLoader, MissingFileIsAnError) {
   EXPECT_THROW(GltfLoader::load_file("no/such/file.glb"), SceneError);
 }
