@@ -17,6 +17,13 @@ public:
   /// A camera that frames `bounds` from a fixed diagonal direction.
   static CameraSpec frame(const Aabb& bounds, float yfov_deg = 45.0f);
 
+  /// Farthest camera position from the scene centre, in normalised units (the scene spans
+  /// [-1, 1]): the GrUG unit hashes o + t d in float and needs the precision.
+  static constexpr float MAX_POSITION = 1024.0f;
+
+  /// Throws SceneError naming the limit unless the position is finite with every |p_k| <=
+  /// MAX_POSITION, the target finite and apart from it, the field of view in (0, 179) degrees
+  /// and every primary ray's direction finite and non-zero.
   Camera(const CameraSpec& spec, uint32_t width, uint32_t height);
 
   Ray primary_ray(uint32_t x, uint32_t y) const;

@@ -1,6 +1,9 @@
 #include "models/cli/camera_options.h"
 
+#include "scenes/scene_error.h"
 #include "scenes/view_table.h"
+
+#include <fmt/format.h>
 
 #include <filesystem>
 
@@ -52,7 +55,22 @@ scene::Camera CameraOptions::resolve(const scene::CompiledScene& cs, const std::
     spec.target = cs.norm.to_normalised({target[0], target[1], target[2]});
   if (fov_deg > 0.0f)
     spec.yfov_deg = fov_deg;
-  return scene::Camera(spec, width, height);
+  try {
+    return scene::Camera(spec, width, height);
+  } catch (const scene::SceneError& e) {
+    // Name where the camera came from; a command-line position is in scene units.
+    std::string from = source == "glTF"         ? cs.scene.source + ": glTF camera"
+                       : source == "view table" ? "view table '" + views + "' camera"
+                       : source == "framed"     ? "default camera"
+                                                : "--camera-pos/--camera-target/--fov";
+    if (position.size() == 3 || target.size() == 3) {
+      const float reach = scene::Camera::MAX_POSITION / cs.norm.scale;
+      from += fmt::format(" (scene units; the camera may be up to {} from the scene centre "
+                          "({}, {}, {}) on an axis)",
+                          reach, cs.norm.center.x, cs.norm.center.y, cs.norm.center.z);
+    }
+    throw scene::SceneError(from + ": " + e.what());
+  }
 }
 
 } // namespace cli

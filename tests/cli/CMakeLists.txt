@@ -40,10 +40,22 @@ foreach(ext gltf glb)
             "deep\\.${ext}: (the JSON|glb chunk 0 \\(JSON\\)) nests arrays and objects 30001 levels deep \\(at byte [0-9]+\\); the limit is 128"
             sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
 endforeach()
+# Far cameras aborted in Embree's ray check and lost the frame: refused before the run.
+add_test(NAME grugsim_run.far_gltf_camera
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "far_camera\\.gltf: glTF camera: camera position \\([^)]*\\) in normalised scene units is not finite or is farther than 1024 from the scene centre"
+          $<TARGET_FILE:grugsim> run --scene ${GRUG_BAD_SCENES}/far_camera.gltf --width 8 --height 8
+          --grid 128 --out ${GRUG_BAD}/run_far_gltf)
+add_test(NAME grugsim_run.far_camera_pos
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "--camera-pos/--camera-target/--fov \\(scene units; the camera may be up to [0-9.e+]+ from the scene centre \\([^)]*\\) on an axis\\): camera position \\([^)]*\\) in normalised scene units is not finite or is farther than 1024"
+          $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
+          --camera-pos 2e18,0,0 --out ${GRUG_BAD}/run_far_pos)
 
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
                      grugsim_scene.deep_json_gltf grugsim_scene.deep_json_glb
+                     grugsim_run.far_gltf_camera grugsim_run.far_camera_pos
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).
