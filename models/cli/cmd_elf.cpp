@@ -1,6 +1,7 @@
 /// `grugsim elf FILE`: runs a bare-metal RV32IMF ELF (linked at 0x80000000) on the host core
 /// and exits with its tohost / sim-control code; 255 after a fault or the instruction limit.
-/// The statistics and the memory dumps are written either way.
+/// The statistics and the memory dumps are written either way; when one cannot be written the
+/// error names it and a program exit code of 0 becomes 1.
 
 #include "models/cli/command.h"
 #include "models/cli/memory_options.h"
@@ -10,6 +11,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -58,17 +62,39 @@ int run_elf_command(const ElfOptions& o) {
              "grugsim: {} instructions in {:.3f} s host time: {:.1f} MIPS ({:.3f} s CPU time: "
              "{:.1f} MIPS)\n",
              r.instructions, r.host_seconds, r.mips(), r.cpu_seconds, r.cpu_mips());
+  // Each output on its own: a failed one is reported, naming the file, and the rest written.
+  bool write_failed = false;
+  const auto report = [&](const std::exception& e) {
+    fmt::print(stderr, "grugsim: error: {}\n", e.what());
+    write_failed = true;
+  };
   if (!o.stats_file.empty()) {
-    std::ofstream out(o.stats_file);
-    if (!out)
-      throw std::runtime_error(fmt::format("--stats {}: cannot open for writing", o.stats_file));
-    out << r.stats.dump(2) << '\n';
+    try {
+      std::ofstream out(o.stats_file);
+      if (!out)
+        throw std::runtime_error(fmt::format("--stats {}: cannot open for writing: {}",
+                                             o.stats_file, std::strerror(errno)));
+      out << r.stats.dump(2) << '\n';
+      out.close(); // a full disk shows only when the buffer is flushed
+      if (!out)
+        throw std::runtime_error(fmt::format("--stats {}: write failed", o.stats_file));
+    } catch (const std::exception& e) {
+      report(e);
+    }
   }
-  for (size_t i = 0; i < dumps.size(); ++i)
-    write_dump(dumps[i], r.dumps[i].data(), r.dumps[i].size());
-  if (r.stop == host::HostCore::Stop::EXIT)
-    return r.exit_code;
-  return FAULT_STATUS;
+  for (size_t i = 0; i < dumps.size(); ++i) {
+    try {
+      write_dump(dumps[i], r.dumps[i].data(), r.dumps[i].size());
+    } catch (const std::exception& e) {
+      report(e);
+    }
+  }
+  const int status = r.stop == host::HostCore::Stop::EXIT ? r.exit_code : FAULT_STATUS;
+  if (write_failed && status == 0) {
+    fmt::print(stderr, "grugsim: the program exited with 0, but an output was not written\n");
+    return EXIT_FAILURE;
+  }
+  return status;
 }
 
 } // namespace

@@ -22,11 +22,13 @@
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -220,9 +222,37 @@ void write_png(const fs::path& path, uint32_t width, uint32_t height,
 void write_json(const fs::path& path, const nlohmann::json& j) {
   std::ofstream f(path);
   if (!f)
-    throw std::runtime_error(fmt::format("{}: cannot open for writing", path.string()));
+    throw std::runtime_error(
+        fmt::format("{}: cannot open for writing: {}", path.string(), std::strerror(errno)));
   f << j.dump(2) << '\n';
+  f.close(); // a full disk shows only when the buffer is flushed
+  if (!f)
+    throw std::runtime_error(fmt::format("{}: write failed", path.string()));
 }
+
+/// Writes the run's output files one by one: a file that cannot be written is reported on
+/// stderr, naming it, and the others are still written.
+class OutputWriter {
+public:
+  explicit OutputWriter(fs::path dir) : m_dir(std::move(dir)) {}
+  template <typename Write>
+  void write(const std::string& file, Write&& write) {
+    try {
+      write(m_dir / file);
+      m_written.push_back(file);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "grugsim run: error: {} not written: {}\n", (m_dir / file).string(),
+                 e.what());
+      m_failed.push_back(file);
+    }
+  }
+  const std::vector<std::string>& written() const { return m_written; }
+  const std::vector<std::string>& failed() const { return m_failed; }
+
+private:
+  fs::path m_dir;
+  std::vector<std::string> m_written, m_failed;
+};
 
 uint32_t float_bits(float f) {
   uint32_t u;
@@ -293,7 +323,8 @@ int run(RunOptions& o) {
 
   fs::create_directories(o.out_dir);
   const fs::path out(o.out_dir);
-  config.write_effective((out / "config.json").string());
+  OutputWriter writer(out);
+  writer.write("config.json", [&](const fs::path& p) { config.write_effective(p.string()); });
 
   // Scene compiler: normalise, kd-tree, GrUG for the chosen grid (GrUG kernel only), image.
   const bool grug_kernel = s.kernel == "grug";
@@ -407,17 +438,17 @@ int run(RunOptions& o) {
   }
 
   // Outputs: everything computed so far is written, also after a fault.
-  write_png(out / "image.png", s.width, s.height, fo.pixels);
+  writer.write("image.png", [&](const fs::path& p) { write_png(p, s.width, s.height, fo.pixels); });
   nlohmann::json report = agree.to_json();
   report["scene"] = scene_path;
   report["kernel"] = s.kernel;
   report["tracer"] = "frame firmware on the SIMT cluster";
-  write_json(out / "agreement.json", report);
+  writer.write("agreement.json", [&](const fs::path& p) { write_json(p, report); });
   nlohmann::json refj = {
       {"kernel", s.kernel},      {"checked", s.reference},           {"rays", ref.rays},
       {"matched", ref.matched},  {"match_fraction", ref.fraction()}, {"causes", ref.causes},
       {"examples", ref.examples}};
-  write_json(out / "reference.json", refj);
+  writer.write("reference.json", [&](const fs::path& p) { write_json(p, refj); });
 
   frame::add_frame_stats(soc, fo, stats, s.series_points);
   vp::StatGroup& st_trav = stats.child("traversal");
@@ -446,7 +477,7 @@ int run(RunOptions& o) {
   vp::StatGroup& st_run = stats.child("run");
   st_run.scalar("host_seconds", "s", "host wall-clock time of the whole run")
       .set(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
-  stats.write_json((out / "stats.json").string());
+  writer.write("stats.json", [&](const fs::path& p) { stats.write_json(p.string()); });
 
   // Summary.
   const auto stat = [&](const std::string& key) -> double {
@@ -497,12 +528,13 @@ int run(RunOptions& o) {
                100.0 * ref.fraction(), ref.rays - ref.matched);
   fmt::print("  {:<30} {:.2f} s ({:.1f} M lane instructions/s)\n", "host time of the simulation",
              fo.host_seconds, stat("sim.lane_instructions_per_second") / 1e6);
-  fmt::print("  {:<30} {}/{{image.png, stats.json, config.json, agreement.json, "
-             "reference.json}}\n",
-             "wrote", o.out_dir);
+  fmt::print("  {:<30} {}/{{{}}}\n", "wrote", o.out_dir, fmt::join(writer.written(), ", "));
+  if (!writer.failed().empty())
+    fmt::print(stderr, "grugsim run: error: {} of the outputs not written: {}\n",
+               writer.failed().size(), fmt::join(writer.failed(), ", "));
   if (!completed)
     return 2;
-  return pass ? 0 : 1;
+  return pass && writer.failed().empty() ? 0 : 1;
 }
 
 } // namespace

@@ -71,6 +71,9 @@ void write_dump(const DumpSpec& d, const uint8_t* data, size_t size) {
   std::ofstream out(d.file, std::ios::binary);
   if (!out || !out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size)))
     throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
+  out.close(); // a full disk shows only when the buffer is flushed
+  if (!out)
+    throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
 }
 
 } // namespace cli

@@ -52,10 +52,19 @@ add_test(NAME grugsim_run.far_camera_pos
           $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
           --camera-pos 2e18,0,0 --out ${GRUG_BAD}/run_far_pos)
 
+# An output that cannot be written (a folder named image.png) is reported and the exit status
+# is 1; every other output is still written.
+set(GRUG_BLOCKED_OUT ${GRUG_BAD}/run_blocked_png)
+add_test(NAME grugsim_run.output_write_failure
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "(?=.*grugsim run: error: [^\\n]*run_blocked_png/image\\.png not written: )(?=.*wrote +[^\\n]*/\\{config\\.json, agreement\\.json, reference\\.json, stats\\.json\\})(?=.*1 of the outputs not written: image\\.png)"
+          sh -c "rm -rf '${GRUG_BLOCKED_OUT}' && mkdir -p '${GRUG_BLOCKED_OUT}/image.png' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --out '${GRUG_BLOCKED_OUT}'; st=$?; } && for f in config.json stats.json agreement.json reference.json; do test -s '${GRUG_BLOCKED_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
                      grugsim_scene.deep_json_gltf grugsim_scene.deep_json_glb
                      grugsim_run.far_gltf_camera grugsim_run.far_camera_pos
+                     grugsim_run.output_write_failure
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).

@@ -47,6 +47,18 @@ add_test(NAME grugsim_elf.dump_outside_memory
          "--dump: memory dump \\[0x1000, 0x1004\\) of .*test_hello.elf is not inside global memory \\[0x80000000, 0x[0-9a-f]+\\)"
          $<TARGET_FILE:grugsim> elf --dump 0x1000:4=x.bin
          ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
+# An output that cannot be written (/dev/full fails only when the stream is flushed) is an
+# error naming it, and the program's exit code 0 becomes 1.
+add_test(NAME grugsim_elf.stats_write_failure
+         COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: --stats /dev/full: write failed"
+         $<TARGET_FILE:grugsim> elf --stats /dev/full
+         ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
+add_test(NAME grugsim_elf.dump_write_failure
+         COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: --dump main:8=/dev/full: cannot write '/dev/full'"
+         $<TARGET_FILE:grugsim> elf --dump main:8=/dev/full
+         ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
+set_tests_properties(grugsim_elf.stats_write_failure grugsim_elf.dump_write_failure
+                     PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.runaway
                      grugsim_elf.trace grugsim_elf.dump grugsim_elf.dump_after_fault grugsim_elf.dump_unknown_symbol
                      grugsim_elf.dump_outside_memory PROPERTIES LABELS quick ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
