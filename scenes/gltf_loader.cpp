@@ -57,6 +57,21 @@ void check_glb_container(const std::vector<uint8_t>& bytes, const std::string& n
   }
 }
 
+/// `text` with every byte outside printable ASCII written as \xNN, so that a message quoting
+/// file contents never sends raw binary to a terminal.
+std::string printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if ((u >= 0x20 && u < 0x7F) || u == '\n' || u == '\t')
+      out += ch;
+    else
+      out += fmt::format("\\x{:02x}", u);
+  }
+  return out;
+}
+
 /// Refuses JSON that nests arrays and objects deeper than GltfLoader::MAX_JSON_DEPTH (counted
 /// outside strings, escapes honoured): the parser recurses per level and would overflow the
 /// stack. `what` names the JSON ("the JSON", "glb chunk 0 (JSON)").
@@ -465,7 +480,23 @@ Scene GltfLoader::load_memory(const std::vector<uint8_t>& bytes, const std::stri
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
+  if (bytes.empty())
+    throw SceneError(fmt::format("{}: the file is empty", name));
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (!binary) {
+    // glTF JSON starts with '{' (after white space and an optional UTF-8 byte order mark).
+    size_t first = bytes.size() >= 3 && std::memcmp(bytes.data(), "\xEF\xBB\xBF", 3) == 0 ? 3 : 0;
+    while (first < bytes.size() && (bytes[first] == ' ' || bytes[first] == '\t' ||
+                                    bytes[first] == '\r' || bytes[first] == '\n'))
+      ++first;
+    if (first == bytes.size() || bytes[first] != '{')
+      throw SceneError(fmt::format(
+          "{}: neither a glb (it does not start with the magic 'glTF') nor glTF JSON (it does "
+          "not start with '{{'); first bytes: {}",
+          name,
+          printable(
+              std::string(bytes.begin(), bytes.begin() + std::min<size_t>(bytes.size(), 16)))));
+  }
   if (binary) {
     check_glb_container(bytes, name);
     const size_t json_bytes = std::min<size_t>(read_u32(bytes.data() + 12), bytes.size() - 20);
@@ -479,11 +510,12 @@ Scene GltfLoader::load_memory(const std::vector<uint8_t>& bytes, const std::stri
                                    static_cast<unsigned>(bytes.size()), base_dir);
   }
   if (!warn.empty())
-    vp::log_warning(COMPONENT, "{}: {}", name, warn);
+    vp::log_warning(COMPONENT, "{}: {}", name, printable(warn));
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r'))
       err.pop_back();
-    throw SceneError(fmt::format("{}: glTF parse error: {}", name, err.empty() ? "unknown" : err));
+    throw SceneError(
+        fmt::format("{}: glTF parse error: {}", name, err.empty() ? "unknown" : printable(err)));
   }
   return convert(model, name, max_triangles);
 }

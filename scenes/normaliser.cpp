@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace scene {
 
@@ -17,11 +18,30 @@ Normalisation Normaliser::apply(Scene& s, float margin) {
   const Aabb b = s.bounds();
   const glm::vec3 extent = b.hi - b.lo;
   const float half = 0.5f * std::max({extent.x, extent.y, extent.z});
-  if (!(half > 0.0f) || !std::isfinite(half))
-    throw SceneError(fmt::format("{}: the scene has no extent (all vertices coincide)", s.source));
+  const auto bounds_text = [&] {
+    return fmt::format("bounds ({}, {}, {}) to ({}, {}, {})", b.lo.x, b.lo.y, b.lo.z, b.hi.x,
+                       b.hi.y, b.hi.z);
+  };
+  if (half == 0.0f)
+    throw SceneError(fmt::format("{}: the scene has no extent (all vertices coincide at ({}, {}, "
+                                 "{}))",
+                                 s.source, b.lo.x, b.lo.y, b.lo.z));
+  // The scale must be a finite, normal float: the longest side between MIN_EXTENT and
+  // MAX_EXTENT (float's range, with the margin).
+  const float scale = (1.0f - margin) / half;
+  if (!std::isfinite(half) || !(scale >= std::numeric_limits<float>::min()))
+    throw SceneError(
+        fmt::format("{}: the scene is too large to scale into [-1, 1] in float: "
+                    "{}, the longest side {:.4g} (at most {:.4g}); scale the model down",
+                    s.source, bounds_text(), 2.0 * double(half), MAX_EXTENT));
+  if (!std::isfinite(scale) || half < std::numeric_limits<float>::min())
+    throw SceneError(
+        fmt::format("{}: the scene is too small to scale into [-1, 1] in float: "
+                    "{}, the longest side {:.4g} (at least {:.4g}); scale the model up",
+                    s.source, bounds_text(), 2.0 * double(half), MIN_EXTENT));
   Normalisation n;
-  n.center = 0.5f * (b.lo + b.hi);
-  n.scale = (1.0f - margin) / half;
+  n.center = 0.5f * b.lo + 0.5f * b.hi; // cannot overflow
+  n.scale = scale;
   n.margin = margin;
   for (Triangle& t : s.triangles)
     for (glm::vec3& v : t) {

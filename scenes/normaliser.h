@@ -22,8 +22,13 @@ struct Normalisation {
 class Normaliser {
 public:
   static constexpr float DEFAULT_MARGIN = 1.0f / 64.0f;
+  /// Longest side of the scenes that can be scaled with a normal float scale (about 2.4e-38
+  /// and 1.7e38); outside, the scene is refused naming the side and the limit.
+  static constexpr double MIN_EXTENT = 2.0 * 1.1754943508222875e-38;
+  static constexpr double MAX_EXTENT = 2.0 * (1.0 - 1.0 / 64.0) / 1.1754943508222875e-38;
 
-  /// Scales `s` (triangles and camera) in place; throws SceneError for an empty or flat scene.
+  /// Scales `s` (triangles and camera) in place; throws SceneError for an empty scene, one
+  /// whose vertices coincide, or one whose longest side is outside [MIN_EXTENT, MAX_EXTENT].
   static Normalisation apply(Scene& s, float margin = DEFAULT_MARGIN);
 };
 

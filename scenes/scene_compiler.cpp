@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <time.h> // clock_gettime (CLOCK_THREAD_CPUTIME_ID)
@@ -48,6 +49,10 @@ CompiledScene SceneCompiler::prepare(Scene loaded) {
     throw SceneError(cs.scene.source + ": too many triangles for 30-bit leaf counts");
   cs.norm = Normaliser::apply(cs.scene);
   cs.wald = WaldTriangle::make_all(cs.scene.triangles, &cs.degenerate);
+  if (std::find(cs.degenerate.begin(), cs.degenerate.end(), 0) == cs.degenerate.end())
+    throw SceneError(fmt::format("{}: all {} triangles are degenerate (zero area after "
+                                 "normalisation): nothing can be hit",
+                                 cs.scene.source, cs.scene.triangles.size()));
   return cs;
 }
 

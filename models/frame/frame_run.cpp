@@ -2,6 +2,7 @@
 
 #include "firmware/include/platform_map.h"
 #include "models/platform/elf_run.h"
+#include "tlm/config.h"
 
 #include <fmt/format.h>
 
@@ -42,6 +43,17 @@ std::string function_group(const std::string& function) {
 FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
                        std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
                        uint64_t slice_cycles) {
+  // The whole image, its zero-filled frame outputs too, must lie in global memory.
+  const uint64_t memory_end = PLATFORM_DRAM_BASE + soc.dram.params().size;
+  if (image.end() > memory_end) {
+    const uint64_t base = image.regions().empty() ? image.end() : image.regions().front().base;
+    throw vp::ConfigError(fmt::format(
+        "config key 'memory.size_bytes': global memory [{:#x}, {:#x}) ({} bytes) is too small for "
+        "the scene's memory image [{:#x}, {:#x}) ({} bytes of scene and frame outputs); it needs "
+        "at least {} bytes",
+        uint64_t{PLATFORM_DRAM_BASE}, memory_end, soc.dram.params().size, base, image.end(),
+        image.end() - base, image.end() - PLATFORM_DRAM_BASE));
+  }
   for (const scene::MemoryRegion& r : image.regions())
     if (r.size)
       soc.load_region(r.name, r.base, r.data ? r.data->data() : nullptr, r.size);

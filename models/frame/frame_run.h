@@ -46,6 +46,7 @@ std::string function_group(const std::string& function);
 /// until the host program stops, calling `progress` every `slice_cycles` simulated cycles, and
 /// reads the outputs back. A fault, an exit with an error code or a deadlock is not an
 /// exception: it is in the result, and the outputs hold what the kernels wrote until then.
+/// An image that does not fit global memory (memory.size_bytes) is a vp::ConfigError.
 FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
                        std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
                        uint64_t slice_cycles = 200000);

@@ -40,6 +40,27 @@ foreach(ext gltf glb)
             "deep\\.${ext}: (the JSON|glb chunk 0 \\(JSON\\)) nests arrays and objects 30001 levels deep \\(at byte [0-9]+\\); the limit is 128"
             sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
 endforeach()
+# An empty file, and random bytes named .glb: what the file is not, no raw bytes quoted.
+add_test(NAME grugsim_scene.empty_file
+  COMMAND ${GRUG_EXPECT_RUN} 1 "empty\\.glb: the file is empty"
+          sh -c "mkdir -p '${GRUG_BAD}' && : > '${GRUG_BAD}/empty.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/empty.glb' --grid 128")
+add_test(NAME grugsim_scene.random_bytes_glb
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "junk\\.glb: neither a glb \\(it does not start with the magic 'glTF'\\) nor glTF JSON \\(it does not start with '\\{'\\); first bytes: \\\\x7fELF\\\\x01\\\\x9b\\\\x1b\\[2J\\\\x00\\\\xff"
+          sh -c "mkdir -p '${GRUG_BAD}' && printf '\\177ELF\\001\\233\\033[2J\\000\\377' > '${GRUG_BAD}/junk.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/junk.glb' --grid 128")
+# Scenes that cannot be normalised or traced name the real cause.
+add_test(NAME grugsim_scene.all_degenerate
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "all_degenerate\\.gltf: all 2 triangles are degenerate \\(zero area after normalisation\\): nothing can be hit"
+          $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/all_degenerate.gltf --grid 128)
+add_test(NAME grugsim_scene.extent_underflow
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "extent_underflow\\.gltf: the scene is too small to scale into \\[-1, 1\\] in float: bounds .*, the longest side 2e-40 \\(at least 2\\.351e-38\\); scale the model up"
+          $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/extent_underflow.gltf --grid 128)
+add_test(NAME grugsim_scene.extent_overflow
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "extent_overflow\\.gltf: the scene is too large to scale into \\[-1, 1\\] in float: bounds .*, the longest side 3e\\+38 \\(at most 1\\.675e\\+38\\); scale the model down"
+          $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/extent_overflow.gltf --grid 128)
 # Far cameras aborted in Embree's ray check and lost the frame: refused before the run.
 add_test(NAME grugsim_run.far_gltf_camera
   COMMAND ${GRUG_EXPECT_RUN} 1
@@ -52,6 +73,12 @@ add_test(NAME grugsim_run.far_camera_pos
           $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
           --camera-pos 2e18,0,0 --out ${GRUG_BAD}/run_far_pos)
 
+# Global memory smaller than the image names the key and the size needed.
+add_test(NAME grugsim_run.memory_too_small
+  COMMAND ${GRUG_EXPECT_RUN} 1
+          "config key 'memory\\.size_bytes': global memory \\[0x80000000, 0x80001000\\) \\(4096 bytes\\) is too small for the scene's memory image \\[0x90000000, 0x[0-9a-f]+\\) \\([0-9]+ bytes of scene and frame outputs\\); it needs at least [0-9]+ bytes"
+          $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
+          --set memory.size_bytes=4096 --out ${GRUG_BAD}/run_small_memory)
 # An output that cannot be written (a folder named image.png) is reported and the exit status
 # is 1; every other output is still written.
 set(GRUG_BLOCKED_OUT ${GRUG_BAD}/run_blocked_png)
@@ -64,7 +91,10 @@ set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
                      grugsim_scene.deep_json_gltf grugsim_scene.deep_json_glb
                      grugsim_run.far_gltf_camera grugsim_run.far_camera_pos
-                     grugsim_run.output_write_failure
+                     grugsim_run.output_write_failure grugsim_scene.empty_file
+                     grugsim_scene.random_bytes_glb grugsim_scene.all_degenerate
+                     grugsim_scene.extent_underflow grugsim_scene.extent_overflow
+                     grugsim_run.memory_too_small
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).

@@ -314,6 +314,27 @@ TEST(GltfLoader, DeepJsonNestingIsRefusedBeforeParsing) {
   EXPECT_EQ(load(strings.glb()).triangles.size(), 2u);
 }
 
+TEST(GltfLoader, NotGltfAtAllIsNamedAndNeverPrintsRawBytes) {
+  EXPECT_EQ(error_of({}), "test.glb: the file is empty");
+  // Random bytes: neither the glb magic nor JSON; the message escapes what it quotes.
+  const std::vector<uint8_t> junk = {0x7f, 'E', 'L', 'F', 0x01, 0x9b, 0x1b, '[', '2', 'J'};
+  const std::string err = error_of(junk);
+  EXPECT_NE(err.find("test.glb: neither a glb (it does not start with the magic 'glTF') nor glTF "
+                     "JSON"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("\\x7fELF\\x01\\x9b\\x1b[2J"), std::string::npos) << err;
+  for (const char c : err)
+    EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << int(static_cast<unsigned char>(c));
+  // A JSON parse error quoting binary bytes is escaped too.
+  const std::string bad = "{\"asset\": \x01\xff\x1b}";
+  const std::string perr = error_of(std::vector<uint8_t>(bad.begin(), bad.end()));
+  EXPECT_NE(perr.find("glTF parse error"), std::string::npos) << perr;
+  for (const char c : perr)
+    EXPECT_TRUE((c >= 0x20 && c < 0x7f) || c == '\n')
+        << "raw byte " << int(static_cast<unsigned char>(c)) << " in " << perr;
+}
+
 TEST(GltfLoader, MissingFileIsAnError) {
   EXPECT_THROW(GltfLoader::load_file("no/such/file.glb"), SceneError);
 }
