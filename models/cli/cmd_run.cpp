@@ -31,6 +31,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -51,6 +52,38 @@ namespace fs = std::filesystem;
 
 /// The built-in default scene: the paper's Stanford Bunny, copied beside the executable.
 constexpr const char* DEFAULT_SCENE = "stanford_bunny.glb";
+
+/// The watchdog's default (run.max_cycles): DEFAULT_MAX_CYCLES_BASE + this per ray.
+constexpr uint64_t DEFAULT_MAX_CYCLES_PER_RAY = 20000;
+constexpr uint64_t DEFAULT_MAX_CYCLES_BASE = 10000000;
+
+/// The signal that asked the frame to stop (SIGINT, SIGTERM), 0 while none has.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  std::signal(sig, SIG_DFL); // a second one ends the process at once
+}
+
+/// While alive, SIGINT and SIGTERM set g_stop_signal instead of ending the process, so that
+/// the frame stops between slices and every output computed so far is written.
+class StopSignals {
+public:
+  StopSignals() {
+    m_int = std::signal(SIGINT, on_stop_signal);
+    m_term = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, m_int == SIG_ERR ? SIG_DFL : m_int);
+    std::signal(SIGTERM, m_term == SIG_ERR ? SIG_DFL : m_term);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+  void (*m_int)(int);
+  void (*m_term)(int);
+};
 
 struct RunOptions {
   std::vector<std::string> config_files;
@@ -101,6 +134,7 @@ struct RunSettings {
   scene::KdBuildParams kd;
   bool reference;
   uint32_t series_points;
+  uint64_t max_cycles;
 
   static RunSettings from_config(vp::Config& c) {
     RunSettings s;
@@ -149,6 +183,10 @@ struct RunSettings {
                               "algorithm (a mismatch makes the exit status 1)");
     s.series_points = c.get<uint32_t>("run.series_points", 512,
                                       "points of the rays-completed-over-cycles series");
+    s.max_cycles = c.get<uint64_t>(
+        "run.max_cycles", DEFAULT_MAX_CYCLES_BASE + DEFAULT_MAX_CYCLES_PER_RAY * s.width * s.height,
+        "watchdog: stop the frame at this simulated cycle with exit status 2 (0: no limit; "
+        "default 10 M + 20 k per ray, over 60x the slowest measured frame)");
     return s;
   }
 };
@@ -304,6 +342,9 @@ struct ReferenceCheck {
 
 int run(RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
+  // A signal stops the frame (after its first slice when it comes earlier); the checks and
+  // outputs still run. A second one ends the process.
+  const StopSignals stop_signals;
   vp::Config config;
   apply_config(config, o.config_files, o.flag_sets, o.sets);
 
@@ -384,8 +425,15 @@ int run(RunOptions& o) {
 
   // The frame on the platform; its per-ray outputs then keep the traced pixels only.
   Progress progress(s.kernel + " frame", traced.size());
+  frame::FrameLimits limits;
+  limits.max_cycles = s.max_cycles;
+  limits.stop_requested = [] {
+    const int sig = g_stop_signal;
+    return sig == SIGINT ? std::string("SIGINT") : sig ? std::string("SIGTERM") : std::string();
+  };
   frame::FrameOutputs fo = frame::run_frame(
-      soc, image, firmware, [&](uint64_t done, uint64_t cycles) { progress.update(done, cycles); });
+      soc, image, firmware, [&](uint64_t done, uint64_t cycles) { progress.update(done, cycles); },
+      200000, limits);
   progress.finish();
   if (s.visible_only) {
     std::vector<GrugHit> hits(traced.size());
@@ -532,6 +580,8 @@ int run(RunOptions& o) {
   if (!writer.failed().empty())
     fmt::print(stderr, "grugsim run: error: {} of the outputs not written: {}\n",
                writer.failed().size(), fmt::join(writer.failed(), ", "));
+  if (g_stop_signal)
+    return 128 + g_stop_signal;
   if (!completed)
     return 2;
   return pass && writer.failed().empty() ? 0 : 1;

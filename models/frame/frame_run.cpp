@@ -42,7 +42,7 @@ std::string function_group(const std::string& function) {
 
 FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
                        std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
-                       uint64_t slice_cycles) {
+                       uint64_t slice_cycles, const FrameLimits& limits) {
   // The whole image, its zero-filled frame outputs too, must lie in global memory.
   const uint64_t memory_end = PLATFORM_DRAM_BASE + soc.dram.params().size;
   if (image.end() > memory_end) {
@@ -67,8 +67,22 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   bool deadlock = false;
+  std::optional<cpu::FaultReport> stopped; // by the watchdog or a stop request
+  const auto stop_report = [&](const char* kind, std::string detail) {
+    cpu::FaultReport f;
+    f.kind = kind;
+    f.core = soc.host.core_name();
+    f.pc = soc.host.hart().pc;
+    f.where = firmware->symbolize(f.pc);
+    f.detail = fmt::format("{}; simulated cycle {}, {} rays done", detail, now_cycles(),
+                           soc.simt.cluster().completions().size());
+    return f;
+  };
   for (;;) {
-    sc_core::sc_start(cycle * static_cast<double>(std::max<uint64_t>(slice_cycles, 1)));
+    uint64_t slice = std::max<uint64_t>(slice_cycles, 1);
+    if (limits.max_cycles) // end the last slice exactly at the limit
+      slice = std::min(slice, limits.max_cycles - std::min(limits.max_cycles, now_cycles()));
+    sc_core::sc_start(cycle * static_cast<double>(std::max<uint64_t>(slice, 1)));
     if (sc_core::sc_get_status() == sc_core::SC_STOPPED)
       break;
     if (progress)
@@ -77,6 +91,17 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
       deadlock = true;
       break;
     }
+    if (limits.max_cycles && now_cycles() >= limits.max_cycles) {
+      stopped = stop_report("watchdog", fmt::format("the watchdog run.max_cycles = {} stopped the "
+                                                    "frame before the host program exited",
+                                                    limits.max_cycles));
+      break;
+    }
+    if (limits.stop_requested)
+      if (const std::string why = limits.stop_requested(); !why.empty()) {
+        stopped = stop_report("interrupted", "stopped by " + why);
+        break;
+      }
   }
   out.host_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -90,6 +115,8 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
   out.fault = core.fault_report();
   if (deadlock && !out.fault)
     out.fault = platform::deadlock_report(core, *firmware);
+  if (stopped && !out.fault)
+    out.fault = stopped;
 
   GrugBootDescriptor bd{};
   soc.dram.read(PLATFORM_BOOT_DESCRIPTOR - PLATFORM_DRAM_BASE, &bd, sizeof bd);

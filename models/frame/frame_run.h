@@ -23,6 +23,16 @@ namespace frame {
 /// Called between simulation slices: rays completed so far and the simulated cycle.
 using ProgressFn = std::function<void(uint64_t rays_done, uint64_t cycle)>;
 
+/// When a frame is stopped before the host program exits.
+struct FrameLimits {
+  /// Watchdog: stop at this simulated cycle (0: no limit); the result's fault is a "watchdog"
+  /// report naming the limit and where the host core was.
+  uint64_t max_cycles = 0;
+  /// Asked between slices; a non-empty answer stops the run with an "interrupted" report
+  /// carrying it (e.g. "SIGINT"). Must be cheap (a flag set by a signal handler).
+  std::function<std::string()> stop_requested;
+};
+
 struct FrameOutputs {
   bool exited = false;                   ///< the host program ended through sim-control or tohost
   int exit_code = -1;                    ///< its exit code (0: the kernel completed)
@@ -47,9 +57,10 @@ std::string function_group(const std::string& function);
 /// reads the outputs back. A fault, an exit with an error code or a deadlock is not an
 /// exception: it is in the result, and the outputs hold what the kernels wrote until then.
 /// An image that does not fit global memory (memory.size_bytes) is a vp::ConfigError.
+/// `limits` stop it early (watchdog, interrupt), with a fault report and the outputs so far.
 FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
                        std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
-                       uint64_t slice_cycles = 200000);
+                       uint64_t slice_cycles = 200000, const FrameLimits& limits = {});
 
 /// Adds the frame's derived statistics under `stats`: the per-group instruction breakdowns
 /// (`firmware.lane_instructions`, `firmware.warp_instructions`), `memory.bytes_by_region` and

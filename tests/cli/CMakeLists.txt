@@ -27,7 +27,6 @@ add_test(NAME grugsim_run.bad_scene
   COMMAND ${GRUG_EXPECT_RUN} 1 "SOURCES\\.md"
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/SOURCES.md --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 
-
 # Issue 19: no wrong answer, no crash, no silent loss. Each case checks the exit status and
 # the message (tests/support/expect_run.sh).
 set(GRUG_BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
@@ -72,7 +71,6 @@ add_test(NAME grugsim_run.far_camera_pos
           "--camera-pos/--camera-target/--fov \\(scene units; the camera may be up to [0-9.e+]+ from the scene centre \\([^)]*\\) on an axis\\): camera position \\([^)]*\\) in normalised scene units is not finite or is farther than 1024"
           $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
           --camera-pos 2e18,0,0 --out ${GRUG_BAD}/run_far_pos)
-
 # Global memory smaller than the image names the key and the size needed.
 add_test(NAME grugsim_run.memory_too_small
   COMMAND ${GRUG_EXPECT_RUN} 1
@@ -86,6 +84,23 @@ add_test(NAME grugsim_run.output_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1
           "(?=.*grugsim run: error: [^\\n]*run_blocked_png/image\\.png not written: )(?=.*wrote +[^\\n]*/\\{config\\.json, agreement\\.json, reference\\.json, stats\\.json\\})(?=.*1 of the outputs not written: image\\.png)"
           sh -c "rm -rf '${GRUG_BLOCKED_OUT}' && mkdir -p '${GRUG_BLOCKED_OUT}/image.png' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --out '${GRUG_BLOCKED_OUT}'; st=$?; } && for f in config.json stats.json agreement.json reference.json; do test -s '${GRUG_BLOCKED_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+# A frame firmware that never ends (fault_runaway.elf loops forever) is stopped by the default
+# watchdog (run.max_cycles, 10 M + 20 k per ray) with exit status 2, and the outputs are written.
+set(GRUG_RUNAWAY_FW ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
+set(GRUG_WATCHDOG_OUT ${GRUG_BAD}/run_watchdog)
+add_test(NAME grugsim_run.watchdog
+  COMMAND ${GRUG_EXPECT_RUN} 2
+          "the frame did not complete: fault: host hart 0: watchdog at 0x[0-9a-f]{8} \\(main[^)]*\\)[^\\n]*the watchdog run\\.max_cycles = 11280000 stopped the frame before the host program exited; simulated cycle 11280000, 0 rays done"
+          sh -c "rm -rf '${GRUG_WATCHDOG_OUT}' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --set 'run.firmware=${GRUG_RUNAWAY_FW}' --out '${GRUG_WATCHDOG_OUT}'; st=$?; } && for f in config.json image.png stats.json agreement.json reference.json; do test -s '${GRUG_WATCHDOG_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+# SIGINT (Ctrl-C) during a run without a watchdog (sent once config.json exists) stops the
+# frame between slices: the report, every output, exit status 130.
+set(GRUG_SIGINT_OUT ${GRUG_BAD}/run_sigint)
+add_test(NAME grugsim_run.sigint_writes_outputs
+  COMMAND ${GRUG_EXPECT_RUN} 130
+          "the frame did not complete: fault: host hart 0: interrupted at 0x[0-9a-f]{8} [^\\n]*stopped by SIGINT; simulated cycle [0-9]+"
+          sh -c "rm -rf '${GRUG_SIGINT_OUT}'; '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --set 'run.firmware=${GRUG_RUNAWAY_FW}' --set run.max_cycles=0 --out '${GRUG_SIGINT_OUT}' & pid=$!; n=0; while [ ! -s '${GRUG_SIGINT_OUT}/config.json' ] && [ $n -lt 600 ]; do sleep 0.1; n=$((n+1)); done; sleep 1; kill -INT $pid; wait $pid; st=$?; for f in config.json image.png stats.json agreement.json reference.json; do test -s '${GRUG_SIGINT_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+set_tests_properties(grugsim_run.watchdog grugsim_run.sigint_writes_outputs
+                     PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}" TIMEOUT 120)
 
 set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.unknown_key_message grugsim_run.bad_grid grugsim_run.bad_scene
