@@ -224,6 +224,9 @@ int run_scene(const SceneOptions& o) {
     if (!f)
       throw scene::SceneError(fmt::format("{}: cannot write the JSON file", o.json));
     f << out.dump(2) << "\n";
+    f.close(); // a full disk shows only when the buffer is flushed
+    if (!f)
+      throw scene::SceneError(fmt::format("{}: writing the JSON file failed", o.json));
   }
   return 0;
 }

@@ -84,6 +84,10 @@ add_test(NAME grugsim_run.output_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1
           "(?=.*grugsim run: error: [^\\n]*run_blocked_png/image\\.png not written: )(?=.*wrote +[^\\n]*/\\{config\\.json, agreement\\.json, reference\\.json, stats\\.json\\})(?=.*1 of the outputs not written: image\\.png)"
           sh -c "rm -rf '${GRUG_BLOCKED_OUT}' && mkdir -p '${GRUG_BLOCKED_OUT}/image.png' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --out '${GRUG_BLOCKED_OUT}'; st=$?; } && for f in config.json stats.json agreement.json reference.json; do test -s '${GRUG_BLOCKED_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+# grugsim scene --json to a full disk is an error naming the file, not a silent exit 0.
+add_test(NAME grugsim_scene.json_write_failure
+  COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: /dev/full: writing the JSON file failed"
+          $<TARGET_FILE:grugsim> scene ${GRUG_CORNELL} --grid 128 --json /dev/full)
 # A frame firmware that never ends (fault_runaway.elf loops forever) is stopped by the default
 # watchdog (run.max_cycles, 10 M + 20 k per ray) with exit status 2, and the outputs are written.
 set(GRUG_RUNAWAY_FW ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
@@ -109,7 +113,7 @@ set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.output_write_failure grugsim_scene.empty_file
                      grugsim_scene.random_bytes_glb grugsim_scene.all_degenerate
                      grugsim_scene.extent_underflow grugsim_scene.extent_overflow
-                     grugsim_run.memory_too_small
+                     grugsim_run.memory_too_small grugsim_scene.json_write_failure
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).
