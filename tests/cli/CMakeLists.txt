@@ -142,8 +142,15 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND ${GRUG_EXPECT_RUN} 0
             "cornell_box_grug128 +0 +100\\.0000 +100\\.0000.*every run passed its checks"
             sh -c "rm -rf '${FRAME_STUDY_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_frame.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --grids 128 --out '${FRAME_STUDY_OUT}' --plot '${FRAME_STUDY_OUT}/frame.png' && test -s '${FRAME_STUDY_OUT}/frame.png'")
+  # The paper study on the two smallest scenes at 16x16 (the teapot timed too): every run passes its checks; the report,
+  # the CSV files and the figures are written.
+  set(PAPER_OUT ${CMAKE_CURRENT_BINARY_DIR}/paper)
+  add_test(NAME tools.paper
+    COMMAND ${GRUG_EXPECT_RUN} 0 "paper.py: wrote .*report.md"
+            sh -c "rm -rf '${PAPER_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/paper.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes cornell_box.glb utah_teapot.glb --timed-scenes utah_teapot.glb --size 16 --out '${PAPER_OUT}' && for f in report.md table3.csv fig6_instructions.csv fig7_rays_300k.csv fig8_memory.csv fig9_gain_over_memory.csv fig10_bandwidth.csv timed_cycles.csv fig6.png fig7.png fig8.png fig9.png fig10.png; do test -s '${PAPER_OUT}'/$f || { echo missing $f; exit 1; }; done && grep -q 'Every run completed' '${PAPER_OUT}/report.md'")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
-                       tools.study_frame PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
+                       tools.study_frame tools.paper PROPERTIES LABELS quick
+                       ENVIRONMENT "${GRUG_CLI_ENV}")
 endif()
 
 # `grugsim kernel` on the SIMT test kernels: results, stats, fault report, input errors.
