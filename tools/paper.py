@@ -304,6 +304,9 @@ def plots(plt, args, scenes, runs, f6, f8, f9, f10):
                                       [(f"GrUG {g}", [row[3 + 7 * i + 3] for row in f6])
                                        for i, g in enumerate(GRIDS)]):
         ax.bar([i + (k - 1.5) * w for i in x], vals, w, label=label)
+    ax.scatter([i + 1.5 * w for i in x], [row[1] / PAPER["instructions_512"] for row in f6],
+               marker="_", s=400, color="black", zorder=3,
+               label=f"kd-tree / {PAPER['instructions_512']} (the paper's GrUG 512)")
     ax.set_xticks(list(x), names, rotation=15)
     ax.set_ylabel("lane instructions per visible ray")
     ax.set_title("Fig. 6. Instructions executed for traversal of visible rays "
@@ -341,6 +344,11 @@ def plots(plt, args, scenes, runs, f6, f8, f9, f10):
                                       [(f"GrUG {g}", [row[2 + 2 * i] for row in f8])
                                        for i, g in enumerate(GRIDS)]):
         ax.bar([i + (k - 1.5) * w for i in x], [v / 2**20 for v in vals], w, label=label)
+    for k, (g, factor) in enumerate(((128, PAPER["memory_128"]), (512, PAPER["memory_512"]))):
+        ax.scatter([i + (-0.5 if g == 128 else 1.5) * w for i in x],
+                   [row[1] * factor / 2**20 for row in f8], marker="_", s=400,
+                   color="black" if k else "grey", zorder=3,
+                   label=f"kd-tree x {factor} (the paper's GrUG {g})")
     ax.set_yscale("log")
     ax.set_xticks(list(x), names, rotation=15)
     ax.set_ylabel("MiB")
@@ -372,6 +380,9 @@ def plots(plt, args, scenes, runs, f6, f8, f9, f10):
                                       [(f"GrUG {g}", [row[2 + 2 * i] for row in f10])
                                        for i, g in enumerate(GRIDS)]):
         ax.bar([i + (k - 1.5) * w for i in x], vals, w, label=label)
+    ax.scatter([i + 1.5 * w for i in x], [row[1] / PAPER["bandwidth"] for row in f10],
+               marker="_", s=400, color="black", zorder=3,
+               label=f"kd-tree / {PAPER['bandwidth']} (the paper's GrUG)")
     ax.set_xticks(list(x), names, rotation=15)
     ax.set_ylabel("bytes read per visible ray")
     ax.set_title("Fig. 10. Memory bandwidth per visible ray without caching "
