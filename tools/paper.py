@@ -294,28 +294,44 @@ def main():
     return 0
 
 
+def bar_figure(plt, path, names, series, ylabel, title, marks=(), log=False, unit_line=False):
+    """Grouped bars, one group per scene and one bar per (label, values) of `series`; each mark
+    (bar index, values, label, colour) draws a tick over that bar of every group."""
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    w = 0.8 / len(series)
+    first = -(len(series) - 1) / 2
+    for k, (label, vals) in enumerate(series):
+        ax.bar([i + (first + k) * w for i in range(len(names))], vals, w, label=label)
+    for k, vals, label, colour in marks:
+        ax.scatter([i + (first + k) * w for i in range(len(names))], vals, marker="_", s=400,
+                   color=colour, zorder=3, label=label)
+    if log:
+        ax.set_yscale("log")
+    if unit_line:
+        ax.axhline(1.0, color="grey", lw=0.8)
+    ax.set_xticks(list(range(len(names))), names, rotation=15)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plots(plt, args, scenes, runs, f6, f8, f9, f10):
     names = [row[0] for row in f6]
-    x = range(len(names))
-    # Fig. 6: instructions per visible ray, kd-tree vs GrUG at each grid, stacked by group.
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    w = 0.2
-    for k, (label, vals) in enumerate([("kd-tree", [row[1] for row in f6])] +
-                                      [(f"GrUG {g}", [row[3 + 7 * i + 3] for row in f6])
-                                       for i, g in enumerate(GRIDS)]):
-        ax.bar([i + (k - 1.5) * w for i in x], vals, w, label=label)
-    ax.scatter([i + 1.5 * w for i in x], [row[1] / PAPER["instructions_512"] for row in f6],
-               marker="_", s=400, color="black", zorder=3,
-               label=f"kd-tree / {PAPER['instructions_512']} (the paper's GrUG 512)")
-    ax.set_xticks(list(x), names, rotation=15)
-    ax.set_ylabel("lane instructions per visible ray")
-    ax.set_title("Fig. 6. Instructions executed for traversal of visible rays "
-                 f"(paper: {PAPER['instructions_512']}x fewer at 512, "
-                 f"{PAPER['instructions_128']}x at 128)", fontsize=9)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "fig6.png"), dpi=110)
-    plt.close(fig)
+    out = lambda name: os.path.join(args.out, name)  # noqa: E731
+    grugs = list(enumerate(GRIDS))
+    bar_figure(plt, out("fig6.png"), names,
+               [("kd-tree", [row[1] for row in f6])] +
+               [(f"GrUG {g}", [row[3 + 7 * i + 3] for row in f6]) for i, g in grugs],
+               "lane instructions per visible ray",
+               "Fig. 6. Instructions executed for traversal of visible rays "
+               f"(paper: {PAPER['instructions_512']}x fewer at 512, "
+               f"{PAPER['instructions_128']}x at 128)",
+               marks=[(3, [row[1] / PAPER["instructions_512"] for row in f6],
+                       f"kd-tree / {PAPER['instructions_512']} (the paper's GrUG 512)",
+                       "black")])
 
     # Fig. 7: rays completed over the first 300k cycles, kd-tree vs GrUG 128.
     timed = [(row[0], os.path.splitext(f)[0]) for (f, _, _, _), row in zip(scenes, f6)
@@ -329,68 +345,40 @@ def plots(plt, args, scenes, runs, f6, f8, f9, f10):
                        .get("points", []) if c <= FIG7_CYCLES]
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], label=label)
             ax.set_title(name, fontsize=9)
-            ax.set_xlabel("cycle")
+            ax.set_xlabel("kernel cycle")
             ax.set_ylabel("rays completed")
             ax.legend()
         fig.suptitle("Fig. 7. Completed rays in the first 300,000 cycles "
                      f"(paper, Conference: GrUG +{PAPER['fig7_extra_rays']} rays)", fontsize=9)
         fig.tight_layout()
-        fig.savefig(os.path.join(args.out, "fig7.png"), dpi=110)
+        fig.savefig(out("fig7.png"), dpi=110)
         plt.close(fig)
 
-    # Fig. 8: memory, kd-tree vs GrUG (log scale).
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    for k, (label, vals) in enumerate([("kd-tree", [row[1] for row in f8])] +
-                                      [(f"GrUG {g}", [row[2 + 2 * i] for row in f8])
-                                       for i, g in enumerate(GRIDS)]):
-        ax.bar([i + (k - 1.5) * w for i in x], [v / 2**20 for v in vals], w, label=label)
-    for k, (g, factor) in enumerate(((128, PAPER["memory_128"]), (512, PAPER["memory_512"]))):
-        ax.scatter([i + (-0.5 if g == 128 else 1.5) * w for i in x],
-                   [row[1] * factor / 2**20 for row in f8], marker="_", s=400,
-                   color="black" if k else "grey", zorder=3,
-                   label=f"kd-tree x {factor} (the paper's GrUG {g})")
-    ax.set_yscale("log")
-    ax.set_xticks(list(x), names, rotation=15)
-    ax.set_ylabel("MiB")
-    ax.set_title("Fig. 8. Memory requirements for kd-tree and GrUG "
-                 f"(paper: GrUG 128 {PAPER['memory_128']}x, 512 {PAPER['memory_512']}x the "
-                 "kd-tree)", fontsize=9)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "fig8.png"), dpi=110)
-    plt.close(fig)
-
-    # Fig. 9: performance increase over memory overhead (kd-tree = 1).
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    for k, g in enumerate(GRIDS):
-        ax.bar([i + (k - 1) * w for i in x], [row[1 + k] for row in f9], w, label=f"GrUG {g}")
-    ax.axhline(1.0, color="grey", lw=0.8)
-    ax.set_xticks(list(x), names, rotation=15)
-    ax.set_ylabel("instruction gain / memory overhead")
-    ax.set_title("Fig. 9. Performance increase divided by memory overhead (kd-tree = 1.0)",
-                 fontsize=9)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "fig9.png"), dpi=110)
-    plt.close(fig)
-
-    # Fig. 10: bytes read per visible ray from the structures and triangles.
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    for k, (label, vals) in enumerate([("kd-tree", [row[1] for row in f10])] +
-                                      [(f"GrUG {g}", [row[2 + 2 * i] for row in f10])
-                                       for i, g in enumerate(GRIDS)]):
-        ax.bar([i + (k - 1.5) * w for i in x], vals, w, label=label)
-    ax.scatter([i + 1.5 * w for i in x], [row[1] / PAPER["bandwidth"] for row in f10],
-               marker="_", s=400, color="black", zorder=3,
-               label=f"kd-tree / {PAPER['bandwidth']} (the paper's GrUG)")
-    ax.set_xticks(list(x), names, rotation=15)
-    ax.set_ylabel("bytes read per visible ray")
-    ax.set_title("Fig. 10. Memory bandwidth per visible ray without caching "
-                 f"(paper: {PAPER['bandwidth']}x less with GrUG)", fontsize=9)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "fig10.png"), dpi=110)
-    plt.close(fig)
+    mib = 1.0 / 2**20
+    bar_figure(plt, out("fig8.png"), names,
+               [("kd-tree", [row[1] * mib for row in f8])] +
+               [(f"GrUG {g}", [row[2 + 2 * i] * mib for row in f8]) for i, g in grugs],
+               "MiB",
+               "Fig. 8. Memory requirements for kd-tree and GrUG "
+               f"(paper: GrUG 128 {PAPER['memory_128']}x, 512 {PAPER['memory_512']}x the kd-tree)",
+               marks=[(1, [row[1] * PAPER["memory_128"] * mib for row in f8],
+                       f"kd-tree x {PAPER['memory_128']} (the paper's GrUG 128)", "grey"),
+                      (3, [row[1] * PAPER["memory_512"] * mib for row in f8],
+                       f"kd-tree x {PAPER['memory_512']} (the paper's GrUG 512)", "black")],
+               log=True)
+    bar_figure(plt, out("fig9.png"), names,
+               [(f"GrUG {g}", [row[1 + i] for row in f9]) for i, g in grugs],
+               "instruction gain / memory overhead",
+               "Fig. 9. Performance increase divided by memory overhead (kd-tree = 1.0)",
+               unit_line=True)
+    bar_figure(plt, out("fig10.png"), names,
+               [("kd-tree", [row[1] for row in f10])] +
+               [(f"GrUG {g}", [row[2 + 2 * i] for row in f10]) for i, g in grugs],
+               "bytes read per visible ray",
+               "Fig. 10. Memory bandwidth per visible ray without caching "
+               f"(paper: {PAPER['bandwidth']}x less with GrUG)",
+               marks=[(3, [row[1] / PAPER["bandwidth"] for row in f10],
+                       f"kd-tree / {PAPER['bandwidth']} (the paper's GrUG)", "black")])
 
 
 def mean(values):
