@@ -29,6 +29,8 @@ void KdStats::merge(const KdStats& o) {
   leaves += o.leaves;
   empty_leaves += o.empty_leaves;
   references += o.references;
+  largest_leaf = std::max(largest_leaf, o.largest_leaf);
+  large_leaves += o.large_leaves;
 }
 
 KdBuilder::KdBuilder(const std::vector<Triangle>& tris, KdBuildParams params)
@@ -231,6 +233,8 @@ void KdBuilder::node(uint32_t index, EventLists& ev, bool pooled, size_t n, cons
     ++stats.leaves;
     stats.empty_leaves += count == 0;
     stats.references += count;
+    stats.largest_leaf = std::max(stats.largest_leaf, count);
+    stats.large_leaves += count > KdStats::LARGE_LEAF;
     if (!pooled)
       for (auto& list : ev)
         Events().swap(list);

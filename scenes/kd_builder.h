@@ -33,7 +33,12 @@ struct KdStats {
   uint64_t inner_nodes = 0;
   uint64_t leaves = 0;
   uint64_t empty_leaves = 0;
-  uint64_t references = 0; ///< triangle ids in leaves
+  uint64_t references = 0;   ///< triangle ids in leaves
+  uint32_t largest_leaf = 0; ///< triangles in the largest leaf
+  /// Leaves of more than LARGE_LEAF triangles: where the builder gave up (no plane separates
+  /// them, e.g. coincident triangles, or the depth limit), so every ray reaching one tests all.
+  uint64_t large_leaves = 0;
+  static constexpr uint32_t LARGE_LEAF = 64;
   void merge(const KdStats& o);
 };
 

@@ -416,6 +416,14 @@ int run(RunOptions& o) {
   vp::StatGroup& st_scene = stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += cs.scene.triangles.size();
   st_scene.counter("kdtree_depth", "levels", "depth of the baseline kd-tree") += cs.kd_stats.depth;
+  st_scene.counter("kdtree_largest_leaf", "count",
+                   "triangles in the baseline kd-tree's largest leaf") += cs.kd_stats.largest_leaf;
+  if (cs.kd_stats.largest_leaf > 16 * scene::KdStats::LARGE_LEAF)
+    fmt::print(stderr,
+               "grugsim run: warning: a kd-tree leaf holds {} triangles that no plane separates "
+               "(coincident or overlapping triangles, or the depth limit): every ray reaching it "
+               "tests them all\n",
+               cs.kd_stats.largest_leaf);
   st_scene.counter("grug_groups", "count", "GrUG groups at the chosen grid (GrUG kernel)") +=
       grug.groups.size();
   st_scene.counter("grug_depth", "levels", "deepest GrUG group subtree (GrUG kernel)") +=

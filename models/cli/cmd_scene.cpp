@@ -89,6 +89,14 @@ int run_scene(const SceneOptions& o) {
              "built in {:.3f} s ({:.3f} s CPU)\n",
              cs.kd_stats.depth, cs.kd.nodes.size(), cs.kd_stats.inner_nodes, cs.kd_stats.leaves,
              cs.kd_stats.empty_leaves, cs.kd_stats.references, cs.kd_seconds, cs.kd_cpu_seconds);
+  fmt::print("  kd-tree leaves     largest {} triangles, {} with more than {}\n",
+             cs.kd_stats.largest_leaf, cs.kd_stats.large_leaves, scene::KdStats::LARGE_LEAF);
+  if (cs.kd_stats.largest_leaf > 16 * scene::KdStats::LARGE_LEAF)
+    fmt::print(stderr,
+               "grugsim scene: warning: a kd-tree leaf holds {} triangles that no plane separates "
+               "(coincident or overlapping triangles, or the depth limit): every ray reaching it "
+               "tests them all\n",
+               cs.kd_stats.largest_leaf);
   fmt::print("  memory kd-tree     {} (nodes+ids) + triangles {} = {}\n", mib(cs.kd_memory_bytes()),
              mib(cs.triangle_bytes()), mib(cs.kd_memory_bytes() + cs.triangle_bytes()));
   out["file"] = o.file;
@@ -99,6 +107,8 @@ int run_scene(const SceneOptions& o) {
   out["kdtree.nodes"] = cs.kd.nodes.size();
   out["kdtree.leaves"] = cs.kd_stats.leaves;
   out["kdtree.references"] = cs.kd_stats.references;
+  out["kdtree.largest_leaf"] = cs.kd_stats.largest_leaf;
+  out["kdtree.large_leaves"] = cs.kd_stats.large_leaves;
   out["kdtree.build_seconds"] = cs.kd_seconds;
   out["kdtree.build_cpu_seconds"] = cs.kd_cpu_seconds;
   out["kdtree.memory_bytes"] = cs.kd_memory_bytes();

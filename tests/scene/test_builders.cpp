@@ -119,6 +119,24 @@ TEST(KdBuilder, SmallNodeIsALeaf) {
   EXPECT_EQ(st.depth, 0u);
 }
 
+TEST(KdBuilder, ReportsTheLeavesItCouldNotSplit) {
+  // 2000 coincident triangles and 100 separate ones: no plane separates the 2000, so they end
+  // in one leaf, which the stats name (grugsim scene and run warn about it).
+  std::vector<Triangle> tris(2000,
+                             Triangle{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)});
+  for (int i = 0; i < 100; ++i) {
+    const float x = 2.0f + static_cast<float>(i);
+    tris.push_back({glm::vec3(x, 0, 0), glm::vec3(x + 0.5f, 0, 0), glm::vec3(x, 0.5f, 0)});
+  }
+  KdBuilder b(tris);
+  KdArrays a;
+  KdStats st;
+  b.build_all({}, a, st);
+  EXPECT_EQ(st.largest_leaf, 2000u);
+  EXPECT_EQ(st.large_leaves, 1u);
+  EXPECT_GT(st.leaves, 1u);
+}
+
 class GrugCoverage : public ::testing::TestWithParam<std::tuple<uint32_t, uint32_t>> {};
 
 TEST_P(GrugCoverage, EveryCellBelongsToExactlyOneGroup) {
