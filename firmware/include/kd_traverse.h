@@ -91,7 +91,17 @@ static inline int kd_traverse(const GrugKdNode* nodes, const uint32_t* indices,
         continue;
       }
       const float t_split = (split - o[axis]) * inv_d[axis];
-      if (t_split > t1 || t_split <= 0.0f) {
+      if (t_split <= 0.0f) {
+        /* A ray that starts on the plane (t_split 0 at t0 0) runs in `first` and meets `second`
+           at t = 0 only, where the triangles lying in the plane may be (they go to one side). */
+        if (t_split == 0.0f && t0 == 0.0f && sp < KD_TRAVERSE_STACK) {
+          stack[sp].node = second;
+          stack[sp].t0 = 0.0f;
+          stack[sp].t1 = 0.0f;
+          ++sp;
+        }
+        node = first;
+      } else if (t_split > t1) {
         node = first;
       } else if (t_split < t0) {
         node = second;

@@ -281,3 +281,63 @@ TEST(Tracers, AgreeWithEmbreeOnRandomScenesAndRays) {
     check_agreement(cs, rays, 0.9999, {16, 64});
   }
 }
+
+// An interior view of planar geometry in split planes (issue: kd-tree misses seen from inside
+// a hall): a floor of large quads at y = 0 over a ground plane at y = -1, walls at x = +-0.5
+// and z = -1, all on grid and likely split planes (the scene spans [-1, 1]^3, so the normaliser
+// keeps 0 and +-0.5 exact), triangles larger than the cells they straddle, clutter above the
+// floor; rays from inside the hall down through the floor, grazing it, starting on it and on a
+// wall. Every tracer must agree with Embree.
+TEST(Tracers, AgreeWithEmbreeOnPlanarTrianglesInSplitPlanes) {
+  Scene s;
+  s.source = "planar hall";
+  const auto quad = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
+    s.triangles.push_back({a, b, c});
+    s.triangles.push_back({a, c, d});
+  };
+  quad({-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}); // ground
+  for (int i = 0; i < 4; ++i)                               // floor tiles, 0.5 wide
+    for (int j = 0; j < 4; ++j) {
+      const float x0 = -1.0f + 0.5f * static_cast<float>(i),
+                  z0 = -1.0f + 0.5f * static_cast<float>(j);
+      quad({x0, 0, z0}, {x0 + 0.5f, 0, z0}, {x0 + 0.5f, 0, z0 + 0.5f}, {x0, 0, z0 + 0.5f});
+    }
+  quad({-0.5f, 0, -1}, {-0.5f, 1, -1}, {-0.5f, 1, 0.5f}, {-0.5f, 0, 0.5f}); // walls
+  quad({0.5f, 0, -1}, {0.5f, 1, -1}, {0.5f, 1, 0.5f}, {0.5f, 0, 0.5f});
+  quad({-0.5f, 0, -1}, {0.5f, 0, -1}, {0.5f, 1, -1}, {-0.5f, 1, -1});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 3000; ++i) { // clutter: small triangles above the floor
+    const glm::vec3 c(0.45f * u(rng), 0.5f + 0.45f * u(rng), -0.5f + 0.45f * u(rng));
+    s.triangles.push_back({c, c + 0.02f * glm::vec3(u(rng), u(rng), u(rng)),
+                           c + 0.02f * glm::vec3(u(rng), u(rng), u(rng))});
+  }
+  quad({-1, 1, -1}, {1, 1, -1}, {1, 1, 1}, {-1, 1, 1}); // ceiling: the scene spans [-1, 1]^3
+  const CompiledScene cs = SceneCompiler::compile(std::move(s));
+  ASSERT_EQ(cs.norm.to_normalised(glm::vec3(0.5f, 0.0f, 0.5f)),
+            glm::vec3(0.5f, 0.0f, 0.5f) * cs.norm.scale);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 20000; ++i) {
+    const float k = cs.norm.scale;
+    glm::vec3 o(0.4f * u(rng), 0.05f + 0.9f * std::fabs(u(rng)), 0.4f * u(rng));
+    glm::vec3 d(u(rng), -std::fabs(u(rng)), u(rng));
+    switch (i % 4) {
+    case 1: // grazing the floor
+      d.y = -1e-3f * std::fabs(u(rng));
+      o.y = 0.01f * std::fabs(u(rng));
+      break;
+    case 2: // starting on the floor plane, leaving it
+      o.y = 0.0f;
+      d.y = std::fabs(d.y);
+      break;
+    case 3: // starting on a wall plane
+      o.x = 0.5f;
+      break;
+    default:
+      break;
+    }
+    o *= k;
+    rays.push_back(Ray{{o.x, o.y, o.z}, {d.x, d.y, d.z}});
+  }
+  check_agreement(cs, rays, 0.9999, {16, 128, 512});
+}
