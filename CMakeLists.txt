@@ -19,8 +19,11 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GrugDependencies)
 include(GrugWarnings)
 
-if(GRUG_BUILD_TESTS)
+if(GRUG_BUILD_TESTS OR GRUG_BUILD_FUZZERS)
   enable_testing()
+endif()
+if(GRUG_BUILD_FUZZERS)
+  include(GrugFuzzers)
 endif()
 
 if(GRUG_BUILD_FIRMWARE)

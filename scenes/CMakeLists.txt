@@ -25,14 +25,14 @@ target_link_libraries(grug_scene
 # the firmware's headers (grug_traverse.h, kd_traverse.h, wald_intersect.h).
 target_compile_options(grug_scene PRIVATE -ffp-contract=off)
 
-# libFuzzer target for the loader (fuzz preset: clang, GRUG_BUILD_FUZZERS=ON).
+# libFuzzer target for the loader (fuzz preset: clang, GRUG_BUILD_FUZZERS=ON), with the
+# loader, the log it writes to and tinygltf's parser (tiny_gltf_impl.cpp, instead of the
+# prebuilt TinyGLTF::TinyGLTF) compiled in.
 if(GRUG_BUILD_FUZZERS)
-  # The loader (and the log it writes to) is compiled into the target itself so that it is
-  # instrumented too. grug_warnings is GCC-flavoured (-Wshadow=local), so clang gets its own.
-  add_executable(fuzz_gltf_loader fuzz/fuzz_gltf_loader.cpp gltf_loader.cpp scene.cpp
-                                ${PROJECT_SOURCE_DIR}/tlm/log.cpp)
-  target_include_directories(fuzz_gltf_loader PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(fuzz_gltf_loader PRIVATE -fsanitize=fuzzer,address,undefined -Wall -Wextra -Werror)
-  target_link_options(fuzz_gltf_loader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_gltf_loader PRIVATE TinyGLTF::TinyGLTF glm::glm fmt::fmt)
+  grug_add_fuzzer(fuzz_gltf_loader
+    SOURCES fuzz/fuzz_gltf_loader.cpp fuzz/tiny_gltf_impl.cpp gltf_loader.cpp scene.cpp
+            ${PROJECT_SOURCE_DIR}/tlm/log.cpp
+    DEFINITIONS TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
+    LIBS glm::glm fmt::fmt nlohmann_json::nlohmann_json
+    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/gltf)
 endif()
