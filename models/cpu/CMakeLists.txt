@@ -12,3 +12,11 @@ target_link_libraries(grug_cpu PUBLIC fmt::fmt PRIVATE PkgConfig::GRUG_LIBELF gr
 # The FP slow path changes the host rounding mode: keep the compiler from folding or moving
 # floating-point operations across it.
 set_source_files_properties(fpu.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math;-fno-math-errno")
+
+# libFuzzer target for the ELF loader (fuzz preset); libelf itself is Debian's library.
+if(GRUG_BUILD_FUZZERS)
+  grug_add_fuzzer(fuzz_elf_image
+    SOURCES fuzz/fuzz_elf_image.cpp elf_image.cpp
+    LIBS PkgConfig::GRUG_LIBELF fmt::fmt
+    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/elf)
+endif()
