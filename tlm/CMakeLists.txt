@@ -16,3 +16,11 @@ target_include_directories(grug_tlm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grug_tlm
   PUBLIC SystemC::systemc fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE grug_warnings)
+
+# libFuzzer target (fuzz preset): the register bank over every generated register table.
+if(GRUG_BUILD_FUZZERS)
+  grug_add_fuzzer(fuzz_register_bank
+    SOURCES fuzz/fuzz_register_bank.cpp register_bank.cpp register.cpp register_array.cpp log.cpp
+    LIBS SystemC::systemc fmt::fmt
+    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/register_bank)
+endif()
