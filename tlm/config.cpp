@@ -257,7 +257,10 @@ void Config::load_json_file(const std::string& path) {
   buffer << in.rdbuf();
   if (in.bad())
     throw ConfigError(fmt::format("error reading config file '{}'", path));
-  const std::string text = buffer.str();
+  load_json_text(buffer.str(), path);
+}
+
+void Config::load_json_text(const std::string& text, const std::string& path) {
   const std::string origin = fmt::format("file '{}'", path);
 
   // A key given twice in one object is an error (nlohmann keeps the last one silently).

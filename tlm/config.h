@@ -30,6 +30,8 @@ public:
   /// ones. Errors name the file and key (and line/column for malformed JSON); on error nothing
   /// of the file is applied.
   void load_json_file(const std::string& path);
+  /// As load_json_file() for the text of a file; `path` names it in errors.
+  void load_json_text(const std::string& text, const std::string& path);
   /// As load_json_file() for an already parsed object; `origin` names it in errors.
   void load_json(const nlohmann::json& values, const std::string& origin);
   /// "memory.latency=100" (the argument of --set); the text is parsed as the declared type.

@@ -243,6 +243,14 @@ TEST(Config, SetFromStringErrors) {
   EXPECT_EQ(c.get<uint32_t>("memory.latency", 1, "Latency"), 100u);
 }
 
+TEST(Config, JsonTextIsLoadedLikeAFile) {
+  vp::Config c;
+  c.load_json_text("// comment\n{\"memory\": {\"latency\": 7}}", "inline.json");
+  EXPECT_EQ(c.get<uint32_t>("memory.latency", 1, "Latency"), 7u);
+  EXPECT_THAT(config_error([&] { c.load_json_text("{\"a\": 1, \"a\": 2}", "inline.json"); }),
+              HasSubstr("config file 'inline.json': key 'a' appears twice"));
+}
+
 TEST(Config, SetBeforeDeclareIsCheckedAtDeclaration) {
   vp::Config c;
   c.set_from_string("memory.latency=abc");
