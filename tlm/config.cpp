@@ -332,7 +332,14 @@ void Config::set_from_string(const std::string& key_eq_value) {
         fmt::format("--set '{}': expected key=value (e.g. memory.latency=100)", key_eq_value));
   const std::string key = trim(key_eq_value.substr(0, eq));
   check_key(key, fmt::format("--set '{}'", key_eq_value));
-  apply({{key, Given{key_eq_value.substr(eq + 1), true, "--set"}}});
+  std::string value = key_eq_value.substr(eq + 1);
+  // Values end up in config.json: a string nlohmann cannot dump must not get that far.
+  try {
+    (void)nlohmann::json(value).dump();
+  } catch (const nlohmann::json::type_error&) {
+    throw ConfigError(fmt::format("--set {}=...: the value is not valid UTF-8", key));
+  }
+  apply({{key, Given{std::move(value), true, "--set"}}});
 }
 
 void Config::apply(const std::vector<std::pair<std::string, Given>>& values) {

@@ -243,6 +243,20 @@ TEST(Config, SetFromStringErrors) {
   EXPECT_EQ(c.get<uint32_t>("memory.latency", 1, "Latency"), 100u);
 }
 
+// Found by fuzz_config: an invalid UTF-8 value was accepted and then made effective().dump()
+// (config.json) throw nlohmann::json::type_error instead of a ConfigError.
+TEST(Config, SetFromStringRefusesInvalidUtf8) {
+  vp::Config c;
+  EXPECT_EQ(config_error([&] { c.set_from_string("scene.path=a\xff.glb"); }),
+            "--set scene.path=...: the value is not valid UTF-8");
+  EXPECT_EQ(config_error([&] { c.set_from_string("scene.path=\xc3"); }),
+            "--set scene.path=...: the value is not valid UTF-8");
+  EXPECT_FALSE(c.is_given("scene.path"));
+  c.set_from_string("scene.path=\xc3\xa9.glb");
+  EXPECT_EQ(c.get("scene.path", "x", "Scene"), "\xc3\xa9.glb");
+  EXPECT_NO_THROW((void)c.effective().dump());
+}
+
 TEST(Config, JsonTextIsLoadedLikeAFile) {
   vp::Config c;
   c.load_json_text("// comment\n{\"memory\": {\"latency\": 7}}", "inline.json");
