@@ -305,6 +305,13 @@ void Config::load_json_text(const std::string& text, const std::string& path) {
     throw ConfigError(
         fmt::format("config file '{}': malformed JSON at line {}, column {} (byte {}): {}", path,
                     line, column, e.byte, reason));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double's range (1e400): nlohmann gives no position for it.
+    std::string reason = e.what();
+    const auto bracket = reason.find("] ");
+    if (bracket != std::string::npos)
+      reason = reason.substr(bracket + 2);
+    throw ConfigError(fmt::format("config file '{}': malformed JSON: {}", path, reason));
   }
   load_json(values, origin);
 }

@@ -257,6 +257,16 @@ TEST(Config, SetFromStringRefusesInvalidUtf8) {
   EXPECT_NO_THROW((void)c.effective().dump());
 }
 
+// Found by fuzz_config: a number beyond double's range made nlohmann throw
+// json::out_of_range, which escaped load_json_file as something other than a ConfigError.
+TEST(Config, JsonNumberOutOfRangeIsAConfigError) {
+  vp::Config c;
+  TempFile huge("huge.json", "{\"run\": {\"max_cycles\": 1e3648}}");
+  EXPECT_EQ(config_error([&] { c.load_json_file(huge.path()); }),
+            "config file '" + huge.path() + "': malformed JSON: number overflow parsing '1e3648'");
+  EXPECT_FALSE(c.is_given("run.max_cycles"));
+}
+
 TEST(Config, JsonTextIsLoadedLikeAFile) {
   vp::Config c;
   c.load_json_text("// comment\n{\"memory\": {\"latency\": 7}}", "inline.json");
