@@ -7,6 +7,7 @@ add_executable(grugsim
   cmd_elf.cpp
   cmd_kernel.cpp
   memory_options.cpp
+  png_writer.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene grug_frame)

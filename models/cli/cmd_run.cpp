@@ -8,6 +8,7 @@
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
+#include "models/cli/png_writer.h"
 #include "models/frame/frame_run.h"
 #include "models/platform/platform.h"
 #include "scenes/agreement.h"
@@ -20,7 +21,6 @@
 #include "tlm/config.h"
 #include "tlm/stats.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
@@ -240,22 +240,6 @@ private:
   bool m_shown = false;
   std::chrono::steady_clock::time_point m_start;
 };
-
-void write_png(const fs::path& path, uint32_t width, uint32_t height,
-               const std::vector<uint32_t>& rgba) {
-  std::vector<uint8_t> rgb(size_t{width} * height * 3);
-  for (size_t i = 0; i < rgb.size() / 3; ++i)
-    for (int c = 0; c < 3; ++c)
-      rgb[3 * i + c] = static_cast<uint8_t>(rgba[i] >> (8 * c));
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out)
-    throw std::runtime_error(fmt::format("{}: cannot create a PNG writer", path.string()));
-  const OIIO::ImageSpec spec(static_cast<int>(width), static_cast<int>(height), 3,
-                             OIIO::TypeDesc::UINT8);
-  if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
-      !out->close())
-    throw std::runtime_error(fmt::format("{}: {}", path.string(), out->geterror()));
-}
 
 void write_json(const fs::path& path, const nlohmann::json& j) {
   std::ofstream f(path);
@@ -494,7 +478,8 @@ int run(RunOptions& o) {
   }
 
   // Outputs: everything computed so far is written, also after a fault.
-  writer.write("image.png", [&](const fs::path& p) { write_png(p, s.width, s.height, fo.pixels); });
+  writer.write("image.png",
+               [&](const fs::path& p) { write_png(p.string(), s.width, s.height, fo.pixels); });
   nlohmann::json report = agree.to_json();
   report["scene"] = scene_path;
   report["kernel"] = s.kernel;

@@ -171,7 +171,9 @@ void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatG
   uint64_t hit = 0;
   for (const GrugHit& h : out.hits)
     hit += h.tri_id != GRUG_NO_HIT;
-  rays.counter("total", "ray", "primary rays of the frame") += out.hits.size();
+  rays.counter("total", "ray",
+               "primary rays traced (every pixel, or the visible ones with run.rays=visible)") +=
+      out.hits.size();
   rays.counter("hit", "ray", "rays that hit a triangle") += hit;
   vp::Series& series =
       rays.series("completed", "ray", "rays completed by the kernel cycle (paper Fig. 7)", "cycle");

@@ -1,0 +1,18 @@
+#pragma once
+/// The one file of the command line that includes OpenImageIO. Its headers carry their own
+/// header-only copy of fmt in fmt's namespace; kept to this translation unit, which uses no fmt,
+/// none of its inline functions can stand in for libfmt's (an ODR clash AddressSanitizer caught
+/// as a stack overflow in fmt::vprint).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+/// Writes `rgba` (0xAABBGGRR per pixel, rows from the top) as an 8-bit RGB PNG; throws
+/// std::runtime_error naming the file on failure.
+void write_png(const std::string& path, uint32_t width, uint32_t height,
+               const std::vector<uint32_t>& rgba);
+
+} // namespace cli
