@@ -4,6 +4,7 @@ add_library(grug_tlm STATIC
   log.cpp
   memory.cpp
   output_file.cpp
+  simulate.cpp
   register.cpp
   register_array.cpp
   register_bank.cpp

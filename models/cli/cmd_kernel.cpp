@@ -13,6 +13,7 @@
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_cluster.h"
 #include "tlm/config.h"
+#include "tlm/simulate.h"
 #include "tlm/stats.h"
 
 #include <fmt/format.h>
@@ -236,7 +237,7 @@ int run_kernel_command(const KernelOptions& o) {
 
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   const auto t0 = std::chrono::steady_clock::now();
-  sc_core::sc_start();
+  vp::simulate();
   const double host_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

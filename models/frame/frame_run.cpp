@@ -3,6 +3,7 @@
 #include "firmware/include/platform_map.h"
 #include "models/platform/elf_run.h"
 #include "tlm/config.h"
+#include "tlm/simulate.h"
 
 #include <fmt/format.h>
 
@@ -82,7 +83,7 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
     uint64_t slice = std::max<uint64_t>(slice_cycles, 1);
     if (limits.max_cycles) // end the last slice exactly at the limit
       slice = std::min(slice, limits.max_cycles - std::min(limits.max_cycles, now_cycles()));
-    sc_core::sc_start(cycle * static_cast<double>(std::max<uint64_t>(slice, 1)));
+    vp::simulate(cycle * static_cast<double>(std::max<uint64_t>(slice, 1)));
     if (sc_core::sc_get_status() == sc_core::SC_STOPPED)
       break;
     if (progress)

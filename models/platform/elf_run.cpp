@@ -3,6 +3,7 @@
 #include "firmware/include/platform_map.h"
 #include "models/platform/platform.h"
 #include "tlm/log.h"
+#include "tlm/simulate.h"
 #include "tlm/stats.h"
 
 #include <fmt/format.h>
@@ -43,7 +44,7 @@ ElfRunResult run_elf(ElfRunOptions& options) {
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  sc_core::sc_start();
+  vp::simulate();
   const auto t1 = std::chrono::steady_clock::now();
   const std::clock_t c1 = std::clock();
   soc.uart.flush();
