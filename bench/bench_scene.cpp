@@ -48,8 +48,7 @@ int main(int argc, char** argv) {
       scene::GrugParams p;
       p.grid = grid;
       Timer t;
-      const scene::GrugStructure g =
-          scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, p);
+      const scene::GrugStructure g = scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
       fmt::print(
           "  GrUG {:3}    {:8.3f} s wall {:8.3f} s CPU  groups {} subtree depth {} hash {} MiB\n",
           grid, t.wall_s(), t.cpu_s(), g.groups.size(), g.subtree_stats.depth,

@@ -13,6 +13,11 @@ glm::dvec3 at(const Ray& r, double t) {
   return glm::dvec3(r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2]);
 }
 
+/// The same three vertices, in any order: the same triangle (SceneCompiler's duplicates).
+bool same_vertices(const Triangle& a, const Triangle& b) {
+  return std::is_permutation(a.begin(), a.end(), b.begin());
+}
+
 } // namespace
 
 double Agreement::edge_distance(uint32_t tri, const Ray& ray, double t) const {
@@ -69,6 +74,13 @@ void Agreement::compare(uint32_t ray_index, const Ray& ray, const Hit& ours, con
     const bool t_same = std::fabs(static_cast<double>(ours.t) - ref.t) <= tol;
     if (t_same && ours.tri == ref.tri) {
       ++m_agreed;
+      return;
+    }
+    // An exact copy of Embree's triangle is hit wherever it is: a tie, without asking Embree
+    // for every hit (N coincident copies would make that N hits per ray).
+    if (t_same && same_vertices(m_tris[ours.tri], m_tris[ref.tri])) {
+      ++m_agreed;
+      ++m_ties;
       return;
     }
     if (t_same && embree) {

@@ -174,12 +174,12 @@ public:
     m_cells.push_back(cb);
   }
 
-  void run(const std::vector<uint8_t>& degenerate) {
+  void run(const std::vector<uint8_t>& excluded) {
     std::vector<CellRef> refs;
     refs.reserve(m_tris.size());
     const Aabb cube{glm::vec3(-1.0f), glm::vec3(1.0f)};
     for (size_t i = 0; i < m_tris.size(); ++i) {
-      if (!degenerate.empty() && degenerate[i])
+      if (!excluded.empty() && excluded[i])
         continue;
       Aabb b;
       for (const glm::vec3& v : m_tris[i])
@@ -253,7 +253,7 @@ uint64_t GrugStructure::memory_bytes() const {
 }
 
 GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
-                                 const std::vector<uint8_t>& degenerate, const GrugParams& params) {
+                                 const std::vector<uint8_t>& excluded, const GrugParams& params) {
   const uint32_t g = params.grid;
   if (g < 2 || g > 512 || (g & (g - 1)) != 0)
     throw SceneError(fmt::format("GrUG grid {}: must be a power of two from 2 to 512", g));
@@ -263,7 +263,7 @@ GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
   while ((1u << out.grid_log2) < g)
     ++out.grid_log2;
   Constrained c(tris, params, out);
-  c.run(degenerate);
+  c.run(excluded);
   const size_t groups = out.groups.size();
   if (params.entry == HashEntrySize::TWO && groups > 65536)
     throw SceneError(fmt::format("GrUG grid {}: {} groups do not fit 2-byte hash entries "

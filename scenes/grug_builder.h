@@ -44,10 +44,11 @@ struct GrugStructure {
 
 class GrugBuilder {
 public:
-  /// Builds the structure over `tris` (normalised into [-1,1]^3); `degenerate` marks
-  /// triangles never hit. Throws SceneError for a bad grid or a 2-byte table that overflows.
+  /// Builds the structure over `tris` (normalised into [-1,1]^3); `excluded` marks those left
+  /// out (CompiledScene::excluded; empty: none). Throws SceneError for a bad grid or a 2-byte
+  /// table that overflows.
   static GrugStructure build(const std::vector<Triangle>& tris,
-                             const std::vector<uint8_t>& degenerate, const GrugParams& params);
+                             const std::vector<uint8_t>& excluded, const GrugParams& params);
 };
 
 } // namespace scene

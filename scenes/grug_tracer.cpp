@@ -25,7 +25,9 @@ Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* s
     return hit;
   GrugRay r;
   grug_ray_init(&r, ray.o, ray.d, inv_d);
-  while (t_min < t_abs_max) {
+  // At least one step: a ray that meets the box in one point (a flat scene, a box edge) can
+  // still hit a triangle there.
+  do {
     const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2, m_g.cell_order);
     const uint32_t index = m_g.entry(cell);
     const GrugGroup& group = m_g.groups[index];
@@ -37,7 +39,7 @@ Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* s
         m_kd.traverse(group.root, ray, inv_d, t_min, t_max, t_min, t_max, hit, c))
       return hit;
     t_min = t_max;
-  }
+  } while (t_min < t_abs_max);
   return hit;
 }
 

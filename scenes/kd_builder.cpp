@@ -135,13 +135,13 @@ uint32_t KdBuilder::build(const std::vector<TriRef>& refs, const Aabb& box, KdAr
   return root;
 }
 
-uint32_t KdBuilder::build_all(const std::vector<uint8_t>& degenerate, KdArrays& out, KdStats& stats,
+uint32_t KdBuilder::build_all(const std::vector<uint8_t>& excluded, KdArrays& out, KdStats& stats,
                               Aabb* bounds) {
   std::vector<TriRef> refs;
   refs.reserve(m_tris.size());
   Aabb all;
   for (size_t i = 0; i < m_tris.size(); ++i) {
-    if (!degenerate.empty() && degenerate[i])
+    if (!excluded.empty() && excluded[i])
       continue;
     TriRef r{static_cast<uint32_t>(i), {}};
     for (const glm::vec3& v : m_tris[i])

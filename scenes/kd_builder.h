@@ -54,8 +54,9 @@ public:
 
   /// Builds a tree over `refs` inside `box`, appending to `out`; returns the root index.
   uint32_t build(const std::vector<TriRef>& refs, const Aabb& box, KdArrays& out, KdStats& stats);
-  /// All non-degenerate triangles of the builder's list, in their common bounds.
-  uint32_t build_all(const std::vector<uint8_t>& degenerate, KdArrays& out, KdStats& stats,
+  /// All triangles of the builder's list not marked in `excluded` (CompiledScene::excluded;
+  /// empty: none), in their common bounds.
+  uint32_t build_all(const std::vector<uint8_t>& excluded, KdArrays& out, KdStats& stats,
                      Aabb* bounds = nullptr);
 
   /// The box of `tri` clipped to `box` (Sutherland-Hodgman); `fallback` when clipping leaves

@@ -6,9 +6,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <time.h> // clock_gettime (CLOCK_THREAD_CPUTIME_ID)
+#include <unordered_set>
 
 namespace scene {
 
@@ -34,6 +36,42 @@ GrugRegion region(const MemoryImage& img, const char* name) {
   return GrugRegion{static_cast<uint32_t>(r->base), static_cast<uint32_t>(r->size)};
 }
 
+/// cs.excluded: the degenerate triangles and every exact duplicate of an earlier triangle.
+void exclude_duplicates(CompiledScene& cs) {
+  using Key = std::array<uint32_t, 9>; // the vertices' bits, the vertices sorted
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = 0xcbf29ce484222325ull; // FNV-1a over the words
+      for (uint32_t w : k)
+        h = (h ^ w) * 0x100000001b3ull;
+      return static_cast<size_t>(h);
+    }
+  };
+  const std::vector<Triangle>& tris = cs.scene.triangles;
+  cs.excluded = cs.degenerate;
+  cs.duplicates = 0;
+  std::unordered_set<Key, KeyHash> seen;
+  seen.reserve(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) {
+    if (cs.degenerate[i])
+      continue;
+    std::array<std::array<uint32_t, 3>, 3> v;
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const float f = tris[i][j][k] + 0.0f; // -0 and +0 alike
+        std::memcpy(&v[j][k], &f, sizeof f);
+      }
+    std::sort(v.begin(), v.end());
+    Key key;
+    for (int j = 0; j < 3; ++j)
+      std::copy(v[j].begin(), v[j].end(), key.begin() + 3 * j);
+    if (!seen.insert(key).second) {
+      cs.excluded[i] = 1;
+      ++cs.duplicates;
+    }
+  }
+}
+
 } // namespace
 
 CompiledScene SceneCompiler::compile(Scene loaded, const KdBuildParams& params) {
@@ -53,6 +91,7 @@ CompiledScene SceneCompiler::prepare(Scene loaded) {
     throw SceneError(fmt::format("{}: all {} triangles are degenerate (zero area after "
                                  "normalisation): nothing can be hit",
                                  cs.scene.source, cs.scene.triangles.size()));
+  exclude_duplicates(cs);
   return cs;
 }
 
@@ -60,7 +99,7 @@ void SceneCompiler::build_kd(CompiledScene& cs, const KdBuildParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = thread_cpu_seconds();
   KdBuilder builder(cs.scene.triangles, params);
-  cs.kd_root = builder.build_all(cs.degenerate, cs.kd, cs.kd_stats, &cs.kd_bounds);
+  cs.kd_root = builder.build_all(cs.excluded, cs.kd, cs.kd_stats, &cs.kd_bounds);
   cs.kd_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   cs.kd_cpu_seconds = thread_cpu_seconds() - c0;
 }

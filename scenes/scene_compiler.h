@@ -18,6 +18,12 @@ struct CompiledScene {
   Normalisation norm;
   std::vector<GrugWaldTriangle> wald;
   std::vector<uint8_t> degenerate; ///< per triangle: zero area, never hit
+  /// Per triangle: left out of both builders, either degenerate or an exact duplicate (the same
+  /// three vertices, in any order) of an earlier triangle, which every ray meets at the same
+  /// point, so the earlier one answers for it (a tie for the agreement check). Without this,
+  /// N coincident copies make one leaf of N triangles that every ray reaching it tests.
+  std::vector<uint8_t> excluded;
+  uint64_t duplicates = 0; ///< triangles excluded as duplicates
   KdArrays kd;
   uint32_t kd_root = 0;
   KdStats kd_stats;
@@ -35,8 +41,8 @@ class SceneCompiler {
 public:
   /// prepare() and build_kd().
   static CompiledScene compile(Scene loaded, const KdBuildParams& params = {});
-  /// Normalises the scene and makes its Wald triangles and degenerate flags: all that the GrUG
-  /// builder needs (cs.scene.triangles, cs.degenerate), which build_kd() only reads.
+  /// Normalises the scene and makes its Wald triangles, degenerate and excluded flags: all that
+  /// the GrUG builder needs (cs.scene.triangles, cs.excluded), which build_kd() only reads.
   static CompiledScene prepare(Scene loaded);
   /// Builds the baseline kd-tree into cs.kd, kd_root, kd_stats and kd_bounds.
   static void build_kd(CompiledScene& cs, const KdBuildParams& params = {});

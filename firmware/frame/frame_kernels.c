@@ -43,7 +43,8 @@ NOINLINE static int trav_kd(const GrugKdNode* nodes, const uint32_t* indices,
   return kd_traverse(nodes, indices, tris, root, o, d, inv_d, t0, t1, t_lo, t_hi, hit, c);
 }
 
-/* Algorithm 1 after the scene-box clip: while tmin < tabsmax, grug.trav names the group at
+/* Algorithm 1 after the scene-box clip: from tmin, until tmin reaches tabsmax (at least one
+   step, for a ray that meets the box in one point), grug.trav names the group at
    tmin, its box gives tmax (the group record's far faces and an exact slab exit,
    grug_ray_exit), the group's subtree is traversed over [tmin, tmax], and on a miss
    tmin <- tmax. This function is the GrUG software part: the loop, the box reads and tmax. */
@@ -60,7 +61,9 @@ NOINLINE static int grugsw_traverse(const GrugBootDescriptor* bd, const float o[
   grug_set_direction(d[0], d[1], d[2]);
   uint32_t n = 0;
   int found = 0;
-  while (tmin < tabsmax) {
+  /* At least one step: a ray that meets the scene box in one point (a flat scene, a box edge)
+     can still hit a triangle there. */
+  do {
     const uint32_t address = grug_trav(tmin);
     if (address == GRUG_INSN_NO_GROUP)
       break; /* the unit could not answer (disabled, NaN/inf, bus error): ERROR says why */
@@ -73,7 +76,7 @@ NOINLINE static int grugsw_traverse(const GrugBootDescriptor* bd, const float o[
       break;
     }
     tmin = tmax;
-  }
+  } while (tmin < tabsmax);
   *groups = n;
   return found;
 }

@@ -366,7 +366,7 @@ int run(RunOptions& o) {
           gp.grid = grid;
           gp.cell_order = order;
           gp.kd = kd;
-          return scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, gp);
+          return scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, gp);
         });
   scene::SceneCompiler::build_kd(cs, s.kd);
   scene::CameraSpec spec;
@@ -399,6 +399,9 @@ int run(RunOptions& o) {
 
   vp::StatGroup& st_scene = stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += cs.scene.triangles.size();
+  st_scene.counter("triangles_duplicate", "count",
+                   "exact duplicates of an earlier triangle, left out of both structures") +=
+      cs.duplicates;
   st_scene.counter("kdtree_depth", "levels", "depth of the baseline kd-tree") += cs.kd_stats.depth;
   st_scene.counter("kdtree_largest_leaf", "count",
                    "triangles in the baseline kd-tree's largest leaf") += cs.kd_stats.largest_leaf;

@@ -78,7 +78,8 @@ int run_scene(const SceneOptions& o) {
       o.camera.resolve(cs, o.file, builtin_view_table(), o.width, o.height, spec, camera_source);
 
   fmt::print("scene {}\n", o.file);
-  fmt::print("  triangles          {} ({} degenerate, never hit)\n", n_tris, n_degenerate);
+  fmt::print("  triangles          {} ({} degenerate, never hit; {} exact duplicates, left out)\n",
+             n_tris, n_degenerate, cs.duplicates);
   fmt::print("  normalisation      center ({:.6g}, {:.6g}, {:.6g}) scale {:.6g} margin {}\n",
              cs.norm.center.x, cs.norm.center.y, cs.norm.center.z, cs.norm.scale, cs.norm.margin);
   fmt::print("  camera             {} eye ({:.4g}, {:.4g}, {:.4g}) fov {:.4g} deg, {}x{}\n",
@@ -102,6 +103,7 @@ int run_scene(const SceneOptions& o) {
   out["file"] = o.file;
   out["triangles"] = n_tris;
   out["triangles_degenerate"] = n_degenerate;
+  out["triangles_duplicate"] = cs.duplicates;
   out["normalisation.scale"] = cs.norm.scale;
   out["kdtree.depth"] = cs.kd_stats.depth;
   out["kdtree.nodes"] = cs.kd.nodes.size();
@@ -166,7 +168,7 @@ int run_scene(const SceneOptions& o) {
     const std::clock_t c0 = std::clock();
     // One structure alive at a time: a 512 grid hash table alone is up to 512 MiB.
     const scene::GrugStructure g =
-        scene::GrugBuilder::build(cs.scene.triangles, cs.degenerate, params);
+        scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, params);
     const double build_s = seconds_since(t0);
     const double build_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const uint64_t hash_bytes = g.hash->size();

@@ -28,3 +28,17 @@ add_test(NAME grugsim_run.morton_cell_order
   COMMAND sh -c "out=$('$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --grid 128 --width 64 --height 64 --set run.cell_order=morton --out '${CMAKE_CURRENT_BINARY_DIR}/morton' 2>&1); s=$?; echo \"$out\"; test $s -eq 0 && echo \"$out\" | grep -qE 'match with native reference +100.0000%' && grep -q '\"cell_order\": \"morton\"' '${CMAKE_CURRENT_BINARY_DIR}/morton/config.json'")
 set_tests_properties(grugsim_run.morton_cell_order PROPERTIES
   LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+# A flat scene with 20,000 exact copies of one of its triangles (issue #19, item 12): the copies
+# are left out of both structures (each leaf small, the run takes about a second), the GrUG loop
+# takes its step where every ray meets the box in one point, and every ray agrees with Embree
+# (the copies by a tie) and with the reference.
+foreach(kernel kdtree grug)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/coincident_${kernel})
+  add_test(NAME grugsim_run.coincident_${kernel}
+    COMMAND ${GRUG_EXPECT_RUN} 0
+            "triangles +20002\\n.*agreement with Embree +100\\.0000% \\(0 disagree, [1-9][0-9]* ties\\)\\n *match with native reference +100\\.0000%"
+            sh -c "mkdir -p '${out}' && /usr/bin/python3 '${PROJECT_SOURCE_DIR}/tests/cli/coincident_gltf.py' '${out}/coincident.gltf' 20000 && '$<TARGET_FILE:grugsim>' run --scene '${out}/coincident.gltf' --kernel ${kernel} --width 64 --height 64 --camera-pos 0.3,2,3 --camera-target 0,0,0 --out '${out}' && /usr/bin/python3 -c \"import json,sys; v=json.load(open(sys.argv[1]))['scene.triangles_duplicate']['value']; sys.exit(0 if v == 20000 else 'scene.triangles_duplicate is %s, not 20000' % v)\" '${out}/stats.json'")
+  set_tests_properties(grugsim_run.coincident_${kernel} PROPERTIES
+    LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+endforeach()

@@ -1,5 +1,6 @@
 /// Reference tracers: Wald intersection, the hash model, and agreement of the kd-tree and GrUG
-/// tracers with Embree on cornell_box and on random scenes.
+/// tracers with Embree on cornell_box, on random scenes, on planar geometry in split planes and on
+/// interior views of every bundled scene.
 
 #include "scenes/agreement.h"
 #include "scenes/embree_tracer.h"
@@ -121,7 +122,7 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
     const uint32_t n = grid.cells_per_axis();
     GrugParams params;
     params.grid = n;
-    const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.degenerate, params);
+    const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.excluded, params);
     const GrugTracer tracer(g, cs.wald, cs.kd_bounds);
     const KdTracer kd(cs.kd.nodes, cs.kd.indices, cs.wald);
     // The unit: projection and hash; the cell's axis indices; whether p is in [-1, 1)^3.
@@ -193,7 +194,7 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
       float t_exit = 0.0f;
       const bool meets =
           KdTracer::clip_box(r, inv_d, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, t_enter, t_exit) &&
-          t_enter < t_exit;
+          t_enter <= t_exit; // one point is enough for a step
       ASSERT_EQ(meets, !steps.empty());
       if (steps.empty())
         continue;
@@ -202,7 +203,7 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
         continue;
       // A ray that missed everything went from the scene entry to its exit.
       ++traversed;
-      ASSERT_LT(steps.back().t_min, t_exit);
+      ASSERT_TRUE(steps.back().t_min < t_exit || steps.size() == 1);
       ASSERT_GE(steps.back().t_max, t_exit);
     }
     EXPECT_GT(traversed, 500u);
@@ -213,6 +214,18 @@ TEST(GrugTracer, StepsFollowTheUnitExactlyAndEveryRayTerminates) {
 
 namespace {
 
+/// Wald's test is not watertight: a ray through an edge may miss both triangles that share it
+/// (or hit the farther one), which the agreement check names as an edge cause. Every other
+/// disagreement is a traversal or builder fault.
+void expect_only_edge_causes(const Agreement& a) {
+  for (const auto& [cause, rays] : a.causes())
+    EXPECT_EQ(cause.rfind("edge", 0), 0u)
+        << rays << " rays: " << cause << " " << a.to_json().dump();
+}
+
+/// Every ray through the kd-tree (C++ and the firmware's C header, bit for bit alike) and through
+/// GrUG at each grid agrees with Embree, in at least `min_fraction` of rays and otherwise only at
+/// triangle edges.
 void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, double min_fraction,
                      std::initializer_list<uint32_t> grids) {
   const EmbreeTracer embree(cs.scene.triangles);
@@ -237,15 +250,17 @@ void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, doub
     ASSERT_EQ(grug::float_bits(ch.t), grug::float_bits(h.t)) << "ray " << i;
   }
   EXPECT_GE(a.fraction(), min_fraction) << a.to_json().dump();
+  expect_only_edge_causes(a);
   for (uint32_t grid : grids) {
     GrugParams p;
     p.grid = grid;
-    const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.degenerate, p);
+    const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
     const GrugTracer gt(g, cs.wald, cs.kd_bounds);
     Agreement ag("grug", cs.scene.triangles);
     for (size_t i = 0; i < rays.size(); ++i)
       ag.compare(static_cast<uint32_t>(i), rays[i], gt.trace(rays[i], c), ref[i], &embree);
     EXPECT_GE(ag.fraction(), min_fraction) << "grid " << grid << ": " << ag.to_json().dump();
+    expect_only_edge_causes(ag);
   }
 }
 
@@ -337,6 +352,71 @@ TEST(Tracers, AgreeWithEmbreeOnPlanarTrianglesInSplitPlanes) {
       break;
     }
     o *= k;
+    rays.push_back(Ray{{o.x, o.y, o.z}, {d.x, d.y, d.z}});
+  }
+  check_agreement(cs, rays, 0.9999, {16, 128, 512});
+}
+
+// Interior views of every bundled scene (issue: kd-tree misses seen from inside a hall): cameras
+// at three points inside the scene box, each looking along the six axes and one diagonal with a
+// 90-degree field of view; every ray, from every tracer at every grid, agrees with Embree but at
+// a triangle edge (the kitchen has 4 such rays in 33,600: Wald's test is not watertight).
+TEST(Tracers, AgreeWithEmbreeOnInteriorViewsOfEveryBundledScene) {
+  for (const char* name :
+       {"cornell_box", "stanford_bunny", "utah_teapot", "bart_kitchen", "bart_robots"}) {
+    SCOPED_TRACE(name);
+    Scene s = GltfLoader::load_file(std::string(GRUG_SOURCE_DIR) + "/scenes/" + name + ".glb");
+    const CompiledScene cs = SceneCompiler::compile(std::move(s));
+    const glm::vec3 lo = cs.kd_bounds.lo, hi = cs.kd_bounds.hi;
+    std::vector<Ray> rays;
+    for (const glm::vec3 f :
+         {glm::vec3(0.5f), glm::vec3(0.3f, 0.6f, 0.4f), glm::vec3(0.7f, 0.2f, 0.8f)}) {
+      const glm::vec3 p = lo + (hi - lo) * f;
+      for (const glm::vec3 dir :
+           {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), glm::vec3(0, 1, 0.01f),
+            glm::vec3(0, -1, 0.01f), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 1, 1)}) {
+        CameraSpec spec;
+        spec.position = p;
+        spec.target = p + dir;
+        spec.yfov_deg = 90.0f;
+        const std::vector<Ray> view = Camera(spec, 40, 40).primary_rays();
+        rays.insert(rays.end(), view.begin(), view.end());
+      }
+    }
+    check_agreement(cs, rays, 0.9998, {32, 128, 512});
+  }
+}
+
+// A flat scene (one floor of tiles; its box has no thickness, so every ray meets it in one
+// point) with 2000 exact copies of one tile, in every vertex order: the GrUG loop takes its
+// step at that point, the copies are left out of both structures (one leaf triangle, not 2001)
+// and the earlier copy answers for them, a tie with Embree's.
+TEST(Tracers, AgreeWithEmbreeOnAFlatSceneWithDuplicates) {
+  Scene s;
+  s.source = "flat floor";
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const float x0 = -1.0f + 0.25f * static_cast<float>(i),
+                  z0 = -1.0f + 0.25f * static_cast<float>(j);
+      s.triangles.push_back({glm::vec3(x0, 0, z0), glm::vec3(x0 + 0.25f, 0, z0),
+                             glm::vec3(x0 + 0.25f, 0, z0 + 0.25f)});
+      s.triangles.push_back({glm::vec3(x0, 0, z0), glm::vec3(x0 + 0.25f, 0, z0 + 0.25f),
+                             glm::vec3(x0, 0, z0 + 0.25f)});
+    }
+  const Triangle tile = s.triangles[0];
+  for (int i = 0; i < 2000; ++i)
+    s.triangles.push_back(
+        {tile[i % 3], tile[(i + 1 + i / 3 % 2) % 3], tile[(i + 2 - i / 3 % 2) % 3]});
+  const CompiledScene cs = SceneCompiler::compile(std::move(s));
+  EXPECT_EQ(cs.duplicates, 2000u);
+  EXPECT_EQ(cs.kd_bounds.lo.y, cs.kd_bounds.hi.y);
+  EXPECT_LE(cs.kd_stats.largest_leaf, 8u);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 20000; ++i) {
+    const glm::vec3 o(u(rng), 0.2f + std::fabs(u(rng)), u(rng));
+    const glm::vec3 d(u(rng), i % 8 == 0 ? -1e-3f : -std::fabs(u(rng)) - 0.01f, u(rng));
     rays.push_back(Ray{{o.x, o.y, o.z}, {d.x, d.y, d.z}});
   }
   check_agreement(cs, rays, 0.9999, {16, 128, 512});
