@@ -32,20 +32,19 @@ function(grug_add_gtest name)
     PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 endfunction()
 
-# grug_cli_test(NAME STATUS PATTERN ARG...): `grugsim ARG...` must exit with STATUS and print
-# (stdout or stderr) a line matching the extended regular expression PATTERN (no single quotes
-# in PATTERN or the ARGs). Both are checked: PASS_REGULAR_EXPRESSION alone ignores the status.
-function(grug_cli_test name status pattern)
-  list(JOIN ARGN "' '" args)
-  add_test(NAME ${name}
-    COMMAND sh -c "out=$('$<TARGET_FILE:grugsim>' '${args}' 2>&1); s=$?; printf '%s\\n' \"$out\"; test $s -eq ${status} || { echo \"grug_cli_test: exit status $s, expected ${status}\"; exit 1; }; printf '%s\\n' \"$out\" | grep -qE -- '${pattern}' || { echo 'grug_cli_test: no line matches ${pattern}'; exit 1; }")
-  set_tests_properties(${name} PROPERTIES LABELS quick TIMEOUT 120
-                       ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
-endfunction()
-
 # ${GRUG_EXPECT_RUN} STATUS REGEX COMMAND...: a command-line test that checks both the exit
 # status and the combined output (PASS_REGULAR_EXPRESSION alone ignores the exit status).
 set(GRUG_EXPECT_RUN sh ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_run.sh)
+
+# grug_cli_test(NAME STATUS PATTERN ARG...): `grugsim ARG...` must exit with STATUS and print
+# (stdout or stderr) a line matching the regular expression PATTERN (Perl syntax, "." stays in
+# its line). The same check as ${GRUG_EXPECT_RUN}, for the common case of one grugsim command.
+function(grug_cli_test name status pattern)
+  add_test(NAME ${name}
+    COMMAND ${GRUG_EXPECT_RUN} ${status} "(?m-s)(?:${pattern})" $<TARGET_FILE:grugsim> ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS quick TIMEOUT 120
+                       ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+endfunction()
 
 add_subdirectory(tlm)
 add_subdirectory(cpu)
