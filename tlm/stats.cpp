@@ -268,6 +268,14 @@ std::string Breakdown::value_text() const {
   return text;
 }
 
+// ---- Text ----
+
+nlohmann::json Text::to_json() const {
+  auto j = entry(*this);
+  j["value"] = m_value;
+  return j;
+}
+
 // ---- StatGroup ----
 
 StatGroup::StatGroup(std::string name) : m_name(std::move(name)) {
@@ -369,6 +377,10 @@ Series& StatGroup::series(std::string name, std::string unit, std::string desc,
 
 Breakdown& StatGroup::breakdown(std::string name, std::string unit, std::string desc) {
   return add_stat<Breakdown>(std::move(name), std::move(unit), std::move(desc));
+}
+
+Text& StatGroup::text(std::string name, std::string unit, std::string desc) {
+  return add_stat<Text>(std::move(name), std::move(unit), std::move(desc));
 }
 
 StatGroup& StatGroup::child(std::string name) {

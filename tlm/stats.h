@@ -39,7 +39,8 @@ public:
   const std::string& path() const { return m_path; }
   const std::string& unit() const { return m_unit; }
   const std::string& desc() const { return m_desc; }
-  /// "counter", "scalar", "histogram" or "formula" (the "type" field of the JSON entry).
+  /// "counter", "scalar", "histogram", "formula", "series", "breakdown" or "text" (the "type"
+  /// field of the JSON entry).
   virtual const char* type() const = 0;
   /// Back to the state right after construction (formulas: nothing to do).
   virtual void reset() = 0;
@@ -247,6 +248,22 @@ private:
   std::map<std::string, uint64_t> m_parts;
 };
 
+/// A string, such as the build's provenance (version, git commit). JSON: "value": "the text".
+class Text final : public Stat {
+public:
+  using Stat::Stat;
+  void set(std::string v) { m_value = std::move(v); }
+  const std::string& value() const { return m_value; }
+
+  const char* type() const override { return "text"; }
+  void reset() override { m_value.clear(); }
+  nlohmann::json to_json() const override;
+  std::string value_text() const override { return m_value; }
+
+private:
+  std::string m_value;
+};
+
 /// A named set of stats and child groups. A group's full path is "parent.path().name" (a root
 /// group with an empty name adds no prefix). Names are non-empty and contain no '.' or
 /// whitespace; a stat or child name used twice in one group is a StatError naming the full path.
@@ -271,6 +288,7 @@ public:
   void formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
   Series& series(std::string name, std::string unit, std::string desc, std::string x_unit);
   Breakdown& breakdown(std::string name, std::string unit, std::string desc);
+  Text& text(std::string name, std::string unit, std::string desc);
   /// A child group owned by this group (for per-instance groups made in a loop).
   StatGroup& child(std::string name);
 
@@ -280,7 +298,8 @@ public:
   /// Flat: {"bus.cpu0.requests": {"type":..,"value":..,"unit":..,"desc":..}, ...} for this group
   /// and all children. Keys sort byte-wise by full path (nlohmann::json objects are ordered).
   nlohmann::json to_json() const;
-  /// Counters, scalars and histograms to zero, recursively (formulas follow their inputs).
+  /// Counters, scalars and histograms to zero, texts empty, recursively (formulas follow their
+  /// inputs).
   void reset();
 
   /// Visits every stat of this group and its children in full-path order.

@@ -499,3 +499,18 @@ TEST(Stats, BreakdownSumsPartsByName) {
   g.reset();
   EXPECT_EQ(b.total(), 0u);
 }
+
+TEST(Stats, TextHoldsAStringValue) {
+  vp::StatGroup root("");
+  vp::StatGroup& g = root.child("provenance");
+  vp::Text& t = g.text("commit", "", "git commit of the build");
+  t.set("0123456789ab-dirty");
+  EXPECT_EQ(t.value_text(), "0123456789ab-dirty");
+  EXPECT_EQ(root.to_json()["provenance.commit"], json({{"type", "text"},
+                                                       {"value", "0123456789ab-dirty"},
+                                                       {"unit", ""},
+                                                       {"desc", "git commit of the build"}}));
+  EXPECT_THROW(g.text("commit", "", "again"), vp::StatError);
+  root.reset();
+  EXPECT_EQ(t.value(), "");
+}
