@@ -17,6 +17,9 @@ namespace vp {
 
 namespace {
 
+/// The top-level object of provenance that write_effective() adds and load_json() skips.
+constexpr const char* PROVENANCE = "provenance";
+
 const char* json_kind(const nlohmann::json& j) {
   switch (j.type()) {
   case nlohmann::json::value_t::null:
@@ -320,8 +323,16 @@ void Config::load_json(const nlohmann::json& values, const std::string& origin) 
   if (!values.is_object())
     throw ConfigError(fmt::format("config {}: the top level must be a JSON object, got {}", origin,
                                   json_kind(values)));
+  // A written config.json's provenance object is no configuration: skipped (write_effective).
+  const nlohmann::json* source = &values;
+  nlohmann::json without_provenance;
+  if (values.contains(PROVENANCE) && values[PROVENANCE].is_object()) {
+    without_provenance = values;
+    without_provenance.erase(PROVENANCE);
+    source = &without_provenance;
+  }
   std::map<std::string, nlohmann::json> flat;
-  flatten(values, "", origin, flat);
+  flatten(*source, "", origin, flat);
   std::vector<std::pair<std::string, Given>> given;
   given.reserve(flat.size());
   for (auto& [key, value] : flat) {
@@ -370,6 +381,9 @@ void Config::apply(const std::vector<std::pair<std::string, Given>>& values) {
 const nlohmann::json& Config::declare(const std::string& key, KeyType type,
                                       nlohmann::json default_value, std::string desc) {
   check_key(key, "");
+  if (key == PROVENANCE || key.rfind(std::string(PROVENANCE) + ".", 0) == 0)
+    throw ConfigError(fmt::format(
+        "config key '{}': '{}' is reserved for a written config's provenance", key, PROVENANCE));
   // Integers are stored as int64 (signed types) or uint64 (unsigned types).
   if (type.kind == Kind::INT)
     default_value = default_value.get<int64_t>();
@@ -504,8 +518,11 @@ nlohmann::json Config::describe() const {
   return j;
 }
 
-void Config::write_effective(const std::string& path) const {
-  const std::string text = effective().dump(2) + "\n";
+void Config::write_effective(const std::string& path, const nlohmann::json& provenance) const {
+  nlohmann::json j = effective();
+  if (provenance.is_object())
+    j[PROVENANCE] = provenance;
+  const std::string text = j.dump(2) + "\n";
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out)
     throw ConfigError(fmt::format("cannot write config file '{}': {}", path, std::strerror(errno)));

@@ -26,7 +26,8 @@ public:
 class Config {
 public:
   /// Merges the values of a JSON object file: nested objects flatten to dotted keys, flat dotted
-  /// keys are accepted too, "//" and "/* */" comments are allowed. Later values replace earlier
+  /// keys are accepted too, "//" and "/* */" comments are allowed; a top-level "provenance"
+  /// object (a written config.json's, write_effective()) is skipped. Later values replace earlier
   /// ones. Errors name the file and key (and line/column for malformed JSON); on error nothing
   /// of the file is applied.
   void load_json_file(const std::string& path);
@@ -59,8 +60,11 @@ public:
   /// Every declared key, flat and sorted: {"memory.latency": {"type", "default", "value",
   /// "source", "desc"[, "allowed"]}}.
   nlohmann::json describe() const;
-  /// Writes effective() to `path` (pretty JSON, trailing newline); throws ConfigError on failure.
-  void write_effective(const std::string& path) const;
+  /// Writes effective() to `path` (pretty JSON, trailing newline), with `provenance`, when it is
+  /// an object, as its top-level "provenance" (load_json() skips that object, so the file loads
+  /// back as it is; no key may be declared under "provenance"). Throws ConfigError on failure.
+  void write_effective(const std::string& path,
+                       const nlohmann::json& provenance = nlohmann::json()) const;
   /// One line per declared key, sorted: key, type, default, description (for "config --list").
   std::string help_text() const;
 

@@ -545,6 +545,41 @@ TEST(Config, EffectiveConfigRoundTrips) {
             "cannot write config file '/nonexistent-dir/config.json': No such file or directory");
 }
 
+TEST(Config, WrittenProvenanceIsSkippedWhenLoadedBack) {
+  vp::Config first;
+  first.set_from_string("run.grid=128");
+  first.get<uint32_t>("run.grid", 512, "Grid");
+  const nlohmann::json prov = {{"version", "0.1.0"},
+                               {"commit", "0123456789ab-dirty"},
+                               {"build_type", "Release"},
+                               {"binary", "grugsim"}};
+  const TempFile saved("with_provenance.json", "");
+  first.write_effective(saved.path(), prov);
+  std::ifstream in(saved.path());
+  const nlohmann::json written = nlohmann::json::parse(in);
+  EXPECT_EQ(written["provenance"], prov);
+  EXPECT_EQ(written["run"]["grid"], 128);
+
+  // An old run's config.json loads as its configuration; the provenance is no key.
+  vp::Config second;
+  second.load_json_file(saved.path());
+  EXPECT_EQ(second.get<uint32_t>("run.grid", 512, "Grid"), 128u);
+  EXPECT_FALSE(second.is_given("provenance.version"));
+  EXPECT_NO_THROW(second.check_unused());
+  EXPECT_EQ(second.effective(), first.effective());
+  // No provenance given: none written.
+  first.write_effective(saved.path());
+  std::ifstream again(saved.path());
+  EXPECT_FALSE(nlohmann::json::parse(again).contains("provenance"));
+  // Not an object: an unknown key as before; and no key may be declared under it.
+  vp::Config third;
+  third.load_json(nlohmann::json{{"provenance", "x"}}, "test");
+  EXPECT_THAT(config_error([&] { third.check_unused(); }),
+              ::testing::HasSubstr("unknown config key 'provenance'"));
+  EXPECT_THAT(config_error([&] { third.get<std::string>("provenance.commit", "", "Commit"); }),
+              ::testing::HasSubstr("reserved"));
+}
+
 TEST(Config, HelpTextListsKeysTypesDefaultsDescriptions) {
   vp::Config c;
   c.get<uint32_t>("memory.latency", 100, "Access latency in cycles");
