@@ -9,7 +9,7 @@ add_executable(grugsim
   memory_options.cpp
   png_writer.cpp
 )
-target_link_libraries(grugsim PRIVATE grug_tlm CLI11::CLI11 fmt::fmt grug_warnings)
+target_link_libraries(grugsim PRIVATE grug_tlm grug_build_info CLI11::CLI11 fmt::fmt grug_warnings)
 target_link_libraries(grugsim PRIVATE grug_scene grug_frame)
 target_link_libraries(grugsim PRIVATE grug_platform PkgConfig::GRUG_OIIO)
 # grugsim sits at the top of the build folder, beside firmware/.

@@ -1,6 +1,7 @@
 /// grugsim: the GrUG virtual platform's command-line entry.
 
 #include "models/cli/command.h"
+#include "tlm/build_info.h"
 
 #include <systemc>
 
@@ -20,7 +21,7 @@ void add_run_command(CLI::App& app, Action& action);    // cmd_run.cpp
 int sc_main(int argc, char* argv[]) {
   CLI::App app{"grugsim: virtual platform of the GrUG ray-traversal accelerator"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "grugsim 0.1.0");
+  app.set_version_flag("--version", vp::version_text());
 
   cli::Action action;
   const cli::CommandFactory commands[] = {
