@@ -12,6 +12,7 @@ add_library(grug_scene STATIC
   memory_image.cpp
   normaliser.cpp
   scene.cpp
+  scene_cache.cpp
   scene_compiler.cpp
   view_table.cpp
   wald_triangle.cpp

@@ -1,6 +1,7 @@
 grug_add_gtest(test_scene_loader SOURCES test_gltf_loader.cpp LIBS grug_scene SYSTEMC)
 grug_add_gtest(test_scene_builders SOURCES test_builders.cpp layout_check.c LIBS grug_scene SYSTEMC)
 grug_add_gtest(test_scene_tracers SOURCES test_tracers.cpp traverse_check.c LIBS grug_scene SYSTEMC)
+grug_add_gtest(test_scene_cache SOURCES test_scene_cache.cpp LIBS grug_scene SYSTEMC)
 # Like the firmware: the traversal headers are compiled (as C too) without FMA contraction.
 target_compile_options(test_scene_tracers PRIVATE -ffp-contract=off)
 # The shared traversal headers compile for the firmware's target as they are (RV32IMF).
