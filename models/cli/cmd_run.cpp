@@ -17,7 +17,10 @@
 #include "scenes/grug_builder.h"
 #include "scenes/grug_tracer.h"
 #include "scenes/kd_tracer.h"
+#include "scenes/scene_cache.h"
 #include "scenes/scene_compiler.h"
+#include "scenes/scene_error.h"
+#include "tlm/build_info.h"
 #include "tlm/config.h"
 #include "tlm/stats.h"
 
@@ -135,6 +138,7 @@ struct RunSettings {
   bool reference;
   uint32_t series_points;
   uint64_t max_cycles;
+  std::string scene_cache;
 
   static RunSettings from_config(vp::Config& c) {
     RunSettings s;
@@ -187,6 +191,11 @@ struct RunSettings {
         "run.max_cycles", DEFAULT_MAX_CYCLES_BASE + DEFAULT_MAX_CYCLES_PER_RAY * s.width * s.height,
         "watchdog: stop the frame at this simulated cycle with exit status 2 (0: no limit; "
         "default 10 M + 20 k per ray, over 60x the slowest measured frame)");
+    s.scene_cache = c.get<std::string>(
+        "run.scene_cache", "",
+        "folder of compiled scenes (kd-tree and GrUG structure, one file per scene, kd.* "
+        "parameters, grid and cell order; docs/scene.md): a later run of the same scene loads "
+        "them instead of building; empty: no cache");
     return s;
   }
 };
@@ -349,26 +358,58 @@ int run(RunOptions& o) {
   fs::create_directories(o.out_dir);
   const fs::path out(o.out_dir);
   OutputWriter writer(out);
-  writer.write("config.json", [&](const fs::path& p) { config.write_effective(p.string()); });
+  writer.write("config.json",
+               [&](const fs::path& p) { config.write_effective(p.string(), vp::provenance()); });
 
   // Scene compiler: normalise, kd-tree, GrUG for the chosen grid (GrUG kernel only), image.
   const bool grug_kernel = s.kernel == "grug";
   fmt::print("grugsim run: {} kernel on {}, {}x{} rays, {} mode\n", s.kernel, scene_path, s.width,
              s.height, soc.params().timed ? "timed" : "functional");
-  scene::CompiledScene cs = scene::SceneCompiler::prepare(scene::GltfLoader::load_file(scene_path));
+  scene::GrugParams gp;
+  gp.grid = s.grid;
+  gp.cell_order = s.cell_order;
+  gp.kd = s.kd;
+  // The compiled-scene cache (run.scene_cache): a hit replaces loading and both builds.
+  const auto t_compile = std::chrono::steady_clock::now();
+  std::optional<scene::SceneCache> cache;
+  scene::SceneCacheKey cache_key;
+  std::optional<scene::CachedScene> cached;
+  if (!s.scene_cache.empty()) {
+    cache.emplace(s.scene_cache);
+    try {
+      if (cache->ok()) {
+        cache_key = scene::SceneCache::key(scene_path, s.kd, grug_kernel ? &gp : nullptr);
+        cached = cache->load(cache_key, grug_kernel);
+      }
+    } catch (const scene::SceneError& e) {
+      fmt::print(stderr, "grugsim run: warning: running without the scene cache: {}\n", e.what());
+    }
+    if (!cache->ok() || cache_key == scene::SceneCacheKey{})
+      cache.reset();
+  }
+  const bool cache_hit = cached.has_value();
+  scene::CompiledScene cs;
+  scene::GrugStructure grug;
   // The GrUG structure needs only the normalised triangles, which the kd-tree build only reads:
   // it builds on a second thread meanwhile (the same structures as one after the other).
   std::future<scene::GrugStructure> grug_build;
-  if (grug_kernel)
-    grug_build =
-        std::async(std::launch::async, [&cs, grid = s.grid, kd = s.kd, order = s.cell_order] {
-          scene::GrugParams gp;
-          gp.grid = grid;
-          gp.cell_order = order;
-          gp.kd = kd;
-          return scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, gp);
-        });
-  scene::SceneCompiler::build_kd(cs, s.kd);
+  if (cache_hit) {
+    cs = std::move(cached->cs);
+    cs.scene.source = scene_path; // as the loader names it (the path is not in the key)
+    if (grug_kernel)
+      grug = std::move(*cached->grug);
+    cached.reset();
+    fmt::print("scene cache: hit {}\n", cache->path(cache_key));
+  } else {
+    cs = scene::SceneCompiler::prepare(scene::GltfLoader::load_file(scene_path));
+    if (grug_kernel)
+      grug_build = std::async(std::launch::async, [&cs, &gp] {
+        return scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, gp);
+      });
+    scene::SceneCompiler::build_kd(cs, s.kd);
+  }
+  double compile_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_compile).count();
   scene::CameraSpec spec;
   std::string camera_source;
   const std::string views = s.views.empty()     ? builtin_view_table()
@@ -388,10 +429,23 @@ int run(RunOptions& o) {
   }
   if (traced.empty())
     throw std::runtime_error("run.rays=visible: no primary ray hits the scene");
-  scene::GrugStructure grug;
-  if (grug_kernel)
-    grug = grug_build.get();
-  else
+  uint64_t cache_stores = 0;
+  if (!cache_hit) {
+    // A miss: wait for the GrUG structure and store the entry (both count as compile time).
+    const auto t_wait = std::chrono::steady_clock::now();
+    if (grug_kernel)
+      grug = grug_build.get();
+    if (cache) {
+      cache_stores = cache->store(cache_key, cs, grug_kernel ? &grug : nullptr);
+      if (cache_stores)
+        fmt::print("scene cache: miss, stored {}\n", cache->path(cache_key));
+      else
+        fmt::print("scene cache: miss, not stored\n");
+    }
+    compile_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
+  }
+  if (!grug_kernel)
     grug.hash = std::make_shared<std::vector<uint8_t>>();
   const scene::MemoryImage image = scene::SceneCompiler::memory_image(
       cs, grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE,
@@ -417,6 +471,16 @@ int run(RunOptions& o) {
       grug.subtree_stats.depth;
   st_scene.counter("image_bytes", "byte", "bytes of the scene's memory image") +=
       image.end() - scene::MemoryImage::DEFAULT_BASE;
+  st_scene.counter("cache_hits", "count",
+                   "1 when the compiled scene came from the scene cache (run.scene_cache)") +=
+      cache_hit;
+  st_scene.counter("cache_stores", "count",
+                   "1 when the compiled scene was stored into the scene cache") += cache_stores;
+  st_scene
+      .scalar("compile_host_seconds", "s",
+              "host time spent obtaining the compiled scene: loading and building (and storing "
+              "into the scene cache), or reading it from the cache")
+      .set(compile_seconds);
 
   // The frame on the platform; its per-ray outputs then keep the traced pixels only.
   Progress progress(s.kernel + " frame", traced.size());
@@ -521,6 +585,16 @@ int run(RunOptions& o) {
   vp::StatGroup& st_run = stats.child("run");
   st_run.scalar("host_seconds", "s", "host wall-clock time of the whole run")
       .set(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+  vp::StatGroup& st_prov = stats.child("provenance");
+  const nlohmann::json prov = vp::provenance();
+  st_prov.text("version", "", "grugsim's version (CMake project version)")
+      .set(prov["version"].get<std::string>());
+  st_prov.text("commit", "", "git commit of the build (git describe --always --dirty), or unknown")
+      .set(prov["commit"].get<std::string>());
+  st_prov.text("build_type", "", "CMake build type of the simulator")
+      .set(prov["build_type"].get<std::string>());
+  st_prov.text("binary", "", "path of the simulator's executable")
+      .set(prov["binary"].get<std::string>());
   writer.write("stats.json", [&](const fs::path& p) { stats.write_json(p.string()); });
 
   // Summary.
@@ -602,6 +676,7 @@ void add_run_command(CLI::App& app, Action& action) {
   flag("--mode", "platform.mode", "functional or timed");
   flag("--width", "run.width", "image width");
   flag("--height", "run.height", "image height");
+  flag("--scene-cache", "run.scene_cache", "compiled-scene cache folder (made if missing)");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set memory.latency_cycles=200");

@@ -42,3 +42,33 @@ foreach(kernel kdtree grug)
   set_tests_properties(grugsim_run.coincident_${kernel} PROPERTIES
     LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 endforeach()
+
+# The compiled-scene cache (run.scene_cache, docs/scene.md): a run on an empty cache builds and
+# stores, the same run again loads and prints a hit, and both stats.json are identical apart
+# from host times and the cache counters; both outputs carry the build's provenance. The second
+# config.json (with its provenance object) is accepted again as --config.
+set(CACHE_OUT ${CMAKE_CURRENT_BINARY_DIR}/scene_cache)
+set(CACHE_RUN "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --grid 128 --width 32 --height 32 --scene-cache '${CACHE_OUT}/cache'")
+add_test(NAME grugsim_run.scene_cache_hit
+  COMMAND ${GRUG_EXPECT_RUN} 0
+          "scene cache: miss, stored [^\\n]*\\.grugscene\\n.*scene cache: hit [^\\n]*\\.grugscene\\n.*compare_stats: identical apart from host times\\n.*scene cache: hit "
+          sh -c "rm -rf '${CACHE_OUT}' && ${CACHE_RUN} --out '${CACHE_OUT}/a' && ${CACHE_RUN} --out '${CACHE_OUT}/b' && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/compare_stats.py' '${CACHE_OUT}/a' '${CACHE_OUT}/b' && '$<TARGET_FILE:grugsim>' run --config '${CACHE_OUT}/b/config.json' --out '${CACHE_OUT}/c'")
+set_tests_properties(grugsim_run.scene_cache_hit PROPERTIES
+  LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+# Two runs started at once on an empty cache folder both succeed (each stores its entry under a
+# temporary name and renames it into place), and a third run hits.
+set(CACHE_RACE ${CMAKE_CURRENT_BINARY_DIR}/scene_cache_race)
+set(RACE_RUN "'$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/utah_teapot.glb' --kernel kdtree --width 32 --height 32 --scene-cache '${CACHE_RACE}/cache'")
+add_test(NAME grugsim_run.scene_cache_concurrent
+  COMMAND ${GRUG_EXPECT_RUN} 0
+          "third: scene cache: hit [^\\n]*\\.grugscene"
+          sh -c "rm -rf '${CACHE_RACE}' && mkdir -p '${CACHE_RACE}' && { ${RACE_RUN} --out '${CACHE_RACE}/a' > '${CACHE_RACE}/a.log' 2>&1 & pa=$!; ${RACE_RUN} --out '${CACHE_RACE}/b' > '${CACHE_RACE}/b.log' 2>&1 & pb=$!; wait $pa; sa=$?; wait $pb; sb=$?; cat '${CACHE_RACE}/a.log' '${CACHE_RACE}/b.log'; test $sa -eq 0 && test $sb -eq 0; } && test $(ls '${CACHE_RACE}/cache' | wc -l) -eq 1 && out=$(${RACE_RUN} --out '${CACHE_RACE}/c') && echo \"$out\" | sed 's/^scene cache/third: &/'")
+set_tests_properties(grugsim_run.scene_cache_concurrent PROPERTIES
+  LABELS quick TIMEOUT 60 ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+# grugsim --version: the version, the git commit and the build type (tlm/build_info.h).
+add_test(NAME grugsim.version
+  COMMAND ${GRUG_EXPECT_RUN} 0 "^grugsim [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit [0-9A-Za-z._/+-]+, [A-Za-z]+\\)$"
+          $<TARGET_FILE:grugsim> --version)
+set_tests_properties(grugsim.version PROPERTIES LABELS quick TIMEOUT 10)
