@@ -382,9 +382,11 @@ int run(RunOptions& o) {
         cached = cache->load(cache_key, grug_kernel);
       }
     } catch (const scene::SceneError& e) {
+      // The scene cannot be read (the loader below then says so) or the executable cannot.
       fmt::print(stderr, "grugsim run: warning: running without the scene cache: {}\n", e.what());
+      cache.reset();
     }
-    if (!cache->ok() || cache_key == scene::SceneCacheKey{})
+    if (cache && !cache->ok())
       cache.reset();
   }
   const bool cache_hit = cached.has_value();
