@@ -38,16 +38,19 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# Python venv for the register generator (PeakRDL), made with Debian's interpreter so
-# that it also sees Debian's matplotlib.
+# Python venv for the register generator (PeakRDL) and the sweep driver (Dask distributed;
+# dask-jobqueue for Slurm clusters), made with Debian's interpreter so that it also sees
+# Debian's matplotlib and numpy (nothing here may pull in another numpy).
 venv="$here/.venv"
 PEAKRDL_PACKAGES=(peakrdl==1.5.0 peakrdl-cheader==1.1.0 peakrdl-markdown==1.0.3)
+SWEEP_PACKAGES=("dask[distributed]==2026.11.0" distributed==2026.11.0 dask-jobqueue==0.9.0)
 stamp="$venv/.setup-stamp"
-want="${PEAKRDL_PACKAGES[*]}"
+want="${PEAKRDL_PACKAGES[*]} ${SWEEP_PACKAGES[*]}"
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "setup: creating Python venv in $venv"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
-  "$venv/bin/pip" install -q --disable-pip-version-check "${PEAKRDL_PACKAGES[@]}"
+  "$venv/bin/pip" install -q --disable-pip-version-check "${PEAKRDL_PACKAGES[@]}" \
+    "${SWEEP_PACKAGES[@]}"
   echo "$want" >"$stamp"
 fi
 echo "setup: done"

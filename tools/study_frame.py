@@ -10,18 +10,20 @@ With --plot FILE it also draws, per scene, the lane instructions per ray of each
 firmware group (traversal, intersection, GrUG software, other) and its down-traversal steps per
 ray (the paper's comparison of the kd-tree with GrUG at each grid).
 
+The runs are the points of a sweep (tools/sweep.py, docs/sweep.md): on a local Dask cluster
+(--workers, default one per core) or any Dask cluster (--scheduler), resumable in --out.
+
     tools/study_frame.py [--build build/release] [--size 512] [--mode functional]
                          [--scenes a.glb b.glb ...] [--grids 128 256 512] [--out DIR]
-                         [--plot FILE]
+                         [--plot FILE] [--workers N | --scheduler ADDRESS]
 """
 import argparse
 import json
 import os
-import subprocess
 import sys
-import time
 
 import plot_common
+import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -40,21 +42,30 @@ def scenes_default():
     return unique
 
 
-def run(args, scene, kernel, grid):
-    name = f"{os.path.splitext(os.path.basename(scene))[0]}_{kernel}{grid if kernel == 'grug' else ''}"
-    out = os.path.join(args.out, name)
-    cmd = [os.path.join(args.build, "grugsim"), "run", "--scene", scene, "--kernel", kernel,
-           "--grid", str(grid), "--width", str(args.size), "--height", str(args.size),
-           "--mode", args.mode, "--out", out]
-    t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.time() - t0
-    try:
-        with open(os.path.join(out, "stats.json")) as f:
-            stats = json.load(f)
-    except (OSError, ValueError):
-        stats = {}
-    return name, p.returncode, stats, wall, p.stderr.strip().splitlines()[-1:] if p.returncode else []
+def run_name(scene, kernel, grid):
+    return f"{os.path.splitext(os.path.basename(scene))[0]}_{kernel}{grid if kernel == 'grug' else ''}"
+
+
+def run_all(args, scenes):
+    """Every (scene, kernel, grid) run as one sweep; yields, in order, the run's name, scene,
+    kernel, grid, exit status, stats (as stats.json has them) and a failed run's last stderr line."""
+    runs = [(scene, kernel, grid) for scene in scenes
+            for kernel, grid in [("kdtree", 512)] + [("grug", g) for g in args.grids]]
+    spec = {"points": [{"run.scene": scene, "run.kernel": kernel, "run.grid": grid,
+                        "run.width": args.size, "run.height": args.size,
+                        "platform.mode": args.mode} for scene, kernel, grid in runs]}
+    rows, _ = sweep.run_sweep(spec, "study_frame", args.out, os.path.join(args.build, "grugsim"),
+                              workers=args.workers, scheduler=args.scheduler,
+                              log=lambda line: print(line, file=sys.stderr, flush=True))
+    for (scene, kernel, grid), row in zip(runs, rows):
+        try:
+            with open(os.path.join(row["out"], "stats.json")) as f:
+                stats = json.load(f)
+        except (OSError, ValueError):
+            stats = {}
+        code = row["status"] if isinstance(row["status"], int) else -1
+        err = row["stderr_tail"].splitlines()[-1:] if code else []
+        yield run_name(scene, kernel, grid), scene, kernel, grid, code, stats, err
 
 
 def val(stats, key, default=0.0):
@@ -71,6 +82,9 @@ def main():
     ap.add_argument("--grids", nargs="*", type=int, default=[128, 256, 512])
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "study_frame"))
     ap.add_argument("--plot", default="", metavar="FILE", help="write a figure (PNG)")
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=0, help="local Dask workers (default: one per core)")
+    where.add_argument("--scheduler", help="a running Dask scheduler's address")
     args = ap.parse_args()
     scenes = args.scenes or scenes_default()
     if args.plot:
@@ -84,22 +98,20 @@ def main():
     print("-" * len(header))
     failed = 0
     results = {}
-    for scene in scenes:
-        for kernel, grid in [("kdtree", 512)] + [("grug", g) for g in args.grids]:
-            name, code, s, wall, err = run(args, scene, kernel, grid)
-            rays = max(val(s, "rays.total", 1), 1)
-            lanes = (s.get("firmware.lane_instructions") or {}).get("value", {})
-            agree, match = val(s, "embree.agree_fraction"), val(s, "reference.match_fraction")
-            bad = code != 0 or agree < 0.9999 or match < 1.0
-            failed += bad
-            results[name] = {"stats": s, "rays": rays, "lanes": lanes, "scene": scene,
-                             "label": "kd-tree" if kernel == "kdtree" else f"GrUG {grid}"}
-            print(f"{name:<26} {code:>4} {100 * agree:>9.4f} {100 * match:>8.4f} "
-                  f"{lanes.get('traversal', 0) / rays:>9.1f} {lanes.get('intersection', 0) / rays:>9.1f} "
-                  f"{lanes.get('grug_software', 0) / rays:>10.1f} "
-                  f"{sum(lanes.values()) / rays:>8.1f} {val(s, 'traversal.down_steps') / rays:>9.2f} "
-                  f"{val(s, 'sim.cycles') / 1e6:>8.2f} {val(s, 'sim.host_seconds'):>6.1f}"
-                  + (f"  FAILED {' '.join(err)}" if bad else ""), flush=True)
+    for name, scene, kernel, grid, code, s, err in run_all(args, scenes):
+        rays = max(val(s, "rays.total", 1), 1)
+        lanes = (s.get("firmware.lane_instructions") or {}).get("value", {})
+        agree, match = val(s, "embree.agree_fraction"), val(s, "reference.match_fraction")
+        bad = code != 0 or agree < 0.9999 or match < 1.0
+        failed += bad
+        results[name] = {"stats": s, "rays": rays, "lanes": lanes, "scene": scene,
+                         "label": "kd-tree" if kernel == "kdtree" else f"GrUG {grid}"}
+        print(f"{name:<26} {code:>4} {100 * agree:>9.4f} {100 * match:>8.4f} "
+              f"{lanes.get('traversal', 0) / rays:>9.1f} {lanes.get('intersection', 0) / rays:>9.1f} "
+              f"{lanes.get('grug_software', 0) / rays:>10.1f} "
+              f"{sum(lanes.values()) / rays:>8.1f} {val(s, 'traversal.down_steps') / rays:>9.2f} "
+              f"{val(s, 'sim.cycles') / 1e6:>8.2f} {val(s, 'sim.host_seconds'):>6.1f}"
+              + (f"  FAILED {' '.join(err)}" if bad else ""), flush=True)
 
     kd, gr = results.get("stanford_bunny_kdtree"), results.get("stanford_bunny_grug512")
     if kd and gr:

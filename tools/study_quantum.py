@@ -11,15 +11,19 @@ With --plot FILE it also draws the errors and host times against the quantum.
     tools/study_quantum.py [--build build/release] [--scene FILE] [--size 128]
                            [--kernels grug kdtree] [--quanta 1 16 64 256 1024 4096]
                            [--set KEY=VALUE ...] [--out DIR] [--plot FILE]
+                           [--workers N | --scheduler ADDRESS]
+
+The runs are the points of a sweep (tools/sweep.py, docs/sweep.md), one at a time by default
+(the host times are part of the figures), resumable in --out.
 """
 import argparse
 import filecmp
 import json
 import os
-import subprocess
 import sys
 
 import plot_common
+import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -37,26 +41,35 @@ def val(stats, key):
     return entry.get("value") if entry else None
 
 
-def run(args, kernel, quantum):
-    out = os.path.join(args.out, f"{kernel}_q{quantum}")
-    cmd = [os.path.join(args.build, "grugsim"), "run", "--mode", "timed", "--kernel", kernel,
-           "--width", str(args.size), "--height", str(args.size), "--out", out,
-           "--set", f"simt.quantum_cycles={quantum}"]
+def run_all(args, kernels, quanta):
+    """Every (kernel, quantum) run as one sweep (tools/sweep.py); returns
+    {(kernel, quantum): (output folder, stats as stats.json has them, problem or None)}."""
+    base = {"platform.mode": "timed", "run.width": args.size, "run.height": args.size}
     if args.scene:
-        cmd += ["--scene", args.scene]
-    for s in args.set:
-        cmd += ["--set", s]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    try:
-        with open(os.path.join(out, "stats.json")) as f:
-            stats = json.load(f)
-    except (OSError, ValueError):
-        stats = {}
-    problem = None
-    if p.returncode != 0:
-        lines = (p.stderr.strip() or p.stdout.strip()).splitlines()
-        problem = f"grugsim exited with {p.returncode}" + (f": {lines[-1]}" if lines else "")
-    return out, stats, problem
+        base["run.scene"] = args.scene
+    for kv in args.set:
+        key, sep, value = kv.partition("=")
+        if not sep or not key:
+            sys.exit(f"study_quantum: --set {kv}: expected KEY=VALUE")
+        base[key] = value
+    runs = [(k, q) for k in kernels for q in quanta]
+    spec = {"points": [{**base, "run.kernel": k, "simt.quantum_cycles": q} for k, q in runs]}
+    rows, _ = sweep.run_sweep(spec, "study_quantum", args.out, os.path.join(args.build, "grugsim"),
+                              workers=args.workers, scheduler=args.scheduler,
+                              log=lambda line: print(line, file=sys.stderr, flush=True))
+    results = {}
+    for run, row in zip(runs, rows):
+        try:
+            with open(os.path.join(row["out"], "stats.json")) as f:
+                stats = json.load(f)
+        except (OSError, ValueError):
+            stats = {}
+        problem = None
+        if row["status"] != 0:
+            lines = row["stderr_tail"].splitlines()
+            problem = f"grugsim exited with {row['status']}" + (f": {lines[-1]}" if lines else "")
+        results[run] = (row["out"], stats, problem)
+    return results
 
 
 def error(value, ref):
@@ -78,6 +91,10 @@ def main():
                     help="a config key for every run (repeatable)")
     ap.add_argument("--out", default=os.path.join("out", "study_quantum"))
     ap.add_argument("--plot", default="", metavar="FILE", help="write a figure (PNG)")
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=1,
+                       help="local Dask workers (default 1: the host times are measured)")
+    where.add_argument("--scheduler", help="a running Dask scheduler's address")
     args = ap.parse_args()
     if any(q < 1 for q in args.quanta):
         ap.error("--quanta: every quantum is at least 1 cycle")
@@ -85,6 +102,7 @@ def main():
     if args.plot:
         plot_common.require("study_quantum")  # before the runs
 
+    runs = run_all(args, args.kernels, quanta)
     failed = False
     results = {}  # kernel -> [(quantum, figures dict, host seconds)]
     for kernel in args.kernels:
@@ -94,14 +112,14 @@ def main():
         for _, label, _, _ in FIGURES:
             header += f" {label:>12} {'error':>8}"
         print(header + f" {'host s':>7} {'speed-up':>8}")
-        ref_out, ref_stats, problem = run(args, kernel, 1)
+        ref_out, ref_stats, problem = runs[(kernel, 1)]
         if problem:
             print(f"  quantum 1: {problem}")
             failed = True
             continue
         rows = []
         for q in quanta:
-            out, stats, problem = (ref_out, ref_stats, None) if q == 1 else run(args, kernel, q)
+            out, stats, problem = runs[(kernel, q)]
             if problem:
                 print(f"  {q:>8}: {problem}")
                 failed = True

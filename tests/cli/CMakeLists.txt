@@ -148,8 +148,29 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   add_test(NAME tools.paper
     COMMAND ${GRUG_EXPECT_RUN} 0 "paper.py: wrote .*report.md"
             sh -c "rm -rf '${PAPER_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/paper.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes cornell_box.glb utah_teapot.glb --timed-scenes utah_teapot.glb --size 16 --out '${PAPER_OUT}' && for f in report.md table3.csv fig6_instructions.csv fig7_rays_300k.csv fig8_memory.csv fig9_gain_over_memory.csv fig10_bandwidth.csv timed_cycles.csv fig6.png fig7.png fig8.png fig9.png fig10.png; do test -s '${PAPER_OUT}'/$f || { echo missing $f; exit 1; }; done && grep -q 'Every run completed' '${PAPER_OUT}/report.md'")
+  # A sweep on a real Dask cluster (a scheduler and two workers on localhost, one killed
+  # mid-sweep) against the same points run serially; resuming; the plot (docs/sweep.md).
+  add_test(NAME tools.sweep_cluster
+    COMMAND ${GRUG_EXPECT_RUN} 0 "sweep_cluster_test: passed"
+            ${GRUG_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster_test.py
+            $<TARGET_FILE:grugsim> ${CMAKE_CURRENT_BINARY_DIR}/sweep_cluster)
+  set_tests_properties(tools.sweep_cluster PROPERTIES TIMEOUT 400)
+  # A spec with an unknown field, and one naming a missing scene: errors naming the spec.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_field.json "{\"scene\": [\"a.glb\"]}")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_scene.json "{\"scenes\": [\"missing.glb\"]}")
+  add_test(NAME tools.sweep_bad_spec
+    COMMAND ${GRUG_EXPECT_RUN} 1
+            "sweep: error: .*sweep_bad_field\\.json: unknown spec field\\(s\\) scene; expected"
+            ${GRUG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/tools/sweep.py
+            ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_field.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
+  add_test(NAME tools.sweep_missing_scene
+    COMMAND ${GRUG_EXPECT_RUN} 1
+            "sweep: error: .*sweep_bad_scene\\.json: scene 'missing\\.glb' not found"
+            ${GRUG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/tools/sweep.py
+            ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_scene.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
-                       tools.study_frame tools.paper PROPERTIES LABELS quick
+                       tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
+                       tools.sweep_missing_scene PROPERTIES LABELS quick
                        ENVIRONMENT "${GRUG_CLI_ENV}")
 endif()
 
