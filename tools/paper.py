@@ -4,10 +4,12 @@
 beside the paper's values) and a Markdown report that sets every one of our numbers beside the
 paper's with the ratio.
 
-    tools/paper.py [--out DIR] [--build build/release] [--size 512] [--jobs 2]
+    tools/paper.py [--out DIR] [--build build/release] [--size 512]
+                   [--jobs 2 | --scheduler ADDRESS]
                    [--scenes a.glb ...] [--timed-scenes a.glb ...] [--skip-timed]
 
-Runs (each one `grugsim run` or `grugsim scene` process, --jobs at a time):
+Runs (each one `grugsim run` or `grugsim scene` process; the frames are one sweep of
+tools/sweep.py on --jobs local Dask workers or a running cluster, docs/sweep.md):
   - `grugsim scene --grid 128,256,512 --json` per scene: Table III (tree depths) and Fig. 8
     (memory of the kd-tree and of GrUG at each grid);
   - functional frames over the visible rays only (run.rays=visible, as the paper counts), the
@@ -32,6 +34,7 @@ import sys
 import time
 
 import plot_common
+import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, "..", "shared", "scenes")
@@ -94,25 +97,25 @@ class Runner:
         self.grugsim = os.path.join(args.build, "grugsim")
         self.failures = []
 
-    def frame(self, key, scene, kernel, grid, mode, extra=()):
-        out = os.path.join(self.args.out, "runs", key)
-        cmd = [self.grugsim, "run", "--scene", scene, "--kernel", kernel, "--grid", str(grid),
-               "--mode", mode, "--width", str(self.args.size), "--height", str(self.args.size),
-               "--out", out, *extra]
-        t0 = time.time()
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        wall = time.time() - t0
-        try:
-            with open(os.path.join(out, "stats.json")) as f:
-                stats = json.load(f)
-        except (OSError, ValueError):
-            stats = {}
-        ok = p.returncode == 0
-        if not ok:
-            self.failures.append(f"{key}: exit {p.returncode}: "
-                                 f"{(p.stderr.strip().splitlines() or [''])[-1]}")
-        print(f"  {key:<40} {'ok' if ok else 'FAILED'} ({wall:.0f} s)", flush=True)
-        return key, stats
+    def frames(self, frames):
+        """Every frame run, (key, config point) pairs, as one sweep (tools/sweep.py) into
+        OUT/runs/frames: on --jobs local Dask workers or the --scheduler's cluster, resumable.
+        Returns {key: stats as stats.json has them}."""
+        spec = {"points": [point for _, point in frames]}
+        rows, _ = sweep.run_sweep(spec, "paper.py", os.path.join(self.args.out, "runs", "frames"),
+                                  self.grugsim, workers=self.args.jobs,
+                                  scheduler=self.args.scheduler)
+        runs = {}
+        for (key, _), row in zip(frames, rows):
+            try:
+                with open(os.path.join(row["out"], "stats.json")) as f:
+                    runs[key] = json.load(f)
+            except (OSError, ValueError):
+                runs[key] = {}
+            if row["status"] != 0:
+                self.failures.append(f"{key}: exit {row['status']}: "
+                                     f"{(row['stderr_tail'].splitlines() or [''])[-1]}")
+        return runs
 
     def scene(self, name, path):
         out = os.path.join(self.args.out, "runs", f"{os.path.splitext(name)[0]}_scene.json")
@@ -164,7 +167,10 @@ def main():
     ap.add_argument("--out", default="paper")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     ap.add_argument("--size", type=int, default=512, help="image size (the paper: 512)")
-    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1),
+                       help="local Dask workers for the frame runs (default: one per core)")
+    where.add_argument("--scheduler", help="a running Dask scheduler's address (docs/sweep.md)")
     ap.add_argument("--scenes", nargs="*", help="scene file names (default: the paper's)")
     ap.add_argument("--skip-timed", action="store_true", help="no timed frames (Fig. 7)")
     ap.add_argument("--timed-scenes", nargs="*", default=list(TIMED_SCENES),
@@ -179,25 +185,30 @@ def main():
     scenes = [s for s in scenes if s[3]]
     r = Runner(args)
     t0 = time.time()
-    jobs = []
-    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for f, _, _, path in scenes:
-            base = os.path.splitext(f)[0]
-            jobs.append(pool.submit(r.scene, f, path))
-            jobs.append(pool.submit(r.frame, f"{base}_kdtree_visible", path, "kdtree", 512,
-                                    "functional", ["--set", "run.rays=visible"]))
-            for g in GRIDS:
-                jobs.append(pool.submit(r.frame, f"{base}_grug{g}_visible", path, "grug", g,
-                                        "functional", ["--set", "run.rays=visible"]))
-            if not args.skip_timed and f in args.timed_scenes:
-                fine = ["--set", f"run.series_points={SERIES_POINTS}"]
-                jobs.append(pool.submit(r.frame, f"{base}_kdtree_timed", path, "kdtree", 512,
-                                        "timed", fine))
-                for g in (128, 512):
-                    jobs.append(pool.submit(r.frame, f"{base}_grug{g}_timed", path, "grug", g,
-                                            "timed", fine))
-        results = [j.result() for j in jobs]
-    runs = {k: v for k, v in results}
+    frames = []  # (key, config point) of every grugsim run
+
+    def frame(key, path, kernel, grid, mode, **keys):
+        frames.append((key, {"run.scene": path, "run.kernel": kernel, "run.grid": grid,
+                             "platform.mode": mode, "run.width": args.size,
+                             "run.height": args.size, **keys}))
+
+    for f, _, _, path in scenes:
+        base = os.path.splitext(f)[0]
+        frame(f"{base}_kdtree_visible", path, "kdtree", 512, "functional", **{"run.rays": "visible"})
+        for g in GRIDS:
+            frame(f"{base}_grug{g}_visible", path, "grug", g, "functional",
+                  **{"run.rays": "visible"})
+        if not args.skip_timed and f in args.timed_scenes:
+            frame(f"{base}_kdtree_timed", path, "kdtree", 512, "timed",
+                  **{"run.series_points": SERIES_POINTS})
+            for g in (128, 512):
+                frame(f"{base}_grug{g}_timed", path, "grug", g, "timed",
+                      **{"run.series_points": SERIES_POINTS})
+    # The grugsim scene runs (Table III, Fig. 8) on threads beside the frame sweep.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        scene_jobs = [pool.submit(r.scene, f, path) for f, _, _, path in scenes]
+        runs = r.frames(frames)
+        runs.update(dict(j.result() for j in scene_jobs))
     wall = time.time() - t0
 
     # ---- Table III and Fig. 8 ----

@@ -170,7 +170,9 @@ def point_id(point, binary_digest):
 def point_name(point, varying):
     parts = []
     for k in varying:
-        v = point.get(k)
+        if k not in point:
+            continue
+        v = point[k]
         if k == "run.scene":
             v = os.path.splitext(os.path.basename(str(v)))[0]
         parts.append(f"{k.split('.')[-1]}={v}")
