@@ -208,6 +208,21 @@ def flatten_stats(stats):
     return flat
 
 
+def compile_group(point):
+    """What grugsim run's scene cache keys on, from the point (grugsim's defaults where the point
+    says nothing): points of one group share one compiled scene."""
+    kernel = point.get("run.kernel", "grug")
+    grug = (point.get("run.grid", 512), point.get("run.cell_order", "xmajor")) if kernel == "grug" else ()
+    kd = tuple(sorted((k, json.dumps(v)) for k, v in point.items() if k.startswith("kd.")))
+    return (point.get("run.scene", ""), kernel, grug, kd)
+
+
+def run_point_after(_leader, *args):
+    """run_point once the group's first point is done (its result is not used): that point
+    fills the scene cache, so this one reads it instead of compiling the same scene again."""
+    return run_point(*args)
+
+
 def run_point(grugsim, point, out_dir, scene_cache, timeout):
     """Runs one point (on a worker): returns its result row fields and its stats."""
     os.makedirs(out_dir, exist_ok=True)
@@ -378,10 +393,19 @@ def run_sweep(spec, spec_path, out, grugsim, workers=0, scheduler=None, force=Fa
                 f"workers, dashboard {dashboard}")
             cache = os.path.abspath(os.path.join(out, "scene-cache")) if scene_cache is None \
                 else (os.path.abspath(scene_cache) if scene_cache else "")
-            futures = {}
+            # With the cache, each compile group's first point runs before the others of its
+            # group (they depend on it), so the scene is compiled once, not once per worker.
+            futures, leaders = {}, {}
             for pid, name, p in todo:
-                fut = client.submit(run_point, grugsim, p, os.path.join(out, "points", pid), cache,
-                                    timeout, key=f"point-{pid}", pure=False, retries=2)
+                args = (grugsim, p, os.path.join(out, "points", pid), cache, timeout)
+                leader = leaders.get(compile_group(p)) if cache else None
+                if leader is None:
+                    fut = client.submit(run_point, *args, key=f"point-{pid}", pure=False,
+                                        retries=2, priority=1)
+                    leaders[compile_group(p)] = fut
+                else:
+                    fut = client.submit(run_point_after, leader, *args, key=f"point-{pid}",
+                                        pure=False, retries=2)
                 futures[fut] = (pid, name, p)
             progress = Progress(len(todo), max(1, len(info["workers"])), log)
             for fut in distributed.as_completed(futures):
