@@ -168,9 +168,17 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
             "sweep: error: .*sweep_bad_scene\\.json: scene 'missing\\.glb' not found"
             ${GRUG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/tools/sweep.py
             ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_scene.json --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
+  # A point that fails (a bad grid) is a row with its status and stderr tail; the other point
+  # runs, and the sweep exits 1.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json
+       "{\"scenes\": [\"${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb\"], \"width\": 8, \"height\": 8, \"set\": {\"run.grid\": [128, 100]}}")
+  add_test(NAME tools.sweep_failed_point
+    COMMAND ${GRUG_EXPECT_RUN} 1
+            "FAILED \\(status 1\\).*expected 128, 256 or 512, got 100.*results\\.csv: 2 rows, 1 failed"
+            sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/sweep.py' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json' --out '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' --grugsim '$<TARGET_FILE:grugsim>' --workers 1; s=$?; grep -q 'got 100' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing/results.csv' || { echo 'results.csv lacks the failed row'; exit 3; }; exit $s")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
                        tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
-                       tools.sweep_missing_scene PROPERTIES LABELS quick
+                       tools.sweep_missing_scene tools.sweep_failed_point PROPERTIES LABELS quick
                        ENVIRONMENT "${GRUG_CLI_ENV}")
 endif()
 
