@@ -2,6 +2,7 @@
 add_executable(grugsim
   main.cpp
   camera_options.cpp
+  cmd_config.cpp
   cmd_run.cpp
   cmd_scene.cpp
   cmd_elf.cpp

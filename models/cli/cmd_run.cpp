@@ -661,6 +661,10 @@ int run(RunOptions& o) {
 
 } // namespace
 
+void declare_run_keys(vp::Config& config) {
+  (void)RunSettings::from_config(config);
+}
+
 void add_run_command(CLI::App& app, Action& action) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(

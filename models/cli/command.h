@@ -31,4 +31,8 @@ inline void apply_config(vp::Config& config, const std::vector<std::string>& fil
     config.set_from_string(set);
 }
 
+/// Declares every key of `grugsim run`'s own settings (run.*, kd.*) in `config` with its type,
+/// default and description, as the run does before it builds the platform (cmd_run.cpp).
+void declare_run_keys(vp::Config& config);
+
 } // namespace cli

@@ -16,6 +16,7 @@ void add_scene_command(CLI::App& app, Action& action);  // cmd_scene.cpp
 void add_elf_command(CLI::App& app, Action& action);    // cmd_elf.cpp
 void add_kernel_command(CLI::App& app, Action& action); // cmd_kernel.cpp
 void add_run_command(CLI::App& app, Action& action);    // cmd_run.cpp
+void add_config_command(CLI::App& app, Action& action); // cmd_config.cpp
 } // namespace cli
 
 int sc_main(int argc, char* argv[]) {
@@ -25,10 +26,8 @@ int sc_main(int argc, char* argv[]) {
 
   cli::Action action;
   const cli::CommandFactory commands[] = {
-      cli::add_run_command,
-      cli::add_scene_command,
-      cli::add_elf_command,
-      cli::add_kernel_command,
+      cli::add_run_command,    cli::add_scene_command,  cli::add_elf_command,
+      cli::add_kernel_command, cli::add_config_command,
   };
   for (auto factory : commands)
     factory(app, action);

@@ -245,3 +245,27 @@ grug_cli_test(grugsim_kernel.threads_hex 1
 grug_cli_test(grugsim_run.width_negative 1
               "config key .run.width. \\(--set\\): invalid value .-1. for type uint32: out of range"
               run --width -1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+
+# `grugsim config --list`: the keys the models declare, filtered by prefix, as a table or JSON;
+# an unknown prefix or key is an error.
+grug_cli_test(grugsim_config.list_prefix 0
+              "^grug\\.cache\\.size +uint64 +65536 +hash-table cache capacity in bytes$"
+              config --list grug.cache)
+grug_cli_test(grugsim_config.list_enum 0
+              "^grug\\.cache\\.replacement +enum +\"lru\" +.*\\(one of: lru, fifo, random\\)$"
+              config --list grug.cache.replacement)
+grug_cli_test(grugsim_config.list_json 0 "^  \"run\\.grid\": \\{$" config --list --json run.grid)
+grug_cli_test(grugsim_config.list_json_set 0 "^    \"source\": \"--set\",$"
+              config --list --json memory.modules --set memory.modules=4)
+grug_cli_test(grugsim_config.list_unknown_prefix 1
+              "^grugsim config: no configuration key starts with 'nope'$" config --list nope)
+grug_cli_test(grugsim_config.list_unknown_key 1
+              "unknown config key 'grug\\.cache\\.sise' \\(did you mean 'grug\\.cache\\.size'\\?\\)"
+              config --list --set grug.cache.sise=1)
+# Every key the docs name exists (or is a statistic or an instruction).
+add_test(NAME docs.config_keys
+  COMMAND ${GRUG_EXPECT_RUN} 0 "docs_keys_test: passed"
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_keys_test.py $<TARGET_FILE:grugsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/docs_keys)
+set_tests_properties(docs.config_keys PROPERTIES LABELS quick TIMEOUT 120
+                     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
