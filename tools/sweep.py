@@ -226,6 +226,9 @@ def run_point_after(_leader, *args):
 def run_point(grugsim, point, out_dir, scene_cache, timeout):
     """Runs one point (on a worker): returns its result row fields and its stats."""
     os.makedirs(out_dir, exist_ok=True)
+    stats_path = os.path.join(out_dir, "stats.json")
+    if os.path.exists(stats_path):  # an earlier attempt's (--force, a retry): never read back
+        os.remove(stats_path)
     cmd = [grugsim, "run", "--out", out_dir]
     if scene_cache:
         cmd += ["--scene-cache", scene_cache]
@@ -248,7 +251,7 @@ def run_point(grugsim, point, out_dir, scene_cache, timeout):
         f.write(" ".join(cmd) + "\n\n" + stdout + "\n" + stderr)
     stats, meta = {}, {}
     try:
-        with open(os.path.join(out_dir, "stats.json"), encoding="utf-8") as f:
+        with open(stats_path, encoding="utf-8") as f:
             raw = json.load(f)
         stats = flatten_stats(raw)
         meta = {k: {"unit": e.get("unit", ""), "desc": e.get("desc", "")}
