@@ -624,7 +624,9 @@ int run(RunOptions& o) {
              s.visible_only ? fmt::format(" (run.rays=visible: the visible rays of {} pixels)",
                                           all_rays.size())
                             : "");
-  fmt::print("  {:<30} {}\n", "simulated cycles", fo.cycles);
+  // Functional mode has no timing: its cycles are the warps' issue slots (docs/simt.md).
+  fmt::print("  {:<30} {}{}\n", "simulated cycles", fo.cycles,
+             soc.params().timed ? "" : " (functional mode: issue-slot estimate, not timing)");
   fmt::print("  {:<30} {:.0f} ({:.3f} efficiency)\n", "SIMT lane instructions",
              stat("simt.lane_instructions"), stat("simt.efficiency"));
   if (lanes)
