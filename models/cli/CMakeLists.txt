@@ -8,6 +8,7 @@ add_executable(grugsim
   cmd_elf.cpp
   cmd_kernel.cpp
   memory_options.cpp
+  heatmap.cpp
   png_writer.cpp
 )
 target_link_libraries(grugsim PRIVATE grug_tlm grug_build_info CLI11::CLI11 fmt::fmt grug_warnings)

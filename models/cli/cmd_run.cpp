@@ -8,6 +8,7 @@
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
+#include "models/cli/heatmap.h"
 #include "models/cli/png_writer.h"
 #include "models/frame/frame_run.h"
 #include "models/platform/platform.h"
@@ -40,6 +41,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -136,6 +138,8 @@ struct RunSettings {
   std::string views;
   scene::KdBuildParams kd;
   bool reference;
+  bool exr;      ///< depth.exr, triangle_id.exr, work.exr
+  bool heatmaps; ///< heat_*.png
   uint32_t series_points;
   uint64_t max_cycles;
   std::string scene_cache;
@@ -185,6 +189,14 @@ struct RunSettings {
     s.reference = c.get<bool>("run.reference", true,
                               "compare every ray with the native reference tracer of the same "
                               "algorithm (a mismatch makes the exit status 1)");
+    s.exr = c.get<bool>("run.exr", false,
+                        "also write the per-pixel buffers as OpenEXR: depth.exr (Z: the hit's t, "
+                        "inf on a miss), triangle_id.exr (id: UINT, 4294967295 on a miss) and "
+                        "work.exr (down_steps, leaves, tests, groups of each pixel's ray)");
+    s.heatmaps = c.get<bool>("run.heatmaps", false,
+                             "also write heatmaps of each pixel's work as PNG (viridis, 0 to the "
+                             "frame's maximum; untraced pixels black): heat_down_steps.png, "
+                             "heat_tests.png and, for the GrUG kernel, heat_groups.png");
     s.series_points = c.get<uint32_t>("run.series_points", 512,
                                       "points of the rays-completed-over-cycles series");
     s.max_cycles = c.get<uint64_t>(
@@ -284,6 +296,62 @@ private:
   fs::path m_dir;
   std::vector<std::string> m_written, m_failed;
 };
+
+/// run.exr and run.heatmaps: each pixel's hit and work counts, from the traced rays (`traced`:
+/// the pixel of each; the other pixels are misses with no work).
+void write_pixel_buffers(OutputWriter& writer, const RunSettings& s,
+                         const std::vector<uint32_t>& traced, const frame::FrameOutputs& fo,
+                         bool grug_kernel) {
+  if (!s.exr && !s.heatmaps)
+    return;
+  const size_t pixels = size_t{s.width} * s.height;
+  constexpr size_t COUNTS = 4; // down_steps, leaves, tests, groups
+  std::vector<float> depth(pixels, std::numeric_limits<float>::infinity());
+  std::vector<uint32_t> ids(pixels, GRUG_NO_HIT);
+  std::vector<float> work(pixels * COUNTS, 0.0f);
+  std::vector<uint8_t> is_traced(pixels, 0);
+  for (size_t i = 0; i < traced.size() && i < fo.hits.size(); ++i) {
+    const size_t px = traced[i];
+    is_traced[px] = 1;
+    if (fo.hits[i].tri_id != GRUG_NO_HIT) {
+      depth[px] = fo.hits[i].t;
+      ids[px] = fo.hits[i].tri_id;
+    }
+    const GrugRayStats& r = fo.ray_stats[i];
+    const uint32_t counts[COUNTS] = {r.inner_steps, r.leaves, r.tests, r.groups};
+    for (size_t k = 0; k < COUNTS; ++k)
+      work[COUNTS * px + k] = static_cast<float>(counts[k]);
+  }
+  if (s.exr) {
+    writer.write("depth.exr", [&](const fs::path& p) {
+      write_exr(p.string(), s.width, s.height, {"Z"}, depth);
+    });
+    writer.write("triangle_id.exr", [&](const fs::path& p) {
+      write_exr_uint(p.string(), s.width, s.height, "id", ids);
+    });
+    writer.write("work.exr", [&](const fs::path& p) {
+      write_exr(p.string(), s.width, s.height, {"down_steps", "leaves", "tests", "groups"}, work);
+    });
+  }
+  if (s.heatmaps) {
+    const std::pair<const char*, size_t> maps[] = {{"down_steps", 0}, {"tests", 2}, {"groups", 3}};
+    for (const auto& [name, k] : maps) {
+      if (k == 3 && !grug_kernel)
+        continue;
+      std::vector<float> v(pixels, std::numeric_limits<float>::quiet_NaN());
+      float max = 0.0f;
+      for (size_t px = 0; px < pixels; ++px)
+        if (is_traced[px]) {
+          v[px] = work[COUNTS * px + k];
+          max = std::max(max, v[px]);
+        }
+      writer.write(fmt::format("heat_{}.png", name), [&](const fs::path& p) {
+        write_png(p.string(), s.width, s.height, heatmap(v, max));
+      });
+      fmt::print("  {:<30} 0 to {:.0f} per ray\n", fmt::format("heatmap of {}", name), max);
+    }
+  }
+}
 
 uint32_t float_bits(float f) {
   uint32_t u;
@@ -549,6 +617,7 @@ int run(RunOptions& o) {
   // Outputs: everything computed so far is written, also after a fault.
   writer.write("image.png",
                [&](const fs::path& p) { write_png(p.string(), s.width, s.height, fo.pixels); });
+  write_pixel_buffers(writer, s, traced, fo, grug_kernel);
   nlohmann::json report = agree.to_json();
   report["scene"] = scene_path;
   report["kernel"] = s.kernel;

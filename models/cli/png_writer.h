@@ -1,8 +1,8 @@
 #pragma once
-/// The one file of the command line that includes OpenImageIO. Its headers carry their own
-/// header-only copy of fmt in fmt's namespace; kept to this translation unit, which uses no fmt,
-/// none of its inline functions can stand in for libfmt's (an ODR clash AddressSanitizer caught
-/// as a stack overflow in fmt::vprint).
+/// Image files (PNG, OpenEXR): the one file of the command line that includes OpenImageIO. Its
+/// headers carry their own header-only copy of fmt in fmt's namespace; kept to this translation
+/// unit, which uses no fmt, none of its inline functions can stand in for libfmt's (an ODR clash
+/// AddressSanitizer caught as a stack overflow in fmt::vprint).
 
 #include <cstdint>
 #include <string>
@@ -14,5 +14,16 @@ namespace cli {
 /// std::runtime_error naming the file on failure.
 void write_png(const std::string& path, uint32_t width, uint32_t height,
                const std::vector<uint32_t>& rgba);
+
+/// Writes `data` (channels.size() floats per pixel, interleaved, rows from the top) as a
+/// 32-bit float OpenEXR file whose channels have those names (ZIP compression); throws
+/// std::runtime_error naming the file on failure.
+void write_exr(const std::string& path, uint32_t width, uint32_t height,
+               const std::vector<std::string>& channels, const std::vector<float>& data);
+
+/// Writes `data` (one 32-bit unsigned value per pixel, rows from the top) as an OpenEXR file
+/// with the single UINT channel `channel`.
+void write_exr_uint(const std::string& path, uint32_t width, uint32_t height,
+                    const std::string& channel, const std::vector<uint32_t>& data);
 
 } // namespace cli

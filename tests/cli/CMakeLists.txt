@@ -269,3 +269,20 @@ add_test(NAME docs.config_keys
           ${CMAKE_CURRENT_BINARY_DIR}/docs_keys)
 set_tests_properties(docs.config_keys PROPERTIES LABELS quick TIMEOUT 120
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+# run.exr and run.heatmaps: the fixture writes the per-pixel buffers, the test reads them back.
+add_test(NAME grugsim_run.pixel_buffers
+  COMMAND ${GRUG_EXPECT_RUN} 0 "wrote .*depth\\.exr, triangle_id\\.exr, work\\.exr, heat_down_steps\\.png, heat_tests\\.png, heat_groups\\.png"
+          $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb
+          --grid 128 --width 32 --height 32 --set run.exr=true --set run.heatmaps=true
+          --out ${CMAKE_CURRENT_BINARY_DIR}/pixel_buffers)
+set_tests_properties(grugsim_run.pixel_buffers PROPERTIES LABELS quick TIMEOUT 60
+                     FIXTURES_SETUP pixel_buffers ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+# One test, registered by hand (not discovered) so that it can require the fixture.
+add_executable(test_pixel_buffers test_pixel_buffers.cpp)
+target_link_libraries(test_pixel_buffers PRIVATE grug_test_sc_main GTest::gtest
+                      PkgConfig::GRUG_OIIO nlohmann_json::nlohmann_json grug_warnings)
+target_compile_definitions(test_pixel_buffers PRIVATE GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_test(NAME PixelBuffers.HoldTheFramesFigures COMMAND test_pixel_buffers)
+set_tests_properties(PixelBuffers.HoldTheFramesFigures PROPERTIES LABELS quick TIMEOUT 60
+                     FIXTURES_REQUIRED pixel_buffers)
