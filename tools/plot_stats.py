@@ -8,7 +8,9 @@ folder beside the stats file):
     above the buckets);
   - the SIMT function profile, when the run has one: lane instructions of the --top functions
     (default 20), each labelled with its SIMT efficiency.
-Prints the files it wrote. Needs matplotlib (tools/setup.sh installs it); under an interpreter
+A statistic with nothing to draw in this run (a series without points, a histogram without
+samples or a breakdown of zeros, as timing histograms in functional mode) is skipped and named,
+not drawn empty. Prints the files it wrote. Needs matplotlib (tools/setup.sh installs it); under an interpreter
 without it, the script runs itself again with the project's .venv/bin/python.
 
     tools/plot_stats.py STATS.json [--out DIR] [--top N]
@@ -149,6 +151,19 @@ def plot_functions(plt, prof, top, path):
     return True
 
 
+def has_samples(kind, stat):
+    """False for a series without points, a histogram without samples or a breakdown of zeros:
+    nothing to draw (a mode that does not fill them), so no empty figure."""
+    if kind == "series":
+        return bool(stat.get("points"))
+    if kind == "histogram":
+        return bool(stat.get("count")) or any(stat.get("buckets") or [])
+    if kind == "breakdown":
+        value = stat.get("value")
+        return isinstance(value, dict) and any(v for v in value.values())
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -171,11 +186,13 @@ def main():
     out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.stats)), "plots")
     os.makedirs(out, exist_ok=True)
     drawers = {"series": plot_series, "breakdown": plot_breakdown, "histogram": plot_histogram}
-    written = []
+    written, empty = [], []
     for key in sorted(stats):
         stat = stats[key]
         kind = stat.get("type")
-        if kind in drawers:
+        if kind in drawers and not has_samples(kind, stat):
+            empty.append(key)  # e.g. latency histograms of a functional-mode run
+        elif kind in drawers:
             path = os.path.join(out, file_name(kind, key))
             drawers[kind](plt, key, stat, path)
             written.append(path)
@@ -186,6 +203,8 @@ def main():
             written.append(path)
     for path in written:
         print(f"wrote {path}")
+    if empty:
+        print(f"plot_stats: skipped {len(empty)} with no samples in this run: {', '.join(empty)}")
     if not written:
         print(f"plot_stats: {args.stats} has no series, breakdown, histogram or function "
               "profile to plot")

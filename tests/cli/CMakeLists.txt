@@ -121,7 +121,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   set(GRUG_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   # Every series, breakdown and histogram of the Cornell run above, and its function profile.
   add_test(NAME tools.plot_stats
-    COMMAND sh -c "rm -rf '${RUN_OUT}/plots' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/stats.json' && for f in series_rays_completed breakdown_firmware_lane_instructions histogram_grug_latency simt_functions; do test -s '${RUN_OUT}/plots/'$f.png || { echo missing $f.png; exit 1; }; done")
+    COMMAND sh -c "rm -rf '${RUN_OUT}/plots' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/stats.json' && for f in series_rays_completed breakdown_firmware_lane_instructions histogram_grug_latency simt_functions; do test -s '${RUN_OUT}/plots/'$f.png || { echo missing $f.png; exit 1; }; done; if test -e '${RUN_OUT}/plots/histogram_bus_grug_queue_cycles.png'; then echo 'an empty histogram was drawn'; exit 1; fi")
   set_tests_properties(grugsim_run.writes_results PROPERTIES FIXTURES_SETUP cornell_run)
   set_tests_properties(tools.plot_stats PROPERTIES FIXTURES_REQUIRED cornell_run)
   # A file that is not a stats file is refused, naming it.
