@@ -2,14 +2,19 @@
 
 #include "models/cli/command.h"
 #include "tlm/build_info.h"
+#include "tlm/log.h"
 
 #include <systemc>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <string>
 
 namespace cli {
 void add_scene_command(CLI::App& app, Action& action);  // cmd_scene.cpp
@@ -24,6 +29,16 @@ int sc_main(int argc, char* argv[]) {
   app.require_subcommand(1);
   app.set_version_flag("--version", vp::version_text());
 
+  // Log lines of the models ("[level] component: message"): warnings and errors reach stderr
+  // by default; -v adds info, -vv debug, -q leaves only errors; --log-file gets every line.
+  int verbose = 0;
+  bool quiet = false;
+  std::string log_file;
+  app.add_flag("-v,--verbose", verbose, "More log lines on stderr (-v info, -vv debug)");
+  app.add_flag("-q,--quiet", quiet, "Only error log lines on stderr")->excludes("--verbose");
+  app.add_option("--log-file", log_file, "Every log line (debug and up) to this file");
+  app.fallthrough(); // the global options may also follow the subcommand
+
   cli::Action action;
   const cli::CommandFactory commands[] = {
       cli::add_run_command,    cli::add_scene_command,  cli::add_elf_command,
@@ -36,6 +51,21 @@ int sc_main(int argc, char* argv[]) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  vp::Log& log = vp::Log::get();
+  log.set_console_level(quiet          ? vp::LogLevel::ERROR
+                        : verbose >= 2 ? vp::LogLevel::DEBUG
+                        : verbose == 1 ? vp::LogLevel::INFO
+                                       : vp::LogLevel::WARNING);
+  if (!log_file.empty()) {
+    std::FILE* probe = std::fopen(log_file.c_str(), "w");
+    if (!probe) {
+      fmt::print(stderr, "grugsim: error: --log-file {}: cannot open for writing: {}\n", log_file,
+                 std::strerror(errno));
+      return EXIT_FAILURE;
+    }
+    std::fclose(probe);
+    log.open_file(log_file, vp::LogLevel::DEBUG);
   }
   try {
     return action ? action() : EXIT_FAILURE;

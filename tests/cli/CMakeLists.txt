@@ -286,3 +286,18 @@ target_compile_definitions(test_pixel_buffers PRIVATE GRUG_BINARY_DIR="${PROJECT
 add_test(NAME PixelBuffers.HoldTheFramesFigures COMMAND test_pixel_buffers)
 set_tests_properties(PixelBuffers.HoldTheFramesFigures PROPERTIES LABELS quick TIMEOUT 60
                      FIXTURES_REQUIRED pixel_buffers)
+
+# Log verbosity: -v shows the models' info lines, -q none but errors, --log-file gets every
+# line down to debug; a log file that cannot be opened is an error before anything runs.
+grug_cli_test(grugsim.verbose 0 "^\\[info\\] simt: kernel at 0x[0-9a-f]+ done: 64 threads"
+              -v run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb --width 8 --height 8
+              --out ${CMAKE_CURRENT_BINARY_DIR}/log_verbose)
+add_test(NAME grugsim.log_file
+  COMMAND ${GRUG_EXPECT_RUN} 0 "^log file: [1-9][0-9]* debug lines$"
+          sh -c "'$<TARGET_FILE:grugsim>' run --log-file '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --width 8 --height 8 --out '${CMAKE_CURRENT_BINARY_DIR}/log_file' > /dev/null 2>&1 || exit 1; echo \"log file: $(grep -c '^\\[debug\\]' '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt') debug lines\"")
+set_tests_properties(grugsim.log_file PROPERTIES LABELS quick TIMEOUT 60
+                     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+grug_cli_test(grugsim.log_file_unwritable 1
+              "^grugsim: error: --log-file .*/no/such/dir/x\\.txt: cannot open for writing: No such file or directory$"
+              --log-file ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/x.txt run
+              --out ${CMAKE_CURRENT_BINARY_DIR}/log_bad)
