@@ -532,14 +532,14 @@ void Config::write_effective(const std::string& path, const nlohmann::json& prov
     throw ConfigError(fmt::format("error writing config file '{}'", path));
 }
 
-std::string Config::help_text() const {
+std::string Config::help_text(const std::string& prefix) const {
   struct Row {
     std::string key, type, def, desc;
   };
   std::vector<Row> rows;
   size_t widths[3] = {3, 4, 7};
   for (const auto& [key, e] : m_entries) {
-    if (!e.declared)
+    if (!e.declared || key.compare(0, prefix.size(), prefix) != 0)
       continue;
     std::string desc = e.desc;
     if (e.type.kind == Kind::ENUM)

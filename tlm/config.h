@@ -65,8 +65,9 @@ public:
   /// back as it is; no key may be declared under "provenance"). Throws ConfigError on failure.
   void write_effective(const std::string& path,
                        const nlohmann::json& provenance = nlohmann::json()) const;
-  /// One line per declared key, sorted: key, type, default, description (for "config --list").
-  std::string help_text() const;
+  /// One line per declared key whose name starts with `prefix` (all when empty), sorted, under
+  /// a header: key, type, default, description with an enum's allowed values (config --list).
+  std::string help_text(const std::string& prefix = "") const;
 
   bool is_declared(const std::string& key) const;
   /// True if a file or --set gave a value for `key` (declared or not).

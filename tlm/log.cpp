@@ -40,17 +40,16 @@ void Log::write(LogLevel level, std::string_view component, std::string_view mes
   }
 }
 
-void Log::open_file(const std::string& path, LogLevel level) {
+bool Log::open_file(const std::string& path, LogLevel level) {
   if (m_file) {
     std::fclose(m_file);
     m_file = nullptr;
   }
   if (path.empty())
-    return;
+    return true;
   m_file = std::fopen(path.c_str(), "w");
   m_file_level = level;
-  if (!m_file)
-    fmt::print(stderr, "[error] log: cannot open log file '{}'\n", path);
+  return m_file != nullptr;
 }
 
 void Log::reset_counts() {

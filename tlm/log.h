@@ -22,8 +22,9 @@ public:
 
   /// Lines at or above `level` reach stderr (default WARNING).
   void set_console_level(LogLevel level) { m_console_level = level; }
-  /// Every line from `level` up also goes to `path` (truncated). Empty path closes it.
-  void open_file(const std::string& path, LogLevel level = LogLevel::DEBUG);
+  /// Every line from `level` up also goes to `path` (truncated). Empty path closes it. Returns
+  /// false (with errno set) when the file cannot be opened.
+  bool open_file(const std::string& path, LogLevel level = LogLevel::DEBUG);
   /// Lines written at `level` since the last reset_counts().
   uint64_t count(LogLevel level) const { return m_counts[static_cast<int>(level)]; }
   void reset_counts();

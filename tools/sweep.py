@@ -372,7 +372,7 @@ def run_sweep(spec, spec_path, out, grugsim, workers=0, scheduler=None, force=Fa
                 done = None
         if done is not None and done.get("status") == 0:
             rows[pid] = done
-        elif pid not in {t[0] for t in todo}:
+        else:  # expand() gave each point once
             todo.append((pid, point_name(p, varying), p))
     if dry_run:
         for pid, p in zip(ids, points):

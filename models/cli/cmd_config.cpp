@@ -12,7 +12,6 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,49 +27,24 @@ struct ConfigOptions {
   std::vector<std::string> config_files, sets;
 };
 
-/// Every key whose name starts with `prefix` (all when empty).
-nlohmann::json described_keys(const ConfigOptions& o) {
-  vp::Config config;
+/// `config` with every key of the platform and of `grugsim run` declared (the platform is
+/// built, never simulated).
+void declare_all(vp::Config& config, const ConfigOptions& o) {
   apply_config(config, o.config_files, {}, o.sets);
   declare_run_keys(config);
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
   config.check_unused(); // a --set of an unknown key is the usual error
-  nlohmann::json all = config.describe();
-  nlohmann::json out = nlohmann::json::object();
-  for (const auto& [key, d] : all.items())
-    if (key.compare(0, o.prefix.size(), o.prefix) == 0)
-      out[key] = d;
-  return out;
-}
-
-std::string table(const nlohmann::json& keys) {
-  struct Row {
-    std::string key, type, def, desc;
-  };
-  std::vector<Row> rows;
-  size_t w_key = 3, w_type = 4, w_def = 7;
-  for (const auto& [key, d] : keys.items()) {
-    std::string desc = d.value("desc", "");
-    if (d.contains("allowed")) {
-      std::vector<std::string> allowed = d["allowed"].get<std::vector<std::string>>();
-      desc += fmt::format(" (one of: {})", fmt::join(allowed, ", "));
-    }
-    rows.push_back({key, d.value("type", ""), d["default"].dump(), std::move(desc)});
-    w_key = std::max(w_key, key.size());
-    w_type = std::max(w_type, rows.back().type.size());
-    w_def = std::max(w_def, rows.back().def.size());
-  }
-  std::string text = fmt::format("{:<{}}  {:<{}}  {:<{}}  {}\n", "key", w_key, "type", w_type,
-                                 "default", w_def, "description");
-  for (const Row& r : rows)
-    text += fmt::format("{:<{}}  {:<{}}  {:<{}}  {}\n", r.key, w_key, r.type, w_type, r.def, w_def,
-                        r.desc);
-  return text;
 }
 
 int run_config(const ConfigOptions& o) {
-  const nlohmann::json keys = described_keys(o);
+  vp::Config config;
+  declare_all(config, o);
+  const nlohmann::json all = config.describe();
+  nlohmann::json keys = nlohmann::json::object();
+  for (const auto& [key, d] : all.items())
+    if (key.compare(0, o.prefix.size(), o.prefix) == 0)
+      keys[key] = d;
   if (keys.empty()) {
     fmt::print(stderr, "grugsim config: no configuration key starts with '{}'\n", o.prefix);
     return 1;
@@ -78,7 +52,7 @@ int run_config(const ConfigOptions& o) {
   if (o.json)
     fmt::print("{}\n", keys.dump(2));
   else
-    fmt::print("{}", table(keys));
+    fmt::print("{}", config.help_text(o.prefix));
   return 0;
 }
 

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -57,15 +56,10 @@ int sc_main(int argc, char* argv[]) {
                         : verbose >= 2 ? vp::LogLevel::DEBUG
                         : verbose == 1 ? vp::LogLevel::INFO
                                        : vp::LogLevel::WARNING);
-  if (!log_file.empty()) {
-    std::FILE* probe = std::fopen(log_file.c_str(), "w");
-    if (!probe) {
-      fmt::print(stderr, "grugsim: error: --log-file {}: cannot open for writing: {}\n", log_file,
-                 std::strerror(errno));
-      return EXIT_FAILURE;
-    }
-    std::fclose(probe);
-    log.open_file(log_file, vp::LogLevel::DEBUG);
+  if (!log_file.empty() && !log.open_file(log_file, vp::LogLevel::DEBUG)) {
+    fmt::print(stderr, "grugsim: error: --log-file {}: cannot open for writing: {}\n", log_file,
+               std::strerror(errno));
+    return EXIT_FAILURE;
   }
   try {
     return action ? action() : EXIT_FAILURE;
