@@ -52,6 +52,13 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
   m_pages.resize(static_cast<size_t>(ceil_div(params.size, PAGE_SIZE)));
   m_timelines.assign(params.modules, ReservationTimeline(params.max_intervals));
   m_module_bytes.assign(params.modules, 0);
+  m_module_addr.assign(params.modules, 0);
+  if (params.timing == Timing::DRAM) {
+    m_row_bits = log2_exact(params.dram.row_bytes);
+    m_banks.resize(size_t{params.modules} * params.dram.banks);
+    for (Bank& b : m_banks)
+      b.timeline = ReservationTimeline(params.max_intervals);
+  }
 
   m_stats = parent ? std::make_unique<StatGroup>(*parent, basename())
                    : std::make_unique<StatGroup>(basename());
@@ -64,24 +71,52 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
       &s.counter("unlabelled_bytes_written", "bytes", "bytes written outside labels");
   s.formula("pages", "pages", "backing pages allocated (64 KiB each)",
             [this] { return static_cast<double>(m_pages_allocated); });
+  s.formula("bandwidth", "bytes/cycle", "bytes read and written per elapsed cycle", [this] {
+    double bytes = 0;
+    for (const ModuleStats& ms : m_module_stats)
+      bytes += static_cast<double>(ms.bytes_read->value() + ms.bytes_written->value());
+    const uint64_t elapsed = elapsed_cycles();
+    return elapsed ? bytes / static_cast<double>(elapsed) : 0.0;
+  });
   for (uint32_t m = 0; m < params.modules; ++m) {
     StatGroup& g = s.child(fmt::format("module{}", m));
     ModuleStats ms{};
     ms.accesses = &g.counter("accesses", "transactions", "accesses touching this module");
     ms.bytes_read = &g.counter("bytes_read", "bytes", "bytes read from this module");
     ms.bytes_written = &g.counter("bytes_written", "bytes", "bytes written to this module");
-    ms.queue_cycles = &g.histogram("queue_cycles", "cycles",
-                                   "cycles from request to first beat (contention)", 8, 64);
+    ms.queue_cycles = &g.auto_histogram("queue_cycles", "cycles",
+                                        "cycles from request to first beat (contention)", 64);
     g.formula("busy_cycles", "cycles", "beat cycles reserved",
               [this, m] { return static_cast<double>(m_timelines[m].busy_cycles()); });
     g.formula("utilisation", "ratio", "busy cycles / elapsed cycles", [this, m] {
-      const uint64_t now = sc_core::sc_time_stamp().value() / m_clock.cycle_ticks();
-      const uint64_t elapsed = std::max(now, m_last_done);
+      const uint64_t elapsed = elapsed_cycles();
       return elapsed ? static_cast<double>(m_timelines[m].busy_cycles()) / elapsed : 0.0;
     });
+    const Counter* rd = ms.bytes_read;
+    const Counter* wr = ms.bytes_written;
+    g.formula("bandwidth", "bytes/cycle", "bytes read and written per elapsed cycle",
+              [this, rd, wr] {
+                const uint64_t elapsed = elapsed_cycles();
+                return elapsed ? static_cast<double>(rd->value() + wr->value()) / elapsed : 0.0;
+              });
+    if (params.timing == Timing::DRAM) {
+      ms.row_hits = &g.counter("row_hits", "accesses", "accesses to the row open in their bank");
+      ms.row_misses = &g.counter("row_misses", "accesses",
+                                 "accesses that opened a row in a precharged bank (tRCD)");
+      ms.row_conflicts = &g.counter("row_conflicts", "accesses",
+                                    "accesses that closed another row first (tRP + tRCD)");
+      const Counter* h = ms.row_hits;
+      const Counter* mi = ms.row_misses;
+      const Counter* c = ms.row_conflicts;
+      g.formula("row_hit_rate", "ratio", "row hits / accesses", [h, mi, c] {
+        const uint64_t all = h->value() + mi->value() + c->value();
+        return all ? static_cast<double>(h->value()) / static_cast<double>(all) : 0.0;
+      });
+    }
     m_module_stats.push_back(ms);
   }
   m_region_stats = &s.child("regions");
+  m_initiators_group = &s.child("initiators");
   index_regions();
 
   in.register_b_transport(this, &Memory::b_transport);
@@ -106,6 +141,12 @@ std::string Memory::problem(const Params& p) {
     return "the cycle must be longer than the time resolution";
   if (p.max_intervals < 2)
     return "max_intervals must be at least 2";
+  if (p.timing == Timing::DRAM) {
+    if (p.dram.banks == 0 || p.dram.banks > 1024)
+      return fmt::format("dram.banks {} is not in 1..1024", p.dram.banks);
+    if (!is_power_of_two(p.dram.row_bytes) || p.dram.row_bytes > (uint64_t{1} << 20))
+      return fmt::format("dram.row_bytes {} is not a power of two up to 1 MiB", p.dram.row_bytes);
+  }
   return {};
 }
 
@@ -128,6 +169,28 @@ Memory::Params Memory::params_from(Config& cfg, const std::string& prefix,
                                        "cycles of an unloaded single-beat access (L)");
   p.max_intervals = cfg.get<uint64_t>(prefix + ".max_intervals", d.max_intervals,
                                       "busy intervals kept per module (docs/timing.md)");
+  p.timing = cfg.get_enum(prefix + ".timing", d.timing == Timing::DRAM ? "dram" : "fixed",
+                          {"fixed", "dram"},
+                          "fixed: every access takes L plus its beats; dram: banks with a row "
+                          "buffer each (" +
+                              prefix + ".dram.*)") == "dram"
+                 ? Timing::DRAM
+                 : Timing::FIXED;
+  const std::string dp = prefix + ".dram";
+  p.dram.banks = cfg.get<uint32_t>(dp + ".banks", d.dram.banks, "DRAM banks per module");
+  p.dram.row_bytes = cfg.get<uint64_t>(dp + ".row_bytes", d.dram.row_bytes,
+                                       "bytes of a DRAM row (per bank; a power of two)");
+  p.dram.trcd_cycles = cfg.get<uint32_t>(dp + ".trcd_cycles", d.dram.trcd_cycles,
+                                         "tRCD: cycles to open a row in a precharged bank");
+  p.dram.trp_cycles =
+      cfg.get<uint32_t>(dp + ".trp_cycles", d.dram.trp_cycles, "tRP: cycles to close a row");
+  p.dram.page_policy =
+      cfg.get_enum(dp + ".page_policy", d.dram.page_policy == PagePolicy::OPEN ? "open" : "closed",
+                   {"open", "closed"},
+                   "open: a row stays open until another is needed; closed: precharged after "
+                   "every access") == "open"
+          ? PagePolicy::OPEN
+          : PagePolicy::CLOSED;
   p.cycle = cycle;
   if (const std::string why = problem(p); !why.empty())
     throw ConfigError(fmt::format("{}: {}", prefix, why));
@@ -137,6 +200,11 @@ Memory::Params Memory::params_from(Config& cfg, const std::string& prefix,
 void Memory::reset() {
   for (auto& t : m_timelines)
     t.clear();
+  for (Bank& b : m_banks) {
+    b.timeline.clear();
+    b.open_row = Bank::NO_ROW;
+    b.ready = 0;
+  }
   m_last_done = 0;
   m_stats->reset();
 }
@@ -361,10 +429,46 @@ void Memory::count_region_bytes_by_search(uint64_t addr, uint64_t size, bool is_
     *(is_write ? m_unlabelled_written : m_unlabelled_read) += size - labelled;
 }
 
-void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
+uint64_t Memory::elapsed_cycles() const {
+  return std::max<uint64_t>(sc_core::sc_time_stamp().value() / m_clock.cycle_ticks(), m_last_done);
+}
+
+Memory::InitiatorStats& Memory::initiator_stats(const InitiatorTag& tag) {
+  if (tag.key() >= m_initiator_stats.size())
+    m_initiator_stats.resize(tag.key() + 1);
+  auto& st = m_initiator_stats[tag.key()];
+  if (!st) {
+    StatGroup& g = m_initiators_group->group(tag.name());
+    st = std::make_unique<InitiatorStats>();
+    st->requests = &g.counter("requests", "transactions",
+                              "transactions from this initiator (functional mode: also those "
+                              "reported for its direct accesses)");
+    st->bytes_read = &g.counter("bytes_read", "bytes", "bytes this initiator read");
+    st->bytes_written = &g.counter("bytes_written", "bytes", "bytes this initiator wrote");
+    st->queue_cycles = &g.auto_histogram(
+        "queue_cycles", "cycles", "cycles from request to first beat in its slowest module", 64);
+    st->latency_cycles = &g.auto_histogram(
+        "latency_cycles", "cycles", "cycles from request to completion (timed mode)", 64);
+    const Counter* rd = st->bytes_read;
+    const Counter* wr = st->bytes_written;
+    g.formula("bandwidth", "bytes/cycle", "bytes this initiator moved per elapsed cycle",
+              [this, rd, wr] {
+                const uint64_t elapsed = elapsed_cycles();
+                return elapsed ? static_cast<double>(rd->value() + wr->value()) / elapsed : 0.0;
+              });
+  }
+  return *st;
+}
+
+void Memory::account(uint64_t addr, uint64_t bytes, bool is_read, const InitiatorTag* tag) {
   if (bytes == 0 || addr >= m_params.size || bytes > m_params.size - addr)
     return;
   count_region_bytes(addr, bytes, !is_read);
+  if (tag) {
+    InitiatorStats& st = initiator_stats(*tag);
+    ++*st.requests;
+    *(is_read ? st.bytes_read : st.bytes_written) += bytes;
+  }
   for (uint64_t a = addr, end = addr + bytes; a < end;) {
     const uint64_t next = std::min(end, ((a >> m_interleave_bits) + 1) << m_interleave_bits);
     const ModuleStats& ms = m_module_stats[module_of(a)];
@@ -376,15 +480,59 @@ void Memory::account(uint64_t addr, uint64_t bytes, bool is_read) {
 
 // reserve_module() and schedule() are b_transport's per-transaction path: inlined there, as a
 // call and a stack frame each would cost about a twentieth of the whole transaction.
+uint64_t Memory::open_row(size_t m, uint64_t addr, uint64_t start) {
+  const Dram& d = m_params.dram;
+  // The module-local address: interleave chunks of this module are contiguous in it.
+  const uint64_t local = ((addr >> m_interleave_bits) / m_params.modules << m_interleave_bits) |
+                         (addr & (m_params.interleave_bytes - 1));
+  const uint64_t row_index = local >> m_row_bits;
+  Bank& b = m_banks[m * d.banks + row_index % d.banks];
+  const uint64_t row = row_index / d.banks;
+  const ModuleStats& ms = m_module_stats[m];
+  b.timeline.prune(m_clock.now_cycle());
+  uint64_t prepare = 0; // bank cycles before the column access
+  if (d.page_policy == PagePolicy::OPEN && b.open_row == row) {
+    ++*ms.row_hits;
+  } else if (b.open_row == Bank::NO_ROW) {
+    ++*ms.row_misses;
+    prepare = d.trcd_cycles;
+  } else {
+    ++*ms.row_conflicts;
+    prepare = uint64_t{d.trp_cycles} + d.trcd_cycles;
+  }
+  if (prepare) {
+    const auto g = b.timeline.reserve_contiguous(start, prepare);
+    b.ready = g.end;
+    b.open_row = row;
+    return g.end;
+  }
+  return std::max(start, b.ready); // a hit waits for the activation that opened its row
+}
+
+// reserve_module() and schedule() are b_transport's per-transaction path: inlined there, as a
+// call and a stack frame each would cost about a twentieth of the whole transaction.
 [[gnu::always_inline]] inline uint64_t
 Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write) {
   ReservationTimeline& tl = m_timelines[m];
   tl.prune(m_clock.now_cycle()); // no request can start before the current simulation time
-  const auto grant = tl.reserve(start, m_per_beat.ceil_quotient(bytes));
+  const uint64_t data_start =
+      __builtin_expect(m_banks.empty(), 1) ? start : open_row(m, addr, start);
+  const auto grant = tl.reserve(data_start, m_per_beat.ceil_quotient(bytes));
   const ModuleStats& ms = m_module_stats[m];
   ++*ms.accesses;
   *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
   ms.queue_cycles->sample_integer(grant.first - start);
+  m_queue_scratch = std::max(m_queue_scratch, grant.first - start);
+  if (__builtin_expect(!m_banks.empty(), 0) && m_params.dram.page_policy == PagePolicy::CLOSED) {
+    // Auto-precharge after the column access: the bank is busy for tRP.
+    const Dram& d = m_params.dram;
+    const uint64_t local = ((addr >> m_interleave_bits) / m_params.modules << m_interleave_bits) |
+                           (addr & (m_params.interleave_bytes - 1));
+    Bank& b = m_banks[m * d.banks + (local >> m_row_bits) % d.banks];
+    if (d.trp_cycles)
+      b.timeline.reserve_contiguous(grant.end, d.trp_cycles);
+    b.open_row = Bank::NO_ROW;
+  }
   if (m_trace)
     m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
                       (grant.end - grant.first) * m_cycle_ps, addr, bytes);
@@ -404,12 +552,16 @@ Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, 
     for (uint64_t c = first_chunk; c <= last_chunk; ++c) {
       const uint64_t lo = std::max(addr, c * chunk);
       const uint64_t hi = std::min(addr + size, (c + 1) * chunk);
-      m_module_bytes[chunk_module(c)] += hi - lo;
+      const size_t m = chunk_module(c);
+      if (m_module_bytes[m] == 0)
+        m_module_addr[m] = lo;
+      m_module_bytes[m] += hi - lo;
     }
     for (size_t m = 0; m < m_params.modules; ++m) {
       if (m_module_bytes[m] == 0)
         continue;
-      done = std::max(done, reserve_module(m, addr, m_module_bytes[m], start, is_write));
+      done = std::max(done,
+                      reserve_module(m, m_module_addr[m], m_module_bytes[m], start, is_write));
       m_module_bytes[m] = 0;
     }
   }
@@ -442,10 +594,22 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
     copy_out(addr, tx.get_data_ptr(), len);
   ++*(is_write ? m_writes : m_reads);
   count_region_bytes(addr, len, is_write);
+  InitiatorStats* who = nullptr;
+  if (const InitiatorTag* tag = InitiatorTag::of(tx)) {
+    who = &initiator_stats(*tag);
+    ++*who->requests;
+    *(is_write ? who->bytes_written : who->bytes_read) += len;
+  }
 
   if (m_params.timed) {
     const uint64_t start = m_clock.cycles_ceil(m_clock.now() + delay.value());
-    delay = m_clock.until(schedule(addr, len, start, is_write));
+    m_queue_scratch = 0;
+    const uint64_t done = schedule(addr, len, start, is_write);
+    delay = m_clock.until(done);
+    if (who) {
+      who->queue_cycles->sample_integer(m_queue_scratch);
+      who->latency_cycles->sample_integer(done - start);
+    }
   }
   tx.set_dmi_allowed(!m_params.timed);
   tx.set_response_status(tlm::TLM_OK_RESPONSE);

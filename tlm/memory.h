@@ -6,12 +6,21 @@
 /// (c / interleave) % modules. Each touched module reserves ceil(bytes_in_module / B) beat
 /// cycles on its ReservationTimeline at or after the request's time; the access completes
 /// L - 1 cycles after the last beat of the slowest module, so an unloaded single-beat access
-/// takes exactly L cycles. Functional mode: no delay, DMI granted one page at a time.
+/// takes exactly L cycles. DRAM timing (Params::timing = DRAM): each module is a channel of
+/// banks with an open row each; an access first waits for its bank (tRCD to open a row in a
+/// precharged bank, tRP + tRCD to close another row first; the open-page policy keeps a row
+/// open, the closed-page policy precharges after every access), so an unloaded single-beat
+/// access takes L on a row hit, L + tRCD on a miss and L + tRP + tRCD on a conflict.
+/// Functional mode: no delay, DMI granted one page at a time.
+///
+/// Attribution: a transaction's InitiatorTag (set by the router) names the initiator whose
+/// group under `initiators` counts it (requests, bytes, latency, queueing, bandwidth).
 /// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
 
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"
 #include "tlm/divider.h"
+#include "tlm/initiator.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
 
@@ -34,6 +43,17 @@ public:
   static constexpr unsigned PAGE_BITS = 16;
   static constexpr uint64_t PAGE_SIZE = uint64_t{1} << PAGE_BITS;
 
+  enum class Timing { FIXED, DRAM };
+  enum class PagePolicy { OPEN, CLOSED };
+  /// DRAM timing of every module (Timing::DRAM).
+  struct Dram {
+    uint32_t banks = 8;        ///< banks per module
+    uint64_t row_bytes = 2048; ///< bytes of a row (per bank; a power of two)
+    uint32_t trcd_cycles = 14; ///< activate: row open to first column access
+    uint32_t trp_cycles = 14;  ///< precharge: row closed
+    PagePolicy page_policy = PagePolicy::OPEN;
+  };
+
   struct Params {
     uint64_t size = uint64_t{1} << 32; ///< bytes of address space
     uint32_t modules = 8;              ///< M
@@ -43,6 +63,8 @@ public:
     sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
     bool timed = true;           ///< false: functional (no delay, DMI)
     size_t max_intervals = 4096; ///< per-module timeline cap (docs/timing.md)
+    Timing timing = Timing::FIXED;
+    Dram dram;
   };
 
 private:
@@ -62,6 +84,23 @@ private:
     Counter* bytes_read;
     Counter* bytes_written;
     Histogram* queue_cycles;
+    Counter* row_hits = nullptr; // DRAM timing only
+    Counter* row_misses = nullptr;
+    Counter* row_conflicts = nullptr;
+  };
+  struct InitiatorStats {
+    Counter* requests;
+    Counter* bytes_read;
+    Counter* bytes_written;
+    Histogram* queue_cycles;
+    Histogram* latency_cycles;
+  };
+  /// One DRAM bank: its activations and precharges, and the row it holds open.
+  struct Bank {
+    static constexpr uint64_t NO_ROW = ~uint64_t{0};
+    ReservationTimeline timeline;
+    uint64_t open_row = NO_ROW;
+    uint64_t ready = 0; // cycle the last activation completes
   };
 
   void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
@@ -79,8 +118,16 @@ private:
   /// Completion cycle of an access of `size` bytes at `addr` that may start at `start`
   /// (m_clock: the current simulation cycle).
   uint64_t schedule(uint64_t addr, uint64_t size, uint64_t start, bool is_write);
-  /// Reserves the beats of `bytes` on module `m`; returns the cycle its part completes.
+  /// Reserves the beats of `bytes` from `addr` (its first byte in module `m`) on module `m`;
+  /// returns the cycle its part completes.
   uint64_t reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write);
+  /// DRAM timing: the cycle module `m`'s bank for `addr` can deliver data for a request at
+  /// `start` (after activating the row; precharging another first), with the row statistics.
+  uint64_t open_row(size_t m, uint64_t addr, uint64_t start);
+  /// The stats of the initiator a tag names (made when first seen).
+  InitiatorStats& initiator_stats(const InitiatorTag& tag);
+  /// Cycles since the start of simulation, or to the last completion if that is later.
+  uint64_t elapsed_cycles() const;
   /// Adds `size` >= 1 bytes at `addr` to the region byte counts (one lookup within a page).
   void count_region_bytes(uint64_t addr, uint64_t size, bool is_write);
   void count_region_bytes_by_search(uint64_t addr, uint64_t size, bool is_write);
@@ -101,6 +148,12 @@ private:
   size_t m_pages_allocated = 0;
   std::vector<ReservationTimeline> m_timelines;
   std::vector<uint64_t> m_module_bytes; // scratch for multi-chunk accesses
+  std::vector<uint64_t> m_module_addr;  // scratch: the first address of each module's part
+  uint64_t m_queue_scratch = 0;         // the longest wait of the access being scheduled
+  std::vector<Bank> m_banks;            // DRAM timing: module m's banks at [m * banks, ...)
+  unsigned m_row_bits = 0;
+  std::vector<std::unique_ptr<InitiatorStats>> m_initiator_stats; // by InitiatorTag::key()
+  StatGroup* m_initiators_group = nullptr;
   std::vector<Region> m_regions;        // sorted by base, disjoint
   size_t m_last_region = 0;
   std::vector<ByteCounters> m_byte_counters; // [0] unlabelled, [k + 1] m_regions[k]
@@ -125,7 +178,8 @@ public:
   ~Memory() override;
 
   /// Params from config keys `<prefix>.size_bytes`, `.modules`, `.interleave_bytes`,
-  /// `.bytes_per_cycle`, `.latency_cycles`, `.max_intervals`; a bad value is a ConfigError.
+  /// `.bytes_per_cycle`, `.latency_cycles`, `.max_intervals`, `.timing` and `.dram.*`; a bad
+  /// value is a ConfigError.
   static Params params_from(Config& cfg, const std::string& prefix, const sc_core::sc_time& cycle);
   /// As above; `defaults` gives the values of keys that are not set (e.g. a platform's size).
   static Params params_from(Config& cfg, const std::string& prefix, const sc_core::sc_time& cycle,
@@ -148,8 +202,9 @@ public:
 
   /// Traffic that bypassed b_transport (an initiator's DMI accesses, reported once per
   /// transaction it stands for): counts `bytes` at `addr` in the region byte stats and in
-  /// moduleN.accesses / bytes_read / bytes_written, without timing. Out-of-range: ignored.
-  void account(uint64_t addr, uint64_t bytes, bool is_read);
+  /// moduleN.accesses / bytes_read / bytes_written, and in the initiator's bytes when `tag` is
+  /// given, without timing. Out-of-range: ignored.
+  void account(uint64_t addr, uint64_t bytes, bool is_read, const InitiatorTag* tag = nullptr);
 
   size_t pages_allocated() const { return m_pages_allocated; }
   const ReservationTimeline& timeline(size_t module) const { return m_timelines.at(module); }

@@ -70,6 +70,21 @@ ReservationTimeline::Grant ReservationTimeline::reserve_in_gaps(uint64_t earlies
   return reserve_pieces(i, cur, cycles);
 }
 
+ReservationTimeline::Grant ReservationTimeline::reserve_contiguous(uint64_t earliest,
+                                                                   uint64_t cycles) {
+  uint64_t start = std::max(earliest, m_horizon);
+  if (cycles > 0 && m_head < m_intervals.size() && start < m_intervals.back().end) {
+    // From the first interval ending after `start`: skip busy intervals and gaps too short.
+    for (size_t i = first_ending_after(start); i < m_intervals.size(); ++i) {
+      const Interval& iv = m_intervals[i];
+      if (iv.start > start && iv.start - start >= cycles)
+        break;
+      start = std::max(start, iv.end);
+    }
+  }
+  return reserve(std::max(earliest, start), cycles); // one piece: the gap holds every cycle
+}
+
 ReservationTimeline::Grant ReservationTimeline::reserve_pieces(size_t i, uint64_t cur,
                                                                uint64_t cycles) {
   constexpr uint64_t NEVER = std::numeric_limits<uint64_t>::max();

@@ -65,6 +65,10 @@ public:
     return reserve_in_gaps(earliest, cycles);
   }
 
+  /// Occupies `cycles` consecutive free cycles, the first such run at or after `earliest`
+  /// (an operation that cannot be split, such as a DRAM row activation).
+  Grant reserve_contiguous(uint64_t earliest, uint64_t cycles);
+
   /// Forgets intervals that end at or before `horizon`; a later reserve() starting before the
   /// horizon is clamped to it (and counted in clamped()).
   void prune(uint64_t horizon) {

@@ -110,7 +110,14 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
   s.register_get_direct_mem_ptr(this, &Router::get_direct_mem_ptr, id);
   m_initiator_names.push_back(name);
 
-  StatGroup& g = m_stats->child(name);
+  m_initiator_stats.push_back(make_stats(m_stats->child(name)));
+  m_socket_tags.push_back(std::make_unique<InitiatorTag>(name));
+  if (m_trace)
+    m_tracks.push_back(m_trace->track(this->name(), name));
+  return s;
+}
+
+Router::InitiatorStats Router::make_stats(StatGroup& g) {
   InitiatorStats st{};
   st.requests = &g.counter("requests", "transactions", "transactions from this initiator");
   st.reads = &g.counter("reads", "transactions", "read transactions");
@@ -119,12 +126,26 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
   st.errors = &g.counter("errors", "transactions",
                          "transactions answered with an error response (an unmapped address, "
                          "a region's end crossed, or an error from the target)");
-  st.queue_cycles = &g.histogram("queue_cycles", "cycles",
-                                 "cycles from request to bus grant (contention)", 4, 64);
-  m_initiator_stats.push_back(st);
-  if (m_trace)
-    m_tracks.push_back(m_trace->track(this->name(), name));
-  return s;
+  st.queue_cycles = &g.auto_histogram("queue_cycles", "cycles",
+                                      "cycles from request to bus grant (contention)", 64);
+  st.latency_cycles = &g.auto_histogram(
+      "latency_cycles", "cycles",
+      "cycles from request to response, the target's included (timed mode)", 64);
+  return st;
+}
+
+Router::InitiatorStats* Router::tag_stats(const InitiatorTag& tag) {
+  if (tag.key() >= m_tag_stats.size())
+    m_tag_stats.resize(tag.key() + 1);
+  TagEntry& e = m_tag_stats[tag.key()];
+  if (!e.seen) {
+    e.seen = true;
+    // A tag named like a socket counts under that socket's group alone.
+    if (std::find(m_initiator_names.begin(), m_initiator_names.end(), tag.name()) ==
+        m_initiator_names.end())
+      e.stats = std::make_unique<InitiatorStats>(make_stats(m_stats->group(tag.name())));
+  }
+  return e.stats.get();
 }
 
 size_t Router::add_target_port(const std::string& name) {
@@ -216,26 +237,40 @@ const Router::Region* Router::decode_search(uint64_t addr) const {
 
 void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
   const InitiatorStats& st = m_initiator_stats[static_cast<size_t>(id)];
+  const InitiatorTag* tag = InitiatorTag::of(tx);
+  InitiatorStats* sub = tag ? tag_stats(*tag) : nullptr; // a core behind a shared port
+  InitiatorTag::Scope scope(tx, tag ? nullptr : m_socket_tags[static_cast<size_t>(id)].get());
   const uint64_t addr = tx.get_address();
   const uint64_t len = tx.get_data_length();
   const Region* r = decode(addr);
   ++*st.requests;
+  if (sub)
+    ++*sub->requests;
   if (__builtin_expect(!r || (len > 0 && len - 1 > r->last - addr), 0)) {
     reject(id, tx, r);
+    if (sub)
+      ++*sub->errors;
     return;
   }
-  if (tx.is_write())
-    ++*st.writes;
-  else if (tx.is_read())
-    ++*st.reads;
+  Counter* const kind = tx.is_write() ? st.writes : tx.is_read() ? st.reads : nullptr;
+  if (kind) {
+    ++*kind;
+    if (sub)
+      ++*(tx.is_write() ? sub->writes : sub->reads);
+  }
   *st.bytes += len;
+  if (sub)
+    *sub->bytes += len;
 
+  uint64_t request = 0;
   if (m_params.timed) {
-    const uint64_t request = m_clock.cycles_ceil(m_clock.now() + delay.value());
+    request = m_clock.cycles_ceil(m_clock.now() + delay.value());
     ReservationTimeline& tl = m_timelines[m_params.crossbar ? r->port : 0];
     tl.prune(m_clock.now_cycle()); // no request can start before the current simulation time
     const auto grant = tl.reserve(request, std::max<uint64_t>(1, m_per_beat.ceil_quotient(len)));
     st.queue_cycles->sample_integer(grant.first - request);
+    if (sub)
+      sub->queue_cycles->sample_integer(grant.first - request);
     if (m_trace)
       m_trace->complete(m_tracks[static_cast<size_t>(id)], r->name, grant.first * m_cycle_ps,
                         (grant.end - grant.first) * m_cycle_ps, addr, len);
@@ -245,8 +280,18 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
   tx.set_address(addr - r->base + r->offset);
   (*m_ports[r->port].socket)->b_transport(tx, delay);
   tx.set_address(addr);
-  if (__builtin_expect(tx.is_response_error(), 0))
+  if (m_params.timed) {
+    const uint64_t response = m_clock.cycles_ceil(m_clock.now() + delay.value());
+    const uint64_t latency = response > request ? response - request : 0;
+    st.latency_cycles->sample_integer(latency);
+    if (sub)
+      sub->latency_cycles->sample_integer(latency);
+  }
+  if (__builtin_expect(tx.is_response_error(), 0)) {
     ++*st.errors; // the target answered with an error (read-only register, bad size, ...)
+    if (sub)
+      ++*sub->errors;
+  }
 }
 
 void Router::reject(int id, tlm::tlm_generic_payload& tx, const Region* r) {

@@ -9,10 +9,16 @@
 /// last beat, so an unloaded single-beat transfer adds exactly `latency` cycles. Concurrent
 /// initiators queue; equal request times are served in arrival order, which SystemC's
 /// process order makes the same on every run.
+///
+/// Attribution: a transaction without an InitiatorTag gets its socket's tag (named like the
+/// socket) for the call, so that targets see who issued it; one that carries a tag (a SIMT
+/// core behind the cluster's one port) is counted under its socket and under the tag's own
+/// group (`<router>.<tag name>.*`, made when first seen).
 
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"
 #include "tlm/divider.h"
+#include "tlm/initiator.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
 
@@ -64,6 +70,11 @@ private:
     Counter* bytes;
     Counter* errors;
     Histogram* queue_cycles;
+    Histogram* latency_cycles;
+  };
+  struct TagEntry {
+    bool seen = false;
+    std::unique_ptr<InitiatorStats> stats;
   };
   struct Port {
     std::unique_ptr<InitiatorSocket> socket;
@@ -87,6 +98,10 @@ private:
   }
   const Region* decode_search(uint64_t addr) const;
   void check_elaborating(const char* what) const;
+  /// The stats of initiator group `g` (a socket's or a tag's).
+  static InitiatorStats make_stats(StatGroup& g);
+  /// The stats of a tag (made when first seen); nullptr for a tag named like a socket.
+  InitiatorStats* tag_stats(const InitiatorTag& tag);
 
   Params m_params;
   CycleClock m_clock;
@@ -97,6 +112,8 @@ private:
   std::vector<std::unique_ptr<TargetSocket>> m_initiators;
   std::vector<std::string> m_initiator_names;
   std::vector<InitiatorStats> m_initiator_stats;
+  std::vector<std::unique_ptr<InitiatorTag>> m_socket_tags; // per initiator socket
+  std::vector<TagEntry> m_tag_stats;                        // by InitiatorTag::key()
   std::vector<Port> m_ports;
   std::vector<ReservationTimeline> m_timelines; // [0] shared bus, or one per port
   std::unique_ptr<StatGroup> m_stats;

@@ -79,6 +79,31 @@ void Histogram::check_shape(const std::string& who, Log2Buckets shape) {
                                 who, MAX_LOG2_BUCKETS, shape.buckets));
 }
 
+void Histogram::check_shape(const std::string& who, AutoWidth shape) {
+  if (shape.buckets < 2 || shape.buckets % 2 != 0)
+    throw StatError(fmt::format(
+        "histogram '{}': an auto-width histogram needs an even number of buckets (2 or more), "
+        "got {}",
+        who, shape.buckets));
+}
+
+Histogram::Histogram(std::string name, std::string unit, std::string desc, AutoWidth shape)
+    : Histogram(std::move(name), std::move(unit), std::move(desc), 1.0, shape.buckets, 0.0) {
+  check_shape(this->name(), shape);
+  m_auto = true;
+}
+
+void Histogram::widen_to(double v) {
+  const size_t n = m_buckets.size();
+  while (v >= m_lower + m_width * static_cast<double>(n) && m_width < MAX_AUTO_WIDTH) {
+    for (size_t i = 0; i < n / 2; ++i)
+      m_buckets[i] = m_buckets[2 * i] + m_buckets[2 * i + 1];
+    std::fill(m_buckets.begin() + static_cast<std::ptrdiff_t>(n / 2), m_buckets.end(), 0);
+    m_width *= 2.0;
+    ++m_width_shift;
+  }
+}
+
 Histogram::Histogram(std::string name, std::string unit, std::string desc, Log2Buckets shape)
     : Stat(std::move(name), std::move(unit), std::move(desc)), m_lower(0.0), m_width(0.0),
       m_log2(true) {
@@ -143,7 +168,11 @@ void Histogram::sample(double v, uint64_t count) {
       m_buckets[bucket] += count;
     return;
   }
-  const double position = (v - m_lower) / m_width;
+  double position = (v - m_lower) / m_width;
+  if (m_auto && position >= static_cast<double>(m_buckets.size()) && std::isfinite(v)) {
+    widen_to(v);
+    position = (v - m_lower) / m_width;
+  }
   if (position >= static_cast<double>(m_buckets.size()))
     m_overflow += count;
   else
@@ -152,6 +181,10 @@ void Histogram::sample(double v, uint64_t count) {
 
 void Histogram::reset() {
   std::fill(m_buckets.begin(), m_buckets.end(), 0);
+  if (m_auto) { // back to the first width, so that the same samples give the same buckets
+    m_width = 1.0;
+    m_width_shift = 0;
+  }
   m_underflow = m_overflow = m_nan = m_count = 0;
   m_sum = 0.0;
   m_min = std::numeric_limits<double>::infinity();
@@ -169,6 +202,8 @@ nlohmann::json Histogram::to_json() const {
   j["lower"] = m_lower;
   if (!m_log2)
     j["bucket_width"] = m_width;
+  if (m_auto)
+    j["auto_width"] = true;
   j["buckets"] = m_buckets;
   j["underflow"] = m_underflow;
   j["overflow"] = m_overflow;
@@ -363,6 +398,13 @@ Histogram& StatGroup::log2_histogram(std::string name, std::string unit, std::st
                              Histogram::Log2Buckets{buckets});
 }
 
+Histogram& StatGroup::auto_histogram(std::string name, std::string unit, std::string desc,
+                                     size_t buckets) {
+  Histogram::check_shape(join_path(m_path, name), Histogram::AutoWidth{buckets});
+  return add_stat<Histogram>(std::move(name), std::move(unit), std::move(desc),
+                             Histogram::AutoWidth{buckets});
+}
+
 void StatGroup::formula(std::string name, std::string unit, std::string desc,
                         std::function<double()> f) {
   if (!f)
@@ -386,6 +428,25 @@ Text& StatGroup::text(std::string name, std::string unit, std::string desc) {
 StatGroup& StatGroup::child(std::string name) {
   m_owned_children.push_back(std::make_unique<StatGroup>(*this, std::move(name)));
   return *m_owned_children.back();
+}
+
+StatGroup& StatGroup::group(const std::string& path) {
+  StatGroup* g = this;
+  for (size_t start = 0; start <= path.size();) {
+    const size_t dot = std::min(path.find('.', start), path.size());
+    const std::string name = path.substr(start, dot - start);
+    StatGroup* next = nullptr;
+    for (const auto& e : g->m_entries)
+      if (e.name == name) {
+        if (!e.group)
+          throw StatError(fmt::format("group '{}': '{}' is a stat, not a group",
+                                      join_path(g->m_path, name), name));
+        next = e.group;
+      }
+    g = next ? next : &g->child(name); // child() checks the name
+    start = dot + 1;
+  }
+  return *g;
 }
 
 void StatGroup::collect(std::vector<std::pair<std::string, const Stat*>>& out) const {

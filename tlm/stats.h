@@ -101,8 +101,10 @@ private:
 /// samples below `lower` count as underflow, at or above the last edge as overflow. Or log2
 /// buckets, for quantities that span decades (latencies): bucket 0 counts samples in [0, 1),
 /// bucket i >= 1 those in [2^(i-1), 2^i); negative samples count as underflow, samples at or
-/// above 2^(buckets-1) as overflow. count, sum, min, max and mean cover every sample except NaN,
-/// which only counts in nan_count().
+/// above 2^(buckets-1) as overflow. Or auto-width buckets (a linear histogram from 0 whose
+/// bucket width starts at 1 and doubles, merging neighbouring buckets, until the largest sample
+/// fits: the distribution is kept at every scale, never lost to overflow). count, sum, min, max
+/// and mean cover every sample except NaN, which only counts in nan_count().
 class Histogram final : public Stat {
 public:
   /// The shape of a log2 histogram: its number of buckets (1 to MAX_LOG2_BUCKETS).
@@ -110,17 +112,27 @@ public:
     size_t buckets;
   };
   static constexpr size_t MAX_LOG2_BUCKETS = 1025; // up to 2^1024, above every finite double
+  /// The shape of an auto-width histogram: an even number of buckets (2 or more).
+  struct AutoWidth {
+    size_t buckets;
+  };
+  /// An auto-width histogram's widest bucket; samples beyond buckets x this overflow.
+  static constexpr double MAX_AUTO_WIDTH = 4503599627370496.0; // 2^52
 
   /// Throws StatError naming `who` unless width > 0 and finite, buckets >= 1 and lower is finite.
   static void check_shape(const std::string& who, double bucket_width, size_t buckets,
                           double lower);
   /// Throws StatError naming `who` unless 1 <= shape.buckets <= MAX_LOG2_BUCKETS.
   static void check_shape(const std::string& who, Log2Buckets shape);
+  /// Throws StatError naming `who` unless shape.buckets is even and at least 2.
+  static void check_shape(const std::string& who, AutoWidth shape);
   /// Throws as check_shape() does, naming the histogram.
   Histogram(std::string name, std::string unit, std::string desc, double bucket_width,
             size_t buckets, double lower = 0.0);
   /// A log2 histogram; throws as check_shape() does, naming it.
   Histogram(std::string name, std::string unit, std::string desc, Log2Buckets shape);
+  /// An auto-width histogram; throws as check_shape() does, naming it.
+  Histogram(std::string name, std::string unit, std::string desc, AutoWidth shape);
 
   void sample(double v, uint64_t count = 1);
   /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
@@ -142,11 +154,16 @@ public:
       ++m_underflow;
       return;
     }
-    const uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
-    if (bucket >= m_buckets.size())
-      ++m_overflow;
-    else
-      ++m_buckets[bucket];
+    uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
+    if (bucket >= m_buckets.size()) {
+      if (!m_auto) {
+        ++m_overflow;
+        return;
+      }
+      widen_to(d);
+      bucket = (v - m_lower_integer) >> m_width_shift;
+    }
+    ++m_buckets[bucket];
   }
   /// Samples taken, NaN excluded (= sum of buckets + underflow + overflow).
   uint64_t count() const { return m_count; }
@@ -157,9 +174,10 @@ public:
   double min() const { return m_count ? m_min : 0.0; }
   double max() const { return m_count ? m_max : 0.0; }
   double lower() const { return m_lower; }
-  /// 0 for a log2 histogram.
+  /// 0 for a log2 histogram; an auto-width histogram's current width.
   double bucket_width() const { return m_width; }
   bool log2() const { return m_log2; }
+  bool auto_width() const { return m_auto; }
   const std::vector<uint64_t>& buckets() const { return m_buckets; }
   uint64_t underflow() const { return m_underflow; }
   uint64_t overflow() const { return m_overflow; }
@@ -174,11 +192,15 @@ private:
   /// sample_integer() of a log2 histogram: the bucket from the highest set bit (exact above
   /// 2^53 too).
   void sample_log2(uint64_t v);
+  /// Auto-width: doubles the bucket width (merging bucket pairs) until `v` falls in a bucket,
+  /// or the width reached MAX_AUTO_WIDTH.
+  void widen_to(double v);
   /// Whole numbers below this convert to double exactly, with exact differences.
   static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;
   double m_width;
   bool m_log2 = false;
+  bool m_auto = false;
   // sample_integer() below this (INTEGER_LIMIT, else 0): lower a whole number in [0, 2^52),
   // width a power of two in [1, 2^52]; 0 for a log2 histogram
   uint64_t m_integer_limit = 0;
@@ -285,12 +307,17 @@ public:
                        size_t buckets, double lower);
   /// Log2 buckets: [0, 1), [1, 2), [2, 4), ... (`buckets` of them).
   Histogram& log2_histogram(std::string name, std::string unit, std::string desc, size_t buckets);
+  /// Auto-width buckets from 0 (width 1, doubling as samples need; `buckets` even).
+  Histogram& auto_histogram(std::string name, std::string unit, std::string desc, size_t buckets);
   void formula(std::string name, std::string unit, std::string desc, std::function<double()> f);
   Series& series(std::string name, std::string unit, std::string desc, std::string x_unit);
   Breakdown& breakdown(std::string name, std::string unit, std::string desc);
   Text& text(std::string name, std::string unit, std::string desc);
   /// A child group owned by this group (for per-instance groups made in a loop).
   StatGroup& child(std::string name);
+  /// The descendant group at dotted `path` ("simt.core3"), made where missing (owned by its
+  /// parent); a path element that names a stat is a StatError.
+  StatGroup& group(const std::string& path);
 
   const std::string& name() const { return m_name; }
   const std::string& path() const { return m_path; }

@@ -593,3 +593,133 @@ TEST(Memory, ByteEnableRunsMatchAByteByByteModel) {
   mem.read(0, after.data(), after.size());
   EXPECT_EQ(after, model);
 }
+
+namespace {
+Memory::Params dram_memory(Memory::PagePolicy policy) {
+  Memory::Params p = paper_memory(20);
+  p.timing = Memory::Timing::DRAM;
+  p.dram.banks = 4;
+  p.dram.row_bytes = 1024;
+  p.dram.trcd_cycles = 11;
+  p.dram.trp_cycles = 13;
+  p.dram.page_policy = policy;
+  return p;
+}
+/// The module-local address of a DRAM row of module 0: rows of 1 KiB, four banks, module 0's
+/// bytes are every eighth 64-byte chunk.
+uint64_t module0(uint64_t local) {
+  return (local / 64) * 8 * 64 + local % 64;
+}
+uint64_t delay_cycles(const sc_time& d) {
+  return static_cast<uint64_t>(std::llround(d / CYCLE));
+}
+} // namespace
+
+// Open-page DRAM: a hit takes L, a miss L + tRCD, a conflict L + tRP + tRCD, each unloaded;
+// the rows and banks follow the module-local address.
+TEST(Memory, DramRowHitMissAndConflictLatencies) {
+  vp::StatGroup stats("sys");
+  Memory mem("mem", dram_memory(Memory::PagePolicy::OPEN), &stats);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  std::vector<uint64_t> got;
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t word = 0;
+    const uint64_t row = 1024, bank_stride = 4 * row; // the next row of the same bank
+    for (uint64_t local : {uint64_t{0}, uint64_t{8}, bank_stride, bank_stride + 64, row,
+                           uint64_t{0}}) {
+      sc_time d = sc_core::SC_ZERO_TIME;
+      EXPECT_EQ(c.access(false, module0(local), &word, 4, d), tlm::TLM_OK_RESPONSE);
+      got.push_back(delay_cycles(d));
+      sc_core::wait(1000, SC_NS); // unloaded: every bank idle again
+    }
+  };
+  sc_core::sc_start();
+  // miss (bank 0 row 0), hit, conflict (bank 0 row 1), hit, miss (bank 1), conflict (row 0)
+  EXPECT_EQ(got, (std::vector<uint64_t>{31, 20, 44, 20, 31, 44}));
+  const nlohmann::json j = stats.to_json();
+  EXPECT_EQ(j["sys.mem.module0.row_hits"]["value"], 2);
+  EXPECT_EQ(j["sys.mem.module0.row_misses"]["value"], 2);
+  EXPECT_EQ(j["sys.mem.module0.row_conflicts"]["value"], 2);
+  EXPECT_NEAR(j["sys.mem.module0.row_hit_rate"]["value"].get<double>(), 2.0 / 6, 1e-12);
+}
+
+// Closed-page DRAM: every access opens its row (L + tRCD) and the precharge after it keeps
+// the bank busy for tRP, which a back-to-back access to the same bank waits for.
+TEST(Memory, DramClosedPagePrechargesAfterEveryAccess) {
+  vp::StatGroup stats("sys");
+  Memory mem("mem", dram_memory(Memory::PagePolicy::CLOSED), &stats);
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  std::vector<uint64_t> got;
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t word = 0;
+    sc_time d = sc_core::SC_ZERO_TIME;
+    c.access(false, module0(0), &word, 4, d);
+    got.push_back(delay_cycles(d));
+    sc_core::wait(1000, SC_NS);
+    d = sc_core::SC_ZERO_TIME;
+    c.access(false, module0(8), &word, 4, d); // the same row: a miss again
+    got.push_back(delay_cycles(d));
+    d = sc_core::SC_ZERO_TIME; // at once, same bank: after activate 11 + beat 1 + precharge 13
+    c.access(false, module0(16), &word, 4, d);
+    got.push_back(delay_cycles(d));
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(got, (std::vector<uint64_t>{31, 31, 25 + 31}));
+  const nlohmann::json j = stats.to_json();
+  EXPECT_EQ(j["sys.mem.module0.row_misses"]["value"], 3);
+  EXPECT_EQ(j["sys.mem.module0.row_hits"]["value"], 0);
+}
+
+TEST(Memory, DramKeysAreCheckedAndNamed) {
+  vp::Config cfg;
+  cfg.set_from_string("mem.timing=dram");
+  cfg.set_from_string("mem.dram.row_bytes=1000");
+  EXPECT_THROW(
+      {
+        try {
+          Memory::params_from(cfg, "mem", CYCLE);
+        } catch (const vp::ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("mem: dram.row_bytes 1000"), std::string::npos);
+          throw;
+        }
+      },
+      vp::ConfigError);
+  vp::Config bad;
+  bad.set_from_string("mem.timing=sdram");
+  EXPECT_THROW(Memory::params_from(bad, "mem", CYCLE), vp::ConfigError);
+}
+
+// Every initiator behind the router is its own group under memory.initiators: requests,
+// bytes, queueing and latency per initiator, and bandwidth as a derived statistic.
+TEST(Memory, CountsEveryInitiatorSeparately) {
+  System sys("att", 2, 1, paper_memory(20), true);
+  for (uint64_t i = 0; i < 16; ++i) { // both hammer module 0: one queues behind the other
+    sys.inits[0]->requests.push_back({i * 8, i * 512, 64, false});
+    sys.inits[1]->requests.push_back({i * 8, i * 512 + 0x100000, 64, true});
+  }
+  sys.inits[1]->requests.push_back({200, 0x200000, 8, false});
+  sc_core::sc_start();
+  const nlohmann::json j = sys.stats.to_json();
+  EXPECT_EQ(j["sys.att_mem.initiators.init0.requests"]["value"], 16);
+  EXPECT_EQ(j["sys.att_mem.initiators.init0.bytes_read"]["value"], 16 * 64);
+  EXPECT_EQ(j["sys.att_mem.initiators.init0.bytes_written"]["value"], 0);
+  EXPECT_EQ(j["sys.att_mem.initiators.init1.requests"]["value"], 17);
+  EXPECT_EQ(j["sys.att_mem.initiators.init1.bytes_written"]["value"], 16 * 64);
+  EXPECT_EQ(j["sys.att_mem.initiators.init1.bytes_read"]["value"], 8);
+  // 64 bytes are 8 beats on one module: the two streams share it, so someone queues.
+  const double q0 = j["sys.att_mem.initiators.init0.queue_cycles"]["sum"];
+  const double q1 = j["sys.att_mem.initiators.init1.queue_cycles"]["sum"];
+  EXPECT_GT(q0 + q1, 0.0);
+  EXPECT_EQ(std::min(j["sys.att_mem.initiators.init0.latency_cycles"]["min"].get<double>(),
+                     j["sys.att_mem.initiators.init1.latency_cycles"]["min"].get<double>()),
+            20 + 7); // the first request is unloaded: L and 7 more beats
+  EXPECT_EQ(j["sys.att_mem.initiators.init1.latency_cycles"]["count"], 17);
+  const double bw = j["sys.att_mem.bandwidth"]["value"];
+  const double bw0 = j["sys.att_mem.initiators.init0.bandwidth"]["value"];
+  const double bw1 = j["sys.att_mem.initiators.init1.bandwidth"]["value"];
+  EXPECT_GT(bw0, 0.0);
+  EXPECT_NEAR(bw, bw0 + bw1, 1e-9);
+  EXPECT_NEAR(j["sys.att_mem.module0.bandwidth"]["value"].get<double>(), bw, 1e-9);
+}

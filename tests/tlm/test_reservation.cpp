@@ -47,6 +47,28 @@ TEST(ReservationTimeline, SplitsAcrossGapsAndMerges) {
   EXPECT_FALSE(t.busy(28));
 }
 
+// A contiguous reservation skips gaps too short for it (a DRAM activation is never split).
+TEST(ReservationTimeline, ContiguousReservationTakesTheFirstGapThatHoldsIt) {
+  ReservationTimeline t;
+  t.reserve(10, 5); // [10,15)
+  t.reserve(18, 5); // [18,23)
+  t.reserve(26, 2); // [26,28)
+  auto g = t.reserve_contiguous(8, 3); // 8..9 is too short; 15..17 holds it
+  EXPECT_EQ(g.first, 15u);
+  EXPECT_EQ(g.end, 18u);
+  auto fits = t.reserve_contiguous(0, 8); // before the first interval
+  EXPECT_EQ(fits.first, 0u);
+  EXPECT_EQ(fits.end, 8u);
+  auto after = t.reserve_contiguous(12, 4); // 12 is busy up to 23, and 23..25 is too short
+  EXPECT_EQ(after.first, 28u);
+  EXPECT_EQ(after.end, 32u);
+  auto late = t.reserve_contiguous(100, 2); // past the last interval
+  EXPECT_EQ(late.first, 100u);
+  EXPECT_EQ(t.busy_cycles(), 5u + 5 + 2 + 3 + 8 + 4 + 2);
+  auto none = t.reserve_contiguous(40, 0);
+  EXPECT_EQ(none.first, none.end);
+}
+
 TEST(ReservationTimeline, BusyCyclesDoNotDependOnArrivalOrder) {
   struct Req {
     uint64_t t;

@@ -351,3 +351,57 @@ TEST(Router, UnloadedPathAddsBusThenMemoryLatency) {
   // 2 bus beats, then two modules in parallel with 8 beats each.
   EXPECT_EQ(lines, CYCLE * (1 + 2 + 37 + 7));
 }
+
+// Attribution: an untagged transaction carries its socket's tag to the target (and loses it
+// afterwards); a tagged one (a core behind a shared port) counts under its socket and under
+// its own group, in the router and in the memory, with its latency.
+TEST(Router, AttributesTransactionsToTheirInitiatorTags) {
+  vp::StatGroup stats("sys");
+  Router bus("bus", Router::Params{}, &stats);
+  vp::Memory::Params mp;
+  mp.latency_cycles = 20;
+  vp::Memory dram("dram", mp, &stats);
+  ScriptInitiator cluster("cluster");
+  bus.map("dram", 0, mp.size, dram.in);
+  cluster.out.bind(bus.initiator_socket("cluster"));
+  vp::InitiatorTag core1("cluster.core1");
+  bool tag_cleared = false;
+  cluster.script = [&](ScriptInitiator& c) {
+    uint8_t buf[64] = {};
+    sc_time d;
+    EXPECT_EQ(c.access(false, 0x1000, buf, 4, d), tlm::TLM_OK_RESPONSE); // untagged
+    tlm::tlm_generic_payload tx;
+    tx.set_command(tlm::TLM_WRITE_COMMAND);
+    tx.set_address(0x2000);
+    tx.set_data_ptr(buf);
+    tx.set_data_length(64);
+    tx.set_streaming_width(64);
+    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    for (int i = 0; i < 3; ++i) {
+      vp::InitiatorTag::Scope scope(tx, &core1);
+      d = sc_core::SC_ZERO_TIME;
+      c.out->b_transport(tx, d);
+      EXPECT_EQ(vp::InitiatorTag::of(tx), &core1);
+    }
+    tag_cleared = vp::InitiatorTag::of(tx) == nullptr;
+    tx.set_address(0x9'0000'0000); // unmapped: an error under the tag too
+    vp::InitiatorTag::Scope scope(tx, &core1);
+    c.out->b_transport(tx, d);
+  };
+  sc_core::sc_start();
+  EXPECT_TRUE(tag_cleared);
+  EXPECT_EQ(counter(stats, "bus.cluster.requests"), 5u);
+  EXPECT_EQ(counter(stats, "bus.cluster.core1.requests"), 4u);
+  EXPECT_EQ(counter(stats, "bus.cluster.core1.writes"), 3u);
+  EXPECT_EQ(counter(stats, "bus.cluster.core1.bytes"), 3u * 64);
+  EXPECT_EQ(counter(stats, "bus.cluster.core1.errors"), 1u);
+  EXPECT_EQ(counter(stats, "bus.cluster.errors"), 1u);
+  EXPECT_EQ(counter(stats, "dram.initiators.cluster.requests"), 1u); // the socket's own tag
+  EXPECT_EQ(counter(stats, "dram.initiators.cluster.bytes_read"), 4u);
+  EXPECT_EQ(counter(stats, "dram.initiators.cluster.core1.requests"), 3u);
+  EXPECT_EQ(counter(stats, "dram.initiators.cluster.core1.bytes_written"), 3u * 64);
+  const auto* lat = dynamic_cast<const vp::Histogram*>(stats.find("bus.cluster.latency_cycles"));
+  ASSERT_NE(lat, nullptr);
+  EXPECT_EQ(lat->count(), 4u); // the unmapped one never reached a target
+  EXPECT_EQ(lat->min(), 2 + 20); // bus latency, then the memory's
+}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <unistd.h>
 
 using nlohmann::json;
@@ -513,4 +514,66 @@ TEST(Stats, TextHoldsAStringValue) {
   EXPECT_THROW(g.text("commit", "", "again"), vp::StatError);
   root.reset();
   EXPECT_EQ(t.value(), "");
+}
+
+// An auto-width histogram keeps the whole distribution: its buckets are those of a fixed
+// histogram of the final width, with nothing in overflow, for integer and double samples alike.
+TEST(Stats, AutoWidthHistogramKeepsTheDistributionAtEveryScale) {
+  vp::StatGroup g("mem");
+  vp::Histogram& a = g.auto_histogram("a", "cycle", "A", 64);
+  vp::Histogram& b = g.auto_histogram("b", "cycle", "B", 64);
+  vp::Histogram& fixed = g.histogram("fixed", "cycle", "Fixed", 16, 64);
+  EXPECT_EQ(a.bucket_width(), 1.0);
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 5000; ++i) {
+    const uint64_t v = rng() % 1000;
+    a.sample_integer(v);
+    b.sample(static_cast<double>(v));
+    fixed.sample_integer(v);
+  }
+  a.sample_integer(999); // the largest sample fixes the width: 999 / 64 -> 16
+  b.sample(999.0);
+  fixed.sample_integer(999);
+  EXPECT_EQ(a.bucket_width(), 16.0);
+  EXPECT_EQ(a.buckets(), fixed.buckets());
+  EXPECT_EQ(b.buckets(), fixed.buckets());
+  EXPECT_EQ(a.overflow(), 0u);
+  EXPECT_EQ(a.count(), 5001u);
+  EXPECT_EQ(a.to_json()["auto_width"], true);
+  EXPECT_EQ(a.to_json()["bucket_width"], 16.0);
+
+  a.sample_integer(uint64_t{1} << 40); // far beyond: the width doubles until it fits
+  EXPECT_EQ(a.bucket_width(), static_cast<double>(uint64_t{1} << 35));
+  EXPECT_EQ(a.overflow(), 0u);
+  EXPECT_EQ(a.buckets()[0], 5001u);
+  EXPECT_EQ(a.buckets()[32], 1u);
+
+  a.reset(); // the same samples after a reset give the same buckets
+  EXPECT_EQ(a.bucket_width(), 1.0);
+  a.sample_integer(5);
+  EXPECT_EQ(a.buckets()[5], 1u);
+}
+
+TEST(Stats, AutoWidthHistogramNeedsAnEvenBucketCount) {
+  vp::StatGroup g("bus");
+  EXPECT_THAT(stat_error([&] { g.auto_histogram("h", "cycle", "H", 3); }),
+              HasSubstr("histogram 'bus.h': an auto-width histogram needs an even number"));
+  EXPECT_THAT(stat_error([&] { g.auto_histogram("h", "cycle", "H", 0); }), HasSubstr("got 0"));
+}
+
+// group(path) finds the groups that exist and makes the rest, so that per-initiator stats can
+// nest under a socket's group ("bus.simt" then "bus.simt.core3").
+TEST(Stats, GroupPathFindsOrMakesNestedGroups) {
+  vp::StatGroup root("bus");
+  vp::StatGroup& simt = root.child("simt");
+  simt.counter("requests", "transactions", "R");
+  vp::StatGroup& core = root.group("simt.core3");
+  EXPECT_EQ(&root.group("simt"), &simt);
+  EXPECT_EQ(&root.group("simt.core3"), &core);
+  EXPECT_EQ(core.path(), "bus.simt.core3");
+  core.counter("requests", "transactions", "R");
+  EXPECT_TRUE(root.to_json().contains("bus.simt.core3.requests"));
+  EXPECT_THAT(stat_error([&] { root.group("simt.requests.x"); }),
+              HasSubstr("group 'bus.simt.requests': 'requests' is a stat, not a group"));
+  EXPECT_THAT(stat_error([&] { root.group("simt..x"); }), HasSubstr("empty"));
 }
