@@ -12,6 +12,7 @@ add_library(grug_tlm STATIC
   reservation.cpp
   router.cpp
   stats.cpp
+  traffic_generator.cpp
   trace.cpp
 )
 target_include_directories(grug_tlm PUBLIC ${PROJECT_SOURCE_DIR})

@@ -102,7 +102,9 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
   const int id = static_cast<int>(m_initiators.size());
   {
     HierarchyScope scope(this);
-    m_initiators.push_back(std::make_unique<TargetSocket>(name.c_str()));
+    std::string socket_name = name; // "traffic.dma": its stats nest, its socket is traffic_dma
+    std::replace(socket_name.begin(), socket_name.end(), '.', '_');
+    m_initiators.push_back(std::make_unique<TargetSocket>(socket_name.c_str()));
   }
   TargetSocket& s = *m_initiators.back();
   s.register_b_transport(this, &Router::b_transport, id);
@@ -110,7 +112,7 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
   s.register_get_direct_mem_ptr(this, &Router::get_direct_mem_ptr, id);
   m_initiator_names.push_back(name);
 
-  m_initiator_stats.push_back(make_stats(m_stats->child(name)));
+  m_initiator_stats.push_back(make_stats(m_stats->group(name)));
   m_socket_tags.push_back(std::make_unique<InitiatorTag>(name));
   if (m_trace)
     m_tracks.push_back(m_trace->track(this->name(), name));

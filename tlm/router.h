@@ -133,7 +133,8 @@ public:
   static std::string problem(const Params& params);
 
   /// The target socket for initiator `name` (created on first call, during elaboration);
-  /// bind the initiator's socket to it. `name` names its stats group and trace track.
+  /// bind the initiator's socket to it. `name` names its stats group (a dotted name nests:
+  /// "traffic.dma" is `<router>.traffic.dma`) and trace track.
   TargetSocket& initiator_socket(const std::string& name);
 
   /// A new initiator socket `name` towards a target the caller binds; returns its port index.

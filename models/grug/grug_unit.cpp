@@ -86,8 +86,8 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
   return p;
 }
 
-GrugUnit::Pipeline::Pipeline(const GrugUnitParams& params)
-    : cache(params.cache), mshr_free(params.mshrs, 0) {}
+GrugUnit::Pipeline::Pipeline(const GrugUnitParams& params, std::string initiator)
+    : cache(params.cache), mshr_free(params.mshrs, 0), tag(std::move(initiator)) {}
 
 void GrugUnit::Pipeline::idle() {
   cache.invalidate_all();
@@ -188,7 +188,8 @@ GrugUnit::Pipeline& GrugUnit::pipeline_for(uint32_t source) {
   if (index >= m_pipelines.size())
     m_pipelines.resize(index + 1);
   if (!m_pipelines[index]) {
-    m_pipelines[index] = std::make_unique<Pipeline>(m_params);
+    m_pipelines[index] = std::make_unique<Pipeline>(
+        m_params, std::string(basename()) + ".pipeline" + std::to_string(index));
     ++m_instance_count;
   }
   return *m_pipelines[index];
@@ -343,7 +344,8 @@ uint64_t GrugUnit::to_cycle(const sc_core::sc_time& t) const {
   return (t.value() + ticks - 1) / ticks;
 }
 
-uint64_t GrugUnit::fetch_line(uint64_t line_address, uint64_t cycle, bool& bus_error) {
+uint64_t GrugUnit::fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cycle,
+                              bool& bus_error) {
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_READ_COMMAND);
   gp.set_address(line_address);
@@ -354,6 +356,7 @@ uint64_t GrugUnit::fetch_line(uint64_t line_address, uint64_t cycle, bool& bus_e
   gp.set_dmi_allowed(false);
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   sc_core::sc_time delay = m_params.cycle * static_cast<double>(cycle) - sc_core::sc_time_stamp();
+  vp::InitiatorTag::Scope who(gp, &pipe.tag);
   out->b_transport(gp, delay);
   bus_error = gp.is_response_error();
   if (bus_error)
@@ -477,7 +480,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
           }
         }
         bool bus_error = false;
-        const uint64_t back = fetch_line(r.line_address, start, bus_error);
+        const uint64_t back = fetch_line(pipe, r.line_address, start, bus_error);
         if (pipe.mshr_free.empty()) {
           beat_stall += back - start; // blocking: the pipeline waits for the line
           stalls += back - start;

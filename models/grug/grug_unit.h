@@ -34,6 +34,7 @@
 #include "models/grug/trav_if.h"
 
 #include "tlm/config.h"
+#include "tlm/initiator.h"
 #include "tlm/register_bank.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
@@ -86,8 +87,9 @@ private:
     std::unordered_map<uint64_t, uint64_t> inflight; ///< line address -> cycle it is back
     std::vector<uint64_t> mshr_free;                 ///< per MSHR: cycle it is free again
     uint64_t busy_until = 0;                         ///< cycle the last result is ready
+    vp::InitiatorTag tag; ///< its line fetches' initiator ("grug.pipeline3")
 
-    explicit Pipeline(const GrugUnitParams& params);
+    Pipeline(const GrugUnitParams& params, std::string initiator);
     void idle(); ///< cache invalid, no miss in flight, nothing issued
   };
 
@@ -136,7 +138,7 @@ private:
   uint64_t to_cycle(const sc_core::sc_time& t) const; ///< rounded up
   /// Fetches the line at `line_address` starting at `cycle`; returns the cycle it is back, or
   /// sets `bus_error` (the line is then not filled).
-  uint64_t fetch_line(uint64_t line_address, uint64_t cycle, bool& bus_error);
+  uint64_t fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cycle, bool& bus_error);
 
 public:
   vp::RegisterBank regs; ///< the register block (bind the bus to `in`)

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,6 +28,39 @@ vp::Memory::Params dram_defaults() {
   return p;
 }
 } // namespace
+
+std::vector<std::pair<std::string, vp::TrafficGenerator::Params>>
+traffic_from_config(vp::Config& config, const sc_core::sc_time& cycle) {
+  const std::string list = config.get<std::string>(
+      "traffic.generators", "",
+      "comma-separated names of traffic generators on the bus, each set by traffic.<name>.*");
+  vp::TrafficGenerator::Params d;
+  d.cycle = cycle;
+  d.quantum_cycles = config.get<uint64_t>("traffic.quantum_cycles", d.quantum_cycles,
+                                          "cycles a traffic generator runs ahead of SystemC time");
+  constexpr uint64_t WINDOW = uint64_t{64} << 20;
+  d.base = uint64_t{PLATFORM_DRAM_BASE} + PLATFORM_DRAM_SIZE - WINDOW;
+  d.size = WINDOW;
+  std::vector<std::pair<std::string, vp::TrafficGenerator::Params>> out;
+  for (size_t start = 0; start < list.size();) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    start = comma + 1;
+    const bool valid = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!valid)
+      throw vp::ConfigError(fmt::format("config key 'traffic.generators': '{}' is not a name "
+                                        "(letters, digits and '_', separated by commas)",
+                                        name));
+    for (const auto& [other, p] : out)
+      if (other == name)
+        throw vp::ConfigError(
+            fmt::format("config key 'traffic.generators': '{}' is named twice", name));
+    out.emplace_back(name, vp::TrafficGenerator::params_from(config, "traffic." + name, d));
+  }
+  return out;
+}
 
 PlatformParams PlatformParams::from_config(vp::Config& config) {
   PlatformParams p;
@@ -91,6 +126,13 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   sim_control.on_exit(
       [this](uint32_t code, const std::string&) { host.request_exit(static_cast<int>(code)); });
 
+  // Traffic generators: further initiators, "traffic.<name>" on the bus and in the stats.
+  for (auto& [gen_name, gen_params] : traffic_from_config(config, m_params.cycle)) {
+    m_traffic.push_back(std::make_unique<vp::TrafficGenerator>(
+        ("traffic_" + gen_name).c_str(), gen_params, &stats, "traffic." + gen_name));
+    m_traffic.back()->out.bind(bus.initiator_socket("traffic." + gen_name));
+  }
+
   bus.set_timed(m_params.timed);
   dram.set_timed(m_params.timed);
   if (!m_params.trace_file.empty()) {
@@ -112,6 +154,15 @@ void Platform::load_region(const std::string& name, uint64_t address, const void
     throw std::out_of_range(fmt::format("region '{}' at {:#x} lies below global memory ({:#x})",
                                         name, address, uint64_t{PLATFORM_DRAM_BASE}));
   const uint64_t offset = address - PLATFORM_DRAM_BASE;
+  for (const auto& g : m_traffic) {
+    const vp::TrafficGenerator::Params& p = g->params();
+    if (p.read_fraction < 1.0 && p.base < address + size && address < p.base + p.size)
+      throw vp::ConfigError(fmt::format(
+          "traffic generator '{}' writes into [{:#x}, {:#x}), which overlaps region '{}' "
+          "[{:#x}, {:#x}): move its window (traffic.<name>.base, .size_bytes) or make it read "
+          "only (.read_fraction=1)",
+          g->basename(), p.base, p.base + p.size, name, address, address + size));
+  }
   if (data)
     dram.write(offset, data, size);
   dram.label_region(name, offset, size);

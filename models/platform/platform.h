@@ -8,6 +8,7 @@
 ///   GrUG fetch --+                      +-- global memory (vp::Memory) at PLATFORM_DRAM_BASE
 /// The SIMT cluster's custom-0 instructions go to the GrUG unit. Interrupts: SIMT completion
 /// and GrUG errors -> irq controller -> host core mip.MEIP. EXIT and HTIF tohost end the run.
+/// Traffic generators (traffic.generators) are further initiators on the bus.
 
 #include "models/cpu/elf_image.h"
 #include "models/grug/grug_unit.h"
@@ -21,12 +22,14 @@
 #include "tlm/router.h"
 #include "tlm/stats.h"
 #include "tlm/trace.h"
+#include "tlm/traffic_generator.h"
 
 #include <systemc>
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace platform {
 
@@ -39,12 +42,18 @@ struct PlatformParams {
   static PlatformParams from_config(vp::Config& config);
 };
 
+/// The traffic generators of `traffic.generators` (a comma-separated list of names), each
+/// from its `traffic.<name>.*` keys; by default a 64 MiB window at the top of global memory.
+std::vector<std::pair<std::string, vp::TrafficGenerator::Params>>
+traffic_from_config(vp::Config& config, const sc_core::sc_time& cycle);
+
 class Platform : public sc_core::sc_module {
 private:
   PlatformParams m_params;
   std::unique_ptr<vp::Trace> m_trace;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> m_grug_irq{"grug_irq"};
   sc_core::sc_signal<bool> m_simt_irq{"simt_irq"};
+  std::vector<std::unique_ptr<vp::TrafficGenerator>> m_traffic;
 
 public:
   vp::Router bus;
@@ -67,10 +76,12 @@ public:
   void load_host_program(std::shared_ptr<const cpu::ElfImage> elf);
   /// Copies `size` bytes to global memory at bus address `address` and labels the range
   /// `name` for the per-region byte statistics; with `data` null the range stays zero (as
-  /// after reset) and is only labelled. Throws std::out_of_range outside memory.
+  /// after reset) and is only labelled. Throws std::out_of_range outside memory, and
+  /// vp::ConfigError when a traffic generator that writes has its window over the range.
   void load_region(const std::string& name, uint64_t address, const void* data, uint64_t size);
 
   const PlatformParams& params() const { return m_params; }
+  const std::vector<std::unique_ptr<vp::TrafficGenerator>>& traffic() const { return m_traffic; }
 };
 
 } // namespace platform

@@ -50,6 +50,9 @@ public:
   /// false when account() does nothing (then the direct path does not call it); asked at
   /// every kernel launch.
   virtual bool counts_traffic() const { return true; }
+  /// The cluster core whose accesses follow (until the next call), for per-core attribution
+  /// of bus and memory traffic. Default: nothing.
+  virtual void set_source(uint32_t /*core*/) {}
 };
 
 } // namespace simt

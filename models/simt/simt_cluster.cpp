@@ -304,10 +304,11 @@ uint64_t SimtCluster::run_functional(uint64_t budget) {
   t.fn_warp = m_fn_warp.data();
   t.fn_lane = m_fn_lane.data();
   while (t.issued < budget && m_state == State::RUNNING && m_live_warps) {
-    for (auto& core : m_cores) {
-      Warp* w = core->schedule();
+    for (uint32_t c = 0; c < cores; ++c) {
+      Warp* w = m_cores[c]->schedule();
       if (!w)
         continue;
+      m_memory.set_source(c);
       // The picked warp issues up to a slice of instructions (1: instruction-level round robin).
       for (uint64_t k = 0; k < m_params.slice_instructions && t.issued < budget;) {
         if (limit && m_kernel.warp_instructions + t.issued >= limit) {
@@ -358,6 +359,7 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
   window_done = true;
   for (uint32_t c = 0; c < m_params.cores && m_state == State::RUNNING; ++c) {
     SimtCore& core = *m_cores[c];
+    m_memory.set_source(c);
     CoreTiming& timing = m_timing[c];
     uint64_t* next = &m_next_issue[size_t{c} * nwarps];
     uint32_t rr = m_rr[c]; // kept in locals for the loop, written back after it

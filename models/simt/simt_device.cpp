@@ -51,6 +51,9 @@ SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDevicePara
     m_stats = m_own_stats.get();
   }
   m_stat_cycles = &m_stats->counter("busy_cycles", "cycles", "cycles with a kernel running");
+  for (uint32_t c = 0; c < params.cluster.cores; ++c)
+    m_core_tags.push_back(std::make_unique<vp::InitiatorTag>(fmt::format("{}.core{}", basename(), c)));
+  m_source_tag = m_core_tags.empty() ? nullptr : m_core_tags.front().get();
   GlobalMemory& memory = *this;
   m_cluster = std::make_unique<SimtCluster>(m_params.cluster, memory, m_stats, m_params.timing);
   bus.register_invalidate_direct_mem_ptr(this, &SimtDevice::invalidate_direct_mem_ptr);
@@ -192,6 +195,7 @@ cpu::MemStatus SimtDevice::access(uint32_t addr, void* data, unsigned size, bool
   gp.set_streaming_width(size);
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+  vp::InitiatorTag::Scope who(gp, m_source_tag);
   bus->b_transport(gp, delay);
   if (gp.is_response_error()) {
     error.bus_error = gp.get_response_status() != tlm::TLM_ADDRESS_ERROR_RESPONSE;
@@ -231,6 +235,7 @@ cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8
   sc_core::sc_time delay = at <= now          ? sc_core::SC_ZERO_TIME
                            : m_kernel_aligned ? m_clock.until(m_kernel_start_cycle + cycle)
                                               : sc_core::sc_time::from_value(at - now);
+  vp::InitiatorTag::Scope who(gp, m_source_tag);
   bus->b_transport(gp, delay);
   if (gp.is_response_error()) {
     error.bus_error = gp.get_response_status() != tlm::TLM_ADDRESS_ERROR_RESPONSE;
@@ -245,7 +250,7 @@ cpu::MemStatus SimtDevice::transaction(uint32_t addr, uint8_t* data, const uint8
 void SimtDevice::account(uint32_t addr, uint32_t bytes, bool is_read) {
   if (m_dmi_account && addr >= m_dmi_account_base &&
       addr - m_dmi_account_base < m_dmi_account->params().size)
-    m_dmi_account->account(addr - m_dmi_account_base, bytes, is_read);
+    m_dmi_account->account(addr - m_dmi_account_base, bytes, is_read, m_source_tag);
 }
 
 void SimtDevice::end_of_elaboration() {

@@ -18,6 +18,7 @@
 #include "models/simt/simt_params.h"
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"
+#include "tlm/initiator.h"
 #include "tlm/memory.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
@@ -66,6 +67,10 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   bool m_kernel_aligned = false;     // m_kernel_start is a whole number of cycles
   vp::Memory* m_dmi_account = nullptr;
   uint64_t m_dmi_account_base = 0;
+  // Per-core initiator tags ("simt.core3") on the lanes' transactions, and the core whose
+  // accesses come now (GlobalMemory::set_source).
+  std::vector<std::unique_ptr<vp::InitiatorTag>> m_core_tags;
+  vp::InitiatorTag* m_source_tag = nullptr;
 
   void run();
   void write_ctrl(uint32_t old_value, uint32_t new_value);
@@ -85,6 +90,7 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
                              AccessError& error) override;
   void account(uint32_t addr, uint32_t bytes, bool is_read) override;
   bool counts_traffic() const override { return m_dmi_account != nullptr; }
+  void set_source(uint32_t core) override { m_source_tag = m_core_tags[core].get(); }
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
   void end_of_elaboration() override;
 
@@ -107,8 +113,8 @@ public:
   /// symbols the fault reports and per-function statistics.
   void load_image(std::shared_ptr<const cpu::ElfImage> image);
   /// Functional mode: the lanes' DMI traffic to bus addresses [base, base + memory size) is
-  /// reported to `memory` (vp::Memory::account), so its region and module byte counts cover
-  /// every mode. The platform passes its global memory and the bus base it is mapped at.
+  /// reported to `memory` (vp::Memory::account), so its region, module and per-core byte
+  /// counts cover every mode. The platform passes its global memory and the bus base it is mapped at.
   void account_dmi_to(vp::Memory& memory, uint64_t base) {
     m_dmi_account = &memory;
     m_dmi_account_base = base;

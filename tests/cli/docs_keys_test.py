@@ -2,7 +2,8 @@
 
 Reads every backticked dotted name in docs/ and README.md whose first part is a configuration
 group (run, grug, simt, memory, ...), such as `grug.cache.size`, `--set run.rays=visible` or
-`kd.*`, and passes only when each is one of: a key that `grugsim config --list --json` lists, a
+`kd.*`, and passes only when each is one of: a key that `grugsim config --list --json` lists
+(with the traffic generator `dma` of the docs' examples declared), a
 group of such keys, a statistic (or group of statistics) of a functional and a timed run, or one
 of the custom instructions (grug.trav, grug.seto, grug.setd). A name that is none of them is a
 doc that promises what the code does not have; each is printed with its file and line."""
@@ -27,16 +28,19 @@ def prefixes(names):
 def main():
     grugsim, work = sys.argv[1], sys.argv[2]
     os.makedirs(work, exist_ok=True)
-    p = subprocess.run([grugsim, "config", "--list", "--json"], capture_output=True, text=True)
+    # The docs' traffic-generator examples name one generator, `dma`.
+    p = subprocess.run([grugsim, "config", "--list", "--json", "--set", "traffic.generators=dma"],
+                       capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"docs_keys_test: grugsim config --list --json failed: {p.stderr}")
     keys = set(json.loads(p.stdout))
     stats = set()
     for mode, kernel in (("functional", "grug"), ("timed", "grug"), ("timed", "kdtree")):
         out = os.path.join(work, f"{mode}_{kernel}")
+        extra = ["--set", "traffic.generators=dma"] if kernel == "kdtree" else []
         subprocess.run([grugsim, "run", "--scene", os.path.join(ROOT, "scenes", "cornell_box.glb"),
                         "--width", "8", "--height", "8", "--mode", mode, "--kernel", kernel,
-                        "--out", out], capture_output=True, check=True)
+                        "--out", out] + extra, capture_output=True, check=True)
         with open(os.path.join(out, "stats.json"), encoding="utf-8") as f:
             stats |= set(json.load(f))
     known = keys | prefixes(keys) | stats | prefixes(stats) | INSTRUCTIONS
