@@ -447,8 +447,8 @@ Memory::InitiatorStats& Memory::initiator_stats(const InitiatorTag& tag) {
     st->bytes_written = &g.counter("bytes_written", "bytes", "bytes this initiator wrote");
     st->queue_cycles = &g.auto_histogram(
         "queue_cycles", "cycles", "cycles from request to first beat in its slowest module", 64);
-    st->latency_cycles = &g.auto_histogram(
-        "latency_cycles", "cycles", "cycles from request to completion (timed mode)", 64);
+    st->latency_cycles = &g.auto_histogram("latency_cycles", "cycles",
+                                           "cycles from request to completion (timed mode)", 64);
     const Counter* rd = st->bytes_read;
     const Counter* wr = st->bytes_written;
     g.formula("bandwidth", "bytes/cycle", "bytes this initiator moved per elapsed cycle",
@@ -560,8 +560,8 @@ Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, 
     for (size_t m = 0; m < m_params.modules; ++m) {
       if (m_module_bytes[m] == 0)
         continue;
-      done = std::max(done,
-                      reserve_module(m, m_module_addr[m], m_module_bytes[m], start, is_write));
+      done =
+          std::max(done, reserve_module(m, m_module_addr[m], m_module_bytes[m], start, is_write));
       m_module_bytes[m] = 0;
     }
   }

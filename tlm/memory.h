@@ -154,7 +154,7 @@ private:
   unsigned m_row_bits = 0;
   std::vector<std::unique_ptr<InitiatorStats>> m_initiator_stats; // by InitiatorTag::key()
   StatGroup* m_initiators_group = nullptr;
-  std::vector<Region> m_regions;        // sorted by base, disjoint
+  std::vector<Region> m_regions; // sorted by base, disjoint
   size_t m_last_region = 0;
   std::vector<ByteCounters> m_byte_counters; // [0] unlabelled, [k + 1] m_regions[k]
   std::vector<uint16_t> m_page_label;        // per page: 1 + its m_byte_counters index, 0: search

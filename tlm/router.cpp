@@ -130,9 +130,9 @@ Router::InitiatorStats Router::make_stats(StatGroup& g) {
                          "a region's end crossed, or an error from the target)");
   st.queue_cycles = &g.auto_histogram("queue_cycles", "cycles",
                                       "cycles from request to bus grant (contention)", 64);
-  st.latency_cycles = &g.auto_histogram(
-      "latency_cycles", "cycles",
-      "cycles from request to response, the target's included (timed mode)", 64);
+  st.latency_cycles =
+      &g.auto_histogram("latency_cycles", "cycles",
+                        "cycles from request to response, the target's included (timed mode)", 64);
   return st;
 }
 

@@ -30,15 +30,14 @@ std::string TrafficGenerator::problem(const Params& p) {
     return fmt::format("size_bytes {} is smaller than one request ({} bytes)", p.size,
                        p.request_bytes);
   if (p.size - 1 > ~uint64_t{0} - p.base)
-    return fmt::format("the window at {:#x} of {:#x} bytes wraps around the address space",
-                       p.base, p.size);
+    return fmt::format("the window at {:#x} of {:#x} bytes wraps around the address space", p.base,
+                       p.size);
   if (!(p.read_fraction >= 0.0 && p.read_fraction <= 1.0))
     return fmt::format("read_fraction {} is not in 0..1", p.read_fraction);
   if (p.pattern == Pattern::STRIDED && p.stride_bytes == 0)
     return "stride_bytes must be at least 1 for the strided pattern";
   if (p.interval_cycles == 0 && (p.outstanding == 0 || p.outstanding > 1024))
-    return fmt::format("outstanding {} is not in 1..1024 (or set interval_cycles)",
-                       p.outstanding);
+    return fmt::format("outstanding {} is not in 1..1024 (or set interval_cycles)", p.outstanding);
   if (p.stop_cycle != 0 && p.stop_cycle <= p.start_cycle)
     return fmt::format("stop_cycle {} is not after start_cycle {}", p.stop_cycle, p.start_cycle);
   if (p.quantum_cycles == 0)
@@ -52,10 +51,10 @@ TrafficGenerator::Params TrafficGenerator::params_from(Config& cfg, const std::s
                                                        const Params& d) {
   Params p = d;
   p.pattern = [&] {
-    const std::string v = cfg.get_enum(prefix + ".pattern", pattern_name(d.pattern),
-                                       {"linear", "random", "strided"},
-                                       "address pattern: linear (consecutive requests), random "
-                                       "(uniform over the window) or strided (stride_bytes apart)");
+    const std::string v =
+        cfg.get_enum(prefix + ".pattern", pattern_name(d.pattern), {"linear", "random", "strided"},
+                     "address pattern: linear (consecutive requests), random "
+                     "(uniform over the window) or strided (stride_bytes apart)");
     return v == "random" ? Pattern::RANDOM : v == "strided" ? Pattern::STRIDED : Pattern::LINEAR;
   }();
   p.base = cfg.get<uint64_t>(prefix + ".base", d.base, "first bus address of the window");
@@ -73,8 +72,8 @@ TrafficGenerator::Params TrafficGenerator::params_from(Config& cfg, const std::s
   p.outstanding = cfg.get<uint32_t>(prefix + ".outstanding", d.outstanding,
                                     "closed loop: requests in flight (each issues its next "
                                     "request when its response is back)");
-  p.start_cycle = cfg.get<uint64_t>(prefix + ".start_cycle", d.start_cycle,
-                                    "cycle of the first request");
+  p.start_cycle =
+      cfg.get<uint64_t>(prefix + ".start_cycle", d.start_cycle, "cycle of the first request");
   p.stop_cycle = cfg.get<uint64_t>(prefix + ".stop_cycle", d.stop_cycle,
                                    "no request at or after this cycle; 0: until the run ends");
   p.max_requests = cfg.get<uint64_t>(prefix + ".max_requests", d.max_requests,
@@ -111,8 +110,7 @@ TrafficGenerator::TrafficGenerator(const sc_core::sc_module_name& name, const Pa
   s.formula("bandwidth", "bytes/cycle", "bytes per cycle from the first issue to the last response",
             [this] {
               const uint64_t span = m_last_done > m_first_issue ? m_last_done - m_first_issue : 0;
-              return span ? static_cast<double>(m_bytes->value()) / static_cast<double>(span)
-                          : 0.0;
+              return span ? static_cast<double>(m_bytes->value()) / static_cast<double>(span) : 0.0;
             });
   SC_HAS_PROCESS(TrafficGenerator);
   SC_THREAD(run);
@@ -190,8 +188,8 @@ void TrafficGenerator::run() {
     ++*(read ? m_reads : m_writes);
     if (tx.is_response_error()) {
       if (m_errors->value() == 0)
-        log_warning(name(), "{} of {} bytes at {:#x}: {}", read ? "read" : "write",
-                    p.request_bytes, tx.get_address(), tx.get_response_string());
+        log_warning(name(), "{} of {} bytes at {:#x}: {}", read ? "read" : "write", p.request_bytes,
+                    tx.get_address(), tx.get_response_string());
       ++*m_errors;
     } else {
       *m_bytes += p.request_bytes;

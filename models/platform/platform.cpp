@@ -132,6 +132,7 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
         ("traffic_" + gen_name).c_str(), gen_params, &stats, "traffic." + gen_name));
     m_traffic.back()->out.bind(bus.initiator_socket("traffic." + gen_name));
   }
+  check_traffic_window("simt_stacks", PLATFORM_SIMT_STACK_BASE, PLATFORM_SIMT_STACK_SIZE);
 
   bus.set_timed(m_params.timed);
   dram.set_timed(m_params.timed);
@@ -142,8 +143,31 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   }
 }
 
+void Platform::check_traffic_window(const std::string& name, uint64_t address,
+                                    uint64_t size) const {
+  for (const auto& g : m_traffic) {
+    const vp::TrafficGenerator::Params& p = g->params();
+    if (p.read_fraction < 1.0 && p.base < address + size && address < p.base + p.size)
+      throw vp::ConfigError(fmt::format(
+          "traffic generator '{}' writes into [{:#x}, {:#x}), which overlaps region '{}' "
+          "[{:#x}, {:#x}): move its window (traffic.<name>.base, .size_bytes) or make it read "
+          "only (.read_fraction=1)",
+          g->basename(), p.base, p.base + p.size, name, address, address + size));
+  }
+}
+
 void Platform::load_host_program(std::shared_ptr<const cpu::ElfImage> elf) {
   elf->check_fits({{PLATFORM_DRAM_BASE, dram.params().size}});
+  for (const cpu::ElfImage::Segment& s : elf->segments())
+    check_traffic_window(fmt::format("program segment at {:#x}", s.addr), s.addr,
+                         std::max<uint64_t>(s.mem_size, 1));
+  // The runtime's heap and stack lie after the segments, up to __stack_top (firmware/runtime).
+  if (const auto top = elf->symbol_address("__stack_top"); top && !elf->segments().empty()) {
+    uint64_t low = *top;
+    for (const cpu::ElfImage::Segment& s : elf->segments())
+      low = std::min<uint64_t>(low, s.addr);
+    check_traffic_window("program memory up to __stack_top", low, *top - low);
+  }
   simt.load_image(elf); // kernels linked into the host program; launched through registers
   host.load(std::move(elf));
 }
@@ -154,15 +178,7 @@ void Platform::load_region(const std::string& name, uint64_t address, const void
     throw std::out_of_range(fmt::format("region '{}' at {:#x} lies below global memory ({:#x})",
                                         name, address, uint64_t{PLATFORM_DRAM_BASE}));
   const uint64_t offset = address - PLATFORM_DRAM_BASE;
-  for (const auto& g : m_traffic) {
-    const vp::TrafficGenerator::Params& p = g->params();
-    if (p.read_fraction < 1.0 && p.base < address + size && address < p.base + p.size)
-      throw vp::ConfigError(fmt::format(
-          "traffic generator '{}' writes into [{:#x}, {:#x}), which overlaps region '{}' "
-          "[{:#x}, {:#x}): move its window (traffic.<name>.base, .size_bytes) or make it read "
-          "only (.read_fraction=1)",
-          g->basename(), p.base, p.base + p.size, name, address, address + size));
-  }
+  check_traffic_window(name, address, size);
   if (data)
     dram.write(offset, data, size);
   dram.label_region(name, offset, size);

@@ -55,6 +55,10 @@ private:
   sc_core::sc_signal<bool> m_simt_irq{"simt_irq"};
   std::vector<std::unique_ptr<vp::TrafficGenerator>> m_traffic;
 
+  /// Throws vp::ConfigError when a traffic generator that writes has its window over
+  /// [address, address + size), the memory of `name`.
+  void check_traffic_window(const std::string& name, uint64_t address, uint64_t size) const;
+
 public:
   vp::Router bus;
   vp::Memory dram;
@@ -72,7 +76,8 @@ public:
 
   /// Loads `elf` into global memory over the bus and resets the host core at its entry; the
   /// SIMT cluster analyses the same image for the kernels the host program launches.
-  /// Throws cpu::ElfError when a segment lies outside global memory.
+  /// Throws cpu::ElfError when a segment lies outside global memory, vp::ConfigError when a
+  /// writing traffic generator covers one.
   void load_host_program(std::shared_ptr<const cpu::ElfImage> elf);
   /// Copies `size` bytes to global memory at bus address `address` and labels the range
   /// `name` for the per-region byte statistics; with `data` null the range stays zero (as

@@ -52,7 +52,8 @@ SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDevicePara
   }
   m_stat_cycles = &m_stats->counter("busy_cycles", "cycles", "cycles with a kernel running");
   for (uint32_t c = 0; c < params.cluster.cores; ++c)
-    m_core_tags.push_back(std::make_unique<vp::InitiatorTag>(fmt::format("{}.core{}", basename(), c)));
+    m_core_tags.push_back(
+        std::make_unique<vp::InitiatorTag>(fmt::format("{}.core{}", basename(), c)));
   m_source_tag = m_core_tags.empty() ? nullptr : m_core_tags.front().get();
   GlobalMemory& memory = *this;
   m_cluster = std::make_unique<SimtCluster>(m_params.cluster, memory, m_stats, m_params.timing);

@@ -114,7 +114,8 @@ public:
   void load_image(std::shared_ptr<const cpu::ElfImage> image);
   /// Functional mode: the lanes' DMI traffic to bus addresses [base, base + memory size) is
   /// reported to `memory` (vp::Memory::account), so its region, module and per-core byte
-  /// counts cover every mode. The platform passes its global memory and the bus base it is mapped at.
+  /// counts cover every mode. The platform passes its global memory and the bus base it is mapped
+  /// at.
   void account_dmi_to(vp::Memory& memory, uint64_t base) {
     m_dmi_account = &memory;
     m_dmi_account_base = base;

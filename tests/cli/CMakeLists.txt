@@ -270,6 +270,15 @@ add_test(NAME docs.config_keys
 set_tests_properties(docs.config_keys PROPERTIES LABELS quick TIMEOUT 120
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 
+# Contention features end to end: per-initiator attribution, DRAM timing, traffic generators,
+# auto-width histograms, determinism, tools/initiators.py and the generator-overlap error.
+add_test(NAME grugsim_run.contention
+  COMMAND ${GRUG_EXPECT_RUN} 0 "contention_test: passed"
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/contention_test.py $<TARGET_FILE:grugsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/contention)
+set_tests_properties(grugsim_run.contention PROPERTIES LABELS quick TIMEOUT 60
+                     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
 # run.exr and run.heatmaps: the fixture writes the per-pixel buffers, the test reads them back.
 add_test(NAME grugsim_run.pixel_buffers
   COMMAND ${GRUG_EXPECT_RUN} 0 "wrote .*depth\\.exr, triangle_id\\.exr, work\\.exr, heat_down_steps\\.png, heat_tests\\.png, heat_groups\\.png"

@@ -626,8 +626,8 @@ TEST(Memory, DramRowHitMissAndConflictLatencies) {
   cpu.script = [&](ScriptInitiator& c) {
     uint32_t word = 0;
     const uint64_t row = 1024, bank_stride = 4 * row; // the next row of the same bank
-    for (uint64_t local : {uint64_t{0}, uint64_t{8}, bank_stride, bank_stride + 64, row,
-                           uint64_t{0}}) {
+    for (uint64_t local :
+         {uint64_t{0}, uint64_t{8}, bank_stride, bank_stride + 64, row, uint64_t{0}}) {
       sc_time d = sc_core::SC_ZERO_TIME;
       EXPECT_EQ(c.access(false, module0(local), &word, 4, d), tlm::TLM_OK_RESPONSE);
       got.push_back(delay_cycles(d));

@@ -50,9 +50,9 @@ TEST(ReservationTimeline, SplitsAcrossGapsAndMerges) {
 // A contiguous reservation skips gaps too short for it (a DRAM activation is never split).
 TEST(ReservationTimeline, ContiguousReservationTakesTheFirstGapThatHoldsIt) {
   ReservationTimeline t;
-  t.reserve(10, 5); // [10,15)
-  t.reserve(18, 5); // [18,23)
-  t.reserve(26, 2); // [26,28)
+  t.reserve(10, 5);                    // [10,15)
+  t.reserve(18, 5);                    // [18,23)
+  t.reserve(26, 2);                    // [26,28)
   auto g = t.reserve_contiguous(8, 3); // 8..9 is too short; 15..17 holds it
   EXPECT_EQ(g.first, 15u);
   EXPECT_EQ(g.end, 18u);

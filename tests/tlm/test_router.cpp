@@ -402,6 +402,6 @@ TEST(Router, AttributesTransactionsToTheirInitiatorTags) {
   EXPECT_EQ(counter(stats, "dram.initiators.cluster.core1.bytes_written"), 3u * 64);
   const auto* lat = dynamic_cast<const vp::Histogram*>(stats.find("bus.cluster.latency_cycles"));
   ASSERT_NE(lat, nullptr);
-  EXPECT_EQ(lat->count(), 4u); // the unmapped one never reached a target
+  EXPECT_EQ(lat->count(), 4u);   // the unmapped one never reached a target
   EXPECT_EQ(lat->min(), 2 + 20); // bus latency, then the memory's
 }
