@@ -433,11 +433,11 @@ uint64_t Memory::elapsed_cycles() const {
   return std::max<uint64_t>(sc_core::sc_time_stamp().value() / m_clock.cycle_ticks(), m_last_done);
 }
 
-Memory::InitiatorStats& Memory::initiator_stats(const InitiatorTag& tag) {
+Memory::InitiatorStats& Memory::new_initiator_stats(const InitiatorTag& tag) {
   if (tag.key() >= m_initiator_stats.size())
     m_initiator_stats.resize(tag.key() + 1);
   auto& st = m_initiator_stats[tag.key()];
-  if (!st) {
+  {
     StatGroup& g = m_initiators_group->group(tag.name());
     st = std::make_unique<InitiatorStats>();
     st->requests = &g.counter("requests", "transactions",
@@ -447,8 +447,6 @@ Memory::InitiatorStats& Memory::initiator_stats(const InitiatorTag& tag) {
     st->bytes_written = &g.counter("bytes_written", "bytes", "bytes this initiator wrote");
     st->queue_cycles = &g.auto_histogram(
         "queue_cycles", "cycles", "cycles from request to first beat in its slowest module", 64);
-    st->latency_cycles = &g.auto_histogram("latency_cycles", "cycles",
-                                           "cycles from request to completion (timed mode)", 64);
     const Counter* rd = st->bytes_read;
     const Counter* wr = st->bytes_written;
     g.formula("bandwidth", "bytes/cycle", "bytes this initiator moved per elapsed cycle",
@@ -604,12 +602,9 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
   if (m_params.timed) {
     const uint64_t start = m_clock.cycles_ceil(m_clock.now() + delay.value());
     m_queue_scratch = 0;
-    const uint64_t done = schedule(addr, len, start, is_write);
-    delay = m_clock.until(done);
-    if (who) {
+    delay = m_clock.until(schedule(addr, len, start, is_write));
+    if (who)
       who->queue_cycles->sample_integer(m_queue_scratch);
-      who->latency_cycles->sample_integer(done - start);
-    }
   }
   tx.set_dmi_allowed(!m_params.timed);
   tx.set_response_status(tlm::TLM_OK_RESPONSE);

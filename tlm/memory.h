@@ -14,7 +14,8 @@
 /// Functional mode: no delay, DMI granted one page at a time.
 ///
 /// Attribution: a transaction's InitiatorTag (set by the router) names the initiator whose
-/// group under `initiators` counts it (requests, bytes, latency, queueing, bandwidth).
+/// group under `initiators` counts it (requests, bytes, queueing, bandwidth; the router has
+/// each initiator's latency).
 /// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
 
 #include "tlm/config.h"
@@ -93,7 +94,6 @@ private:
     Counter* bytes_read;
     Counter* bytes_written;
     Histogram* queue_cycles;
-    Histogram* latency_cycles;
   };
   /// One DRAM bank: its activations and precharges, and the row it holds open.
   struct Bank {
@@ -125,7 +125,13 @@ private:
   /// `start` (after activating the row; precharging another first), with the row statistics.
   uint64_t open_row(size_t m, uint64_t addr, uint64_t start);
   /// The stats of the initiator a tag names (made when first seen).
-  InitiatorStats& initiator_stats(const InitiatorTag& tag);
+  InitiatorStats& initiator_stats(const InitiatorTag& tag) {
+    const uint32_t k = tag.key();
+    if (__builtin_expect(k < m_initiator_stats.size() && m_initiator_stats[k] != nullptr, 1))
+      return *m_initiator_stats[k];
+    return new_initiator_stats(tag);
+  }
+  [[gnu::noinline]] InitiatorStats& new_initiator_stats(const InitiatorTag& tag);
   /// Cycles since the start of simulation, or to the last completion if that is later.
   uint64_t elapsed_cycles() const;
   /// Adds `size` >= 1 bytes at `addr` to the region byte counts (one lookup within a page).

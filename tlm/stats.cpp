@@ -104,6 +104,15 @@ void Histogram::widen_to(double v) {
   }
 }
 
+void Histogram::sample_past_the_end(uint64_t v) {
+  if (!m_auto) {
+    ++m_overflow;
+    return;
+  }
+  widen_to(static_cast<double>(v));
+  ++m_buckets[(v - m_lower_integer) >> m_width_shift];
+}
+
 Histogram::Histogram(std::string name, std::string unit, std::string desc, Log2Buckets shape)
     : Stat(std::move(name), std::move(unit), std::move(desc)), m_lower(0.0), m_width(0.0),
       m_log2(true) {

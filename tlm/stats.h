@@ -137,7 +137,7 @@ public:
   void sample(double v, uint64_t count = 1);
   /// sample(double(v)) without floating-point division (a hot path: cycle counts); the
   /// same buckets, sum, min and max. (A log2 histogram takes sample_log2(), out of this path.)
-  void sample_integer(uint64_t v) {
+  [[gnu::always_inline]] void sample_integer(uint64_t v) {
     if (v >= m_integer_limit) {
       if (m_log2)
         sample_log2(v);
@@ -154,16 +154,11 @@ public:
       ++m_underflow;
       return;
     }
-    uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
-    if (bucket >= m_buckets.size()) {
-      if (!m_auto) {
-        ++m_overflow;
-        return;
-      }
-      widen_to(d);
-      bucket = (v - m_lower_integer) >> m_width_shift;
-    }
-    ++m_buckets[bucket];
+    const uint64_t bucket = (v - m_lower_integer) >> m_width_shift;
+    if (__builtin_expect(bucket >= m_buckets.size(), 0))
+      sample_past_the_end(v);
+    else
+      ++m_buckets[bucket];
   }
   /// Samples taken, NaN excluded (= sum of buckets + underflow + overflow).
   uint64_t count() const { return m_count; }
@@ -195,6 +190,9 @@ private:
   /// Auto-width: doubles the bucket width (merging bucket pairs) until `v` falls in a bucket,
   /// or the width reached MAX_AUTO_WIDTH.
   void widen_to(double v);
+  /// sample_integer()'s bucket for `v` at or past the last edge (counted in min, max, count
+  /// and sum already): overflow, or an auto-width histogram widens first.
+  [[gnu::cold, gnu::noinline]] void sample_past_the_end(uint64_t v);
   /// Whole numbers below this convert to double exactly, with exact differences.
   static constexpr uint64_t INTEGER_LIMIT = uint64_t{1} << 52;
   double m_lower;

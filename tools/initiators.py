@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Per-initiator traffic of one run (docs/contention.md): reads a stats.json that `grugsim run`,
 `kernel` or `elf` wrote and prints one row per initiator the memory saw (the host core, each
-SIMT core, each GrUG pipeline, each traffic generator): requests, bytes read and written,
-bandwidth in bytes per cycle, mean and largest latency and mean queueing in cycles (timed
-mode), and the bus's view of the same initiator (mean bus queueing). --group sums the
+SIMT core, each GrUG pipeline, each traffic generator): requests, bytes read and written and
+bandwidth in bytes per cycle at the memory, mean and largest latency (request to response, as
+the bus saw it) and mean queueing at the memory modules and at the bus, in cycles (timed mode). --group sums the
 initiators under a prefix (simt, grug, traffic) into one row each. --csv writes the rows.
 
     tools/initiators.py STATS.json [--group] [--csv FILE]
@@ -34,7 +34,7 @@ def histogram(stats, key):
 
 def row(stats, name):
     g = f"{PREFIX}{name}."
-    n, lat_sum, lat_max = histogram(stats, g + "latency_cycles")
+    n, lat_sum, lat_max = histogram(stats, f"bus.{name}.latency_cycles")
     qn, q_sum, _ = histogram(stats, g + "queue_cycles")
     bn, b_sum, _ = histogram(stats, f"bus.{name}.queue_cycles")
     return {

@@ -692,7 +692,7 @@ TEST(Memory, DramKeysAreCheckedAndNamed) {
 }
 
 // Every initiator behind the router is its own group under memory.initiators: requests,
-// bytes, queueing and latency per initiator, and bandwidth as a derived statistic.
+// bytes and queueing per initiator, and bandwidth as a derived statistic.
 TEST(Memory, CountsEveryInitiatorSeparately) {
   System sys("att", 2, 1, paper_memory(20), true);
   for (uint64_t i = 0; i < 16; ++i) { // both hammer module 0: one queues behind the other
@@ -712,10 +712,14 @@ TEST(Memory, CountsEveryInitiatorSeparately) {
   const double q0 = j["sys.att_mem.initiators.init0.queue_cycles"]["sum"];
   const double q1 = j["sys.att_mem.initiators.init1.queue_cycles"]["sum"];
   EXPECT_GT(q0 + q1, 0.0);
-  EXPECT_EQ(std::min(j["sys.att_mem.initiators.init0.latency_cycles"]["min"].get<double>(),
-                     j["sys.att_mem.initiators.init1.latency_cycles"]["min"].get<double>()),
-            20 + 7); // the first request is unloaded: L and 7 more beats
-  EXPECT_EQ(j["sys.att_mem.initiators.init1.latency_cycles"]["count"], 17);
+  EXPECT_EQ(std::min(j["sys.att_mem.initiators.init0.queue_cycles"]["min"].get<double>(),
+                     j["sys.att_mem.initiators.init1.queue_cycles"]["min"].get<double>()),
+            0); // the first request is unloaded
+  EXPECT_EQ(j["sys.att_mem.initiators.init1.queue_cycles"]["count"], 17);
+  // The router has each initiator's latency: the bus (1 cycle), L and 7 more beats unloaded.
+  EXPECT_EQ(std::min(j["sys.att_bus.init0.latency_cycles"]["min"].get<double>(),
+                     j["sys.att_bus.init1.latency_cycles"]["min"].get<double>()),
+            1 + 20 + 7);
   const double bw = j["sys.att_mem.bandwidth"]["value"];
   const double bw0 = j["sys.att_mem.initiators.init0.bandwidth"]["value"];
   const double bw1 = j["sys.att_mem.initiators.init1.bandwidth"]["value"];
