@@ -176,6 +176,7 @@ def main():
     ap.add_argument("--timed-scenes", nargs="*", default=list(TIMED_SCENES),
                     help="scene file names of the timed frames (default: bunny, kitchen, dragon)")
     args = ap.parse_args()
+    sweep.require_dask()  # may run this script again under the venv: before any output
     plt = plot_common.pyplot("paper.py")
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
 

@@ -86,6 +86,7 @@ def main():
     where.add_argument("--workers", type=int, default=0, help="local Dask workers (default: one per core)")
     where.add_argument("--scheduler", help="a running Dask scheduler's address")
     args = ap.parse_args()
+    sweep.require_dask()  # may run this script again under the venv: before any output
     scenes = args.scenes or scenes_default()
     if args.plot:
         plot_common.require("study_frame")  # before the runs

@@ -96,6 +96,7 @@ def main():
                        help="local Dask workers (default 1: the host times are measured)")
     where.add_argument("--scheduler", help="a running Dask scheduler's address")
     args = ap.parse_args()
+    sweep.require_dask()  # may run this script again under the venv: before any output
     if any(q < 1 for q in args.quanta):
         ap.error("--quanta: every quantum is at least 1 cycle")
     quanta = sorted(set(args.quanta) | {1})  # the reference is always run

@@ -351,10 +351,8 @@ def run_sweep(spec, spec_path, out, grugsim, workers=0, scheduler=None, force=Fa
     rows in spec order (each with "config", "status", "stats" (flattened), "out" (the point's
     grugsim output folder), ...) and the number of failed points; nothing with dry_run."""
     log = log or (lambda line: print(line, flush=True))
-    # Dask's local workers are forked: what the caller printed and has not flushed yet would
-    # be written again by every worker (a study's table header twice).
-    sys.stdout.flush()
-    sys.stderr.flush()
+    if not dry_run:
+        require_dask()  # may run the script again under the venv: before the first line
     points = expand(spec, spec_path)
     grugsim = os.path.realpath(grugsim)
     if not os.access(grugsim, os.X_OK):
