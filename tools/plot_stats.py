@@ -5,7 +5,9 @@ folder beside the stats file):
   - every series (a line over its x unit; `rays.completed` is the paper's Fig. 7);
   - every breakdown (a bar per part, with its share of the total);
   - every histogram (its buckets, with count, mean, min and max, and the samples below and
-    above the buckets);
+    above the buckets), except those of numbered instances (each SIMT core, each GrUG
+    pipeline: `bus.simt.core3.latency_cycles`), which get one figure per statistic with the
+    mean and the largest sample of every instance;
   - the SIMT function profile, when the run has one: lane instructions of the --top functions
     (default 20), each labelled with its SIMT efficiency.
 A statistic with nothing to draw in this run (a series without points, a histogram without
@@ -117,6 +119,41 @@ def plot_histogram(plt, key, stat, path):
     save(plt, fig, path)
 
 
+INSTANCE = re.compile(r"\.(core|pipeline)(\d+)\.")
+
+
+def instance_families(stats):
+    """{family key ("bus.simt.coreN.latency_cycles"): [(instance number, key), ...]} for the
+    histograms of numbered instances (each SIMT core, each GrUG pipeline) with samples: drawn
+    as one figure per family, not one per instance."""
+    families = {}
+    for key, stat in stats.items():
+        m = INSTANCE.search(key)
+        if m and stat.get("type") == "histogram" and has_samples("histogram", stat):
+            family = key[:m.start()] + f".{m.group(1)}N." + key[m.end():]
+            families.setdefault(family, []).append((int(m.group(2)), key))
+    return {f: sorted(v) for f, v in families.items() if len(v) > 1}
+
+
+def plot_instances(plt, family, members, stats, path):
+    """Mean (bar) and largest sample (dot) of each instance's histogram."""
+    numbers = [n for n, _ in members]
+    means = [stats[k].get("mean") or 0 for _, k in members]
+    maxima = [stats[k].get("max") or 0 for _, k in members]
+    fig, ax = plt.subplots(figsize=(max(6, 0.25 * len(members) + 2), 4))
+    ax.bar(numbers, means, color="tab:blue", label="mean")
+    ax2 = ax.twinx()
+    ax2.plot(numbers, maxima, "o", color="tab:red", markersize=3, label="max")
+    kind = re.search(r"\.(core|pipeline)N\.", family).group(1)
+    ax.set_xlabel(f"{kind} number")
+    unit = stats[members[0][1]].get("unit", "")
+    ax.set_ylabel(f"mean, {unit}")
+    ax2.set_ylabel(f"max, {unit}", color="tab:red")
+    desc = stats[members[0][1]].get("desc", "")
+    ax.set_title(f"{family} ({len(members)} instances)\n{desc}", fontsize=8)
+    save(plt, fig, path)
+
+
 def function_profile(stats):
     """{function: (lane instructions, efficiency)} from simt.functions.<f>.* (or any prefix
     ending in .functions)."""
@@ -187,9 +224,17 @@ def main():
     os.makedirs(out, exist_ok=True)
     drawers = {"series": plot_series, "breakdown": plot_breakdown, "histogram": plot_histogram}
     written, empty = [], []
+    families = instance_families(stats)
+    grouped = {k for members in families.values() for _, k in members}
+    for family in sorted(families):
+        path = os.path.join(out, file_name("instances", family))
+        plot_instances(plt, family, families[family], stats, path)
+        written.append(path)
     for key in sorted(stats):
         stat = stats[key]
         kind = stat.get("type")
+        if key in grouped:
+            continue  # in its family's figure
         if kind in drawers and not has_samples(kind, stat):
             empty.append(key)  # e.g. latency histograms of a functional-mode run
         elif kind in drawers:

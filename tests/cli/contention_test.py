@@ -5,7 +5,8 @@ writer) must still match its native reference and Embree, and its statistics mus
 every SIMT core, GrUG pipeline, the host and each generator is its own initiator in the bus and
 the memory, their requests sum to the totals, every DRAM access is a row hit, miss or conflict,
 no latency or queueing histogram overflows, and the same run twice gives the same statistics.
-tools/initiators.py prints one row per initiator group. A generator that writes into the scene
+tools/initiators.py prints one row per initiator group, tools/plot_stats.py one figure per
+per-core statistic. A generator that writes into the scene
 is an error naming both, before any ray."""
 import json
 import os
@@ -115,6 +116,23 @@ def main():
     groups = [line.split()[0] for line in p.stdout.splitlines()[1:]]
     if groups != ["grug", "host", "simt", "traffic"]:
         fail(f"tools/initiators.py --group printed rows {groups}:\n{p.stdout}")
+
+    # tools/plot_stats.py: one figure per per-core statistic, none per core.
+    plots = os.path.join(work, "plots")
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "plot_stats.py"),
+                        os.path.join(a, "stats.json"), "--out", plots], capture_output=True,
+                       text=True)
+    if p.returncode != 0:
+        fail(f"tools/plot_stats.py exited {p.returncode}: {p.stderr}")
+    drawn = set(os.listdir(plots))
+    for want in ("instances_bus_simt_coreN_latency_cycles.png",
+                 "instances_memory_initiators_simt_coreN_queue_cycles.png",
+                 "histogram_traffic_noise_latency_cycles.png"):
+        if want not in drawn:
+            fail(f"tools/plot_stats.py drew no {want} (drew {sorted(drawn)[:8]}...)")
+    per_core = [f for f in drawn if re.search(r"_core\d+_|_pipeline\d+_", f)]
+    if per_core:
+        fail(f"tools/plot_stats.py drew per-core figures: {per_core[:4]}")
 
     # A writing generator over the scene's memory: an error naming both, exit status 1.
     text = run(grugsim, os.path.join(work, "bad"),
