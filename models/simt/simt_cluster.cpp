@@ -192,6 +192,7 @@ void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   m_mem.set_accounting(m_memory.counts_traffic());
   m_timing.clear();
   m_window_end = TIMED_WINDOW;
+  m_first_core = 0;
   if (m_params.timed) {
     const auto uses = std::make_shared<CoreTiming::UseTable>(); // every core runs the kernel
     for (uint32_t c = 0; c < m_params.cores; ++c)
@@ -269,8 +270,10 @@ uint64_t SimtCluster::run(uint64_t budget) {
   while (m_state == State::RUNNING && issued < budget) {
     bool window_done = false;
     issued += run_timed(m_window_end, budget - issued, window_done);
-    if (window_done)
+    if (window_done) {
       m_window_end += TIMED_WINDOW;
+      m_first_core = (m_first_core + 1) % m_params.cores;
+    }
   }
   return issued;
 }
@@ -281,7 +284,10 @@ uint64_t SimtCluster::run_until(uint64_t until) {
   if (!m_params.timed)
     return run_functional(~uint64_t{0});
   bool window_done = false;
-  return run_timed(until, ~uint64_t{0}, window_done);
+  const uint64_t issued = run_timed(until, ~uint64_t{0}, window_done);
+  if (window_done)
+    m_first_core = (m_first_core + 1) % m_params.cores;
+  return issued;
 }
 
 WarpEnv SimtCluster::warp_env() {
@@ -357,7 +363,10 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
   uint64_t* fn_lane = m_fn_lane.data();
   const uint32_t nwarps = m_params.warps_per_core;
   window_done = true;
-  for (uint32_t c = 0; c < m_params.cores && m_state == State::RUNNING; ++c) {
+  // Each window starts at the next core (round robin): the core that runs first in a window
+  // takes the shared resources' free cycles first, and rotating spreads that advantage evenly.
+  for (uint32_t i = 0; i < m_params.cores && m_state == State::RUNNING; ++i) {
+    const uint32_t c = (m_first_core + i) % m_params.cores;
     SimtCore& core = *m_cores[c];
     m_memory.set_source(c);
     CoreTiming& timing = m_timing[c];

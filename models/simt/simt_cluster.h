@@ -171,6 +171,7 @@ private:
   static constexpr uint64_t NOT_READY = ~uint64_t{0};
   static constexpr uint64_t NO_THREADS = NOT_READY - 1; // the slot has no live warp
   uint64_t m_window_end = 0;
+  uint32_t m_first_core = 0; // timed: the core that runs first in the next window
   uint32_t m_live_warps = 0; // warp slots with live threads
   std::vector<uint64_t> m_completions;
   KernelStats* m_kstats = nullptr;
