@@ -50,6 +50,7 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
   m_interleave_bits = log2_exact(params.interleave_bytes);
   m_module_mask = params.modules > 1 && is_power_of_two(params.modules) ? params.modules - 1 : 0;
   m_pages.resize(static_cast<size_t>(ceil_div(params.size, PAGE_SIZE)));
+  m_shared.resize(m_pages.size(), nullptr);
   m_timelines.assign(params.modules, ReservationTimeline(params.max_intervals));
   m_module_bytes.assign(params.modules, 0);
   m_module_addr.assign(params.modules, 0);
@@ -71,6 +72,9 @@ Memory::Memory(const sc_core::sc_module_name& name, const Params& params, StatGr
       &s.counter("unlabelled_bytes_written", "bytes", "bytes written outside labels");
   s.formula("pages", "pages", "backing pages allocated (64 KiB each)",
             [this] { return static_cast<double>(m_pages_allocated); });
+  s.formula("shared_pages", "pages",
+            "pages read from a loader's buffer without a copy (copied when first written)",
+            [this] { return static_cast<double>(m_pages_shared); });
   s.formula("bandwidth", "bytes/cycle", "bytes read and written per elapsed cycle", [this] {
     double bytes = 0;
     for (const ModuleStats& ms : m_module_stats)
@@ -290,8 +294,47 @@ uint8_t* Memory::page_for_write(uint64_t page) {
   if (!p) {
     p = std::make_unique<uint8_t[]>(PAGE_SIZE); // value-initialised: zero
     ++m_pages_allocated;
+    if (const uint8_t*& shared = m_shared[static_cast<size_t>(page)]) {
+      std::memcpy(p.get(), shared, PAGE_SIZE); // copy on write (or on a DMI grant)
+      shared = nullptr;
+      --m_pages_shared;
+    }
   }
   return p.get();
+}
+
+inline const uint8_t* Memory::page_for_read(uint64_t page) const {
+  const auto& p = m_pages[static_cast<size_t>(page)];
+  return p ? p.get() : m_shared[static_cast<size_t>(page)];
+}
+
+void Memory::share(uint64_t addr, uint64_t size, const uint8_t* bytes,
+                   std::shared_ptr<const void> owner) {
+  if (addr > m_params.size || size > m_params.size - addr)
+    throw std::out_of_range(fmt::format("memory '{}': sharing {} bytes at 0x{:x} leaves 0..0x{:x}",
+                                        name(), size, addr, m_params.size));
+  // Whole pages that hold no data yet are backed by the caller's bytes; the rest is copied.
+  const uint64_t end = addr + size;
+  const uint64_t first_full = (addr + PAGE_SIZE - 1) & ~(PAGE_SIZE - 1);
+  const uint64_t last_full = end & ~(PAGE_SIZE - 1);
+  if (first_full >= last_full) {
+    copy_in(addr, bytes, size);
+    return;
+  }
+  copy_in(addr, bytes, first_full - addr);
+  for (uint64_t a = first_full; a < last_full; a += PAGE_SIZE) {
+    const size_t page = static_cast<size_t>(a >> PAGE_BITS);
+    const uint8_t* src = bytes + (a - addr);
+    if (m_pages[page]) {
+      std::memcpy(m_pages[page].get(), src, PAGE_SIZE);
+    } else {
+      if (!m_shared[page])
+        ++m_pages_shared;
+      m_shared[page] = src;
+    }
+  }
+  copy_in(last_full, bytes + (last_full - addr), end - last_full);
+  m_owners.push_back(std::move(owner));
 }
 
 void Memory::copy_in(uint64_t addr, const uint8_t* src, uint64_t size) {
@@ -300,7 +343,7 @@ void Memory::copy_in(uint64_t addr, const uint8_t* src, uint64_t size) {
     const uint64_t n = std::min(size, PAGE_SIZE - off);
     // Zeros into an untouched page change nothing it reads: it stays unallocated (a loader's
     // zero-filled segment, bss, costs no memory).
-    if (m_pages[static_cast<size_t>(addr >> PAGE_BITS)] || !all_zero(src, n))
+    if (page_for_read(addr >> PAGE_BITS) || !all_zero(src, n))
       std::memcpy(page_for_write(addr >> PAGE_BITS) + off, src, static_cast<size_t>(n));
     addr += n;
     src += n;
@@ -312,9 +355,8 @@ void Memory::copy_out(uint64_t addr, uint8_t* dst, uint64_t size) const {
   while (size > 0) {
     const uint64_t off = addr & (PAGE_SIZE - 1);
     const uint64_t n = std::min(size, PAGE_SIZE - off);
-    const auto& p = m_pages[static_cast<size_t>(addr >> PAGE_BITS)];
-    if (p)
-      std::memcpy(dst, p.get() + off, static_cast<size_t>(n));
+    if (const uint8_t* p = page_for_read(addr >> PAGE_BITS))
+      std::memcpy(dst, p + off, static_cast<size_t>(n));
     else
       std::memset(dst, 0, static_cast<size_t>(n));
     addr += n;
@@ -377,8 +419,8 @@ void Memory::masked_access(tlm::tlm_generic_payload& tx) {
       if (!bytes)
         bytes = page_for_write(page) + offset;
       std::memcpy(bytes + i, data + i, end - i);
-    } else if (const auto& p = m_pages[static_cast<size_t>(page)]) {
-      std::memcpy(data + i, p.get() + offset + i, end - i);
+    } else if (const uint8_t* p = page_for_read(page)) {
+      std::memcpy(data + i, p + offset + i, end - i);
     } else {
       std::memset(data + i, 0, end - i);
     }

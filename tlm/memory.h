@@ -107,7 +107,10 @@ private:
   unsigned int transport_dbg(tlm::tlm_generic_payload& tx);
   bool get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
 
+  /// The writable page (allocated, or copied from its shared bytes, on first use).
   uint8_t* page_for_write(uint64_t page);
+  /// The page's bytes (its own, else shared ones), or nullptr for an untouched page (zeros).
+  const uint8_t* page_for_read(uint64_t page) const;
   void copy_in(uint64_t addr, const uint8_t* src, uint64_t size);
   void copy_out(uint64_t addr, uint8_t* dst, uint64_t size) const;
   void masked_access(tlm::tlm_generic_payload& tx);
@@ -152,6 +155,9 @@ private:
   uint64_t m_module_mask = 0; // modules - 1 when modules is a power of two above 1, else 0
   std::vector<std::unique_ptr<uint8_t[]>> m_pages;
   size_t m_pages_allocated = 0;
+  std::vector<const uint8_t*> m_shared; // per page without its own: a loader's bytes, or null
+  size_t m_pages_shared = 0;
+  std::vector<std::shared_ptr<const void>> m_owners; // keep the shared bytes alive
   std::vector<ReservationTimeline> m_timelines;
   std::vector<uint64_t> m_module_bytes; // scratch for multi-chunk accesses
   std::vector<uint64_t> m_module_addr;  // scratch: the first address of each module's part
@@ -204,6 +210,11 @@ public:
 
   /// Loader access: no timing, no stats; throws std::out_of_range naming the range.
   void write(uint64_t addr, const void* data, uint64_t size);
+  /// As write(), without a copy: whole pages not yet written read `bytes` in place (kept
+  /// alive by `owner`) until the first write or DMI grant copies them (copy on write), so a
+  /// large read-only region (a 512 MiB hash table) is not held twice. The caller must not
+  /// change the bytes while the memory lives.
+  void share(uint64_t addr, uint64_t size, const uint8_t* bytes, std::shared_ptr<const void> owner);
   void read(uint64_t addr, void* data, uint64_t size) const;
 
   /// Traffic that bypassed b_transport (an initiator's DMI accesses, reported once per

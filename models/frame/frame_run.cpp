@@ -55,9 +55,14 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
         uint64_t{PLATFORM_DRAM_BASE}, memory_end, soc.dram.params().size, base, image.end(),
         image.end() - base, image.end() - PLATFORM_DRAM_BASE));
   }
-  for (const scene::MemoryRegion& r : image.regions())
-    if (r.size)
+  // The scene's bytes are shared with global memory, not copied (the hash table alone is
+  // 512 MiB at grid 512): the memory copies a page only when the simulation writes it.
+  for (const scene::MemoryRegion& r : image.regions()) {
+    if (r.size && r.data && r.data->size() == r.size)
+      soc.load_region(r.name, r.base, r.data);
+    else if (r.size)
       soc.load_region(r.name, r.base, r.data ? r.data->data() : nullptr, r.size);
+  }
   soc.load_host_program(firmware);
 
   const sc_core::sc_time cycle = soc.params().cycle;

@@ -184,4 +184,11 @@ void Platform::load_region(const std::string& name, uint64_t address, const void
   dram.label_region(name, offset, size);
 }
 
+void Platform::load_region(const std::string& name, uint64_t address,
+                           std::shared_ptr<const std::vector<uint8_t>> data) {
+  const uint64_t size = data->size();
+  load_region(name, address, nullptr, size); // checks and labels the range
+  dram.share(address - PLATFORM_DRAM_BASE, size, data->data(), data);
+}
+
 } // namespace platform

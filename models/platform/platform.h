@@ -84,6 +84,10 @@ public:
   /// after reset) and is only labelled. Throws std::out_of_range outside memory, and
   /// vp::ConfigError when a traffic generator that writes has its window over the range.
   void load_region(const std::string& name, uint64_t address, const void* data, uint64_t size);
+  /// As above with `data` (its size() bytes) shared, not copied (vp::Memory::share): global
+  /// memory reads the caller's bytes until the simulation writes them.
+  void load_region(const std::string& name, uint64_t address,
+                   std::shared_ptr<const std::vector<uint8_t>> data);
 
   const PlatformParams& params() const { return m_params; }
   const std::vector<std::unique_ptr<vp::TrafficGenerator>>& traffic() const { return m_traffic; }

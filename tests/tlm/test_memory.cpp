@@ -727,3 +727,47 @@ TEST(Memory, CountsEveryInitiatorSeparately) {
   EXPECT_NEAR(bw, bw0 + bw1, 1e-9);
   EXPECT_NEAR(j["sys.att_mem.module0.bandwidth"]["value"].get<double>(), bw, 1e-9);
 }
+
+// A shared region reads the loader's bytes in place: whole pages are not copied until the
+// first write (or DMI grant), which copies just that page and leaves the loader's bytes alone;
+// partial pages at the region's ends are copied at once.
+TEST(Memory, SharedRegionsAreReadInPlaceAndCopiedOnWrite) {
+  vp::StatGroup stats("sys");
+  Memory::Params mp = paper_memory();
+  mp.timed = false; // functional: DMI granted
+  Memory mem("mem", mp, &stats);
+  constexpr uint64_t PAGE = Memory::PAGE_SIZE;
+  auto bytes = std::make_shared<std::vector<uint8_t>>(4 * PAGE + 100);
+  for (size_t i = 0; i < bytes->size(); ++i)
+    (*bytes)[i] = static_cast<uint8_t>(i * 7 + 1);
+  const std::vector<uint8_t> original = *bytes;
+  const uint64_t base = 3 * PAGE + 50; // pages 4, 5 and 6 are whole, 3 and 7 partial
+  mem.share(base, bytes->size(), bytes->data(), bytes);
+  const auto pages = [&](const char* k) { return stats.to_json()[k]["value"].get<double>(); };
+  EXPECT_EQ(pages("sys.mem.shared_pages"), 3);
+  EXPECT_EQ(pages("sys.mem.pages"), 2);
+  std::vector<uint8_t> back(bytes->size());
+  mem.read(base, back.data(), back.size());
+  EXPECT_EQ(back, original);
+
+  ScriptInitiator cpu("cpu");
+  cpu.out.bind(mem.in);
+  cpu.script = [&](ScriptInitiator& c) {
+    uint32_t word = 0xdeadbeef;
+    sc_time d = sc_core::SC_ZERO_TIME;
+    EXPECT_EQ(c.access(true, 5 * PAGE + 8, &word, 4, d), tlm::TLM_OK_RESPONSE); // copies page 5
+    tlm::tlm_dmi dmi;
+    EXPECT_TRUE(c.dmi(6 * PAGE, dmi)); // a DMI grant copies page 6 too
+    dmi.get_dmi_ptr()[0] ^= 0xff;
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(*bytes, original); // the loader's bytes never change
+  EXPECT_EQ(pages("sys.mem.shared_pages"), 1);
+  EXPECT_EQ(pages("sys.mem.pages"), 4);
+  mem.read(base, back.data(), back.size());
+  std::vector<uint8_t> want = original;
+  const uint32_t word = 0xdeadbeef;
+  std::memcpy(&want[5 * PAGE + 8 - base], &word, 4);
+  want[6 * PAGE - base] ^= 0xff;
+  EXPECT_EQ(back, want);
+}
