@@ -47,13 +47,13 @@ int run_config(const ConfigOptions& o) {
       keys[key] = d;
   if (keys.empty()) {
     fmt::print(stderr, "grugsim config: no configuration key starts with '{}'\n", o.prefix);
-    return 1;
+    return STATUS_USAGE;
   }
   if (o.json)
     fmt::print("{}\n", keys.dump(2));
   else
     fmt::print("{}", config.help_text(o.prefix));
-  return 0;
+  return STATUS_OK;
 }
 
 } // namespace

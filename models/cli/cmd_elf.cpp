@@ -1,7 +1,8 @@
-/// `grugsim elf FILE`: runs a bare-metal RV32IMF ELF (linked at 0x80000000) on the host core
-/// and exits with its tohost / sim-control code; 255 after a fault or the instruction limit.
-/// The statistics and the memory dumps are written either way; when one cannot be written the
-/// error names it and a program exit code of 0 becomes 1.
+/// `grugsim elf FILE`: runs a bare-metal RV32IMF ELF (linked at 0x80000000) on the host core.
+/// Exit status (command.h): 0 when the program exits with 0 through tohost or sim-control, 1
+/// when it exits with another code (printed; --pass-exit-code exits with the code itself), 3
+/// after a fault or the instruction limit. The statistics and the memory dumps are written
+/// either way; when one cannot be written the error names it and a status of 0 becomes 1.
 
 #include "models/cli/command.h"
 #include "models/cli/memory_options.h"
@@ -25,8 +26,6 @@ namespace cli {
 
 namespace {
 
-constexpr int FAULT_STATUS = 255;
-
 struct ElfOptions {
   std::string file;
   std::string stats_file;
@@ -35,6 +34,7 @@ struct ElfOptions {
   std::vector<std::string> flag_sets;                      ///< from --max-instructions, --trace
   std::vector<std::string> sets;                           ///< --set, applied last
   std::vector<std::pair<std::string, std::string>> counts; ///< (option, value) to check
+  bool pass_exit_code = false;
 };
 
 int run_elf_command(const ElfOptions& o) {
@@ -89,10 +89,16 @@ int run_elf_command(const ElfOptions& o) {
       report(e);
     }
   }
-  const int status = r.stop == host::HostCore::Stop::EXIT ? r.exit_code : FAULT_STATUS;
+  if (r.stop != host::HostCore::Stop::EXIT)
+    return STATUS_INCOMPLETE; // the fault report is printed by the run
+  if (r.exit_code != 0 && !o.pass_exit_code)
+    fmt::print(stderr, "grugsim elf: the program exited with code {}\n", r.exit_code);
+  const int status = o.pass_exit_code   ? r.exit_code
+                     : r.exit_code == 0 ? STATUS_OK
+                                        : STATUS_CHECK_FAILED;
   if (write_failed && status == 0) {
     fmt::print(stderr, "grugsim: the program exited with 0, but an output was not written\n");
-    return EXIT_FAILURE;
+    return STATUS_CHECK_FAILED;
   }
   return status;
 }
@@ -102,8 +108,8 @@ int run_elf_command(const ElfOptions& o) {
 void add_elf_command(CLI::App& app, Action& action) {
   auto opts = std::make_shared<ElfOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "elf", "Run a bare-metal RV32IMF ELF on the host core; exit with its tohost/sim-control code "
-             "(255 after a fault)");
+      "elf", "Run a bare-metal RV32IMF ELF on the host core; exit status 0 when it exits with 0, "
+             "1 with another code, 3 after a fault or the instruction limit");
   cmd->add_option("file", opts->file, "ELF executable linked at 0x80000000")
       ->required()
       ->check(CLI::ExistingFile);
@@ -124,6 +130,8 @@ void add_elf_command(CLI::App& app, Action& action) {
   cmd->add_option("--dump", opts->dumps,
                   "Write BYTES of memory at ADDR (a number or a symbol) to FILE after the run, "
                   "a fault's included: ADDR:BYTES=FILE (repeatable)");
+  cmd->add_flag("--pass-exit-code", opts->pass_exit_code,
+                "Exit with the program's own exit code (0-255) instead of 1 for a non-zero one");
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");

@@ -2,8 +2,9 @@
 /// at 0x80000000) on the platform's SIMT cluster with no host program. A built-in launcher
 /// on the bus programs the launch registers like the host driver does (ENTRY_PC, ARG_PTR,
 /// THREAD_COUNT, IRQ_ENABLE, CTRL.START), sleeps until the completion interrupt and reads
-/// STATUS / FAULT_INFO. Exits 0 on completion, 255 with the fault report on a fault; the
-/// statistics and the memory dumps are written either way.
+/// STATUS / FAULT_INFO. Exits 0 on completion, 3 (STATUS_INCOMPLETE) with the fault report on a
+/// fault or when the kernel does not complete; the statistics and the memory dumps are written
+/// either way.
 
 #include "firmware/include/platform_map.h"
 #include "models/cli/command.h"
@@ -39,8 +40,6 @@ namespace cli {
 namespace {
 
 namespace rdl = simt::simt_regs;
-
-constexpr int FAULT_STATUS = 255;
 
 struct KernelOptions {
   std::string file;
@@ -253,8 +252,13 @@ int run_kernel_command(const KernelOptions& o) {
   sim.scalar("host_seconds", "s", "host wall-clock time of the simulation").set(host_s);
   sim.scalar("lane_instructions_per_second", "1/s", "simulated lane instructions per host second")
       .set(lane_rate);
-  if (!o.stats_file.empty())
-    stats.write_json(o.stats_file);
+  if (!o.stats_file.empty()) {
+    try {
+      stats.write_json(o.stats_file);
+    } catch (const std::exception& e) {
+      throw OutputError(e.what());
+    }
+  }
   for (const DumpSpec& d : dumps) {
     std::vector<uint8_t> bytes(d.size);
     soc.dram.read(d.address - PLATFORM_DRAM_BASE, bytes.data(), bytes.size());
@@ -268,21 +272,26 @@ int run_kernel_command(const KernelOptions& o) {
              "lane-instructions/s\n",
              elf->symbolize(launch.entry), launch.entry, launch.threads, k.warp_instructions,
              k.lane_instructions, efficiency, out.cycles, host_s, lane_rate / 1e6);
-  if (!out.finished)
-    throw std::runtime_error(
-        "the kernel did not complete: the simulation ran out of events before the interrupt");
+  if (!out.finished) {
+    fmt::print(stderr, "grugsim kernel: the kernel did not complete: the simulation ran out of "
+                       "events before the interrupt\n");
+    return STATUS_INCOMPLETE;
+  }
   if (out.status & rdl::STATUS_FAULT_MASK) {
     const auto& fault = cluster.fault();
     fmt::print(stderr, "grugsim kernel: {}\n",
                fault ? fault->report.to_string()
                      : fmt::format("fault: FAULT_INFO {:#010x} at {:#010x}", out.fault_info,
                                    out.fault_pc));
-    return FAULT_STATUS;
+    return STATUS_INCOMPLETE;
   }
-  if (!(out.status & rdl::STATUS_DONE_MASK))
-    throw std::runtime_error(
-        fmt::format("the kernel ended with STATUS {:#x}: neither DONE nor FAULT", out.status));
-  return 0;
+  if (!(out.status & rdl::STATUS_DONE_MASK)) {
+    fmt::print(stderr,
+               "grugsim kernel: the kernel ended with STATUS {:#x}: neither DONE nor FAULT\n",
+               out.status);
+    return STATUS_INCOMPLETE;
+  }
+  return STATUS_OK;
 }
 
 } // namespace
@@ -291,7 +300,7 @@ void add_kernel_command(CLI::App& app, Action& action) {
   auto opts = std::make_shared<KernelOptions>();
   CLI::App* cmd = app.add_subcommand(
       "kernel", "Run a SIMT kernel image (linked at 0x80000000) on the SIMT cluster through its "
-                "launch registers; exit 0 on completion, 255 with the fault report");
+                "launch registers; exit 0 on completion, 3 with the fault report");
   cmd->add_option("file", opts->file, "Kernel ELF (firmware/simt/link.ld)")
       ->required()
       ->check(CLI::ExistingFile);

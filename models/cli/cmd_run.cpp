@@ -201,7 +201,7 @@ struct RunSettings {
                                       "points of the rays-completed-over-cycles series");
     s.max_cycles = c.get<uint64_t>(
         "run.max_cycles", DEFAULT_MAX_CYCLES_BASE + DEFAULT_MAX_CYCLES_PER_RAY * s.width * s.height,
-        "watchdog: stop the frame at this simulated cycle with exit status 2 (0: no limit; "
+        "watchdog: stop the frame at this simulated cycle with exit status 3 (0: no limit; "
         "default 10 M + 20 k per ray, over 60x the slowest measured frame)");
     s.scene_cache = c.get<std::string>(
         "run.scene_cache", "",
@@ -726,8 +726,8 @@ int run(RunOptions& o) {
   if (g_stop_signal)
     return 128 + g_stop_signal;
   if (!completed)
-    return 2;
-  return pass && writer.failed().empty() ? 0 : 1;
+    return STATUS_INCOMPLETE;
+  return pass && writer.failed().empty() ? STATUS_OK : STATUS_CHECK_FAILED;
 }
 
 } // namespace

@@ -12,7 +12,6 @@
 #include "scenes/grug_tracer.h"
 #include "scenes/kd_tracer.h"
 #include "scenes/scene_compiler.h"
-#include "scenes/scene_error.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -234,13 +233,13 @@ int run_scene(const SceneOptions& o) {
   if (!o.json.empty()) {
     std::ofstream f(o.json);
     if (!f)
-      throw scene::SceneError(fmt::format("{}: cannot write the JSON file", o.json));
+      throw OutputError(fmt::format("{}: cannot write the JSON file", o.json));
     f << out.dump(2) << "\n";
     f.close(); // a full disk shows only when the buffer is flushed
     if (!f)
-      throw scene::SceneError(fmt::format("{}: writing the JSON file failed", o.json));
+      throw OutputError(fmt::format("{}: writing the JSON file failed", o.json));
   }
-  return 0;
+  return STATUS_OK;
 }
 
 } // namespace

@@ -7,10 +7,32 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace cli {
+
+/// Exit statuses of every subcommand (docs/cli.md, "Exit status"). 128 + N: `run` stopped by
+/// signal N (its outputs written).
+/// 0: done, and every check passed.
+constexpr int STATUS_OK = 0;
+/// 1: the run completed but a check failed (a ray against the native reference tracer, Embree
+/// agreement below run.agree_threshold, an `elf` program's non-zero exit code), or an output
+/// could not be written.
+constexpr int STATUS_CHECK_FAILED = 1;
+/// 2: usage or configuration error, found before anything ran: a bad flag, config key or
+/// value, an input file that cannot be read.
+constexpr int STATUS_USAGE = 2;
+/// 3: the simulation did not complete: a fault, the watchdog, an instruction limit, a frame
+/// firmware that exits non-zero, a model error during the simulation.
+constexpr int STATUS_INCOMPLETE = 3;
+
+/// An output that could not be written after the run (exit status STATUS_CHECK_FAILED).
+class OutputError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
 
 using Action = std::function<int()>;
 

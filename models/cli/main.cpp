@@ -21,6 +21,17 @@ void add_elf_command(CLI::App& app, Action& action);    // cmd_elf.cpp
 void add_kernel_command(CLI::App& app, Action& action); // cmd_kernel.cpp
 void add_run_command(CLI::App& app, Action& action);    // cmd_run.cpp
 void add_config_command(CLI::App& app, Action& action); // cmd_config.cpp
+
+namespace {
+/// The status of an error that escaped a subcommand: STATUS_CHECK_FAILED for an OutputError,
+/// STATUS_INCOMPLETE once the simulation has started, STATUS_USAGE before (inputs, flags and
+/// config keys are all checked while the platform is built, before it runs).
+int status_of_error(const std::exception& e) {
+  if (dynamic_cast<const OutputError*>(&e))
+    return STATUS_CHECK_FAILED;
+  return sc_core::sc_start_of_simulation_invoked() ? STATUS_INCOMPLETE : STATUS_USAGE;
+}
+} // namespace
 } // namespace cli
 
 int sc_main(int argc, char* argv[]) {
@@ -49,7 +60,8 @@ int sc_main(int argc, char* argv[]) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are successes; CLI11's own codes (105, 106, ...) become usage errors.
+    return app.exit(e) == 0 ? cli::STATUS_OK : cli::STATUS_USAGE;
   }
   vp::Log& log = vp::Log::get();
   log.set_console_level(quiet          ? vp::LogLevel::ERROR
@@ -59,13 +71,13 @@ int sc_main(int argc, char* argv[]) {
   if (!log_file.empty() && !log.open_file(log_file, vp::LogLevel::DEBUG)) {
     fmt::print(stderr, "grugsim: error: --log-file {}: cannot open for writing: {}\n", log_file,
                std::strerror(errno));
-    return EXIT_FAILURE;
+    return cli::STATUS_USAGE;
   }
   try {
-    return action ? action() : EXIT_FAILURE;
+    return action ? action() : cli::STATUS_USAGE;
   } catch (const std::exception& e) {
     fmt::print(stderr, "grugsim: error: {}\n", e.what());
-    return EXIT_FAILURE;
+    return cli::status_of_error(e);
   }
 }
 

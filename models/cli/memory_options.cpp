@@ -1,4 +1,5 @@
 #include "models/cli/memory_options.h"
+#include "models/cli/command.h"
 
 #include <fmt/format.h>
 
@@ -70,10 +71,10 @@ DumpSpec parse_dump(const cpu::ElfImage& elf, const std::string& spec) {
 void write_dump(const DumpSpec& d, const uint8_t* data, size_t size) {
   std::ofstream out(d.file, std::ios::binary);
   if (!out || !out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size)))
-    throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
+    throw OutputError(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
   out.close(); // a full disk shows only when the buffer is flushed
   if (!out)
-    throw std::runtime_error(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
+    throw OutputError(fmt::format("--dump {}: cannot write '{}'", d.spec, d.file));
 }
 
 } // namespace cli

@@ -31,7 +31,7 @@ struct DumpSpec {
 };
 DumpSpec parse_dump(const cpu::ElfImage& elf, const std::string& spec);
 
-/// Writes a dump's bytes to its file; the error names the option and the file.
+/// Writes a dump's bytes to its file; the error (an OutputError) names the option and the file.
 void write_dump(const DumpSpec& d, const uint8_t* data, size_t size);
 
 } // namespace cli

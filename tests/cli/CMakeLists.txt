@@ -12,19 +12,19 @@ add_test(NAME grugsim_run.kdtree_kernel
           --kernel kdtree --width 64 --height 64 --out ${CMAKE_CURRENT_BINARY_DIR}/run_teapot_kd)
 # A misspelt key is an error naming it and the nearest known key; nothing is traced.
 add_test(NAME grugsim_run.unknown_key_message
-  COMMAND ${GRUG_EXPECT_RUN} 1 "unknown config key 'run.gird' \\(did you mean 'run.grid'\\?\\)"
+  COMMAND ${GRUG_EXPECT_RUN} 2 "unknown config key 'run.gird' \\(did you mean 'run.grid'\\?\\)"
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
           --set run.gird=128
           --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 # A bad value names the key.
 add_test(NAME grugsim_run.bad_grid
-  COMMAND ${GRUG_EXPECT_RUN} 1 "config key 'run.grid': expected 128, 256 or 512, got 100"
+  COMMAND ${GRUG_EXPECT_RUN} 2 "config key 'run.grid': expected 128, 256 or 512, got 100"
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
           --grid 100
           --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 # A malformed scene file is an error naming the file.
 add_test(NAME grugsim_run.bad_scene
-  COMMAND ${GRUG_EXPECT_RUN} 1 "SOURCES\\.md"
+  COMMAND ${GRUG_EXPECT_RUN} 2 "SOURCES\\.md"
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/SOURCES.md --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 
 # Issue 19: no wrong answer, no crash, no silent loss. Each case checks the exit status and
@@ -35,45 +35,45 @@ set(GRUG_CORNELL ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb)
 # JSON nested 30,000 deep (60 KB) overflowed the parser's stack (SIGSEGV): refused first.
 foreach(ext gltf glb)
   add_test(NAME grugsim_scene.deep_json_${ext}
-    COMMAND ${GRUG_EXPECT_RUN} 1
+    COMMAND ${GRUG_EXPECT_RUN} 2
             "deep\\.${ext}: (the JSON|glb chunk 0 \\(JSON\\)) nests arrays and objects 30001 levels deep \\(at byte [0-9]+\\); the limit is 128"
             sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
 endforeach()
 # An empty file, and random bytes named .glb: what the file is not, no raw bytes quoted.
 add_test(NAME grugsim_scene.empty_file
-  COMMAND ${GRUG_EXPECT_RUN} 1 "empty\\.glb: the file is empty"
+  COMMAND ${GRUG_EXPECT_RUN} 2 "empty\\.glb: the file is empty"
           sh -c "mkdir -p '${GRUG_BAD}' && : > '${GRUG_BAD}/empty.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/empty.glb' --grid 128")
 add_test(NAME grugsim_scene.random_bytes_glb
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "junk\\.glb: neither a glb \\(it does not start with the magic 'glTF'\\) nor glTF JSON \\(it does not start with '\\{'\\); first bytes: \\\\x7fELF\\\\x01\\\\x9b\\\\x1b\\[2J\\\\x00\\\\xff"
           sh -c "mkdir -p '${GRUG_BAD}' && printf '\\177ELF\\001\\233\\033[2J\\000\\377' > '${GRUG_BAD}/junk.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/junk.glb' --grid 128")
 # Scenes that cannot be normalised or traced name the real cause.
 add_test(NAME grugsim_scene.all_degenerate
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "all_degenerate\\.gltf: all 2 triangles are degenerate \\(zero area after normalisation\\): nothing can be hit"
           $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/all_degenerate.gltf --grid 128)
 add_test(NAME grugsim_scene.extent_underflow
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "extent_underflow\\.gltf: the scene is too small to scale into \\[-1, 1\\] in float: bounds .*, the longest side 2e-40 \\(at least 2\\.351e-38\\); scale the model up"
           $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/extent_underflow.gltf --grid 128)
 add_test(NAME grugsim_scene.extent_overflow
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "extent_overflow\\.gltf: the scene is too large to scale into \\[-1, 1\\] in float: bounds .*, the longest side 3e\\+38 \\(at most 1\\.675e\\+38\\); scale the model down"
           $<TARGET_FILE:grugsim> scene ${GRUG_BAD_SCENES}/extent_overflow.gltf --grid 128)
 # Far cameras aborted in Embree's ray check and lost the frame: refused before the run.
 add_test(NAME grugsim_run.far_gltf_camera
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "far_camera\\.gltf: glTF camera: camera position \\([^)]*\\) in normalised scene units is not finite or is farther than 1024 from the scene centre"
           $<TARGET_FILE:grugsim> run --scene ${GRUG_BAD_SCENES}/far_camera.gltf --width 8 --height 8
           --grid 128 --out ${GRUG_BAD}/run_far_gltf)
 add_test(NAME grugsim_run.far_camera_pos
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "--camera-pos/--camera-target/--fov \\(scene units; the camera may be up to [0-9.e+]+ from the scene centre \\([^)]*\\) on an axis\\): camera position \\([^)]*\\) in normalised scene units is not finite or is farther than 1024"
           $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
           --camera-pos 2e18,0,0 --out ${GRUG_BAD}/run_far_pos)
 # Global memory smaller than the image names the key and the size needed.
 add_test(NAME grugsim_run.memory_too_small
-  COMMAND ${GRUG_EXPECT_RUN} 1
+  COMMAND ${GRUG_EXPECT_RUN} 2
           "config key 'memory\\.size_bytes': global memory \\[0x80000000, 0x80001000\\) \\(4096 bytes\\) is too small for the scene's memory image \\[0x90000000, 0x[0-9a-f]+\\) \\([0-9]+ bytes of scene and frame outputs\\); it needs at least [0-9]+ bytes"
           $<TARGET_FILE:grugsim> run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
           --set memory.size_bytes=4096 --out ${GRUG_BAD}/run_small_memory)
@@ -89,11 +89,11 @@ add_test(NAME grugsim_scene.json_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: /dev/full: writing the JSON file failed"
           $<TARGET_FILE:grugsim> scene ${GRUG_CORNELL} --grid 128 --json /dev/full)
 # A frame firmware that never ends (fault_runaway.elf loops forever) is stopped by the default
-# watchdog (run.max_cycles, 10 M + 20 k per ray) with exit status 2, and the outputs are written.
+# watchdog (run.max_cycles, 10 M + 20 k per ray) with exit status 3, and the outputs are written.
 set(GRUG_RUNAWAY_FW ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
 set(GRUG_WATCHDOG_OUT ${GRUG_BAD}/run_watchdog)
 add_test(NAME grugsim_run.watchdog
-  COMMAND ${GRUG_EXPECT_RUN} 2
+  COMMAND ${GRUG_EXPECT_RUN} 3
           "the frame did not complete: fault: host hart 0: watchdog at 0x[0-9a-f]{8} \\(main[^)]*\\)[^\\n]*the watchdog run\\.max_cycles = 11280000 stopped the frame before the host program exited; simulated cycle 11280000, 0 rays done"
           sh -c "rm -rf '${GRUG_WATCHDOG_OUT}' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --set 'run.firmware=${GRUG_RUNAWAY_FW}' --out '${GRUG_WATCHDOG_OUT}'; st=$?; } && for f in config.json image.png stats.json agreement.json reference.json; do test -s '${GRUG_WATCHDOG_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
 # SIGINT (Ctrl-C) during a run without a watchdog (sent once config.json exists) stops the
@@ -174,7 +174,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
        "{\"scenes\": [\"${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb\"], \"width\": 8, \"height\": 8, \"set\": {\"run.grid\": [128, 100]}}")
   add_test(NAME tools.sweep_failed_point
     COMMAND ${GRUG_EXPECT_RUN} 1
-            "FAILED \\(status 1\\).*expected 128, 256 or 512, got 100.*results\\.csv: 2 rows, 1 failed"
+            "FAILED \\(status 2\\).*expected 128, 256 or 512, got 100.*results\\.csv: 2 rows, 1 failed"
             sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/sweep.py' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json' --out '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' --grugsim '$<TARGET_FILE:grugsim>' --workers 1; s=$?; grep -q 'got 100' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing/results.csv' || { echo 'results.csv lacks the failed row'; exit 3; }; exit $s")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
                        tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
@@ -188,63 +188,79 @@ target_include_directories(test_cmd_kernel PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_cmd_kernel grugsim)
 
 # Counts on the command line follow their config keys' rule: a negative or out-of-range value is
-# an error naming the flag (exit status 1), never "no limit"; 0 is the keys' "no limit".
+# an error naming the flag (exit status 2), never "no limit"; 0 is the keys' "no limit".
 set(GRUG_HELLO_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
 set(GRUG_KERNELS_ELF ${PROJECT_BINARY_DIR}/firmware/simt/simt_test_kernels.elf)
 set(GRUG_COUNT_RANGE "expected an integer from 0 to 18446744073709551615 \\(0: no limit\\)")
-grug_cli_test(grugsim_elf.max_instructions_minus_one 1
+grug_cli_test(grugsim_elf.max_instructions_minus_one 2
               "^grugsim: error: --max-instructions .-1.: ${GRUG_COUNT_RANGE}$"
               elf --max-instructions -1 ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_elf.max_instructions_minus_1000 1
+grug_cli_test(grugsim_elf.max_instructions_minus_1000 2
               "^grugsim: error: --max-instructions .-1000.: ${GRUG_COUNT_RANGE}$"
               elf --max-instructions=-1000 ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_elf.max_instructions_two_to_the_64 1
+grug_cli_test(grugsim_elf.max_instructions_two_to_the_64 2
               "^grugsim: error: --max-instructions .18446744073709551616.: ${GRUG_COUNT_RANGE}$"
               elf --max-instructions 18446744073709551616 ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_elf.max_instructions_not_a_number 1
+grug_cli_test(grugsim_elf.max_instructions_not_a_number 2
               "^grugsim: error: --max-instructions .12abc.: ${GRUG_COUNT_RANGE}$"
               elf --max-instructions 12abc ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_elf.max_instructions_set_minus_one 1
+grug_cli_test(grugsim_elf.max_instructions_set_minus_one 2
               "config key .host.max_instructions. \\(--set\\): invalid value .-1. for type uint64: out of range"
               elf --set host.max_instructions=-1 ${GRUG_HELLO_ELF})
 grug_cli_test(grugsim_elf.max_instructions_zero_is_no_limit 0 "^hello 42 grug 3.25$"
               elf --max-instructions 0 ${GRUG_HELLO_ELF})
 # The flag is a shorthand for the key, and --set is applied after it.
-grug_cli_test(grugsim_elf.max_instructions_set_wins 255 "runaway: 100 instructions executed"
+grug_cli_test(grugsim_elf.max_instructions_set_wins 3 "runaway: 100 instructions executed"
               elf --max-instructions 0 --set host.max_instructions=100 ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_elf.max_instructions_limit 255 "runaway: 100 instructions executed"
+grug_cli_test(grugsim_elf.max_instructions_limit 3 "runaway: 100 instructions executed"
               elf --max-instructions 100 ${GRUG_HELLO_ELF})
-grug_cli_test(grugsim_kernel.max_instructions_minus_one 1
+grug_cli_test(grugsim_kernel.max_instructions_minus_one 2
               "^grugsim: error: --max-instructions .-1.: ${GRUG_COUNT_RANGE}$"
               kernel --threads 32 --max-instructions -1 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_kernel.max_instructions_set_minus_one 1
+grug_cli_test(grugsim_kernel.max_instructions_set_minus_one 2
               "config key .simt.max_instructions. \\(--set\\): invalid value .-1. for type uint64: out of range"
               kernel --threads 32 --set simt.max_instructions=-1 ${GRUG_KERNELS_ELF})
 # --threads is bounded (4096 x 4096): 2^32 - 1 threads is an error, not std::bad_alloc.
 set(GRUG_THREADS_RANGE "expected an integer from 1 to 16777216$")
-grug_cli_test(grugsim_kernel.threads_too_many 1
+grug_cli_test(grugsim_kernel.threads_too_many 2
               "^grugsim: error: --threads .4294967295.: ${GRUG_THREADS_RANGE}"
               kernel --threads 4294967295 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_kernel.threads_one_too_many 1
+grug_cli_test(grugsim_kernel.threads_one_too_many 2
               "^grugsim: error: --threads .16777217.: ${GRUG_THREADS_RANGE}"
               kernel --threads 16777217 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_kernel.threads_negative 1
+grug_cli_test(grugsim_kernel.threads_negative 2
               "^grugsim: error: --threads .-4.: ${GRUG_THREADS_RANGE}"
               kernel --threads -4 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_kernel.threads_zero 1
+grug_cli_test(grugsim_kernel.threads_zero 2
               "^grugsim: error: --threads .0.: ${GRUG_THREADS_RANGE}"
               kernel --threads 0 ${GRUG_KERNELS_ELF})
 # Numbers are decimal or 0x hexadecimal, as in the config keys: a leading 0 is not octal
 # (0100000000 would be 16777216 in octal, inside the range).
-grug_cli_test(grugsim_kernel.threads_leading_zero_is_decimal 1
+grug_cli_test(grugsim_kernel.threads_leading_zero_is_decimal 2
               "^grugsim: error: --threads .0100000000.: ${GRUG_THREADS_RANGE}"
               kernel --threads 0100000000 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_kernel.threads_hex 1
+grug_cli_test(grugsim_kernel.threads_hex 2
               "^grugsim: error: --threads .0x1000001.: ${GRUG_THREADS_RANGE}"
               kernel --threads 0x1000001 ${GRUG_KERNELS_ELF})
-grug_cli_test(grugsim_run.width_negative 1
+grug_cli_test(grugsim_run.width_negative 2
               "config key .run.width. \\(--set\\): invalid value .-1. for type uint32: out of range"
               run --width -1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+
+# The exit statuses (docs/cli.md), one real command each beside the cases above: 1, a check
+# failed (a frame firmware that exits 0 without tracing a ray: every ray disagrees); 2, a
+# command line CLI11 refuses (unknown flag, no subcommand, a --config file that does not
+# exist); 0 for --help.
+grug_cli_test(grugsim.status_check_failed 1
+              "agreement with Embree +0\\.0000% \\(64 disagree, 0 ties\\)  BELOW THE THRESHOLD 0\\.9999$"
+              run --scene ${GRUG_CORNELL} --width 8 --height 8 --grid 128
+              --set run.firmware=${GRUG_HELLO_ELF} --out ${CMAKE_CURRENT_BINARY_DIR}/status_check)
+grug_cli_test(grugsim.status_unknown_flag 2 "^The following argument was not expected: --no-such-flag$"
+              run --no-such-flag)
+grug_cli_test(grugsim.status_no_subcommand 2 "^A subcommand is required$")
+grug_cli_test(grugsim.status_missing_config_file 2 "^--config: File does not exist: .*/no_such\\.json$"
+              run --config ${CMAKE_CURRENT_BINARY_DIR}/no_such.json)
+grug_cli_test(grugsim.status_help 0 "^grugsim: virtual platform of the GrUG ray-traversal accelerator$"
+              --help)
 
 # `grugsim config --list`: the keys the models declare, filtered by prefix, as a table or JSON;
 # an unknown prefix or key is an error.
@@ -257,9 +273,9 @@ grug_cli_test(grugsim_config.list_enum 0
 grug_cli_test(grugsim_config.list_json 0 "^  \"run\\.grid\": \\{$" config --list --json run.grid)
 grug_cli_test(grugsim_config.list_json_set 0 "^    \"source\": \"--set\",$"
               config --list --json memory.modules --set memory.modules=4)
-grug_cli_test(grugsim_config.list_unknown_prefix 1
+grug_cli_test(grugsim_config.list_unknown_prefix 2
               "^grugsim config: no configuration key starts with 'nope'$" config --list nope)
-grug_cli_test(grugsim_config.list_unknown_key 1
+grug_cli_test(grugsim_config.list_unknown_key 2
               "unknown config key 'grug\\.cache\\.sise' \\(did you mean 'grug\\.cache\\.size'\\?\\)"
               config --list --set grug.cache.sise=1)
 # Every key the docs name exists (or is a statistic or an instruction).
@@ -306,7 +322,7 @@ add_test(NAME grugsim.log_file
           sh -c "'$<TARGET_FILE:grugsim>' run --log-file '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --width 8 --height 8 --out '${CMAKE_CURRENT_BINARY_DIR}/log_file' > /dev/null 2>&1 || exit 1; echo \"log file: $(grep -c '^\\[debug\\]' '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt') debug lines\"")
 set_tests_properties(grugsim.log_file PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
-grug_cli_test(grugsim.log_file_unwritable 1
+grug_cli_test(grugsim.log_file_unwritable 2
               "^grugsim: error: --log-file .*/no/such/dir/x\\.txt: cannot open for writing: No such file or directory$"
               --log-file ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/x.txt run
               --out ${CMAKE_CURRENT_BINARY_DIR}/log_bad)

@@ -199,7 +199,7 @@ TEST(GrugsimKernel, LoadAndArgTakeASymbol) {
   expect_k_all_results(r, n);
   const CliRun bad = grugsim(dir, "'" + KERNELS + "' --threads 1 --load no_such_symbol='" +
                                       (dir / "args.bin").string() + "'");
-  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.status, 2); // STATUS_USAGE
   EXPECT_NE(bad.err.find("--load no_such_symbol="), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("'no_such_symbol': not a number and no such symbol in"), std::string::npos)
       << bad.err;
@@ -318,7 +318,7 @@ TEST(GrugsimKernel, FaultIsReportedAndStatsStillWritten) {
   const fs::path dir = test_dir();
   const CliRun r = grugsim(dir, "'" + KERNELS + "' --entry k_illegal_entry --threads 32 --stats '" +
                                     (dir / "stats.json").string() + "'");
-  EXPECT_EQ(r.status, 255) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err; // STATUS_INCOMPLETE
   const size_t at = r.err.find(
       "grugsim kernel: fault: simt core 0 warp 0 lane 5 (thread 5): illegal instruction at 0x");
   ASSERT_NE(at, std::string::npos) << r.err;
@@ -335,13 +335,13 @@ TEST(GrugsimKernel, RunawayStopsAtTheInstructionLimit) {
       grugsim(dir, "'" + KERNELS + "' --entry k_runaway_entry --threads 16 --arg " +
                        std::to_string(ARGS) + " --load " + std::to_string(ARGS) + "='" +
                        (dir / "args.bin").string() + "' --max-instructions 1000");
-  EXPECT_EQ(r.status, 255) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err; // STATUS_INCOMPLETE
   EXPECT_NE(r.err.find("instruction limit reached"), std::string::npos) << r.err;
 }
 
 TEST(GrugsimKernel, UnknownSymbolNamesItAndTheEntries) {
   const CliRun r = grugsim(test_dir(), "'" + KERNELS + "' --entry k_nope --threads 1");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("--entry 'k_nope': not a number and no such symbol in"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("k_all_entry"), std::string::npos) << r.err;
@@ -351,7 +351,7 @@ TEST(GrugsimKernel, BadElfNamesTheFile) {
   const fs::path dir = test_dir();
   write_words(dir / "not_an_elf.bin", {1, 2, 3, 4});
   const CliRun r = grugsim(dir, "'" + (dir / "not_an_elf.bin").string() + "' --threads 1");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("not_an_elf.bin"), std::string::npos) << r.err;
 }
 
@@ -359,21 +359,21 @@ TEST(GrugsimKernel, BadLoadNamesTheInput) {
   const fs::path dir = test_dir();
   CliRun r = grugsim(dir, "'" + KERNELS + "' --threads 1 --load 0x80100000='" +
                               (dir / "missing.bin").string() + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("--load 0x80100000="), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("missing.bin"), std::string::npos) << r.err;
   write_words(dir / "four.bin", {7});
   r = grugsim(dir,
               "'" + KERNELS + "' --threads 1 --load 0x1000='" + (dir / "four.bin").string() + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("is not inside global memory"), std::string::npos) << r.err;
   r = grugsim(dir, "'" + KERNELS + "' --threads 1 --load nonsense");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("--load nonsense: expected ADDR=FILE (ADDR a number or a symbol)"),
             std::string::npos)
       << r.err;
   r = grugsim(dir, "'" + KERNELS + "' --threads 1 --dump 0x80000000=x.bin");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2); // STATUS_USAGE
   EXPECT_NE(r.err.find("--dump 0x80000000=x.bin: expected ADDR:BYTES=FILE"), std::string::npos)
       << r.err;
 }

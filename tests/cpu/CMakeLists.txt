@@ -11,21 +11,22 @@ if(TARGET firmware)
   add_dependencies(test_grug_driver firmware)
   add_dependencies(test_qemu_reference firmware)
 endif()
-# `grugsim elf`: exit status is the program's, and a fault prints its report.
+# `grugsim elf`: exit status 0 for a program that exits with 0, 3 (incomplete) after a fault,
+# which prints its report.
 add_test(NAME grugsim_elf.exit_code
          COMMAND grugsim elf ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
 add_test(NAME grugsim_elf.fault_report
-         COMMAND ${GRUG_EXPECT_RUN} 255
+         COMMAND ${GRUG_EXPECT_RUN} 3
          "host hart 0: illegal instruction at 0x[0-9a-f]+ \\(write_hartid\\+0x4\\): 0xf1401073 csrrw zero, mhartid, zero"
          $<TARGET_FILE:grugsim> elf ${PROJECT_BINARY_DIR}/firmware/tests/fault_illegal.elf)
 add_test(NAME grugsim_elf.runaway
-         COMMAND ${GRUG_EXPECT_RUN} 255 "instruction limit reached.*runaway: 1000 instructions"
+         COMMAND ${GRUG_EXPECT_RUN} 3 "instruction limit reached.*runaway: 1000 instructions"
          $<TARGET_FILE:grugsim> elf --max-instructions 1000
          ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
 # --trace: one line per retired instruction, up to the limit.
 set(GRUG_ELF_TRACE ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
 add_test(NAME grugsim_elf.trace
-         COMMAND sh -c "rm -f '${GRUG_ELF_TRACE}'; '$<TARGET_FILE:grugsim>' elf --trace '${GRUG_ELF_TRACE}' --max-instructions 1000 '${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf'; test $? -eq 255 && test $(grep -c '^ *[0-9]* 0x[0-9a-f]\\{8\\} (0x[0-9a-f]\\{8\\}) ' '${GRUG_ELF_TRACE}') -eq 1000 && grep -q '^    1000 ' '${GRUG_ELF_TRACE}' && tail -n 1 '${GRUG_ELF_TRACE}' | grep -q '^# instruction limit reached at 0x[0-9a-f]\\{8\\}: the run stops$'")
+         COMMAND sh -c "rm -f '${GRUG_ELF_TRACE}'; '$<TARGET_FILE:grugsim>' elf --trace '${GRUG_ELF_TRACE}' --max-instructions 1000 '${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf'; test $? -eq 3 && test $(grep -c '^ *[0-9]* 0x[0-9a-f]\\{8\\} (0x[0-9a-f]\\{8\\}) ' '${GRUG_ELF_TRACE}') -eq 1000 && grep -q '^    1000 ' '${GRUG_ELF_TRACE}' && tail -n 1 '${GRUG_ELF_TRACE}' | grep -q '^# instruction limit reached at 0x[0-9a-f]\\{8\\}: the run stops$'")
 # --dump with a symbol: the host core's differential-vector records equal QEMU's, byte for
 # byte (tests/cpu/test_fp_reference.cpp compares them record by record and names a mismatch).
 set(GRUG_ELF_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fp_vectors_host.bin)
@@ -35,15 +36,15 @@ add_test(NAME grugsim_elf.dump
 # A fault stops the run, and the dump is still written.
 set(GRUG_ELF_FAULT_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fault_load_main.bin)
 add_test(NAME grugsim_elf.dump_after_fault
-         COMMAND sh -c "rm -f '${GRUG_ELF_FAULT_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'main:8=${GRUG_ELF_FAULT_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf'; test $? -eq 255 && test $(wc -c < '${GRUG_ELF_FAULT_DUMP}') -eq 8")
+         COMMAND sh -c "rm -f '${GRUG_ELF_FAULT_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'main:8=${GRUG_ELF_FAULT_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf'; test $? -eq 3 && test $(wc -c < '${GRUG_ELF_FAULT_DUMP}') -eq 8")
 # A dump of an unknown symbol, and one outside global memory, are refused before the run.
 add_test(NAME grugsim_elf.dump_unknown_symbol
-         COMMAND ${GRUG_EXPECT_RUN} 1
+         COMMAND ${GRUG_EXPECT_RUN} 2
          "--dump nosuch:4=x.bin: ADDR 'nosuch': not a number and no such symbol in .*test_hello.elf"
          $<TARGET_FILE:grugsim> elf --dump nosuch:4=x.bin
          ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
 add_test(NAME grugsim_elf.dump_outside_memory
-         COMMAND ${GRUG_EXPECT_RUN} 1
+         COMMAND ${GRUG_EXPECT_RUN} 2
          "--dump: memory dump \\[0x1000, 0x1004\\) of .*test_hello.elf is not inside global memory \\[0x80000000, 0x[0-9a-f]+\\)"
          $<TARGET_FILE:grugsim> elf --dump 0x1000:4=x.bin
          ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
@@ -66,14 +67,23 @@ set_tests_properties(grugsim_elf.exit_code grugsim_elf.fault_report grugsim_elf.
 # hart lacks, PMP WARL, no mret between the traps) runs to its tohost exit.
 grug_cli_test(grugsim_elf.reset_csrs 0 "^reset sequence: 4 CSR writes trapped, PMP reads 0$"
               elf ${PROJECT_BINARY_DIR}/firmware/tests/test_reset_csrs.elf)
-# Every exit path in every platform mode: the program's output and its exit status.
+# Every exit path in every platform mode: the program's output and its exit code, reported with
+# status 1, or passed through with --pass-exit-code.
 foreach(mode functional timed)
   grug_cli_test(grugsim_elf.hello_${mode} 0 "^hello 42 grug 3.25$"
                 elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
-  grug_cli_test(grugsim_elf.exit_tohost_${mode} 3 "^exit 3 through tohost$"
+  grug_cli_test(grugsim_elf.exit_tohost_${mode} 1
+                "^grugsim elf: the program exited with code 3$"
                 elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_tohost.elf)
-  grug_cli_test(grugsim_elf.exit_simctl_${mode} 3 "^exit 3 through sim-control$"
+  grug_cli_test(grugsim_elf.exit_simctl_${mode} 1
+                "^grugsim elf: the program exited with code 3$"
                 elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_simctl.elf)
+  grug_cli_test(grugsim_elf.pass_exit_code_tohost_${mode} 3 "^exit 3 through tohost$"
+                elf --pass-exit-code --set platform.mode=${mode}
+                ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_tohost.elf)
+  grug_cli_test(grugsim_elf.pass_exit_code_simctl_${mode} 3 "^exit 3 through sim-control$"
+                elf --pass-exit-code --set platform.mode=${mode}
+                ${PROJECT_BINARY_DIR}/firmware/tests/test_exit_simctl.elf)
   grug_cli_test(grugsim_elf.rv32im_${mode} 0 "instructions in"
                 elf --set platform.mode=${mode} ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
 endforeach()
@@ -81,6 +91,6 @@ endforeach()
 # naming the file and the table (it used to load without symbols, miss tohost and spin).
 set(GRUG_CUT_ELF ${CMAKE_CURRENT_BINARY_DIR}/hello_cut.elf)
 add_test(NAME grugsim_elf.truncated_section_headers
-  COMMAND sh -c "elf='${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf'; head -c $(($(wc -c < \"$elf\") - 20)) \"$elf\" > '${GRUG_CUT_ELF}'; out=$('$<TARGET_FILE:grugsim>' elf '${GRUG_CUT_ELF}' 2>&1); s=$?; printf '%s\\n' \"$out\"; test $s -eq 1 && printf '%s\\n' \"$out\" | grep -qE '^grugsim: error: .*hello_cut.elf: e_shoff 0x[0-9a-f]+ \\+ [0-9]+ section headers of 40 bytes run past the end of the file \\([0-9]+ bytes\\): truncated$'")
+  COMMAND sh -c "elf='${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf'; head -c $(($(wc -c < \"$elf\") - 20)) \"$elf\" > '${GRUG_CUT_ELF}'; out=$('$<TARGET_FILE:grugsim>' elf '${GRUG_CUT_ELF}' 2>&1); s=$?; printf '%s\\n' \"$out\"; test $s -eq 2 && printf '%s\\n' \"$out\" | grep -qE '^grugsim: error: .*hello_cut.elf: e_shoff 0x[0-9a-f]+ \\+ [0-9]+ section headers of 40 bytes run past the end of the file \\([0-9]+ bytes\\): truncated$'")
 set_tests_properties(grugsim_elf.truncated_section_headers PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")

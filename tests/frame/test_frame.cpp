@@ -153,7 +153,7 @@ TEST(Frame, AFaultingKernelStillWritesTheResults) {
   const CliRun r =
       grugsim_run("runaway", scene("cornell_box.glb") + " --grid 128 --width 32 --height 32 "
                                                         "--set simt.max_instructions=500");
-  EXPECT_EQ(r.status, 2) << r.log;
+  EXPECT_EQ(r.status, 3) << r.log; // STATUS_INCOMPLETE
   EXPECT_NE(r.log.find("instruction limit"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("frame: kernel fault: LIMIT"), std::string::npos) << r.log;
   ASSERT_FALSE(r.stats.empty());
