@@ -8,6 +8,7 @@ add_executable(grugsim
   cmd_elf.cpp
   cmd_kernel.cpp
   memory_options.cpp
+  data_file.cpp
   heatmap.cpp
   png_writer.cpp
 )

@@ -1,4 +1,5 @@
 #include "models/cli/camera_options.h"
+#include "models/cli/data_file.h"
 
 #include "scenes/scene_error.h"
 #include "scenes/view_table.h"
@@ -10,12 +11,7 @@
 namespace cli {
 
 std::string builtin_view_table() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec)
-    return {};
-  const std::filesystem::path table = exe.parent_path() / "scenes" / "views.json";
-  return std::filesystem::exists(table, ec) ? table.string() : std::string();
+  return data_file(std::filesystem::path("scenes") / "views.json");
 }
 
 void CameraOptions::add_to(CLI::App& cmd) {

@@ -13,7 +13,8 @@
 
 namespace cli {
 
-/// The built-in view table, scenes/views.json beside the executable; empty when it is absent.
+/// The built-in view table, scenes/views.json beside the executable or in ../share/grugsim
+/// (data_file.h); empty when it is absent.
 std::string builtin_view_table();
 
 struct CameraOptions {

@@ -8,6 +8,7 @@
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
+#include "models/cli/data_file.h"
 #include "models/cli/heatmap.h"
 #include "models/cli/png_writer.h"
 #include "models/frame/frame_run.h"
@@ -55,7 +56,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The built-in default scene: the paper's Stanford Bunny, copied beside the executable.
+/// The built-in default scene: the paper's Stanford Bunny, copied beside the executable
+/// (installed: share/grugsim/scenes).
 constexpr const char* DEFAULT_SCENE = "stanford_bunny.glb";
 
 /// The watchdog's default (run.max_cycles): DEFAULT_MAX_CYCLES_BASE + this per ray.
@@ -180,11 +182,13 @@ struct RunSettings {
                       s.agree_threshold));
     s.firmware = c.get<std::string>("run.firmware", "",
                                     "frame firmware ELF (host program + kernels); empty: "
-                                    "firmware/frame/frame.elf beside the executable");
+                                    "firmware/frame/frame.elf beside the executable or in "
+                                    "../share/grugsim");
     s.views = c.get<std::string>(
         "run.views", "",
         "per-scene default views, a JSON table by scene file name (docs/scene.md); empty: the "
-        "built-in scenes/views.json beside the executable; none: frame every scene from outside");
+        "built-in scenes/views.json beside the executable or in ../share/grugsim; none: frame "
+        "every scene from outside");
     s.kd = kd_params_from(c);
     s.reference = c.get<bool>("run.reference", true,
                               "compare every ray with the native reference tracer of the same "
@@ -212,17 +216,13 @@ struct RunSettings {
   }
 };
 
-/// A file of the build beside the executable (build/<preset>/...).
-std::string beside_executable(const fs::path& relative, const char* what, const char* flag) {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path beside = exe.parent_path() / relative;
-    if (fs::exists(beside))
-      return beside.string();
-  }
-  throw std::runtime_error(fmt::format("the built-in {} '{}' is not beside the executable; give "
-                                       "one with {}",
+/// A file grugsim ships with (data_file.h): beside the executable or in ../share/grugsim.
+std::string shipped_file(const fs::path& relative, const char* what, const char* flag) {
+  std::string path = data_file(relative);
+  if (!path.empty())
+    return path;
+  throw std::runtime_error(fmt::format("the built-in {} '{}' is neither beside the executable nor "
+                                       "in ../share/grugsim; give one with {}",
                                        what, relative.string(), flag));
 }
 
@@ -410,14 +410,13 @@ int run(RunOptions& o) {
   apply_config(config, o.config_files, o.flag_sets, o.sets);
 
   const RunSettings s = RunSettings::from_config(config);
-  const std::string scene_path =
-      s.scene.empty()
-          ? beside_executable(fs::path("scenes") / DEFAULT_SCENE, "default scene", "--scene FILE")
-          : s.scene;
-  const std::string firmware_path =
-      s.firmware.empty() ? beside_executable(fs::path("firmware") / "frame" / "frame.elf",
-                                             "frame firmware", "--set run.firmware=FILE")
-                         : s.firmware;
+  const std::string scene_path = s.scene.empty() ? shipped_file(fs::path("scenes") / DEFAULT_SCENE,
+                                                                "default scene", "--scene FILE")
+                                                 : s.scene;
+  const std::string firmware_path = s.firmware.empty()
+                                        ? shipped_file(fs::path("firmware") / "frame" / "frame.elf",
+                                                       "frame firmware", "--set run.firmware=FILE")
+                                        : s.firmware;
   auto firmware = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(firmware_path));
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
