@@ -15,3 +15,5 @@ elseif(GRUG_SANITIZE STREQUAL "undefined")
 elseif(NOT GRUG_SANITIZE STREQUAL "")
   message(FATAL_ERROR "GRUG_SANITIZE='${GRUG_SANITIZE}': expected '', address or undefined")
 endif()
+# The installed libraries (cmake/GrugInstall.cmake) link it as $<BUILD_INTERFACE:grug_warnings>,
+# so the exported targets neither pass these flags on nor name this target.

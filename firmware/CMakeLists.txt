@@ -7,6 +7,12 @@ set(CMAKE_C_STANDARD 11)
 # without it, bit for bit; fused operations are written explicitly (__builtin_fmaf).
 add_compile_options(-O2 -g -ffp-contract=off -Wall -Wextra -Werror)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Debug info names the files relative to the firmware's source and build folders, so that an
+# installed ELF (share/grugsim/firmware/frame/frame.elf) names no path of the build machine.
+add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}=firmware
+                    -ffile-prefix-map=${CMAKE_BINARY_DIR}=build/firmware
+                    "$<$<COMPILE_LANGUAGE:ASM>:-Wa,--debug-prefix-map,${CMAKE_SOURCE_DIR}=firmware>"
+                    "$<$<COMPILE_LANGUAGE:ASM>:-Wa,--debug-prefix-map,${CMAKE_BINARY_DIR}=build/firmware>")
 
 # Bare-metal runtime: crt0, linker script at 0x80000000, UART stdout, exit, HTIF tohost.
 add_library(grug_runtime OBJECT runtime/crt0.S runtime/runtime.c)

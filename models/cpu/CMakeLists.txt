@@ -7,8 +7,8 @@ add_library(grug_cpu STATIC
   fpu.cpp
   isa.cpp
 )
-target_include_directories(grug_cpu PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grug_cpu PUBLIC fmt::fmt PRIVATE PkgConfig::GRUG_LIBELF grug_warnings)
+target_include_directories(grug_cpu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(grug_cpu PUBLIC fmt::fmt PRIVATE PkgConfig::GRUG_LIBELF $<BUILD_INTERFACE:grug_warnings>)
 # The FP slow path changes the host rounding mode: keep the compiler from folding or moving
 # floating-point operations across it.
 set_source_files_properties(fpu.cpp PROPERTIES COMPILE_OPTIONS "-frounding-math;-fno-math-errno")

@@ -6,11 +6,11 @@ add_library(grug_core STATIC
   grug_isa.cpp
   hash_cache.cpp
 )
-target_include_directories(grug_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grug_core PRIVATE grug_warnings)
+target_include_directories(grug_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(grug_core PRIVATE $<BUILD_INTERFACE:grug_warnings>)
 
 # grug_unit: the TLM device (registers, pipeline timing, cache misses over the bus).
 add_library(grug_unit STATIC
   grug_unit.cpp
 )
-target_link_libraries(grug_unit PUBLIC grug_core grug_tlm PRIVATE grug_warnings)
+target_link_libraries(grug_unit PUBLIC grug_core grug_tlm PRIVATE $<BUILD_INTERFACE:grug_warnings>)

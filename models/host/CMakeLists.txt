@@ -3,4 +3,4 @@ add_library(grug_host STATIC
   host_core.cpp
   host_core_trace.cpp
 )
-target_link_libraries(grug_host PUBLIC grug_cpu grug_core grug_tlm SystemC::systemc PRIVATE grug_warnings)
+target_link_libraries(grug_host PUBLIC grug_cpu grug_core grug_tlm SystemC::systemc PRIVATE $<BUILD_INTERFACE:grug_warnings>)

@@ -5,8 +5,8 @@ add_library(grug_platform_devices STATIC
   sim_control.cpp
   uart.cpp
 )
-target_include_directories(grug_platform_devices PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grug_platform_devices PUBLIC grug_tlm SystemC::systemc PRIVATE grug_warnings)
+target_include_directories(grug_platform_devices PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(grug_platform_devices PUBLIC grug_tlm SystemC::systemc PRIVATE $<BUILD_INTERFACE:grug_warnings>)
 
 # The platform: instantiates and wires the blocks, owns the memory map.
 add_library(grug_platform STATIC
@@ -15,4 +15,4 @@ add_library(grug_platform STATIC
 )
 target_link_libraries(grug_platform
   PUBLIC grug_platform_devices grug_host grug_unit grug_simt grug_tlm SystemC::systemc
-  PRIVATE grug_warnings)
+  PRIVATE $<BUILD_INTERFACE:grug_warnings>)

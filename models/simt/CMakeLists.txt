@@ -12,5 +12,5 @@ add_library(grug_simt STATIC
   simt_params.cpp
   warp.cpp
 )
-target_include_directories(grug_simt PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grug_simt PUBLIC grug_cpu grug_core grug_tlm SystemC::systemc fmt::fmt PRIVATE grug_warnings)
+target_include_directories(grug_simt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(grug_simt PUBLIC grug_cpu grug_core grug_tlm SystemC::systemc fmt::fmt PRIVATE $<BUILD_INTERFACE:grug_warnings>)
