@@ -19,7 +19,8 @@ for f in lib/cmake/grugsim/grugsimConfig.cmake lib/cmake/grugsim/grugsimConfigVe
   include/grugsim/models/grug/grug_unit.h include/grugsim/models/grug/generated/grug_regs.h \
   include/grugsim/firmware/include/generated/grug_regs.h bin/grugsim \
   share/grugsim/scenes/stanford_bunny.glb share/grugsim/scenes/views.json \
-  share/grugsim/firmware/frame/frame.elf; do
+  share/grugsim/firmware/frame/frame.elf share/grugsim/firmware/runtime/link.ld \
+  share/grugsim/firmware/riscv32-toolchain.cmake; do
   if [ ! -s "$prefix/$f" ]; then
     echo "install_check: $f is not installed" >&2
     fail=1
