@@ -134,10 +134,11 @@ def main():
     if per_core:
         fail(f"tools/plot_stats.py drew per-core figures: {per_core[:4]}")
 
-    # A writing generator over the scene's memory: an error naming both, exit status 1.
+    # A writing generator over the scene's memory: a configuration error naming both, found
+    # before the run (exit status 2, docs/cli.md).
     text = run(grugsim, os.path.join(work, "bad"),
                ["--set", "traffic.generators=dma", "--set", "traffic.dma.read_fraction=0.5",
-                "--set", "traffic.dma.base=0x90000000"], expect=1)
+                "--set", "traffic.dma.base=0x90000000"], expect=2)
     if not re.search(r"traffic generator 'traffic_dma' writes into \[0x90000000, 0x94000000\), "
                      r"which overlaps region '\w+'", text):
         fail(f"no overlap error naming the generator and the region:\n{text}")
