@@ -14,6 +14,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# zlib: gzip-compressed traces (trace.file ending in .gz).
+find_package(ZLIB REQUIRED)
 
 # OpenImageIO's CMake config needs extra packages; pkg-config does not.
 pkg_check_modules(GRUG_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

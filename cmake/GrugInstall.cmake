@@ -12,7 +12,7 @@ set(GRUG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/grugsim)
 set(GRUG_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/grugsim)
 
 # Exported library -> name in the grugsim:: namespace. The interfaces need SystemC, fmt,
-# nlohmann-json and (link only) libelf; the package config finds them again.
+# nlohmann-json and (link only) libelf and zlib; the package config finds them again.
 set(GRUG_EXPORTED_LIBRARIES
   grug_tlm tlm
   grug_core grug_core

@@ -18,7 +18,7 @@ add_library(grug_tlm STATIC
 target_include_directories(grug_tlm PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(grug_tlm
   PUBLIC SystemC::systemc fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE $<BUILD_INTERFACE:grug_warnings>)
+  PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:grug_warnings>)
 
 # libFuzzer targets (fuzz preset): the register bank over every generated register table,
 # and the config parser.

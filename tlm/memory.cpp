@@ -213,12 +213,13 @@ void Memory::reset() {
   m_stats->reset();
 }
 
-void Memory::set_trace(Trace* trace) {
+void Memory::set_trace(Trace* trace, uint64_t bus_base) {
   m_trace = trace;
+  m_trace_base = bus_base;
   m_tracks.clear();
   if (trace)
     for (uint32_t m = 0; m < m_params.modules; ++m)
-      m_tracks.push_back(trace->track(name(), fmt::format("module{}", m)));
+      m_tracks.push_back(trace->track(basename(), fmt::format("module{}", m)));
 }
 
 void Memory::set_timed(bool timed) {
@@ -573,9 +574,10 @@ Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, 
       b.timeline.reserve_contiguous(grant.end, d.trp_cycles);
     b.open_row = Bank::NO_ROW;
   }
-  if (m_trace)
+  if (__builtin_expect(m_trace != nullptr, 0))
     m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,
-                      (grant.end - grant.first) * m_cycle_ps, addr, bytes);
+                      (grant.end - grant.first) * m_cycle_ps, m_trace_base + addr, bytes,
+                      m_trace_tag);
   return grant.end - 1 + m_params.latency_cycles;
 }
 
@@ -635,7 +637,9 @@ void Memory::b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) 
   ++*(is_write ? m_writes : m_reads);
   count_region_bytes(addr, len, is_write);
   InitiatorStats* who = nullptr;
-  if (const InitiatorTag* tag = InitiatorTag::of(tx)) {
+  const InitiatorTag* tag = InitiatorTag::of(tx);
+  m_trace_tag = tag;
+  if (tag) {
     who = &initiator_stats(*tag);
     ++*who->requests;
     *(is_write ? who->bytes_written : who->bytes_read) += len;

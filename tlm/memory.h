@@ -180,6 +180,8 @@ private:
   Counter* m_errors = nullptr;
   Trace* m_trace = nullptr;
   std::vector<uint32_t> m_tracks;
+  uint64_t m_trace_base = 0;                 // bus address of offset 0, for the trace
+  const InitiatorTag* m_trace_tag = nullptr; // the initiator of the access being scheduled
 
 public:
   tlm_utils::simple_target_socket<Memory> in;
@@ -228,8 +230,9 @@ public:
   size_t module_of(uint64_t addr) const { return chunk_module(addr >> m_interleave_bits); }
   StatGroup& stats() { return *m_stats; }
 
-  /// Records every module reservation on one track per module; nullptr turns it off.
-  void set_trace(Trace* trace);
+  /// Records every module reservation on one track per module, with the bus address
+  /// (`bus_base` + offset) and the initiator of its transaction; nullptr turns it off.
+  void set_trace(Trace* trace, uint64_t bus_base = 0);
 
   /// Forgets reservations and zeroes the stats; contents and region labels stay.
   void reset();

@@ -114,8 +114,6 @@ Router::TargetSocket& Router::initiator_socket(const std::string& name) {
 
   m_initiator_stats.push_back(make_stats(m_stats->group(name)));
   m_socket_tags.push_back(std::make_unique<InitiatorTag>(name));
-  if (m_trace)
-    m_tracks.push_back(m_trace->track(this->name(), name));
   return s;
 }
 
@@ -214,9 +212,15 @@ void Router::map(const std::string& name, uint64_t base, uint64_t size, size_t p
 void Router::set_trace(Trace* trace) {
   m_trace = trace;
   m_tracks.clear();
-  if (trace)
-    for (const auto& n : m_initiator_names)
-      m_tracks.push_back(trace->track(name(), n));
+}
+
+uint32_t Router::trace_track(const InitiatorTag& tag) {
+  if (tag.key() >= m_tracks.size())
+    m_tracks.resize(tag.key() + 1, NO_TRACK);
+  uint32_t& t = m_tracks[tag.key()];
+  if (t == NO_TRACK)
+    t = m_trace->track(basename(), tag.name());
+  return t;
 }
 
 void Router::reset() {
@@ -273,9 +277,12 @@ void Router::b_transport(int id, tlm::tlm_generic_payload& tx, sc_core::sc_time&
     st.queue_cycles->sample_integer(grant.first - request);
     if (sub)
       sub->queue_cycles->sample_integer(grant.first - request);
-    if (m_trace)
-      m_trace->complete(m_tracks[static_cast<size_t>(id)], r->name, grant.first * m_cycle_ps,
-                        (grant.end - grant.first) * m_cycle_ps, addr, len);
+    if (__builtin_expect(m_trace != nullptr, 0)) {
+      const InitiatorTag& who = tag ? *tag : *m_socket_tags[static_cast<size_t>(id)];
+      if (m_trace->wants(grant.first * m_cycle_ps, &who))
+        m_trace->complete(trace_track(who), r->name, grant.first * m_cycle_ps,
+                          (grant.end - grant.first) * m_cycle_ps, addr, len);
+    }
     const uint64_t arrive = grant.end - 1 + m_params.latency_cycles;
     delay = m_clock.until(arrive);
   }

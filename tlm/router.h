@@ -118,7 +118,10 @@ private:
   std::vector<ReservationTimeline> m_timelines; // [0] shared bus, or one per port
   std::unique_ptr<StatGroup> m_stats;
   Trace* m_trace = nullptr;
-  std::vector<uint32_t> m_tracks;
+  std::vector<uint32_t> m_tracks; // by InitiatorTag::key(); NO_TRACK: not made yet
+  static constexpr uint32_t NO_TRACK = ~uint32_t{0};
+  /// The trace track of initiator `tag` (made on its first event).
+  uint32_t trace_track(const InitiatorTag& tag);
 
 public:
   /// Throws std::invalid_argument naming the router and the bad parameter. Stats go under
@@ -154,7 +157,8 @@ public:
   void set_timed(bool timed) { m_params.timed = timed; }
   bool timed() const { return m_params.timed; }
 
-  /// Records every bus grant on one track per initiator; nullptr turns it off.
+  /// Records every bus grant on one track per initiator (a tagged transaction's tag, else its
+  /// socket), named by the initiator; nullptr turns it off.
   void set_trace(Trace* trace);
 
   /// Forgets reservations and zeroes the stats; the map stays.

@@ -11,7 +11,7 @@ DEBIAN_PACKAGES=(
   # simulator dependencies
   libsystemc-dev libembree-dev libtinygltf-dev libglm-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  libelf-dev
+  libelf-dev zlib1g-dev
   # firmware toolchain; QEMU's RISC-V user mode is the F and M tests' independent reference
   gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-user
   # formatting, linting, fuzzing

@@ -8,12 +8,14 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <zlib.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -122,4 +124,66 @@ TEST(Trace, EmptyTraceIsValidAndBadPathIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.json"), std::string::npos);
   }
+}
+
+TEST(Trace, FilterKeepsTheWindowTheInitiatorsAndTheAddressRanges) {
+  const std::string path = out_path("trace_filter.json");
+  vp::InitiatorTag core0("simt.core0"), core10("simt.core10"), pipe("grug.pipeline3"), grug("grug"),
+      host("host");
+  {
+    vp::Trace::Filter f;
+    f.start_ps = 10000;
+    f.stop_ps = 20000;
+    f.initiators = {"simt.core0", "grug"};
+    f.ranges = {{0x1000, 0x2000}};
+    vp::Trace trace(path, f);
+    const uint32_t t = trace.track("bus", "all");
+    EXPECT_FALSE(trace.wants(9999, nullptr));
+    EXPECT_TRUE(trace.wants(10000, nullptr));
+    EXPECT_FALSE(trace.wants(20000, nullptr));
+    EXPECT_TRUE(trace.wants(15000, &core0));
+    EXPECT_FALSE(trace.wants(15000, &core10)); // a prefix is a whole dotted part
+    EXPECT_TRUE(trace.wants(15000, &pipe));
+    EXPECT_TRUE(trace.wants(15000, &grug));
+    EXPECT_FALSE(trace.wants(15000, &host));
+    EXPECT_TRUE(trace.wants_address(0x0ff0, 0x20)); // overlaps the range
+    EXPECT_FALSE(trace.wants_address(0x2000, 4));
+    trace.complete(t, "kept", 12000, 1000, 0x1800, 64, &core0);
+    trace.complete(t, "early", 5000, 1000, 0x1800, 64, &core0);
+    trace.complete(t, "late", 20000, 1000, 0x1800, 64, &core0);
+    trace.complete(t, "other initiator", 12000, 1000, 0x1800, 64, &host);
+    trace.complete(t, "other address", 12000, 1000, 0x3000, 64, &core0);
+    trace.slice(t, "slice kept", 13000, 1000, &pipe, "\"n\":1");
+    trace.slice(t, "slice late", 25000, 1000, &pipe, "");
+  }
+  std::vector<std::string> names;
+  const auto doc = load(path);
+  for (const auto& e : doc["traceEvents"])
+    if (e["ph"] == "X")
+      names.push_back(e["name"].get<std::string>());
+  EXPECT_EQ(names, (std::vector<std::string>{"kept", "slice kept"}));
+}
+
+TEST(Trace, GzipFileIsACompleteGzipStreamOfValidJson) {
+  const std::string path = out_path("trace_gzip.json.gz");
+  {
+    vp::Trace trace(path);
+    EXPECT_TRUE(trace.compressed());
+    const uint32_t t = trace.track("memory", "module0");
+    for (uint64_t i = 0; i < 50000; ++i) // more than one buffer of events
+      trace.complete(t, "read", i * 1000, 1000, 0x80000000 + 64 * i, 64);
+  }
+  gzFile gz = gzopen(path.c_str(), "rb");
+  ASSERT_NE(gz, nullptr);
+  std::string text;
+  char buf[65536];
+  for (int n; (n = gzread(gz, buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<size_t>(n));
+  int err = Z_OK;
+  gzerror(gz, &err);
+  EXPECT_EQ(err, Z_OK);
+  gzclose(gz);
+  const auto doc = nlohmann::json::parse(text);
+  EXPECT_EQ(doc["traceEvents"].size(), 3u + 50000u);
+  EXPECT_EQ(doc["traceEvents"].back()["args"]["addr"], "0x8030d3c0"); // 0x80000000 + 64 * 49999
 }
