@@ -9,6 +9,7 @@ add_library(grug_tlm STATIC
   register.cpp
   register_array.cpp
   register_bank.cpp
+  register_log.cpp
   reservation.cpp
   router.cpp
   stats.cpp

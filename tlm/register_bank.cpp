@@ -155,6 +155,20 @@ void RegisterBank::run_sync(sc_core::sc_time& delay) {
 }
 
 void RegisterBank::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
+  if (__builtin_expect(m_observer != nullptr, 0))
+    observed_access(gp, delay);
+  else
+    access(gp, delay);
+}
+
+void RegisterBank::observed_access(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
+  const sc_core::sc_time start = sc_core::sc_time_stamp() + delay;
+  access(gp, delay);
+  const uint64_t word = gp.get_address() / WORD;
+  m_observer->on_access(*this, gp, start, word < m_decode.size() ? m_decode[word] : nullptr);
+}
+
+void RegisterBank::access(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
   delay += m_latency;
   Register* r = decode(gp, false);
   if (!r)

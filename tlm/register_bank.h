@@ -8,6 +8,8 @@
 ///   write to a register without writable fields  -> TLM_COMMAND_ERROR_RESPONSE
 ///   no data pointer                              -> TLM_GENERIC_ERROR_RESPONSE
 /// Reads of write-only fields return 0. Every b_transport adds the bank's access latency.
+/// An observer (vp::RegisterLog) sees every bus access, its response included; without one the
+/// access path costs one predictable branch more.
 
 #include "tlm/register.h"
 #include "tlm/register_array.h"
@@ -26,6 +28,19 @@
 
 namespace vp {
 
+class RegisterBank;
+
+/// Sees every b_transport of the banks it observes, after the access.
+class RegisterAccessObserver {
+public:
+  virtual ~RegisterAccessObserver() = default;
+  /// `gp` as answered (response set; a read's data filled when OK); `start` is the access's
+  /// simulated time (SystemC time plus the delay it arrived with); `reg` is the register at
+  /// the accessed word, or nullptr.
+  virtual void on_access(const RegisterBank& bank, const tlm::tlm_generic_payload& gp,
+                         const sc_core::sc_time& start, const Register* reg) = 0;
+};
+
 class RegisterBank : public sc_core::sc_module {
 public:
   /// Synchronises the caller to the access's time: e.g. `wait(delay); delay = SC_ZERO_TIME;`
@@ -39,10 +54,13 @@ private:
   std::vector<Register*> m_decode;     ///< by word offset; nullptr where unmapped
   sc_core::sc_time m_latency;
   SyncFunction m_sync;
+  RegisterAccessObserver* m_observer = nullptr;
 
   /// The addressed register, or nullptr after answering the error and logging one line.
   Register* decode(tlm::tlm_generic_payload& gp, bool debug);
   void run_sync(sc_core::sc_time& delay);
+  void access(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+  [[gnu::noinline]] void observed_access(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
 
 public:
   tlm_utils::simple_target_socket<RegisterBank> in;
@@ -67,6 +85,10 @@ public:
   const sc_core::sc_time& access_latency() const { return m_latency; }
   /// Without one, a sync from an SC_THREAD waits for the delay and zeroes it.
   void set_sync(SyncFunction sync) { m_sync = std::move(sync); }
+
+  /// `observer` sees every later bus access (nullptr: none).
+  void set_observer(RegisterAccessObserver* observer) { m_observer = observer; }
+  RegisterAccessObserver* observer() const { return m_observer; }
 
   /// Every register to its reset value; handlers are not called.
   void reset();
