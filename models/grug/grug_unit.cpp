@@ -6,7 +6,10 @@
 #include "firmware/include/grug_layout.h"
 #include "tlm/log.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -87,7 +90,8 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
 }
 
 GrugUnit::Pipeline::Pipeline(const GrugUnitParams& params, std::string initiator)
-    : cache(params.cache), mshr_free(params.mshrs, 0), tag(std::move(initiator)) {}
+    : cache(params.cache), mshr_free(params.mshrs, 0), tag(std::move(initiator)),
+      name(tag.name().substr(tag.name().rfind('.') + 1)) {}
 
 void GrugUnit::Pipeline::idle() {
   cache.invalidate_all();
@@ -109,6 +113,7 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
   check_param(params.mshrs <= 64, this->name(),
               "mshrs " + std::to_string(params.mshrs) + " is above 64");
   check_param(params.cycle > sc_core::SC_ZERO_TIME, this->name(), "cycle must be positive");
+  m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   if (params.instances == GrugInstances::SHARED)
     pipeline_for(0); // the one instance; its construction checks the cache geometry
   else
@@ -344,6 +349,15 @@ uint64_t GrugUnit::to_cycle(const sc_core::sc_time& t) const {
   return (t.value() + ticks - 1) / ticks;
 }
 
+void GrugUnit::trace_tracks(Pipeline& pipe) {
+  pipe.traced = true;
+  pipe.beat_track = m_trace->track(basename(), pipe.name);
+  if (m_params.mshrs == 0)
+    pipe.fetch_tracks.push_back(m_trace->track(basename(), pipe.name + " fetch"));
+  for (uint32_t m = 0; m < m_params.mshrs; ++m)
+    pipe.fetch_tracks.push_back(m_trace->track(basename(), fmt::format("{} mshr{}", pipe.name, m)));
+}
+
 uint64_t GrugUnit::fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cycle,
                               bool& bus_error) {
   tlm::tlm_generic_payload gp;
@@ -429,6 +443,7 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
     const uint64_t lookup = issue + PIPE;
     uint64_t beat_stall = 0;
     uint32_t in_beat = 0;
+    const uint64_t hits0 = hits + merged, misses0 = misses;
     for (; lane < request.lane_count && in_beat < m_params.lanes; ++lane) {
       if ((request.active_mask >> lane & 1u) == 0)
         continue;
@@ -481,6 +496,13 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
         }
         bool bus_error = false;
         const uint64_t back = fetch_line(pipe, r.line_address, start, bus_error);
+        if (__builtin_expect(m_trace != nullptr, 0)) {
+          if (!pipe.traced)
+            trace_tracks(pipe);
+          m_trace->complete(pipe.fetch_tracks[pipe.mshr_free.empty() ? 0 : mshr],
+                            bus_error ? "line fetch (bus error)" : "line fetch", start * m_cycle_ps,
+                            (back - start) * m_cycle_ps, r.line_address, m_line.size(), &pipe.tag);
+        }
         if (pipe.mshr_free.empty()) {
           beat_stall += back - start; // blocking: the pipeline waits for the line
           stalls += back - start;
@@ -508,6 +530,15 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
     }
     if (beat_stall > 0)
       pipe.issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
+    if (__builtin_expect(m_trace != nullptr, 0) && m_trace->wants(issue * m_cycle_ps, &pipe.tag)) {
+      if (!pipe.traced)
+        trace_tracks(pipe);
+      const uint64_t beat_misses = misses - misses0;
+      m_trace->slice(pipe.beat_track, beat_misses ? "miss" : "hit", issue * m_cycle_ps,
+                     (1 + beat_stall) * m_cycle_ps, &pipe.tag,
+                     fmt::format("\"lanes\":{},\"hits\":{},\"misses\":{},\"stall_cycles\":{}",
+                                 in_beat, hits + merged - hits0, beat_misses, beat_stall));
+    }
     beat_earliest = issue + 1;
   }
 

@@ -38,6 +38,7 @@
 #include "tlm/register_bank.h"
 #include "tlm/reservation.h"
 #include "tlm/stats.h"
+#include "tlm/trace.h"
 
 #include <systemc>
 #include <tlm>
@@ -88,6 +89,12 @@ private:
     std::vector<uint64_t> mshr_free;                 ///< per MSHR: cycle it is free again
     uint64_t busy_until = 0;                         ///< cycle the last result is ready
     vp::InitiatorTag tag; ///< its line fetches' initiator ("grug.pipeline3")
+    std::string name;     ///< "pipeline3"
+    /// Trace tracks (made on the first traced request): the beats, and the line fetches (one
+    /// per MSHR, or one for a blocking cache).
+    bool traced = false;
+    uint32_t beat_track = 0;
+    std::vector<uint32_t> fetch_tracks;
 
     Pipeline(const GrugUnitParams& params, std::string initiator);
     void idle(); ///< cache invalid, no miss in flight, nothing issued
@@ -98,6 +105,8 @@ private:
   size_t m_instance_count = 0;
   std::vector<uint8_t> m_line; ///< fetch buffer
   bool m_warned_disabled = false;
+  vp::Trace* m_trace = nullptr;
+  uint64_t m_cycle_ps = 1000;
 
   std::unique_ptr<vp::StatGroup> m_own_stats;
   vp::StatGroup* m_stats;
@@ -139,6 +148,8 @@ private:
   /// Fetches the line at `line_address` starting at `cycle`; returns the cycle it is back, or
   /// sets `bus_error` (the line is then not filled).
   uint64_t fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cycle, bool& bus_error);
+  /// Makes `pipe`'s trace tracks on its first traced event.
+  void trace_tracks(Pipeline& pipe);
 
 public:
   vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
@@ -163,6 +174,12 @@ public:
   /// Instances created so far: 1 with `shared`, the distinct sources seen with `per_core`.
   size_t instances() const { return m_instance_count; }
   vp::StatGroup& stats() { return *m_stats; }
+
+  /// Records, per pipeline ("grug" / "pipeline3"), one complete event per beat (its issue
+  /// cycle and stall; named "hit", or "miss" when a lane of it missed, with its lanes, hits,
+  /// misses and stall cycles) and, on "pipeline3 fetch" (or "pipeline3 mshr1"), one per line
+  /// fetch; nullptr turns it off.
+  void set_trace(vp::Trace* trace) { m_trace = trace; }
 
   /// Power-on state: registers to reset values, cache invalid, pipeline idle, stats kept.
   void reset();

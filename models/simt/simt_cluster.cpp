@@ -150,10 +150,33 @@ void SimtCluster::rebuild_profile() {
   }
 }
 
-SimtCluster::KernelStats& SimtCluster::kernel_stats(uint32_t entry) {
+std::string SimtCluster::entry_name(uint32_t entry) const {
   const cpu::ElfImage::Symbol* sym = m_image ? m_image->symbol_at(entry) : nullptr;
-  const std::string name =
-      sym && sym->addr == entry ? stat_name(sym->name) : fmt::format("entry_{:08x}", entry);
+  return sym && sym->addr == entry ? stat_name(sym->name) : fmt::format("entry_{:08x}", entry);
+}
+
+void SimtCluster::set_event_trace(vp::Trace* trace, std::vector<uint32_t> tracks,
+                                  std::vector<const vp::InitiatorTag*> tags, uint64_t stall_cycles,
+                                  uint64_t cycle_ps) {
+  m_event_trace = trace;
+  m_event_tracks = std::move(tracks);
+  m_event_tags = std::move(tags);
+  m_event_stall_cycles = std::max<uint64_t>(1, stall_cycles);
+  m_event_cycle_ps = cycle_ps;
+}
+
+void SimtCluster::trace_stall(uint32_t core, uint64_t idle, uint64_t start) {
+  if (idle == 0 || start - idle < m_event_stall_cycles || core >= m_event_tracks.size())
+    return; // the first issue of a launch, or a short gap
+  const uint64_t at = m_event_origin_ps + idle * m_event_cycle_ps;
+  const vp::InitiatorTag* tag = core < m_event_tags.size() ? m_event_tags[core] : nullptr;
+  if (m_event_trace->wants(at, tag))
+    m_event_trace->slice(m_event_tracks[core], "stall", at, (start - idle) * m_event_cycle_ps, tag,
+                         fmt::format("\"cycles\":{}", start - idle));
+}
+
+SimtCluster::KernelStats& SimtCluster::kernel_stats(uint32_t entry) {
+  const std::string name = entry_name(entry);
   auto it = m_kernel_stats.find(name);
   if (it != m_kernel_stats.end())
     return it->second;
@@ -424,6 +447,8 @@ uint64_t SimtCluster::run_timed(uint64_t until, uint64_t budget, bool& window_do
       }
       rr = pick;
       next[pick] = NOT_READY;
+      if (__builtin_expect(m_event_trace != nullptr, 0) && start > timing.port_end())
+        trace_stall(c, timing.port_end(), start);
       // This core issues in cycle order: its port is one counter.
       const vp::ReservationTimeline::Grant g = timing.reserve_in_order(pick, start);
       w.step(env, g.end - 1, r);

@@ -19,6 +19,7 @@
 #include "models/simt/simt_params.h"
 #include "tlm/output_file.h"
 #include "tlm/stats.h"
+#include "tlm/trace.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -112,6 +113,22 @@ public:
   cpu::DecodeCache& decode_cache() { return m_dcache; }
   /// Sequential runs translated to host code so far (simt.translate; 0 in timed mode).
   uint64_t translated_runs() const { return m_translator ? m_translator->translated() : 0; }
+  /// Timed mode: records a "stall" complete event on `tracks[c]` whenever core c's issue port
+  /// was idle for at least `stall_cycles` cycles between two warp instructions (no warp could
+  /// issue); kernel cycle k is at `origin_ps + k * cycle_ps` (set_trace_origin() per launch).
+  /// nullptr turns it off.
+  void set_event_trace(vp::Trace* trace, std::vector<uint32_t> tracks,
+                       std::vector<const vp::InitiatorTag*> tags, uint64_t stall_cycles,
+                       uint64_t cycle_ps);
+  void set_trace_origin(uint64_t origin_ps) { m_event_origin_ps = origin_ps; }
+  /// The cycles core `core` took in the current or last launch (timed: its last result;
+  /// functional: kernel_cycles()).
+  uint64_t core_cycles(uint32_t core) const {
+    return core < m_timing.size() ? m_timing[core].finish_cycle() : kernel_cycles();
+  }
+  /// The name of the kernel at `entry`: its symbol, else "entry_<hex>".
+  std::string entry_name(uint32_t entry) const;
+
   /// Drops DMI pointers and decoded code (after a DMI invalidation or a reload).
   void invalidate_memory();
   vp::StatGroup& stats() { return *m_stats; }
@@ -151,6 +168,8 @@ private:
   /// The trace line of warp instruction `r` of `w`, the `n`-th of the launch (`cycle`: its
   /// first issue cycle, timed mode; nullptr in functional mode).
   void trace_step(const Warp& w, const StepResult& r, uint64_t n, const uint64_t* cycle);
+  /// The stall event of core `core` when its port was idle from `idle` to `start`.
+  [[gnu::noinline]] void trace_stall(uint32_t core, uint64_t idle, uint64_t start);
 
   SimtParams m_params;
   cpu::DecodeCache m_dcache;
@@ -184,7 +203,13 @@ private:
   uint32_t m_next_group = 0; // next group of warp_size threads to deal
   uint32_t m_groups = 0;
   KernelSummary m_kernel;
-  vp::OutputFile m_trace; // the warp-instruction trace (nullptr: off)
+  vp::OutputFile m_trace;             // the warp-instruction trace (nullptr: off)
+  vp::Trace* m_event_trace = nullptr; // the Perfetto trace's stall events (nullptr: off)
+  std::vector<uint32_t> m_event_tracks;
+  std::vector<const vp::InitiatorTag*> m_event_tags;
+  uint64_t m_event_stall_cycles = 0;
+  uint64_t m_event_cycle_ps = 1000;
+  uint64_t m_event_origin_ps = 0;
 
   // Per-function profile: function index of every code word, local counts flushed to stats.
   uint32_t m_prof_base = 0;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace simt {
@@ -44,6 +45,7 @@ SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDevicePara
     throw std::invalid_argument(fmt::format(
         "simt device '{}': the cycle must be longer than the time resolution", this->name()));
   m_clock = vp::CycleClock(params.cycle);
+  m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
   if (stats_parent) {
     m_stats = &stats_parent->child(basename());
   } else {
@@ -81,6 +83,19 @@ void SimtDevice::reset() {
     m_grug->reset();
   m_launch_pending = false;
   update_irq();
+}
+
+void SimtDevice::set_trace(vp::Trace* trace, uint64_t stall_cycles) {
+  m_trace = trace;
+  m_core_tracks.clear();
+  std::vector<const vp::InitiatorTag*> tags;
+  if (trace)
+    for (uint32_t c = 0; c < m_params.cluster.cores; ++c) {
+      m_core_tracks.push_back(trace->track(basename(), fmt::format("core{}", c)));
+      tags.push_back(m_core_tags[c].get());
+    }
+  m_cluster->set_event_trace(m_params.cluster.timed ? trace : nullptr, m_core_tracks,
+                             std::move(tags), stall_cycles, m_cycle_ps);
 }
 
 void SimtDevice::load_image(std::shared_ptr<const cpu::ElfImage> image) {
@@ -122,6 +137,9 @@ void SimtDevice::run() {
     m_kernel_aligned = m_kernel_start_cycle * m_clock.cycle_ticks() == m_kernel_start.value();
     if (m_grug)
       m_grug->set_kernel_start(m_kernel_start, c.timed);
+    if (m_trace)
+      m_cluster->set_trace_origin(
+          static_cast<uint64_t>(std::llround(m_kernel_start.to_seconds() * 1e12)));
     m_cluster->launch(regs.reg(rdl::ENTRY_PC_INDEX).get(), regs.reg(rdl::ARG_PTR_INDEX).get(),
                       regs.reg(rdl::THREAD_COUNT_INDEX).get());
     uint64_t waited = 0; // kernel cycles already spent in simulated time
@@ -149,6 +167,19 @@ void SimtDevice::run() {
 }
 
 void SimtDevice::finish() {
+  if (m_trace) {
+    const uint64_t start = static_cast<uint64_t>(std::llround(m_kernel_start.to_seconds() * 1e12));
+    const uint32_t entry = regs.reg(rdl::ENTRY_PC_INDEX).get();
+    const std::string name = "kernel " + m_cluster->entry_name(entry);
+    const std::string args =
+        fmt::format("\"entry\":\"0x{:08x}\",\"threads\":{},\"state\":\"{}\"", entry,
+                    m_cluster->kernel().threads,
+                    m_cluster->state() == SimtCluster::State::FAULT ? "fault" : "done");
+    for (uint32_t c = 0; c < m_core_tracks.size(); ++c)
+      if (m_trace->wants(start, m_core_tags[c].get()))
+        m_trace->slice(m_core_tracks[c], name, start, m_cluster->core_cycles(c) * m_cycle_ps,
+                       m_core_tags[c].get(), args);
+  }
   vp::Register& status = regs.reg(rdl::STATUS_INDEX);
   vp::Register& irq_status = regs.reg(rdl::IRQ_STATUS_INDEX);
   if (m_cluster->state() == SimtCluster::State::FAULT && m_cluster->fault()) {

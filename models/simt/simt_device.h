@@ -22,6 +22,7 @@
 #include "tlm/memory.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
+#include "tlm/trace.h"
 
 #include <systemc>
 #include <tlm>
@@ -71,6 +72,9 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   // accesses come now (GlobalMemory::set_source).
   std::vector<std::unique_ptr<vp::InitiatorTag>> m_core_tags;
   vp::InitiatorTag* m_source_tag = nullptr;
+  vp::Trace* m_trace = nullptr;
+  std::vector<uint32_t> m_core_tracks; // per core, in m_trace
+  uint64_t m_cycle_ps = 1000;
 
   void run();
   void write_ctrl(uint32_t old_value, uint32_t new_value);
@@ -125,6 +129,11 @@ public:
   GrugAccel* grug() { return m_grug.get(); }
   SimtCluster& cluster() { return *m_cluster; }
   vp::StatGroup& stats() { return *m_stats; }
+  /// Records, per core ("simt" / "core3"), one complete event per kernel launch (from the
+  /// launch to the core's last result, named by the kernel) and, timed, one "stall" event per
+  /// idle gap of the core's issue port of at least `stall_cycles` cycles; nullptr: off.
+  void set_trace(vp::Trace* trace, uint64_t stall_cycles);
+
   /// Registers and cluster to their reset state (a running kernel is abandoned).
   void reset();
 };
