@@ -419,7 +419,7 @@ int run(RunOptions& o) {
                                         : s.firmware;
   auto firmware = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(firmware_path));
   vp::StatGroup stats("");
-  platform::Platform soc("platform", config, stats);
+  platform::Platform soc("platform", config, stats, o.out_dir);
   config.check_unused();
 
   fs::create_directories(o.out_dir);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 namespace platform {
@@ -19,6 +20,40 @@ host::HostCore::Params host_params(vp::Config& config, const sc_core::sc_time& c
   host::HostCore::Params p = host::HostCore::Params::from_config(config, cycle);
   p.accel_source = simt.cluster.cores + p.hart_id;
   return p;
+}
+
+/// The comma-separated items of `list` (empty items dropped, spaces trimmed).
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    std::string item = list.substr(start, comma - start);
+    const size_t first = item.find_first_not_of(' ');
+    const size_t last = item.find_last_not_of(' ');
+    if (first != std::string::npos)
+      out.push_back(item.substr(first, last - first + 1));
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// A decimal or 0x hexadecimal address of config key `key`.
+uint64_t parse_address(const std::string& key, const std::string& text) {
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const std::string digits = hex ? text.substr(2) : text;
+  const bool ok = !digits.empty() && std::all_of(digits.begin(), digits.end(), [hex](char c) {
+    return hex ? std::isxdigit(static_cast<unsigned char>(c)) != 0
+               : std::isdigit(static_cast<unsigned char>(c)) != 0;
+  });
+  if (!ok || digits.size() > (hex ? 16u : 20u))
+    throw vp::ConfigError(fmt::format(
+        "config key '{}': '{}' is not an address (decimal or 0x hexadecimal)", key, text));
+  try {
+    return std::stoull(digits, nullptr, hex ? 16 : 10);
+  } catch (const std::exception&) {
+    throw vp::ConfigError(fmt::format("config key '{}': '{}' is out of range", key, text));
+  }
 }
 
 /// Global memory spans the memory map's DRAM window unless configured smaller.
@@ -74,11 +109,95 @@ PlatformParams PlatformParams::from_config(vp::Config& config) {
                             "functional: no timing, DMI, as fast as possible; timed: loosely "
                             "timed with bus and memory contention") == "timed";
   p.trace_file = config.get<std::string>(
-      "trace.file", "", "Perfetto/Chrome JSON transaction trace to write; empty: no trace");
+      "trace.file", "",
+      "Perfetto/Chrome JSON trace to write (gzip-compressed when the name ends in .gz); empty: "
+      "no trace");
+  const uint64_t cycle_ps = static_cast<uint64_t>(std::llround(period_ns * 1000.0));
+  const uint64_t start = config.get<uint64_t>(
+      "trace.start_cycle", 0, "trace: drop the events that start before this cycle");
+  const uint64_t stop = config.get<uint64_t>(
+      "trace.stop_cycle", 0, "trace: drop the events that start at or after this cycle; 0: none");
+  if (stop != 0 && stop <= start)
+    throw vp::ConfigError(fmt::format(
+        "config key 'trace.stop_cycle': {} is not after trace.start_cycle {}", stop, start));
+  p.trace_filter.start_ps = start * cycle_ps;
+  p.trace_filter.stop_ps = stop ? stop * cycle_ps : ~uint64_t{0};
+  p.trace_filter.initiators = split_list(config.get<std::string>(
+      "trace.initiators", "",
+      "trace: comma-separated initiators whose events are kept, by name or dotted prefix "
+      "(host, simt.core0, grug); empty: all"));
+  for (const std::string& range : split_list(config.get<std::string>(
+           "trace.address_ranges", "",
+           "trace: comma-separated bus address ranges FIRST-END (END excluded; decimal or 0x "
+           "hex) whose transactions are kept; empty: all"))) {
+    const size_t dash = range.find('-');
+    if (dash == std::string::npos)
+      throw vp::ConfigError(
+          fmt::format("config key 'trace.address_ranges': '{}' is not a range FIRST-END", range));
+    const uint64_t first = parse_address("trace.address_ranges", range.substr(0, dash));
+    const uint64_t end = parse_address("trace.address_ranges", range.substr(dash + 1));
+    if (end <= first)
+      throw vp::ConfigError(
+          fmt::format("config key 'trace.address_ranges': '{}' is empty (END <= FIRST)", range));
+    p.trace_filter.ranges.emplace_back(first, end);
+  }
+  const std::vector<std::string> sources = split_list(config.get<std::string>(
+      "trace.sources", "bus,memory,grug,simt",
+      "trace: comma-separated sources of events: bus (grants per initiator), memory (module "
+      "reservations), grug (pipeline beats and line fetches), simt (kernels and stalls per "
+      "core)"));
+  p.trace_bus = p.trace_memory = p.trace_grug = p.trace_simt = false;
+  for (const std::string& src : sources) {
+    if (src == "bus")
+      p.trace_bus = true;
+    else if (src == "memory")
+      p.trace_memory = true;
+    else if (src == "grug")
+      p.trace_grug = true;
+    else if (src == "simt")
+      p.trace_simt = true;
+    else
+      throw vp::ConfigError(fmt::format(
+          "config key 'trace.sources': '{}' is not a source (bus, memory, grug, simt)", src));
+  }
+  p.trace_simt_stall_cycles = config.get<uint64_t>(
+      "trace.simt_stall_cycles", p.trace_simt_stall_cycles,
+      "trace, timed mode: a SIMT core's issue-port idle gap of at least this many cycles is a "
+      "stall event");
+  if (p.trace_simt_stall_cycles == 0)
+    throw vp::ConfigError("config key 'trace.simt_stall_cycles': must be at least 1");
+
+  for (const std::string& block : split_list(config.get<std::string>(
+           "log.registers", "",
+           "register-access log: comma-separated blocks (sim_control, uart, irq_controller, "
+           "simt, grug) or all; empty: off"))) {
+    if (block == "all") {
+      p.log_registers = register_blocks();
+      continue;
+    }
+    if (std::find(register_blocks().begin(), register_blocks().end(), block) ==
+        register_blocks().end())
+      throw vp::ConfigError(fmt::format("config key 'log.registers': '{}' is not a block (one of: "
+                                        "sim_control, uart, irq_controller, simt, grug, all)",
+                                        block));
+    if (std::find(p.log_registers.begin(), p.log_registers.end(), block) == p.log_registers.end())
+      p.log_registers.push_back(block);
+  }
+  p.log_registers_file = config.get<std::string>(
+      "log.registers_file", "",
+      "file of the register-access log; empty: registers.log in the command's output folder "
+      "(grugsim run --out), required for a command without one");
   return p;
 }
 
-Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats)
+const std::vector<std::string>& register_blocks() {
+  static const std::vector<std::string> blocks = {"sim_control", "uart", "irq_controller", "simt",
+                                                  "grug"};
+  return blocks;
+}
+
+Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats,
+                   const std::string& output_dir)
     : sc_module(name), m_params(PlatformParams::from_config(config)),
       bus("bus", vp::Router::params_from(config, "bus", m_params.cycle), &stats),
       dram("memory", vp::Memory::params_from(config, "memory", m_params.cycle, dram_defaults()),
@@ -137,9 +256,40 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   bus.set_timed(m_params.timed);
   dram.set_timed(m_params.timed);
   if (!m_params.trace_file.empty()) {
-    m_trace = std::make_unique<vp::Trace>(m_params.trace_file);
-    bus.set_trace(m_trace.get());
-    dram.set_trace(m_trace.get());
+    m_trace = std::make_unique<vp::Trace>(m_params.trace_file, m_params.trace_filter);
+    if (m_params.trace_bus)
+      bus.set_trace(m_trace.get());
+    if (m_params.trace_memory)
+      dram.set_trace(m_trace.get(), PLATFORM_DRAM_BASE);
+    if (m_params.trace_grug)
+      grug.set_trace(m_trace.get());
+    if (m_params.trace_simt)
+      simt.set_trace(m_trace.get(), m_params.trace_simt_stall_cycles);
+  }
+  if (!m_params.log_registers.empty()) {
+    std::string file = m_params.log_registers_file;
+    if (file.empty()) {
+      if (output_dir.empty())
+        throw vp::ConfigError("config key 'log.registers_file': required with log.registers "
+                              "for a command without an output folder");
+      std::filesystem::create_directories(output_dir);
+      file = (std::filesystem::path(output_dir) / "registers.log").string();
+    }
+    m_register_log = std::make_unique<vp::RegisterLog>("log.registers_file", file, m_params.cycle,
+                                                       m_trace.get());
+    const struct {
+      const char* name;
+      vp::RegisterBank& bank;
+      uint64_t base;
+    } blocks[] = {{"sim_control", sim_control.regs, PLATFORM_SIM_CONTROL_BASE},
+                  {"uart", uart.regs, PLATFORM_UART_BASE},
+                  {"irq_controller", irq_controller.regs, PLATFORM_IRQ_CONTROLLER_BASE},
+                  {"simt", simt.regs, PLATFORM_SIMT_CONTROL_BASE},
+                  {"grug", grug.regs, PLATFORM_GRUG_REGS_BASE}};
+    for (const auto& b : blocks)
+      if (std::find(m_params.log_registers.begin(), m_params.log_registers.end(), b.name) !=
+          m_params.log_registers.end())
+        m_register_log->attach(b.bank, b.name, b.base);
   }
 }
 

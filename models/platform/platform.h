@@ -1,7 +1,8 @@
 #pragma once
 /// The platform: the one place that instantiates the blocks, wires them and owns the memory
 /// map (firmware/include/platform_map.h). Built from a vp::Config: every block declares its
-/// own keys; the platform adds clock.period_ns, platform.mode and trace.file.
+/// own keys; the platform adds clock.period_ns, platform.mode, the trace (trace.*) and the
+/// register-access log (log.registers, log.registers_file; docs/trace.md).
 ///
 ///   host core ---+                      +-- sim-control, UART, irq controller (MMIO)
 ///   SIMT cluster +-- bus (vp::Router) --+-- SIMT launch and GrUG registers (MMIO)
@@ -19,6 +20,7 @@
 #include "models/simt/simt_device.h"
 #include "tlm/config.h"
 #include "tlm/memory.h"
+#include "tlm/register_log.h"
 #include "tlm/router.h"
 #include "tlm/stats.h"
 #include "tlm/trace.h"
@@ -36,11 +38,22 @@ namespace platform {
 struct PlatformParams {
   sc_core::sc_time cycle = sc_core::sc_time(1, sc_core::SC_NS);
   bool timed = false;     ///< timed: bus and memory contention; functional: DMI, no delays
-  std::string trace_file; ///< Perfetto JSON transaction trace; empty: off
+  std::string trace_file; ///< Perfetto JSON transaction trace (gzip when ".gz"); empty: off
+  vp::Trace::Filter trace_filter;
+  /// Sources in the trace (trace.sources).
+  bool trace_bus = true, trace_memory = true, trace_grug = true, trace_simt = true;
+  uint64_t trace_simt_stall_cycles = 32;
+  /// Blocks whose register accesses are logged (log.registers): sim_control, uart,
+  /// irq_controller, simt, grug.
+  std::vector<std::string> log_registers;
+  std::string log_registers_file; ///< empty: registers.log in the command's output folder
 
-  /// Declares and reads clock.period_ns, platform.mode and trace.file.
+  /// Declares and reads clock.period_ns, platform.mode, trace.* and log.registers*.
   static PlatformParams from_config(vp::Config& config);
 };
+
+/// The blocks with registers, as log.registers names them.
+const std::vector<std::string>& register_blocks();
 
 /// The traffic generators of `traffic.generators` (a comma-separated list of names), each
 /// from its `traffic.<name>.*` keys; by default a 64 MiB window at the top of global memory.
@@ -51,6 +64,7 @@ class Platform : public sc_core::sc_module {
 private:
   PlatformParams m_params;
   std::unique_ptr<vp::Trace> m_trace;
+  std::unique_ptr<vp::RegisterLog> m_register_log;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> m_grug_irq{"grug_irq"};
   sc_core::sc_signal<bool> m_simt_irq{"simt_irq"};
   std::vector<std::unique_ptr<vp::TrafficGenerator>> m_traffic;
@@ -72,7 +86,10 @@ public:
 
   /// Builds and wires every block from `config`; their stats go under `stats`. Throws
   /// vp::ConfigError for a bad key or value, std::invalid_argument for an inconsistent map.
-  Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats);
+  /// `output_dir` is the command's output folder (created when a log is written there by
+  /// default), or empty when it has none: then log.registers needs log.registers_file.
+  Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::StatGroup& stats,
+           const std::string& output_dir = {});
 
   /// Loads `elf` into global memory over the bus and resets the host core at its entry; the
   /// SIMT cluster analyses the same image for the kernels the host program launches.
@@ -90,6 +107,9 @@ public:
                    std::shared_ptr<const std::vector<uint8_t>> data);
 
   const PlatformParams& params() const { return m_params; }
+  vp::Trace* trace() { return m_trace.get(); }
+  /// The register-access log, or nullptr when log.registers is empty.
+  vp::RegisterLog* register_log() { return m_register_log.get(); }
   const std::vector<std::unique_ptr<vp::TrafficGenerator>>& traffic() const { return m_traffic; }
 };
 

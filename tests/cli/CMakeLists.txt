@@ -326,3 +326,33 @@ grug_cli_test(grugsim.log_file_unwritable 2
               "^grugsim: error: --log-file .*/no/such/dir/x\\.txt: cannot open for writing: No such file or directory$"
               --log-file ${CMAKE_CURRENT_BINARY_DIR}/no/such/dir/x.txt run
               --out ${CMAKE_CURRENT_BINARY_DIR}/log_bad)
+
+# The trace and the register-access log (docs/trace.md): a gzip trace with its tracks, the
+# driver's register writes in registers.log, a cycle window, an initiator filter, a faulted run.
+add_test(NAME grugsim_run.trace_and_register_log
+  COMMAND ${GRUG_EXPECT_RUN} 0 "trace_test: passed"
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/trace_test.py $<TARGET_FILE:grugsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/trace_test ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
+          ${GRUG_RUNAWAY_FW})
+set_tests_properties(grugsim_run.trace_and_register_log PROPERTIES LABELS quick TIMEOUT 300
+                     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+# The register log of a bus-error test ELF: the write to sim-control's read-only ID register
+# and its byte read are logged with their error responses, the good read with OK.
+set(GRUG_BUS_ERRORS_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_bus_errors.elf)
+set(GRUG_REGLOG ${CMAKE_CURRENT_BINARY_DIR}/bus_errors_registers.log)
+add_test(NAME grugsim_elf.register_log_bus_errors
+  COMMAND ${GRUG_EXPECT_RUN} 0
+          "(?=.* host sim_control write ID@0x000 0x00000001 TLM_COMMAND_ERROR_RESPONSE \\(read-only register\\)\\n)(?=.* host sim_control read ID@0x000 \\(1 byte\\) TLM_BURST_ERROR_RESPONSE \\(only aligned 32-bit accesses\\)\\n)(?=.* host sim_control read ID@0x000 0x53494d43 OK\\n)(?!.* (uart|grug|simt|irq_controller) (read|write) )"
+          sh -c "rm -f '${GRUG_REGLOG}' && '$<TARGET_FILE:grugsim>' elf --set log.registers=sim_control --set 'log.registers_file=${GRUG_REGLOG}' '${GRUG_BUS_ERRORS_ELF}' && cat '${GRUG_REGLOG}'")
+set_tests_properties(grugsim_elf.register_log_bus_errors PROPERTIES LABELS quick TIMEOUT 60
+                     ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+# A command without an output folder needs the file; a block that does not exist is named.
+grug_cli_test(grugsim_elf.register_log_needs_a_file 2
+              "config key 'log\\.registers_file': required with log\\.registers for a command without an output folder"
+              elf --set log.registers=grug ${GRUG_HELLO_ELF})
+grug_cli_test(grugsim_run.register_log_unknown_block 2
+              "config key 'log\\.registers': 'irq' is not a block \\(one of: sim_control, uart, irq_controller, simt, grug, all\\)"
+              run --set log.registers=grug,irq --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+grug_cli_test(grugsim_run.trace_unknown_source 2
+              "config key 'trace\\.sources': 'dram' is not a source \\(bus, memory, grug, simt\\)"
+              run --set trace.sources=bus,dram --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
