@@ -32,16 +32,8 @@ bool ends_with(const std::string& s, std::string_view tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-/// Picoseconds as a decimal count of microseconds (the unit of "ts" and "dur"), exact.
-void append_micros(std::string& out, uint64_t ps) {
-  fmt::format_to(std::back_inserter(out), "{}.{:06}", ps / 1000000, ps % 1000000);
-}
-
-} // namespace
-
-std::string Trace::json_string(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
+/// Appends the JSON string literal of `s` to `out` (no allocation for plain text).
+void append_json_string(std::string& out, std::string_view s) {
   out += '"';
   for (char c : s) {
     const auto u = static_cast<unsigned char>(c);
@@ -49,12 +41,20 @@ std::string Trace::json_string(std::string_view s) {
       out += '\\';
       out += c;
     } else if (u < 0x20) {
-      out += fmt::format("\\u{:04x}", u);
+      fmt::format_to(std::back_inserter(out), "\\u{:04x}", u);
     } else {
       out += c;
     }
   }
   out += '"';
+}
+
+} // namespace
+
+std::string Trace::json_string(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  append_json_string(out, s);
   return out;
 }
 
@@ -187,16 +187,17 @@ void Trace::complete(uint32_t track, std::string_view name, uint64_t start_ps, u
     return;
   begin_event();
   const Track& t = m_tracks[track];
-  auto out = std::back_inserter(m_buffer);
-  fmt::format_to(out, "{{\"name\":{},\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":", json_string(name),
-                 t.pid, t.tid);
-  append_micros(m_buffer, start_ps);
-  m_buffer += ",\"dur\":";
-  append_micros(m_buffer, duration_ps);
-  fmt::format_to(out, ",\"args\":{{\"addr\":\"0x{:x}\",\"bytes\":{}", address, bytes);
+  // "ts" and "dur" are microseconds: picoseconds as an exact decimal.
+  m_buffer += "{\"name\":";
+  append_json_string(m_buffer, name);
+  fmt::format_to(std::back_inserter(m_buffer),
+                 ",\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":{}.{:06},\"dur\":{}.{:06},\"args\":{{"
+                 "\"addr\":\"0x{:x}\",\"bytes\":{}",
+                 t.pid, t.tid, start_ps / 1000000, start_ps % 1000000, duration_ps / 1000000,
+                 duration_ps % 1000000, address, bytes);
   if (initiator) {
     m_buffer += ",\"initiator\":";
-    m_buffer += json_string(initiator->name());
+    append_json_string(m_buffer, initiator->name());
   }
   m_buffer += "}}";
 }
@@ -207,13 +208,12 @@ void Trace::slice(uint32_t track, std::string_view name, uint64_t start_ps, uint
     return;
   begin_event();
   const Track& t = m_tracks[track];
+  m_buffer += "{\"name\":";
+  append_json_string(m_buffer, name);
   fmt::format_to(std::back_inserter(m_buffer),
-                 "{{\"name\":{},\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":", json_string(name),
-                 t.pid, t.tid);
-  append_micros(m_buffer, start_ps);
-  m_buffer += ",\"dur\":";
-  append_micros(m_buffer, duration_ps);
-  m_buffer += ",\"args\":{";
+                 ",\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":{}.{:06},\"dur\":{}.{:06},\"args\":{{",
+                 t.pid, t.tid, start_ps / 1000000, start_ps % 1000000, duration_ps / 1000000,
+                 duration_ps % 1000000);
   m_buffer += args;
   m_buffer += "}}";
 }
