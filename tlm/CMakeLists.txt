@@ -12,6 +12,8 @@ add_library(grug_tlm STATIC
   register_log.cpp
   reservation.cpp
   router.cpp
+  rsp_packet.cpp
+  rsp_server.cpp
   stats.cpp
   traffic_generator.cpp
   trace.cpp

@@ -11,6 +11,7 @@ grug_add_gtest(test_router SOURCES test_router.cpp LIBS grug_tlm SYSTEMC)
 grug_add_gtest(test_trace SOURCES test_trace.cpp LIBS grug_tlm ZLIB::ZLIB SYSTEMC)
 grug_add_gtest(test_register_log SOURCES test_register_log.cpp LIBS grug_tlm nlohmann_json::nlohmann_json SYSTEMC)
 grug_add_gtest(test_traffic_generator SOURCES test_traffic_generator.cpp LIBS grug_tlm SYSTEMC)
+grug_add_gtest(test_rsp SOURCES test_rsp.cpp LIBS grug_tlm)
 # The SystemRDL -> C++ exporter (tools/rdl/export_cpp.py), with the venv that tools/setup.sh makes.
 if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   add_test(NAME test_export_cpp
