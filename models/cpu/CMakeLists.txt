@@ -5,6 +5,7 @@ add_library(grug_cpu STATIC
   elf_image.cpp
   fault_report.cpp
   fpu.cpp
+  gdb_target.cpp
   isa.cpp
 )
 target_include_directories(grug_cpu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
