@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 
 namespace host {
@@ -68,6 +69,7 @@ HostCore::Params HostCore::Params::from_config(vp::Config& config, const sc_core
       "file that receives one line per instruction the host core retires (index, pc, word, "
       "disassembly, register and memory written) and per trap, interrupt and limit stop; "
       "empty: none");
+  p.gdb = GdbStub::Params::from_config(config);
   return p;
 }
 
@@ -103,6 +105,9 @@ HostCore::HostCore(const sc_core::sc_module_name& name, const Params& params,
   if (!params.trace_path.empty())
     m_trace = vp::open_output_file("host.trace", params.trace_path, this->name(), 1 << 20);
   bus.register_invalidate_direct_mem_ptr(this, &HostCore::invalidate_direct_mem_ptr);
+  if (params.gdb.port != 0)
+    m_gdb =
+        std::make_unique<GdbStub>(this->name(), params.gdb, static_cast<GdbStub::Target&>(*this));
   SC_HAS_PROCESS(HostCore);
   SC_THREAD(run);
 }
@@ -414,6 +419,12 @@ void HostCore::run() {
     opts.dont_initialize();
     sc_core::sc_spawn([this] { irq_changed(); }, sc_core::sc_gen_unique_name("irq"), &opts);
   }
+  if (m_gdb && m_gdb->params().wait && m_stop == Stop::RUNNING) {
+    // gdb.wait: the debugger gets the hart before its first instruction.
+    m_gdb->wait_for_debugger();
+    m_gdb_signal = SIGTRAP;
+    debug_after_block({m_hart.pc, cpu::Event::NONE, cpu::Exception::INSN_MISALIGNED, 0}, 0);
+  }
   while (m_stop == Stop::RUNNING) {
     if (const uint32_t cause = cpu::pending_interrupt(m_hart)) {
       ++m_stat_interrupts;
@@ -450,7 +461,11 @@ void HostCore::run() {
     m_block_start = m_hart.instret;
     m_accounted = 0;
     uint64_t n = 0;
-    r = execute(budget, n);
+    // One predictable branch per block: without gdb.port the stub is never looked at.
+    if (__builtin_expect(m_gdb != nullptr, 0))
+      r = execute_debug(budget, n);
+    else
+      r = execute(budget, n);
     m_executed += n;
     m_stat_instructions += n;
     m_qk.inc(static_cast<double>(n - m_accounted) * m_params.clock_period);
@@ -467,8 +482,11 @@ void HostCore::run() {
         break;
       m_qk.sync();
       const sc_core::sc_time start = sc_core::sc_time_stamp();
-      while (!(m_hart.mip & m_hart.mie) && m_stop == Stop::RUNNING)
-        wait(m_irq_event);
+      if (m_gdb)
+        debug_wfi();
+      else
+        while (!(m_hart.mip & m_hart.mie) && m_stop == Stop::RUNNING)
+          wait(m_irq_event);
       const uint64_t slept = (sc_core::sc_time_stamp() - start) / m_params.clock_period;
       m_hart.cycle_offset += slept;
       m_stat_sleep_cycles += slept;
@@ -481,7 +499,13 @@ void HostCore::run() {
       break;
     if (r.event == cpu::Event::SYNC || m_qk.need_sync())
       m_qk.sync();
+    if (m_gdb)
+      debug_after_block(r, n);
   }
+  // The debugger hears of the end first: after a sim-control exit the requester has stopped
+  // the simulation already, and the sync below does not return.
+  if (m_gdb)
+    debug_end();
   m_qk.sync();
   // An exit requested from outside (sim-control) is ended by its requester.
   if (!m_exit_requested)

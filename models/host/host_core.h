@@ -4,6 +4,7 @@
 /// (acquired lazily per page), b_transport for MMIO and regions without DMI; every MMIO
 /// access synchronises. Stops (and calls sc_stop()) on an HTIF tohost exit, an unhandled fault
 /// and at the instruction limit; request_exit() (the platform's sim-control) stops it too.
+/// With gdb.port set it serves a GDB remote stub (gdb_stub.h) between instruction blocks.
 
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/elf_image.h"
@@ -12,6 +13,7 @@
 #include "models/cpu/hart_state.h"
 #include "models/grug/grug_isa.h"
 #include "models/grug/trav_if.h"
+#include "models/host/gdb_stub.h"
 #include "tlm/config.h"
 #include "tlm/output_file.h"
 #include "tlm/stats.h"
@@ -32,7 +34,7 @@
 
 namespace host {
 
-class HostCore : public sc_core::sc_module {
+class HostCore : public sc_core::sc_module, private GdbStub::Target {
 public:
   struct Params {
     uint32_t hart_id = 0;
@@ -51,12 +53,15 @@ public:
     /// Instruction trace: one line per retired instruction (cpu::trace_line()) and per trap,
     /// interrupt and instruction-limit stop; empty: none.
     std::string trace_path;
+    /// The GDB remote stub (gdb.port 0: none).
+    GdbStub::Params gdb;
 
     /// Declares and reads the host.* keys (quantum_ns, max_instructions, max_repeated_traps,
-    /// trace); `cycle` is the platform clock.
+    /// trace) and the gdb.* keys; `cycle` is the platform clock.
     static Params from_config(vp::Config& config, const sc_core::sc_time& cycle);
   };
-  enum class Stop { RUNNING, EXIT, FAULT, LIMIT };
+  /// KILLED: a debugger's kill request ended the run (fault_report() says so).
+  enum class Stop { RUNNING, EXIT, FAULT, LIMIT, KILLED };
 
 private:
   /// Memory seen by exec(): per-4-KiB-page DMI pointers, else the core's slow path.
@@ -99,6 +104,21 @@ private:
   /// execute(); TRACE: each retired instruction is written to the trace.
   template <bool TRACE>
   cpu::ExecResult execute_loop(uint64_t budget, uint64_t& executed);
+  /// execute() with a debugger's stub present: polls it, and while breakpoints, watchpoints or
+  /// a step need it runs one instruction at a time and checks them (host_core_debug.cpp).
+  cpu::ExecResult execute_debug(uint64_t budget, uint64_t& executed);
+  /// After a block with the stub present: completes a step, reports a pending stop (after a
+  /// quantum-keeper sync, so every process has caught up) and applies the debugger's answer.
+  void debug_after_block(const cpu::ExecResult& r, uint64_t executed);
+  /// The run has ended: tells the debugger (W for an exit; a fault or limit stops first so
+  /// that it can be inspected, then X).
+  void debug_end();
+  /// wfi with a debugger connected: sleeps in slices, polling it, until an interrupt is
+  /// pending or the debugger interrupts.
+  void debug_wfi();
+  cpu::HartState& gdb_hart() override { return m_hart; }
+  uint32_t gdb_read(uint32_t addr, uint8_t* data, uint32_t size) override;
+  uint32_t gdb_write(uint32_t addr, const uint8_t* data, uint32_t size) override;
   /// Writes the trace line of `d` retired at `pc` as the `n`-th instruction (trace on).
   void trace_retired(uint64_t n, const cpu::Decoded& d, uint32_t pc, uint32_t addr,
                      uint32_t stored);
@@ -147,6 +167,11 @@ private:
 
   vp::OutputFile m_trace; // the instruction trace (nullptr: off)
 
+  std::unique_ptr<GdbStub> m_gdb; // the debugger's stub (nullptr: gdb.port 0)
+  int m_gdb_signal = 0;           // a stop to report after this block (SIGTRAP, SIGINT)
+  bool m_gdb_step = false;        // the debugger asked for one instruction
+  bool m_gdb_resumed = false;     // the next instruction's breakpoint is the one stopped at
+
   std::unique_ptr<vp::StatGroup> m_stats;
   vp::Counter& m_stat_instructions;
   vp::Counter& m_stat_traps;
@@ -181,6 +206,8 @@ public:
   uint64_t instructions() const { return m_executed; }
   cpu::HartState& hart() { return m_hart; }
   const grug::RayRegisters& ray_registers() const { return m_ray; }
+  /// The GDB stub (nullptr without gdb.port).
+  const GdbStub* gdb_stub() const { return m_gdb.get(); }
   vp::StatGroup& stats() { return *m_stats; }
   std::string core_name() const;
 };
