@@ -31,8 +31,8 @@ struct ElfOptions {
   std::string stats_file;
   std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
-  std::vector<std::string> flag_sets;                      ///< from --max-instructions, --trace
-  std::vector<std::string> sets;                           ///< --set, applied last
+  std::vector<std::string> flag_sets; ///< from --max-instructions, --trace, --gdb, --gdb-wait
+  std::vector<std::string> sets;      ///< --set, applied last
   std::vector<std::pair<std::string, std::string>> counts; ///< (option, value) to check
   bool pass_exit_code = false;
 };
@@ -132,6 +132,7 @@ void add_elf_command(CLI::App& app, Action& action) {
                   "a fault's included: ADDR:BYTES=FILE (repeatable)");
   cmd->add_flag("--pass-exit-code", opts->pass_exit_code,
                 "Exit with the program's own exit code (0-255) instead of 1 for a non-zero one");
+  add_gdb_options(*cmd, opts->flag_sets);
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set host.quantum_ns=100 (repeatable)");

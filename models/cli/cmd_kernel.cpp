@@ -49,7 +49,7 @@ struct KernelOptions {
   std::vector<std::string> loads; ///< ADDR=FILE
   std::vector<std::string> dumps; ///< ADDR:BYTES=FILE
   std::vector<std::string> config_files;
-  std::vector<std::string> flag_sets;        ///< from --mode, --max-instructions, --trace
+  std::vector<std::string> flag_sets;        ///< from --mode, --max-instructions, --trace, --gdb...
   std::vector<std::string> sets;             ///< --set, applied last
   std::vector<std::string> max_instructions; ///< --max-instructions values, checked first
   std::string stats_file;
@@ -184,6 +184,11 @@ int run_kernel_command(const KernelOptions& o) {
   launch.arg = resolve_address(*elf, "--arg", o.arg);
   launch.threads = threads;
 
+  // The GDB stub debugs the host core, which runs no program here: refused before it listens.
+  if (host::GdbStub::Params::from_config(config).port != 0)
+    throw std::runtime_error(
+        "--gdb / gdb.port: the GDB stub debugs the host core, which runs no program in grugsim "
+        "kernel (SIMT warps are not GDB threads); use grugsim elf or grugsim run");
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
   config.check_unused();
@@ -332,6 +337,7 @@ void add_kernel_command(CLI::App& app, Action& action) {
       "--trace", [opts](const std::string& v) { opts->flag_sets.push_back("simt.trace=" + v); },
       "Write a warp-instruction trace to FILE: one line per issued warp instruction (config key "
       "simt.trace)");
+  add_gdb_options(*cmd, opts->flag_sets);
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set simt.cores=4 (repeatable)");

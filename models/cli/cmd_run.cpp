@@ -753,6 +753,7 @@ void add_run_command(CLI::App& app, Action& action) {
   flag("--width", "run.width", "image width");
   flag("--height", "run.height", "image height");
   flag("--scene-cache", "run.scene_cache", "compiled-scene cache folder (made if missing)");
+  add_gdb_options(*cmd, opts->flag_sets);
   cmd->add_option("--config", opts->config_files, "JSON configuration file (repeatable)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", opts->sets, "Set a config key: --set memory.latency_cycles=200");

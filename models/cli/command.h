@@ -53,6 +53,18 @@ inline void apply_config(vp::Config& config, const std::vector<std::string>& fil
     config.set_from_string(set);
 }
 
+/// --gdb PORT and --gdb-wait, the shorthands of gdb.port and gdb.wait=true (docs/gdb.md),
+/// appended to `flag_sets` in command-line order.
+inline void add_gdb_options(CLI::App& cmd, std::vector<std::string>& flag_sets) {
+  cmd.add_option_function<std::string>(
+      "--gdb", [&flag_sets](const std::string& v) { flag_sets.push_back("gdb.port=" + v); },
+      "Serve a GDB remote stub of the host core on TCP PORT of gdb.address (127.0.0.1 unless "
+      "set) (config key gdb.port)");
+  cmd.add_flag_callback(
+      "--gdb-wait", [&flag_sets] { flag_sets.push_back("gdb.wait=true"); },
+      "With --gdb: wait for the debugger before the first instruction (config key gdb.wait)");
+}
+
 /// Declares every key of `grugsim run`'s own settings (run.*, kd.*) in `config` with its type,
 /// default and description, as the run does before it builds the platform (cmd_run.cpp).
 void declare_run_keys(vp::Config& config);
