@@ -12,8 +12,9 @@ DEBIAN_PACKAGES=(
   libsystemc-dev libembree-dev libtinygltf-dev libglm-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libelf-dev zlib1g-dev
-  # firmware toolchain; QEMU's RISC-V user mode is the F and M tests' independent reference
-  gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-user
+  # firmware toolchain; QEMU's RISC-V user mode is the F and M tests' independent reference;
+  # gdb-multiarch drives the GDB stub's tests (docs/gdb.md)
+  gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-user gdb-multiarch
   # formatting, linting, fuzzing
   clang clang-format clang-tidy libclang-rt-14-dev
   # plots and register generation

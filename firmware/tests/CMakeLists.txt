@@ -4,6 +4,9 @@ grug_firmware_program(test_rv32im rv32im.S)
 grug_firmware_program(test_fp fp.c)
 grug_firmware_program(test_traps traps.c trap_vector.S)
 grug_firmware_program(test_hello hello.c)
+# The program the GDB stub test debugs (tests/cli/gdb_test.py), unoptimised for the debugger.
+grug_firmware_program(test_gdb_target gdb_target.c)
+target_compile_options(test_gdb_target PRIVATE -O0)
 grug_firmware_program(test_interrupt interrupt.c trap_vector.S)
 grug_firmware_program(test_reset_csrs reset_csrs.c trap_vector.S)
 # A non-zero exit code through each exit path.

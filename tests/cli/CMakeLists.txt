@@ -356,3 +356,40 @@ grug_cli_test(grugsim_run.register_log_unknown_block 2
 grug_cli_test(grugsim_run.trace_unknown_source 2
               "config key 'trace\\.sources': 'dram' is not a source \\(bus, memory, grug, simt\\)"
               run --set trace.sources=bus,dram --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+
+# The host core's GDB stub (docs/gdb.md) driven by Debian's gdb-multiarch in batch mode and by a
+# raw RSP client (tests/cli/gdb_test.py): each case one grugsim on a free port, both exit
+# statuses and both outputs checked.
+set(GRUG_GDB_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_gdb_target.elf)
+set(GRUG_GDB_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gdb_test.py)
+add_test(NAME grugsim_gdb.session
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} session $<TARGET_FILE:grugsim> ${GRUG_GDB_ELF})
+add_test(NAME grugsim_gdb.fault
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} fault $<TARGET_FILE:grugsim>
+          ${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf)
+add_test(NAME grugsim_gdb.detach
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} detach $<TARGET_FILE:grugsim> ${GRUG_GDB_ELF})
+add_test(NAME grugsim_gdb.kill_run
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} kill_run $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
+          ${CMAKE_CURRENT_BINARY_DIR}/gdb_kill_run)
+add_test(NAME grugsim_gdb.rsp_interrupt_disconnect
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} rsp $<TARGET_FILE:grugsim> ${GRUG_RUNAWAY_FW})
+add_test(NAME grugsim_gdb.port_in_use
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} port_in_use $<TARGET_FILE:grugsim> ${GRUG_GDB_ELF})
+set_tests_properties(grugsim_gdb.session grugsim_gdb.fault grugsim_gdb.detach grugsim_gdb.kill_run
+                     grugsim_gdb.rsp_interrupt_disconnect grugsim_gdb.port_in_use
+                     PROPERTIES LABELS quick TIMEOUT 120 ENVIRONMENT "${GRUG_CLI_ENV}")
+# A bad address is an error naming it and the port before the run; grugsim kernel refuses
+# --gdb (its host core runs no program).
+grug_cli_test(grugsim_gdb.bad_address 1
+              "^grugsim: error: GDB stub \\(gdb\\.address, gdb\\.port\\): cannot listen on no\\.such\\.host\\.invalid port 1234: bad address: "
+              elf --gdb 1234 --set gdb.address=no.such.host.invalid ${GRUG_GDB_ELF})
+grug_cli_test(grugsim_gdb.kernel_refused 1
+              "^grugsim: error: --gdb / gdb\\.port: the GDB stub debugs the host core, which runs no program in grugsim kernel"
+              kernel --threads 32 --gdb 1234 ${GRUG_KERNELS_ELF})
