@@ -422,8 +422,7 @@ void HostCore::run() {
   if (m_gdb && m_gdb->params().wait && m_stop == Stop::RUNNING) {
     // gdb.wait: the debugger gets the hart before its first instruction.
     m_gdb->wait_for_debugger();
-    m_gdb_signal = SIGTRAP;
-    debug_after_block({m_hart.pc, cpu::Event::NONE, cpu::Exception::INSN_MISALIGNED, 0}, 0);
+    debug_stop(SIGTRAP);
   }
   while (m_stop == Stop::RUNNING) {
     if (const uint32_t cause = cpu::pending_interrupt(m_hart)) {

@@ -110,11 +110,13 @@ private:
   /// After a block with the stub present: completes a step, reports a pending stop (after a
   /// quantum-keeper sync, so every process has caught up) and applies the debugger's answer.
   void debug_after_block(const cpu::ExecResult& r, uint64_t executed);
+  /// Reports a stop with `signal` (after a quantum-keeper sync) and applies the answer.
+  void debug_stop(int signal);
   /// The run has ended: tells the debugger (W for an exit; a fault or limit stops first so
   /// that it can be inspected, then X).
   void debug_end();
-  /// wfi with a debugger connected: sleeps in slices, polling it, until an interrupt is
-  /// pending or the debugger interrupts.
+  /// wfi with the stub present: sleeps in slices, polling it, until an interrupt is pending;
+  /// a stop meanwhile (Ctrl-C, a debugger attaching) is served and the sleep goes on.
   void debug_wfi();
   cpu::HartState& gdb_hart() override { return m_hart; }
   uint32_t gdb_read(uint32_t addr, uint8_t* data, uint32_t size) override;

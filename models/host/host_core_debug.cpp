@@ -109,10 +109,14 @@ void HostCore::debug_after_block(const cpu::ExecResult& r, uint64_t executed) {
     return;
   const int sig = m_gdb_signal;
   m_gdb_signal = 0;
+  debug_stop(sig);
+}
+
+void HostCore::debug_stop(int signal) {
   m_gdb_step = false;
   // Every other process catches up with the core's local time before the debugger looks.
   m_qk.sync();
-  switch (m_gdb->stop(sig)) {
+  switch (m_gdb->stop(signal)) {
   case GdbStub::Resume::STEP:
     m_gdb_step = true;
     m_gdb_resumed = true;
@@ -139,8 +143,9 @@ void HostCore::debug_after_block(const cpu::ExecResult& r, uint64_t executed) {
 }
 
 void HostCore::debug_wfi() {
-  // Slices of simulated time, so that Ctrl-C and a new debugger are seen during the sleep;
-  // when nothing else is left to run no slice is taken (the deadlock ends the run as usual).
+  // Slices of simulated time, so that Ctrl-C and a new debugger are seen during the sleep
+  // (which they do not change: the hart only looks at the socket); when nothing else is left
+  // to run no slice is taken (the deadlock ends the run as usual).
   const sc_core::sc_time slice = m_params.quantum * 10.0;
   while (!(m_hart.mip & m_hart.mie) && m_stop == Stop::RUNNING) {
     if (!sc_core::sc_pending_activity()) {
@@ -148,10 +153,10 @@ void HostCore::debug_wfi() {
       continue;
     }
     wait(slice, m_irq_event);
-    if (const int sig = m_gdb->poll()) {
-      m_gdb_signal = sig;
-      return;
-    }
+    // A stop here leaves the hart asleep: resumed, it sleeps on until its interrupt, as if
+    // the debugger had never looked.
+    if (const int sig = m_gdb->poll())
+      debug_stop(sig);
   }
 }
 

@@ -16,6 +16,9 @@ Cases:
   rsp ELF       raw protocol on a program that never ends: qSupported, target.xml, g, p, P,
                 m/M/X, Z/z, vCont;s, c then Ctrl-C (T02), then a disconnect without detach:
                 the run goes on (warning) until its instruction limit (status 255)
+  run_interrupt SCENE OUT  Ctrl-C while grugsim run's host program sleeps in wfi: the core
+                stops in the SIMT driver's wait; continued, the frame completes with every
+                model statistic equal to a run without a debugger
   port_in_use ELF  a port another socket holds: an error naming it before the run (status 1)
 """
 import os
@@ -316,6 +319,75 @@ def case_rsp(grugsim, elf):
     print(err)
 
 
+def model_stats(out_dir):
+    """A run's statistics without the host-time ones (which no two runs share)."""
+    import json
+    with open(os.path.join(out_dir, "stats.json"), encoding="utf-8") as f:
+        stats = json.load(f)
+    return {k: v.get("value") for k, v in stats.items()
+            if not re.search(r"seconds|per_second|mips|provenance", k)}
+
+
+def case_run_interrupt(grugsim, scene, out_dir):
+    """Ctrl-C while the frame's host program sleeps in wfi (the SIMT cluster runs the kernel):
+    the core stops in the driver's wait, and continued, the frame completes with every model
+    statistic equal to a run without a debugger (no simulated time passed while stopped)."""
+    plain = out_dir + "_plain"
+    shutil.rmtree(out_dir, ignore_errors=True)
+    shutil.rmtree(plain, ignore_errors=True)
+    frame = [grugsim, "run", "--scene", scene, "--width", "128", "--height", "128", "--kernel",
+             "kdtree", "--mode", "timed"]
+    subprocess.run(frame + ["--out", plain], capture_output=True, check=True, timeout=TIMEOUT)
+    p, port, err = start_grugsim(frame + ["--out", out_dir, "--gdb-wait"])
+    log = []
+    try:
+        c = Rsp(port)
+        c.ask("qSupported")
+        c.send("c")
+        time.sleep(0.6)  # the simulation takes about 2 s
+        c.s.sendall(b"\x03")
+        r = c.reply()
+        log.append(f"Ctrl-C -> {r!r}")
+        if r != "T02thread:1;":
+            raise RuntimeError(f"Ctrl-C answered {r!r}")
+        pc = int.from_bytes(bytes.fromhex(c.ask("p20")), "little")
+        log.append(f"pc {pc:#x}")
+        # Stopped: the simulation does not advance (the frame's progress stays put).
+        time.sleep(0.5)
+        r = c.ask("c")
+        log.append(f"continue -> {r!r}")
+        if r != "W00":
+            raise RuntimeError(f"the frame ended with {r!r}, expected W00")
+    except (RuntimeError, EOFError, OSError) as e:
+        p.kill()
+        status, out, err = finish_grugsim(p, err)
+        fail(str(e), ("protocol", "\n".join(log)), ("grugsim stdout", out), ("grugsim stderr", err))
+    status, out, err = finish_grugsim(p, err)
+    outputs = [("protocol", "\n".join(log)), ("grugsim stdout", out), ("grugsim stderr", err)]
+    if status != 0:
+        fail(f"grugsim exited {status}, expected 0", *outputs)
+    expect(out, [r"agreement with Embree +100\.0000%", r"match with native reference +100\.0000%"],
+           "grugsim's output", outputs)
+    sym = subprocess.run(["riscv64-unknown-elf-addr2line", "-f", "-e", FRAME_ELF(grugsim),
+                          f"{pc:x}"], capture_output=True, text=True).stdout.split("\n")[0]
+    log.append(f"stopped in {sym}")
+    if not sym.startswith(("simt_wait", "irq_wait_for_interrupt", "simt_poll", "simt_busy")):
+        fail(f"Ctrl-C stopped the host in {sym}, not in the SIMT driver's wait", *outputs)
+    a, b = model_stats(plain), model_stats(out_dir)
+    differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+    if differ:
+        fail(f"{len(differ)} statistics differ from the run without a debugger: {differ[:10]}",
+             *outputs)
+    log.append(f"{len(a)} model statistics equal to the run without a debugger "
+               f"(sim.cycles {b['sim.cycles']})")
+    print("\n".join(log))
+    print(out)
+
+
+def FRAME_ELF(grugsim):
+    return os.path.join(os.path.dirname(grugsim), "firmware", "frame", "frame.elf")
+
+
 def case_port_in_use(grugsim, elf):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -339,7 +411,7 @@ def main():
         sys.exit("gdb_test: gdb-multiarch is not installed (tools/setup.sh installs it)")
     case, grugsim = sys.argv[1], sys.argv[2]
     {"session": case_session, "fault": case_fault, "detach": case_detach, "kill_run": case_kill_run, "rsp": case_rsp,
-     "port_in_use": case_port_in_use}[case](grugsim, *sys.argv[3:])
+     "port_in_use": case_port_in_use, "run_interrupt": case_run_interrupt}[case](grugsim, *sys.argv[3:])
     print("gdb_test: passed")
 
 
