@@ -188,7 +188,7 @@ int run_kernel_command(const KernelOptions& o) {
   if (host::GdbStub::Params::from_config(config).port != 0)
     throw std::runtime_error(
         "--gdb / gdb.port: the GDB stub debugs the host core, which runs no program in grugsim "
-        "kernel (SIMT warps are not GDB threads); use grugsim elf or grugsim run");
+        "kernel (the SIMT warps are threads of that stub only); use grugsim elf or grugsim run");
   vp::StatGroup stats("");
   platform::Platform soc("platform", config, stats);
   config.check_unused();

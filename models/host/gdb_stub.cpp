@@ -147,6 +147,8 @@ GdbStub::Resume GdbStub::stop(int signal) {
     return Resume::CONTINUE;
   m_last_stop = stop_reply(signal, m_hit);
   m_hit.clear();
+  m_thread_list = m_threads ? m_threads->list() : std::vector<Threads::Thread>();
+  m_selected = 1;
   if (m_running && !m_server->send(m_last_stop)) {
     detached("the debugger disconnected unexpectedly");
     return Resume::DETACH;
@@ -209,18 +211,25 @@ std::string GdbStub::handle(const std::string& p, bool& resumed, Resume& resume)
   switch (p[0]) {
   case '?':
     return m_last_stop;
-  case 'g':
-    return read_registers();
+  case 'g': {
+    const cpu::HartState* view = selected_state();
+    return read_registers(view ? *view : hart);
+  }
   case 'G':
+    if (selected_state())
+      return "E01"; // SIMT warps are read only
     return write_registers(p.substr(1)) ? "OK" : "E01";
   case 'p': {
+    const cpu::HartState* view = selected_state();
     const auto n = vp::rsp::parse_hex(std::string_view(p).substr(1));
     uint32_t v = 0;
-    if (!n || !cpu::gdb::read_register(hart, static_cast<unsigned>(*n), v))
+    if (!n || !cpu::gdb::read_register(view ? *view : hart, static_cast<unsigned>(*n), v))
       return "E01";
     return vp::rsp::hex_le(v, 4);
   }
   case 'P': {
+    if (selected_state())
+      return "E01";
     const size_t eq = p.find('=');
     if (eq == std::string::npos)
       return "E01";
@@ -266,9 +275,26 @@ std::string GdbStub::handle(const std::string& p, bool& resumed, Resume& resume)
     resumed = true;
     resume = Resume::KILL;
     return "";
-  case 'H':
-  case 'T':
+  case 'H': {
+    // Hg selects the thread that g and p read (0 and -1: any, the hart); Hc is for resuming,
+    // which always runs the hart.
+    if (p.size() < 2 || p[1] != 'g')
+      return "OK";
+    const std::string id = p.substr(2);
+    if (id == "0" || id == "-1" || id == "1") {
+      m_selected = 1;
+      return "OK";
+    }
+    const auto n = vp::rsp::parse_hex(id);
+    if (!n || !find_thread(*n))
+      return "E01";
+    m_selected = *n;
     return "OK";
+  }
+  case 'T': {
+    const auto n = vp::rsp::parse_hex(std::string_view(p).substr(1));
+    return n && (*n == 1 || find_thread(*n)) ? "OK" : "E01";
+  }
   default:
     break;
   }
@@ -286,9 +312,16 @@ std::string GdbStub::handle(const std::string& p, bool& resumed, Resume& resume)
   if (p == "qC")
     return "QC1";
   if (p == "qfThreadInfo")
-    return "m1";
+    return thread_info(true);
   if (p == "qsThreadInfo")
-    return "l";
+    return thread_info(false);
+  if (starts("qThreadExtraInfo,")) {
+    const auto n = vp::rsp::parse_hex(std::string_view(p).substr(17));
+    if (n && *n == 1)
+      return vp::rsp::to_hex("host core");
+    const Threads::Thread* t = n ? find_thread(*n) : nullptr;
+    return t ? vp::rsp::to_hex(t->name) : "E01";
+  }
   if (starts("qSymbol"))
     return "OK";
   if (p == "vCont?")
@@ -305,8 +338,46 @@ std::string GdbStub::handle(const std::string& p, bool& resumed, Resume& resume)
   return ""; // not supported
 }
 
-std::string GdbStub::read_registers() const {
-  cpu::HartState& hart = m_target.gdb_hart();
+const GdbStub::Threads::Thread* GdbStub::find_thread(uint64_t id) const {
+  for (const Threads::Thread& t : m_thread_list)
+    if (t.id == id)
+      return &t;
+  return nullptr;
+}
+
+const cpu::HartState* GdbStub::selected_state() {
+  if (m_selected == 1)
+    return nullptr;
+  const Threads::Thread* t = find_thread(m_selected);
+  if (!t) {
+    m_selected = 1;
+    return nullptr;
+  }
+  m_view = *t->state;
+  m_view.pc = t->pc;
+  m_view.csr_ext = nullptr; // a copy: an extension may tell lanes apart by their address
+  return &m_view;
+}
+
+std::string GdbStub::thread_info(bool first) {
+  // The hart, then the other threads, a few hundred ids per packet.
+  constexpr size_t PER_PACKET = 256;
+  std::string out = "m";
+  if (first) {
+    m_thread_cursor = 0;
+    out += "1";
+  }
+  if (!first && m_thread_cursor >= m_thread_list.size())
+    return "l";
+  for (size_t n = 0; n < PER_PACKET && m_thread_cursor < m_thread_list.size(); ++n) {
+    if (out.size() > 1)
+      out += ',';
+    out += fmt::format("{:x}", m_thread_list[m_thread_cursor++].id);
+  }
+  return out;
+}
+
+std::string GdbStub::read_registers(const cpu::HartState& hart) {
   std::string out;
   for (const cpu::gdb::Register& r : cpu::gdb::registers()) {
     uint32_t v = 0;

@@ -38,6 +38,21 @@ public:
     virtual uint32_t gdb_write(uint32_t addr, const uint8_t* data, uint32_t size) = 0;
   };
 
+  /// Threads besides the hart (GDB thread 1) that a debugger may look at, read only, while
+  /// the hart is stopped (the platform lists the SIMT warps).
+  class Threads {
+  public:
+    struct Thread {
+      uint32_t id;                 ///< GDB thread id: 2 and up, the same for the whole run
+      std::string name;            ///< what `info threads` shows (qThreadExtraInfo)
+      const cpu::HartState* state; ///< the registers shown
+      uint32_t pc;
+    };
+    virtual ~Threads() = default;
+    /// The threads now (asked at every stop).
+    virtual std::vector<Thread> list() = 0;
+  };
+
   enum class Resume : uint8_t { CONTINUE, STEP, DETACH, KILL };
 
   /// Listens on params.address:params.port; throws std::runtime_error naming both when it
@@ -48,6 +63,8 @@ public:
   const Params& params() const { return m_params; }
   uint16_t port() const { return m_server->port(); }
   bool connected() const { return m_server->connected(); }
+  /// Offers `threads` (not owned; nullptr: none) to the debugger besides the hart.
+  void set_threads(Threads* threads) { m_threads = threads; }
   /// gdb.wait: blocks until a debugger connects.
   void wait_for_debugger();
 
@@ -80,8 +97,12 @@ private:
   };
   /// One packet's reply; sets `resume` for c, s, vCont, D and k.
   std::string handle(const std::string& packet, bool& resumed, Resume& resume);
-  std::string read_registers() const;
+  static std::string read_registers(const cpu::HartState& hart);
   bool write_registers(const std::string& hex);
+  /// The selected thread's registers (a SIMT warp's: a copy with its pc); null for the hart.
+  const cpu::HartState* selected_state();
+  const Threads::Thread* find_thread(uint64_t id) const;
+  std::string thread_info(bool first);
   std::string read_memory(const std::string& args);
   std::string write_memory(const std::string& args, bool binary);
   std::string set_point(const std::string& args, bool insert);
@@ -98,6 +119,11 @@ private:
   std::string m_last_stop; // the last stop reply, for '?'
   bool m_running = false;  // the debugger waits for a stop reply
   bool m_no_ack_next = false;
+  Threads* m_threads = nullptr;
+  std::vector<Threads::Thread> m_thread_list; // at the current stop
+  size_t m_thread_cursor = 0;                 // qfThreadInfo / qsThreadInfo position
+  uint64_t m_selected = 1;                    // Hg: the thread g and p read
+  cpu::HartState m_view;                      // selected_state()'s copy
   std::chrono::steady_clock::time_point m_next_poll{};
 };
 

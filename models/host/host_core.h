@@ -210,6 +210,11 @@ public:
   const grug::RayRegisters& ray_registers() const { return m_ray; }
   /// The GDB stub (nullptr without gdb.port).
   const GdbStub* gdb_stub() const { return m_gdb.get(); }
+  /// Threads the stub offers the debugger besides this hart (ignored without a stub).
+  void set_gdb_threads(GdbStub::Threads* threads) {
+    if (m_gdb)
+      m_gdb->set_threads(threads);
+  }
   vp::StatGroup& stats() { return *m_stats; }
   std::string core_name() const;
 };

@@ -12,6 +12,7 @@ target_link_libraries(grug_platform_devices PUBLIC grug_tlm SystemC::systemc PRI
 add_library(grug_platform STATIC
   platform.cpp
   elf_run.cpp
+  simt_gdb_threads.cpp
 )
 target_link_libraries(grug_platform
   PUBLIC grug_platform_devices grug_host grug_unit grug_simt grug_tlm SystemC::systemc

@@ -209,7 +209,8 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
       grug("grug", grug::GrugUnitParams::from_config(config, m_params.cycle), &stats),
       simt_params(simt::SimtDeviceParams::from_config(config, m_params.cycle, m_params.timed)),
       simt("simt", simt_params, &stats),
-      host("host", host_params(config, m_params.cycle, simt_params), &stats) {
+      host("host", host_params(config, m_params.cycle, simt_params), &stats),
+      m_gdb_threads(simt.cluster()) {
   if (dram.params().size > PLATFORM_DRAM_SIZE)
     throw vp::ConfigError(fmt::format(
         "config key 'memory.size_bytes': {} bytes do not fit the {} bytes of the memory map",
@@ -240,6 +241,8 @@ Platform::Platform(const sc_core::sc_module_name& name, vp::Config& config, vp::
   simt.irq.bind(m_simt_irq);
   irq_controller.irq_in[PLATFORM_IRQ_SIMT].bind(m_simt_irq);
   irq_controller.on_level_change([this](bool level) { host.set_irq(level); });
+
+  host.set_gdb_threads(&m_gdb_threads);
 
   // One place ends a run: the EXIT register (and the core's own tohost/fault stops).
   sim_control.on_exit(

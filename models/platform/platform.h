@@ -16,6 +16,7 @@
 #include "models/host/host_core.h"
 #include "models/platform/irq_controller.h"
 #include "models/platform/sim_control.h"
+#include "models/platform/simt_gdb_threads.h"
 #include "models/platform/uart.h"
 #include "models/simt/simt_device.h"
 #include "tlm/config.h"
@@ -84,6 +85,10 @@ public:
   simt::SimtDevice simt;
   host::HostCore host;
 
+private:
+  SimtGdbThreads m_gdb_threads; // the SIMT warps as threads of the host core's GDB stub
+
+public:
   /// Builds and wires every block from `config`; their stats go under `stats`. Throws
   /// vp::ConfigError for a bad key or value, std::invalid_argument for an inconsistent map.
   /// `output_dir` is the command's output folder (created when a log is written there by

@@ -177,6 +177,33 @@ uint32_t Warp::minsp_pc_run_bound(uint32_t pc, uint32_t mask) const {
   return (nearest - pc) / 4;
 }
 
+void Warp::next_lanes(bool ipdom, uint32_t& pc, uint32_t& mask) const {
+  pc = 0;
+  mask = 0;
+  if (!m_live)
+    return;
+  if (ipdom) {
+    for (auto t = m_stack.rbegin(); t != m_stack.rend(); ++t)
+      if ((t->mask & m_live) && t->pc != PC_AT_RETURN) {
+        pc = t->pc;
+        mask = t->mask & m_live;
+        return;
+      }
+    return;
+  }
+  uint64_t best = ~uint64_t{0};
+  for (uint32_t m = m_live; m; m &= m - 1) {
+    const cpu::HartState& s = m_lanes[lowest(m)];
+    best = std::min(best, uint64_t{s.x[SP]} << 32 | s.pc);
+  }
+  for (uint32_t m = m_live; m; m &= m - 1) {
+    const cpu::HartState& s = m_lanes[lowest(m)];
+    if ((uint64_t{s.x[SP]} << 32 | s.pc) == best)
+      mask |= 1u << lowest(m);
+  }
+  pc = static_cast<uint32_t>(best);
+}
+
 void Warp::set_lane_pcs(uint32_t mask, uint32_t pc) {
   for (uint32_t m = mask; m; m &= m - 1)
     m_lanes[lowest(m)].pc = pc;

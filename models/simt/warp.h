@@ -168,6 +168,9 @@ public:
     return m_lanes;
   }
   const std::vector<Entry>& stack() const { return m_stack; }
+  /// For a debugger: the lanes that run next and their pc (IPDOM: the top stack entry with a
+  /// live lane; MinSP-PC: the live lanes of the least sp, then pc); mask 0 when none is live.
+  void next_lanes(bool ipdom, uint32_t& pc, uint32_t& mask) const;
   /// Context of the last FAULT step (bus error text, ...), possibly empty.
   const std::string& fault_detail() const { return m_fault_detail; }
 

@@ -380,6 +380,10 @@ add_test(NAME grugsim_gdb.run_interrupt_in_wfi
   COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
           ${GRUG_GDB_TEST} run_interrupt $<TARGET_FILE:grugsim>
           ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb ${CMAKE_CURRENT_BINARY_DIR}/gdb_run_interrupt)
+add_test(NAME grugsim_gdb.simt_threads
+  COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
+          ${GRUG_GDB_TEST} simt_threads $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
+          ${CMAKE_CURRENT_BINARY_DIR}/gdb_simt_threads)
 add_test(NAME grugsim_gdb.rsp_interrupt_disconnect
   COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
           ${GRUG_GDB_TEST} rsp $<TARGET_FILE:grugsim> ${GRUG_RUNAWAY_FW})
@@ -387,7 +391,8 @@ add_test(NAME grugsim_gdb.port_in_use
   COMMAND ${GRUG_EXPECT_RUN} 0 "gdb_test: passed"
           ${GRUG_GDB_TEST} port_in_use $<TARGET_FILE:grugsim> ${GRUG_GDB_ELF})
 set_tests_properties(grugsim_gdb.session grugsim_gdb.fault grugsim_gdb.detach grugsim_gdb.kill_run
-                     grugsim_gdb.run_interrupt_in_wfi grugsim_gdb.rsp_interrupt_disconnect
+                     grugsim_gdb.run_interrupt_in_wfi grugsim_gdb.simt_threads
+                     grugsim_gdb.rsp_interrupt_disconnect
                      grugsim_gdb.port_in_use
                      PROPERTIES LABELS quick TIMEOUT 120 ENVIRONMENT "${GRUG_CLI_ENV}")
 # A bad address is an error naming it and the port before the run; grugsim kernel refuses

@@ -17,8 +17,11 @@ Cases:
                 m/M/X, Z/z, vCont;s, c then Ctrl-C (T02), then a disconnect without detach:
                 the run goes on (warning) until its instruction limit (status 255)
   run_interrupt SCENE OUT  Ctrl-C while grugsim run's host program sleeps in wfi: the core
-                stops in the SIMT driver's wait; continued, the frame completes with every
-                model statistic equal to a run without a debugger
+                stops in the SIMT driver's wait, the warps are read-only threads (qfThreadInfo,
+                qThreadExtraInfo, Hg, T, p, g; P and G refused); continued, the frame
+                completes with every model statistic equal to a run without a debugger
+  simt_threads SCENE OUT  grugsim run at a breakpoint in simt_wait: info threads lists the
+                SIMT warps; one's registers, pc and backtrace; the frame completes
   port_in_use ELF  a port another socket holds: an error naming it before the run (status 1)
 """
 import os
@@ -165,6 +168,28 @@ def case_fault(grugsim, elf):
               r"^\$1 = 0x800[0-9a-f]{5}$",
               r"^Program terminated with signal SIGSEGV, Segmentation fault\.$"],
              [r"fault: host hart 0: load access fault at 0x800[0-9a-f]{5} \(main"])
+
+
+def case_simt_threads(grugsim, scene, out_dir):
+    """grugsim run stopped in the host program's simt_wait while the kernel runs: the SIMT warps
+    are GDB threads, each with its registers, pc and backtrace; the frame then completes."""
+    shutil.rmtree(out_dir, ignore_errors=True)
+    frame_elf = FRAME_ELF(grugsim)
+    gdb_case([grugsim, "run", "--scene", scene, "--width", "16", "--height", "16", "--grid", "128",
+              "--out", out_dir, "--gdb-wait"], frame_elf,
+             ["break simt_wait", "continue", "info threads", "thread 2", "p $pc", "p/x $sp",
+              "bt 1", "thread 1", "delete", "continue"], 0,
+             [r"^Thread 1 hit Breakpoint 1, simt_wait ",
+              r"^\* 1 +Thread 1 \(host core\) +simt_wait ",
+              r"^  2 +Thread (\d+) \(simt core \d+ warp \d+ lane \d+ \(lanes 0x[0-9a-f]+ next, "
+              r"0xffff live\)\) +0x800[0-9a-f]{5} in \w+",
+              r"^\[Switching to thread 2 \(Thread \d+\)\]$",
+              r"^\$1 = \(void \(\*\)\(\)\) 0x800[0-9a-f]{5} <\w+(\+\d+)?>$",
+              r"^\$2 = 0x8[0-9a-f]{7}$",  # a lane's stack
+              r"^#0 +0x800[0-9a-f]{5} in \w+ \(",
+              r"^\[Switching to thread 1 \(Thread 1\)\]$",
+              r"^\[Inferior 1 \(Remote target\) exited normally\]$"],
+             [r"agreement with Embree +100\.0000%", r"match with native reference +100\.0000%"])
 
 
 def case_detach(grugsim, elf):
@@ -352,6 +377,31 @@ def case_run_interrupt(grugsim, scene, out_dir):
             raise RuntimeError(f"Ctrl-C answered {r!r}")
         pc = int.from_bytes(bytes.fromhex(c.ask("p20")), "little")
         log.append(f"pc {pc:#x}")
+        # The SIMT warps as threads, read only.
+        ids = c.ask("qfThreadInfo")
+        while (more := c.ask("qsThreadInfo")) != "l":
+            ids += "," + more[1:]
+        log.append(f"threads {ids[:60]}...")
+        threads = [int(t, 16) for t in ids[1:].split(",")]
+        if threads[0] != 1 or len(threads) < 2:
+            raise RuntimeError(f"qfThreadInfo gave {ids!r}")
+        warp = threads[1]
+        name = bytes.fromhex(c.ask(f"qThreadExtraInfo,{warp:x}")).decode()
+        log.append(f"thread {warp}: {name}")
+        if not re.fullmatch(r"simt core \d+ warp \d+ lane \d+ \(lanes 0x[0-9a-f]+ next, "
+                            r"0x[0-9a-f]+ live\)", name):
+            raise RuntimeError(f"thread {warp} is {name!r}")
+        for packet, want in ((f"T{warp:x}", "OK"), (f"Hg{warp:x}", "OK"), ("P5=00000000", "E01"),
+                             ("G" + "00" * 4, "E01"), ("Hg1", "OK"), ("Hgfffff", "E01")):
+            if (r := c.ask(packet)) != want:
+                raise RuntimeError(f"{packet} answered {r!r}, expected {want!r}")
+        c.ask(f"Hg{warp:x}")
+        wpc = int.from_bytes(bytes.fromhex(c.ask("p20")), "little")
+        g = c.ask("g")
+        c.ask("Hg1")
+        log.append(f"thread {warp} pc {wpc:#x}, g {len(g) // 8} registers")
+        if not 0x80000000 <= wpc < 0x80100000 or wpc == pc or len(g) // 8 < 69:
+            raise RuntimeError(f"thread {warp}: pc {wpc:#x}, {len(g) // 8} registers")
         # Stopped: the simulation does not advance (the frame's progress stays put).
         time.sleep(0.5)
         r = c.ask("c")
@@ -411,7 +461,8 @@ def main():
         sys.exit("gdb_test: gdb-multiarch is not installed (tools/setup.sh installs it)")
     case, grugsim = sys.argv[1], sys.argv[2]
     {"session": case_session, "fault": case_fault, "detach": case_detach, "kill_run": case_kill_run, "rsp": case_rsp,
-     "port_in_use": case_port_in_use, "run_interrupt": case_run_interrupt}[case](grugsim, *sys.argv[3:])
+     "port_in_use": case_port_in_use, "run_interrupt": case_run_interrupt,
+     "simt_threads": case_simt_threads}[case](grugsim, *sys.argv[3:])
     print("gdb_test: passed")
 
 
