@@ -121,7 +121,7 @@ bool GdbStub::watch_access(uint32_t addr, unsigned size, bool is_write) {
       continue;
     if (w.type == '3' && is_write)
       continue;
-    if (addr < w.addr + w.size && w.addr < addr + size) {
+    if (addr < uint64_t{w.addr} + w.size && w.addr < uint64_t{addr} + size) {
       if (m_hit.empty()) {
         const char* kind = w.type == '2' ? "watch" : w.type == '3' ? "rwatch" : "awatch";
         m_hit = fmt::format("{}:{:x};", kind, std::max(addr, w.addr));
