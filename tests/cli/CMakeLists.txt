@@ -397,9 +397,9 @@ set_tests_properties(grugsim_gdb.session grugsim_gdb.fault grugsim_gdb.detach gr
                      PROPERTIES LABELS quick TIMEOUT 120 ENVIRONMENT "${GRUG_CLI_ENV}")
 # A bad address is an error naming it and the port before the run; grugsim kernel refuses
 # --gdb (its host core runs no program).
-grug_cli_test(grugsim_gdb.bad_address 1
+grug_cli_test(grugsim_gdb.bad_address 2
               "^grugsim: error: GDB stub \\(gdb\\.address, gdb\\.port\\): cannot listen on no\\.such\\.host\\.invalid port 1234: bad address: "
               elf --gdb 1234 --set gdb.address=no.such.host.invalid ${GRUG_GDB_ELF})
-grug_cli_test(grugsim_gdb.kernel_refused 1
+grug_cli_test(grugsim_gdb.kernel_refused 2
               "^grugsim: error: --gdb / gdb\\.port: the GDB stub debugs the host core, which runs no program in grugsim kernel"
               kernel --threads 32 --gdb 1234 ${GRUG_KERNELS_ELF})

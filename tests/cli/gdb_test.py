@@ -7,22 +7,23 @@ exit statuses and both outputs are what they must be. Prints "gdb_test: passed" 
 
 Cases:
   session ELF   break, registers (x, pc, f, CSRs), memory, next/step/stepi, set var, a
-                hardware watchpoint, a second breakpoint, continue to the exit (status 20)
+                hardware watchpoint, a second breakpoint, continue to the exit
+                (status 20 with --pass-exit-code)
   fault ELF     a load fault stops the program under the debugger (SIGSEGV); continuing
-                ends the run with it (status 255)
-  detach ELF    break, continue, detach: the run goes on to its own exit (status 15)
+                ends the run with it (status 3)
+  detach ELF    break, continue, detach: the run goes on to its own exit (15)
   kill_run SCENE OUT  grugsim run killed by the debugger before its first instruction: an
-                incomplete run (status 2) that still writes its outputs to OUT
+                incomplete run (status 3) that still writes its outputs to OUT
   rsp ELF       raw protocol on a program that never ends: qSupported, target.xml, g, p, P,
                 m/M/X, Z/z, vCont;s, c then Ctrl-C (T02), then a disconnect without detach:
-                the run goes on (warning) until its instruction limit (status 255)
+                the run goes on (warning) until its instruction limit (status 3)
   run_interrupt SCENE OUT  Ctrl-C while grugsim run's host program sleeps in wfi: the core
                 stops in the SIMT driver's wait, the warps are read-only threads (qfThreadInfo,
                 qThreadExtraInfo, Hg, T, p, g; P and G refused); continued, the frame
                 completes with every model statistic equal to a run without a debugger
   simt_threads SCENE OUT  grugsim run at a breakpoint in simt_wait: info threads lists the
                 SIMT warps; one's registers, pc and backtrace; the frame completes
-  port_in_use ELF  a port another socket holds: an error naming it before the run (status 1)
+  port_in_use ELF  a port another socket holds: an error naming it before the run (status 2)
 """
 import os
 import re
@@ -134,7 +135,7 @@ def case_session(grugsim, elf):
         "rwatch scale", "continue", "delete", "awatch result", "continue", "continue", "delete",
         "continue",
     ]
-    gdb_case([grugsim, "elf", elf, "--gdb-wait"], elf, commands, 20,
+    gdb_case([grugsim, "elf", elf, "--gdb-wait", "--pass-exit-code"], elf, commands, 20,
              [r"^Breakpoint 1, main \(\) at .*gdb_target\.c:\d+",
               r"^accumulate \(n=5\) at .*gdb_target\.c:\d+",
               r"^\$1 = \(void \(\*\)\(\)\) 0x800[0-9a-f]{5} <accumulate\+\d+>",
@@ -163,7 +164,7 @@ def case_session(grugsim, elf):
 
 
 def case_fault(grugsim, elf):
-    gdb_case([grugsim, "elf", elf, "--gdb-wait"], elf, ["continue", "p/x $pc", "continue"], 255,
+    gdb_case([grugsim, "elf", elf, "--gdb-wait"], elf, ["continue", "p/x $pc", "continue"], 3,
              [r"^Program received signal SIGSEGV, Segmentation fault\.$",
               r"^\$1 = 0x800[0-9a-f]{5}$",
               r"^Program terminated with signal SIGSEGV, Segmentation fault\.$"],
@@ -193,7 +194,7 @@ def case_simt_threads(grugsim, scene, out_dir):
 
 
 def case_detach(grugsim, elf):
-    gdb_case([grugsim, "elf", elf, "--gdb-wait"], elf,
+    gdb_case([grugsim, "elf", elf, "--gdb-wait", "--pass-exit-code"], elf,
              ["break accumulate", "continue", "p n", "detach"], 15,
              [r"^Breakpoint 1, accumulate \(n=5\)", r"^\$1 = 5$",
               r"^\[Inferior 1 \(Remote target\) detached\]$"],
@@ -203,7 +204,7 @@ def case_detach(grugsim, elf):
 def case_kill_run(grugsim, scene, out_dir):
     shutil.rmtree(out_dir, ignore_errors=True)
     gdb_case([grugsim, "run", "--scene", scene, "--width", "8", "--height", "8", "--grid", "128",
-              "--out", out_dir, "--gdb-wait"], None, ["p/x $pc", "kill"], 2,
+              "--out", out_dir, "--gdb-wait"], None, ["p/x $pc", "kill"], 3,
              [r"^\$1 = 0x80000000$", r"^\[Inferior 1 \(Remote target\) killed\]$"],
              [r"the frame did not complete: fault: host hart 0: killed at 0x80000000 .*the "
               r"debugger killed the run \(GDB kill\)"])
@@ -336,8 +337,8 @@ def case_rsp(grugsim, elf):
         fail(str(e), ("protocol", "\n".join(log)), ("grugsim stdout", out), ("grugsim stderr", err))
     status, out, err = finish_grugsim(p, err)
     outputs = [("protocol", "\n".join(log)), ("grugsim stdout", out), ("grugsim stderr", err)]
-    if status != 255:
-        fail(f"grugsim exited {status}, expected 255 (the instruction limit)", *outputs)
+    if status != 3:
+        fail(f"grugsim exited {status}, expected 3 (the instruction limit)", *outputs)
     expect(err, [r"gdb: the debugger disconnected unexpectedly; the run continues as if detached",
                  r"runaway: 80000000 instructions executed"], "grugsim's stderr", outputs)
     print("\n".join(log))
@@ -446,8 +447,8 @@ def case_port_in_use(grugsim, elf):
         p = subprocess.run([grugsim, "elf", elf, "--gdb", str(port)], capture_output=True,
                            text=True, timeout=TIMEOUT)
     outputs = [("grugsim stdout", p.stdout), ("grugsim stderr", p.stderr)]
-    if p.returncode != 1:
-        fail(f"grugsim exited {p.returncode}, expected 1", *outputs)
+    if p.returncode != 2:
+        fail(f"grugsim exited {p.returncode}, expected 2", *outputs)
     expect(p.stderr, [rf"^grugsim: error: GDB stub \(gdb\.address, gdb\.port\): cannot listen on "
                       rf"127\.0\.0\.1 port {port}: Address already in use$"],
            "grugsim's stderr", outputs)
