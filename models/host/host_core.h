@@ -121,6 +121,8 @@ private:
   cpu::HartState& gdb_hart() override { return m_hart; }
   uint32_t gdb_read(uint32_t addr, uint8_t* data, uint32_t size) override;
   uint32_t gdb_write(uint32_t addr, const uint8_t* data, uint32_t size) override;
+  /// gdb_read() and gdb_write(): debug transport through the bus, page by page.
+  uint32_t gdb_transfer(uint32_t addr, uint8_t* data, uint32_t size, bool is_write);
   /// Writes the trace line of `d` retired at `pc` as the `n`-th instruction (trace on).
   void trace_retired(uint64_t n, const cpu::Decoded& d, uint32_t pc, uint32_t addr,
                      uint32_t stored);

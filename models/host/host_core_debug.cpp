@@ -182,50 +182,38 @@ void HostCore::debug_end() {
   }
 }
 
-uint32_t HostCore::gdb_read(uint32_t addr, uint8_t* data, uint32_t size) {
+uint32_t HostCore::gdb_transfer(uint32_t addr, uint8_t* data, uint32_t size, bool is_write) {
   uint32_t done = 0;
-  while (done < size) {
+  while (done < size) { // in pieces that stay within a 4 KiB page
     const uint32_t a = addr + done;
     const uint32_t chunk = std::min(size - done, 0x1000u - (a & 0xfffu));
     tlm::tlm_generic_payload tx;
-    tx.set_command(tlm::TLM_READ_COMMAND);
+    tx.set_command(is_write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
     tx.set_address(a);
     tx.set_data_ptr(data + done);
     tx.set_data_length(chunk);
     tx.set_streaming_width(chunk);
     tx.set_byte_enable_ptr(nullptr);
     tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    const unsigned got = bus->transport_dbg(tx);
-    done += std::min<uint32_t>(got, chunk);
-    if (got < chunk)
+    const unsigned moved = bus->transport_dbg(tx);
+    const uint32_t n = std::min<uint32_t>(moved, chunk);
+    if (is_write) // code written by the debugger is decoded again
+      for (uint32_t w = a & ~3u; w < a + n; w += 4)
+        m_dcache.on_store(w, 4);
+    done += n;
+    if (moved < chunk)
       break;
   }
   return done;
 }
 
+uint32_t HostCore::gdb_read(uint32_t addr, uint8_t* data, uint32_t size) {
+  return gdb_transfer(addr, data, size, false);
+}
+
 uint32_t HostCore::gdb_write(uint32_t addr, const uint8_t* data, uint32_t size) {
-  uint32_t done = 0;
-  while (done < size) {
-    const uint32_t a = addr + done;
-    const uint32_t chunk = std::min(size - done, 0x1000u - (a & 0xfffu));
-    tlm::tlm_generic_payload tx;
-    tx.set_command(tlm::TLM_WRITE_COMMAND);
-    tx.set_address(a);
-    tx.set_data_ptr(const_cast<uint8_t*>(data + done));
-    tx.set_data_length(chunk);
-    tx.set_streaming_width(chunk);
-    tx.set_byte_enable_ptr(nullptr);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    const unsigned put = bus->transport_dbg(tx);
-    const uint32_t n = std::min<uint32_t>(put, chunk);
-    // Code written by the debugger is decoded again.
-    for (uint32_t w = a & ~3u; w < a + n; w += 4)
-      m_dcache.on_store(w, 4);
-    done += n;
-    if (put < chunk)
-      break;
-  }
-  return done;
+  // transport_dbg takes a non-const data pointer; a write only reads it.
+  return gdb_transfer(addr, const_cast<uint8_t*>(data), size, true);
 }
 
 } // namespace host
