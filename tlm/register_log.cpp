@@ -12,7 +12,7 @@ namespace vp {
 
 RegisterLog::RegisterLog(const std::string& key, const std::string& path,
                          const sc_core::sc_time& cycle, Trace* trace)
-    : m_file(open_output_file(key, path, "register log", 1 << 16)),
+    : m_path(path), m_file(open_output_file(key, path, "register log", 1 << 16)),
       m_cycle_ps(
           std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(cycle.to_seconds() * 1e12)))),
       m_trace(trace) {}

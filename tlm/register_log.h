@@ -45,6 +45,9 @@ public:
   RegisterLog(const RegisterLog&) = delete;
   RegisterLog& operator=(const RegisterLog&) = delete;
 
+  /// The file the log goes to.
+  const std::string& path() const { return m_path; }
+
   /// Logs every later bus access of `bank` as block `block`, mapped at bus address `base`.
   /// The bank keeps a plain pointer: the log must outlive the bank's accesses.
   void attach(RegisterBank& bank, std::string block, uint64_t base);
@@ -64,6 +67,7 @@ public:
   void flush();
 
 private:
+  std::string m_path;
   struct Block {
     const RegisterBank* bank;
     std::string name;

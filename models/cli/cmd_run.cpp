@@ -719,6 +719,10 @@ int run(RunOptions& o) {
   fmt::print("  {:<30} {:.2f} s ({:.1f} M lane instructions/s)\n", "host time of the simulation",
              fo.host_seconds, stat("sim.lane_instructions_per_second") / 1e6);
   fmt::print("  {:<30} {}/{{{}}}\n", "wrote", o.out_dir, fmt::join(writer.written(), ", "));
+  if (!soc.params().trace_file.empty())
+    fmt::print("  {:<30} {}\n", "trace", soc.params().trace_file);
+  if (const vp::RegisterLog* log = soc.register_log())
+    fmt::print("  {:<30} {}\n", "register log", log->path());
   if (!writer.failed().empty())
     fmt::print(stderr, "grugsim run: error: {} of the outputs not written: {}\n",
                writer.failed().size(), fmt::join(writer.failed(), ", "));

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <memory>
@@ -31,6 +32,7 @@ struct SceneOptions {
   std::string file;
   std::vector<uint32_t> grids;
   bool verify = false;
+  double agree_threshold = 0.9999; // --verify: below it, exit status 1
   uint32_t width = 512, height = 512;
   std::string json;
   CameraOptions camera;
@@ -118,6 +120,7 @@ int run_scene(const SceneOptions& o) {
   std::vector<scene::Ray> rays;
   std::vector<scene::Hit> reference;
   std::unique_ptr<scene::EmbreeTracer> embree;
+  std::vector<std::string> below; // tracers whose agreement is below the threshold
   if (o.verify) {
     rays = camera.primary_rays();
     const auto t0 = std::chrono::steady_clock::now();
@@ -145,6 +148,8 @@ int run_scene(const SceneOptions& o) {
     out["verify.rays"] = rays.size();
     out["verify.embree_hits"] = hits;
     out["verify.kdtree.agree_fraction"] = agree.fraction();
+    if (agree.fraction() < o.agree_threshold)
+      below.push_back(fmt::format("the kd-tree {:.4f}%", 100.0 * agree.fraction()));
     out["verify.kdtree.disagree"] = agree.rays() - agree.agreed();
     out["verify.kdtree.ties"] = agree.ties();
     for (const auto& [cause, n] : agree.causes())
@@ -218,6 +223,8 @@ int run_scene(const SceneOptions& o) {
       for (const auto& [cause, n] : agree.causes())
         out["verify.grug." + std::to_string(grid) + ".causes." + cause] = n;
       worst_grug = std::min(worst_grug, agree.fraction());
+      if (agree.fraction() < o.agree_threshold)
+        below.push_back(fmt::format("GrUG grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
     }
     rows.push_back(
         {grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, g.subtree_stats.depth});
@@ -239,6 +246,15 @@ int run_scene(const SceneOptions& o) {
     if (!f)
       throw OutputError(fmt::format("{}: writing the JSON file failed", o.json));
   }
+  if (!below.empty()) {
+    std::string list;
+    for (const std::string& b : below)
+      list += (list.empty() ? "" : ", ") + b;
+    std::fflush(stdout); // the figures first, then the verdict
+    fmt::print(stderr, "grugsim scene: agreement with Embree below {:.4f}%: {}\n",
+               100.0 * o.agree_threshold, list);
+    return STATUS_CHECK_FAILED;
+  }
   return STATUS_OK;
 }
 
@@ -255,6 +271,10 @@ void add_scene_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({128u, 256u, 512u, 2u, 4u, 8u, 16u, 32u, 64u}));
   cmd->add_flag("--verify", opts->verify,
                 "trace the camera's primary rays natively and with Embree");
+  cmd->add_option("--agree-threshold", opts->agree_threshold,
+                  "--verify: smallest fraction of rays that must agree with Embree for each "
+                  "tracer (default 0.9999, as run.agree_threshold); below it the exit status is 1")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--width", opts->width, "image width for --verify")
       ->check(CLI::Range(1u, 16384u));
   cmd->add_option("--height", opts->height, "image height for --verify")

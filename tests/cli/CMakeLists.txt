@@ -40,6 +40,15 @@ foreach(ext gltf glb)
             sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
 endforeach()
 # An empty file, and random bytes named .glb: what the file is not, no raw bytes quoted.
+# scene --verify fails (status 1) when a tracer's agreement with Embree is below the threshold:
+# the bunny's default view has 3 edge rays in 262,144 that Wald's test misses.
+grug_cli_test(grugsim_scene.verify_below_threshold 1
+              "^grugsim scene: agreement with Embree below 100\\.0000%: the kd-tree 99\\.9989%, GrUG grid 128 99\\.9989%$"
+              scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128
+              --agree-threshold 1)
+grug_cli_test(grugsim_scene.verify_passes 0
+              "^  verify grug128 262141 of 262144 rays agree with Embree \\(99\\.9989%"
+              scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128)
 add_test(NAME grugsim_scene.empty_file
   COMMAND ${GRUG_EXPECT_RUN} 2 "empty\\.glb: the file is empty"
           sh -c "mkdir -p '${GRUG_BAD}' && : > '${GRUG_BAD}/empty.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/empty.glb' --grid 128")
