@@ -521,13 +521,14 @@ void Memory::account(uint64_t addr, uint64_t bytes, bool is_read, const Initiato
 
 // reserve_module() and schedule() are b_transport's per-transaction path: inlined there, as a
 // call and a stack frame each would cost about a twentieth of the whole transaction.
-uint64_t Memory::open_row(size_t m, uint64_t addr, uint64_t start) {
+uint64_t Memory::open_row(size_t m, uint64_t addr, uint64_t start, Bank*& bank) {
   const Dram& d = m_params.dram;
   // The module-local address: interleave chunks of this module are contiguous in it.
   const uint64_t local = ((addr >> m_interleave_bits) / m_params.modules << m_interleave_bits) |
                          (addr & (m_params.interleave_bytes - 1));
   const uint64_t row_index = local >> m_row_bits;
   Bank& b = m_banks[m * d.banks + row_index % d.banks];
+  bank = &b;
   const uint64_t row = row_index / d.banks;
   const ModuleStats& ms = m_module_stats[m];
   b.timeline.prune(m_clock.now_cycle());
@@ -556,23 +557,20 @@ uint64_t Memory::open_row(size_t m, uint64_t addr, uint64_t start) {
 Memory::reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write) {
   ReservationTimeline& tl = m_timelines[m];
   tl.prune(m_clock.now_cycle()); // no request can start before the current simulation time
+  Bank* bank = nullptr;          // DRAM timing: the bank of this access
   const uint64_t data_start =
-      __builtin_expect(m_banks.empty(), 1) ? start : open_row(m, addr, start);
+      __builtin_expect(m_banks.empty(), 1) ? start : open_row(m, addr, start, bank);
   const auto grant = tl.reserve(data_start, m_per_beat.ceil_quotient(bytes));
   const ModuleStats& ms = m_module_stats[m];
   ++*ms.accesses;
   *(is_write ? ms.bytes_written : ms.bytes_read) += bytes;
   ms.queue_cycles->sample_integer(grant.first - start);
   m_queue_scratch = std::max(m_queue_scratch, grant.first - start);
-  if (__builtin_expect(!m_banks.empty(), 0) && m_params.dram.page_policy == PagePolicy::CLOSED) {
+  if (__builtin_expect(bank != nullptr, 0) && m_params.dram.page_policy == PagePolicy::CLOSED) {
     // Auto-precharge after the column access: the bank is busy for tRP.
-    const Dram& d = m_params.dram;
-    const uint64_t local = ((addr >> m_interleave_bits) / m_params.modules << m_interleave_bits) |
-                           (addr & (m_params.interleave_bytes - 1));
-    Bank& b = m_banks[m * d.banks + (local >> m_row_bits) % d.banks];
-    if (d.trp_cycles)
-      b.timeline.reserve_contiguous(grant.end, d.trp_cycles);
-    b.open_row = Bank::NO_ROW;
+    if (m_params.dram.trp_cycles)
+      bank->timeline.reserve_contiguous(grant.end, m_params.dram.trp_cycles);
+    bank->open_row = Bank::NO_ROW;
   }
   if (__builtin_expect(m_trace != nullptr, 0))
     m_trace->complete(m_tracks[m], is_write ? "write" : "read", grant.first * m_cycle_ps,

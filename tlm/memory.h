@@ -124,9 +124,10 @@ private:
   /// Reserves the beats of `bytes` from `addr` (its first byte in module `m`) on module `m`;
   /// returns the cycle its part completes.
   uint64_t reserve_module(size_t m, uint64_t addr, uint64_t bytes, uint64_t start, bool is_write);
-  /// DRAM timing: the cycle module `m`'s bank for `addr` can deliver data for a request at
-  /// `start` (after activating the row; precharging another first), with the row statistics.
-  uint64_t open_row(size_t m, uint64_t addr, uint64_t start);
+  /// DRAM timing: the cycle module `m`'s bank for `addr` (set in `bank`) can deliver data for
+  /// a request at `start` (after activating the row; precharging another first), with the row
+  /// statistics.
+  uint64_t open_row(size_t m, uint64_t addr, uint64_t start, Bank*& bank);
   /// The stats of the initiator a tag names (made when first seen).
   InitiatorStats& initiator_stats(const InitiatorTag& tag) {
     const uint32_t k = tag.key();
