@@ -17,7 +17,8 @@
 /// launches' ratios to the run just before them: the machine's slow stretches outlast a
 /// launch, so that ratio changes less with them than the seconds do.
 ///
-/// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference]
+/// Usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--interleave CYCLES]
+///                   [--reference]
 ///                   [--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc]
 ///                   [--mode functional|timed] [--repeat N] [--interpreted]
 /// (--policy: the functional runs of one policy only; --mode: only functional or timed runs;
@@ -80,6 +81,7 @@ struct Options {
   uint32_t threads = 30720;
   uint32_t width = 192;
   uint64_t quantum = simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES;
+  uint64_t interleave = simt::SimtParams{}.interleave_cycles; // simt.interleave_cycles
   bool reference = false;
   bool interpreted = false; // also the IPDOM functional row with simt.translate off
   uint32_t ref_threads = 7680;
@@ -276,13 +278,14 @@ struct TimedRig {
     p.size = DRAM_SIZE;
     return p;
   }
-  explicit TimedRig(const std::vector<uint64_t>& quanta)
+  TimedRig(const std::vector<uint64_t>& quanta, uint64_t interleave)
       : bus("bus", vp::Router::Params{}), mem("memory", mem_params()) {
     bus.map("dram", PLATFORM_DRAM_BASE, DRAM_SIZE, mem.in);
     host.out.bind(bus.initiator_socket("host"));
     for (size_t i = 0; i < quanta.size(); ++i) {
       simt::SimtDeviceParams p;
       p.cluster.timed = true;
+      p.cluster.interleave_cycles = interleave;
       p.quantum_cycles = quanta[i];
       devs.push_back(std::make_unique<simt::SimtDevice>(fmt::format("simt{}", i).c_str(), p));
       irqs.push_back(std::make_unique<sc_core::sc_signal<bool>>(fmt::format("irq{}", i).c_str()));
@@ -352,16 +355,22 @@ bool parse(int argc, char* argv[], Options& o) {
       return true;
     };
     uint64_t v = 0;
-    if (a == "--threads" || a == "--width" || a == "--quantum" || a == "--ref-threads" ||
-        a == "--repeat") {
+    if (a == "--threads" || a == "--width" || a == "--quantum" || a == "--interleave" ||
+        a == "--ref-threads" || a == "--repeat") {
       if (!number(v))
         return false;
       if (a == "--width" && v % 4) {
         fmt::print(stderr, "bench_simt: --width must be a multiple of 4\n");
         return false;
       }
+      if ((a == "--quantum" || a == "--interleave") && v == 0) {
+        fmt::print(stderr, "bench_simt: {} must be at least 1\n", a);
+        return false;
+      }
       if (a == "--quantum")
         o.quantum = v;
+      else if (a == "--interleave")
+        o.interleave = v;
       else
         (a == "--threads"  ? o.threads
          : a == "--width"  ? o.width
@@ -390,10 +399,10 @@ bool parse(int argc, char* argv[], Options& o) {
       }
       (a == "--policy" ? o.policy : o.mode) = word;
     } else {
-      fmt::print(stderr,
-                 "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] [--reference] "
-                 "[--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc] "
-                 "[--mode functional|timed] [--repeat N] [--interpreted]\n");
+      fmt::print(stderr, "usage: bench_simt [--threads N] [--width W] [--quantum CYCLES] "
+                         "[--interleave CYCLES] [--reference] "
+                         "[--ref-threads N] [--kernel rays|all] [--policy ipdom|minsp_pc] "
+                         "[--mode functional|timed] [--repeat N] [--interpreted]\n");
       return false;
     }
   }
@@ -500,7 +509,7 @@ int sc_main(int argc, char* argv[]) {
   std::vector<uint64_t> quanta{o.quantum};
   if (o.reference)
     quanta.push_back(1);
-  TimedRig rig(quanta);
+  TimedRig rig(quanta, o.interleave);
   rig.host.script = [&](Driver&) {
     for (size_t i = 0; i < kernels.size(); ++i) {
       const Kernel& k = kernels[i];
@@ -522,7 +531,8 @@ int sc_main(int argc, char* argv[]) {
         times.push_back(g.seconds);
       }
       f.measured(times, native);
-      print_row(k.name, fmt::format("timed q={}", o.quantum), f, native_s[i]);
+      const std::string row = fmt::format("timed q={} i={}", o.quantum, o.interleave);
+      print_row(k.name, row, f, native_s[i]);
       fmt::print("{:7} {:19}: mean load latency {:.1f} cycles\n", k.name, "", f.load_latency);
       if (!o.reference)
         continue;
@@ -532,7 +542,7 @@ int sc_main(int argc, char* argv[]) {
       ok &= rig.run(0, k, o.ref_threads, ref_expect, q);
       ok &= rig.run(1, k, o.ref_threads, ref_expect, r);
       const double ref_native = native_s[i] * o.ref_threads / o.threads;
-      print_row(k.name, fmt::format("timed q={}", o.quantum), q, ref_native);
+      print_row(k.name, row, q, ref_native);
       print_row(k.name, "timed q=1 (ref)", r, ref_native);
       fmt::print("{:7} {:19}: {} threads: cycles {} vs {} ({:+.2f} %), mean load latency "
                  "{:.2f} vs {:.2f} cycles ({:+.2f} %)\n",

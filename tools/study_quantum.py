@@ -1,20 +1,24 @@
 #!/usr/bin/env python3
-"""Quantum study (docs/timing.md, point 6): how far the SIMT cluster's quantum moves a timed
-frame from the reference, a quantum of one cycle (all cores in lockstep, every request in time
-order). Runs `grugsim run --mode timed` with each kernel at each `simt.quantum_cycles` and
-prints, against the quantum-1 run of the same kernel: simulated cycles, the SIMT cores' mean
-load latency, the GrUG unit's stall cycles (GrUG kernel), and the host time of the simulation
-(with its speed-up). Every run must pass grugsim's own checks, and its image must equal the
+"""Quantum study (docs/timing.md, point 6): how far the SIMT cluster's quantum, or its
+interleaving window, moves a timed frame from the reference, a quantum of one cycle (all
+cores in lockstep, every request in time order). Runs `grugsim run --mode timed` with each
+kernel at each value of `simt.quantum_cycles` (--vary quantum, the default) or of
+`simt.interleave_cycles` at the default quantum (--vary interleave) and prints, against the
+quantum-1 run of the same kernel: simulated cycles, the SIMT cores' mean load latency, the
+GrUG unit's stall cycles (GrUG kernel), and the host time of the simulation (with its
+speed-up). Every run must pass grugsim's own checks, and its image must equal the
 reference's byte for byte (the quantum moves time, never a result); exit status 1 otherwise.
-With --plot FILE it also draws the errors and host times against the quantum.
+With --plot FILE it also draws the errors and host times against the value.
 
     tools/study_quantum.py [--build build/release] [--scene FILE] [--size 128]
-                           [--kernels grug kdtree] [--quanta 1 16 64 256 1024 4096]
+                           [--kernels grug kdtree] [--vary quantum|interleave]
+                           [--quanta 1 16 64 256 1024 4096]
                            [--set KEY=VALUE ...] [--out DIR] [--plot FILE]
                            [--workers N | --scheduler ADDRESS]
 
-The runs are the points of a sweep (tools/sweep.py, docs/sweep.md), one at a time by default
-(the host times are part of the figures), resumable in --out.
+--quanta gives the values of the varied key. The runs are the points of a sweep
+(tools/sweep.py, docs/sweep.md), one at a time by default (the host times are part of the
+figures), resumable in --out.
 """
 import argparse
 import filecmp
@@ -36,6 +40,10 @@ FIGURES = [
 ]
 
 
+# The key each --vary choice sweeps.
+VARIED = {"quantum": "simt.quantum_cycles", "interleave": "simt.interleave_cycles"}
+
+
 def val(stats, key):
     entry = stats.get(key)
     return entry.get("value") if entry else None
@@ -53,7 +61,10 @@ def run_all(args, kernels, quanta):
             sys.exit(f"study_quantum: --set {kv}: expected KEY=VALUE")
         base[key] = value
     runs = [(k, q) for k in kernels for q in quanta]
-    spec = {"points": [{**base, "run.kernel": k, "simt.quantum_cycles": q} for k, q in runs]}
+    key = VARIED[args.vary]
+    # The reference (value 1) is quantum 1 whatever is varied: every core in lockstep.
+    spec = {"points": [{**base, "run.kernel": k, (key if q != 1 else VARIED["quantum"]): q}
+                       for k, q in runs]}
     rows, _ = sweep.run_sweep(spec, "study_quantum", args.out, os.path.join(args.build, "grugsim"),
                               workers=args.workers, scheduler=args.scheduler,
                               log=lambda line: print(line, file=sys.stderr, flush=True))
@@ -86,7 +97,10 @@ def main():
     ap.add_argument("--size", type=int, default=128, help="image width and height")
     ap.add_argument("--kernels", nargs="+", default=["grug", "kdtree"],
                     choices=["grug", "kdtree"])
-    ap.add_argument("--quanta", nargs="+", type=int, default=[1, 16, 64, 256, 1024, 4096])
+    ap.add_argument("--vary", choices=sorted(VARIED), default="quantum",
+                    help="the key the values of --quanta set (default: quantum)")
+    ap.add_argument("--quanta", nargs="+", type=int, default=[1, 16, 64, 256, 1024, 4096],
+                    metavar="N", help="values of the varied key, in cycles")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a config key for every run (repeatable)")
     ap.add_argument("--out", default=os.path.join("out", "study_quantum"))
@@ -98,7 +112,7 @@ def main():
     args = ap.parse_args()
     sweep.require_dask()  # may run this script again under the venv: before any output
     if any(q < 1 for q in args.quanta):
-        ap.error("--quanta: every quantum is at least 1 cycle")
+        ap.error("--quanta: every value is at least 1 cycle")
     quanta = sorted(set(args.quanta) | {1})  # the reference is always run
     if args.plot:
         plot_common.require("study_quantum")  # before the runs
@@ -109,7 +123,7 @@ def main():
     for kernel in args.kernels:
         print(f"{kernel} kernel, {args.size}x{args.size} rays, timed; errors against "
               f"simt.quantum_cycles=1")
-        header = f"  {'quantum':>8}"
+        header = f"  {args.vary:>10}"
         for _, label, _, _ in FIGURES:
             header += f" {label:>12} {'error':>8}"
         print(header + f" {'host s':>7} {'speed-up':>8}")
@@ -122,12 +136,14 @@ def main():
         for q in quanta:
             out, stats, problem = runs[(kernel, q)]
             if problem:
-                print(f"  {q:>8}: {problem}")
+                print(f"  {q:>10}: {problem}")
                 failed = True
                 continue
             same_image = filecmp.cmp(os.path.join(out, "image.png"),
                                      os.path.join(ref_out, "image.png"), shallow=False)
-            line = f"  {q:>8}"
+            # The reference row is quantum 1 whatever is varied.
+            label = "q=1" if q == 1 and args.vary != "quantum" else str(q)
+            line = f"  {label:>10}"
             figures = {}  # key -> error in %, None where it does not apply
             for key, _, fmt, kernels in FIGURES:
                 v = val(stats, key) if kernel in kernels else None
@@ -164,12 +180,12 @@ def plot(args, results):
         ax_time.plot(qs, [h for _, _, h in rows], marker="o", label=kernel)
     ax_err.axhline(0.0, color="grey", linewidth=0.8)
     ax_err.set_xscale("log", base=2)
-    ax_err.set_xlabel("simt.quantum_cycles")
+    ax_err.set_xlabel(VARIED[args.vary])
     ax_err.set_ylabel("error against quantum 1 (%)")
-    ax_err.set_title("Timing error of the quantum")
+    ax_err.set_title(f"Timing error of the {args.vary} window")
     ax_err.legend(fontsize=8)
     ax_time.set_xscale("log", base=2)
-    ax_time.set_xlabel("simt.quantum_cycles")
+    ax_time.set_xlabel(VARIED[args.vary])
     ax_time.set_ylabel("host seconds of the simulation")
     ax_time.set_title("Host time")
     ax_time.legend(fontsize=8)

@@ -148,7 +148,19 @@ private:
   /// What a warp instruction needs from this cluster for the running launch.
   WarpEnv warp_env();
   uint64_t run_functional(uint64_t budget);
+  /// The counts of one run_timed() call, over its passes and cores.
+  struct TimedPass {
+    WarpEnv env;
+    uint64_t budget; ///< warp instructions the call may issue
+    uint64_t accesses0;
+    uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0;
+  };
+  /// Timed mode: every core issues the warp instructions that start before `until`, in passes
+  /// of simt.interleave_cycles; `window_done` false when `budget` ran out first.
   uint64_t run_timed(uint64_t until, uint64_t budget, bool& window_done);
+  /// One core's part of a pass: it issues, in cycle order, what starts before `until`; sets
+  /// `core_next` to the cycle it issues at next (NO_THREADS: none). false: out of budget.
+  bool run_core_timed(uint32_t core, uint64_t until, TimedPass& pass, uint64_t& core_next);
   /// A warp whose threads all exited takes the next group, or leaves the kernel.
   void retire(Warp& warp);
   /// Adds the counts of one run() to the kernel, stats and profile; ends a finished kernel.
@@ -190,7 +202,8 @@ private:
   static constexpr uint64_t NOT_READY = ~uint64_t{0};
   static constexpr uint64_t NO_THREADS = NOT_READY - 1; // the slot has no live warp
   uint64_t m_window_end = 0;
-  uint32_t m_first_core = 0; // timed: the core that runs first in the next window
+  uint32_t m_first_core = 0; // timed: the core that runs first in the next pass
+  uint64_t m_pass_from = 0;  // timed: the earliest cycle a core issues at in the next pass
   uint32_t m_live_warps = 0; // warp slots with live threads
   std::vector<uint64_t> m_completions;
   KernelStats* m_kstats = nullptr;

@@ -6,7 +6,8 @@
 /// core issues one warp instruction every ceil(warp_size / lanes) cycles); lanes reach memory
 /// through DMI pages of the bus target (else b_transport). Timed mode (platform.mode=timed):
 /// a quantum of simt.quantum_cycles kernel cycles at a time, every core in cycle order
-/// (CoreTiming: latencies, scoreboard, latency hiding); each coalesced transaction is a timed
+/// (CoreTiming: latencies, scoreboard, latency hiding), the cores interleaved every
+/// simt.interleave_cycles within the quantum; each coalesced transaction is a timed
 /// b_transport at the issuing core's cycle, a grug.trav reaches the unit at that cycle too. A
 /// quantum of 1 advances all cores in lockstep, cycle by cycle (the reference).
 

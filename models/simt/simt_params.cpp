@@ -38,6 +38,10 @@ SimtParams SimtParams::from_config(vp::Config& c) {
       c, "simt.slice_instructions", p.slice_instructions,
       "functional mode: warp instructions a scheduled warp issues before the scheduler moves "
       "on (1: instruction-level round robin; larger keeps a warp's state in the host cache)");
+  p.interleave_cycles = c.get<uint64_t>(
+      "simt.interleave_cycles", p.interleave_cycles,
+      "timed mode: cycles a core runs past the earliest core's next issue before the next core "
+      "runs (1: the cores interleave cycle by cycle, their requests in time order)");
   p.translate = c.get<bool>(
       "simt.translate", p.translate,
       "functional mode: run the warps' sequential runs as x86-64 host code, lane after lane "
@@ -77,6 +81,8 @@ void SimtParams::validate() const {
                      thread_slots(), stack_region));
   if (slice_instructions == 0)
     fail("simt.slice_instructions", "must be at least 1");
+  if (interleave_cycles == 0)
+    fail("simt.interleave_cycles", "must be at least 1");
   if (segment_bytes < 4 || segment_bytes > 4096 || (segment_bytes & (segment_bytes - 1)))
     fail("simt.coalesce.segment_bytes",
          fmt::format("{} is not a power of two in 4..4096", segment_bytes));

@@ -22,6 +22,8 @@ struct SimtParams {
   uint32_t segment_bytes = 64;   ///< coalescing segment: one transaction per segment per warp insn
   uint64_t max_instructions = 0; ///< warp instructions per launch; 0: no limit
   uint32_t slice_instructions = 1024; ///< functional mode: instructions a picked warp issues
+  /// Timed mode: cycles a core may run ahead of the earliest core before the next one runs.
+  uint64_t interleave_cycles = 64;
   /// Functional mode: sequential runs run as host code (RunTranslator), where the host has it.
   bool translate = true;
   bool timed = false; ///< charge issue slots, latencies and a scoreboard per core (CoreTiming)

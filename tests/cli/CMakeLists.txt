@@ -145,6 +145,11 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND ${GRUG_EXPECT_RUN} 0
             "kdtree kernel, 32x32 rays, timed.*\\n +256 +[0-9]+ +[-+][0-9.]+%"
             sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
+  # The same study over the interleaving window at the default quantum.
+  add_test(NAME tools.study_interleave
+    COMMAND ${GRUG_EXPECT_RUN} 0
+            "grug kernel, 32x32 rays, timed.*\\n +interleave .*\\n +q=1 .*\\n +4 +[0-9]+ +[-+][0-9.]+%"
+            sh -c "rm -rf '${QUANTUM_OUT}_interleave' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --vary interleave --quanta 4 --out '${QUANTUM_OUT}_interleave'")
   # The frame study on the Cornell box, both kernels, with its figure.
   set(FRAME_STUDY_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_frame)
   add_test(NAME tools.study_frame
@@ -186,6 +191,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
             "FAILED \\(status 2\\).*expected 128, 256 or 512, got 100.*results\\.csv: 2 rows, 1 failed"
             sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/sweep.py' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json' --out '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' --grugsim '$<TARGET_FILE:grugsim>' --workers 1; s=$?; grep -q 'got 100' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing/results.csv' || { echo 'results.csv lacks the failed row'; exit 3; }; exit $s")
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
+                       tools.study_interleave
                        tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
                        tools.sweep_missing_scene tools.sweep_failed_point PROPERTIES LABELS quick
                        ENVIRONMENT "${GRUG_CLI_ENV}")
@@ -362,6 +368,9 @@ grug_cli_test(grugsim_elf.register_log_needs_a_file 2
 grug_cli_test(grugsim_run.register_log_unknown_block 2
               "config key 'log\\.registers': 'irq' is not a block \\(one of: sim_control, uart, irq_controller, simt, grug, all\\)"
               run --set log.registers=grug,irq --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+grug_cli_test(grugsim_run.interleave_zero 2
+              "^grugsim: error: simt\\.interleave_cycles: must be at least 1"
+              run --set simt.interleave_cycles=0 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 grug_cli_test(grugsim_run.trace_unknown_source 2
               "config key 'trace\\.sources': 'dram' is not a source \\(bus, memory, grug, simt\\)"
               run --set trace.sources=bus,dram --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)

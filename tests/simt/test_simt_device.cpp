@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -182,7 +183,8 @@ TEST(SimtDevice, FaultIsReportedInRegistersAndInterrupts) {
 namespace {
 
 /// Timed slice of the platform: a bus, the banked memory and `quanta.size()` SIMT devices of
-/// 2 cores x 2 warps that contend for it, each with its own quantum.
+/// 2 cores x 2 warps that contend for it, each with its own quantum and interleaving window
+/// (`interleave[i]`; the default when not given).
 struct TimedRig {
   vp::Router bus;
   vp::Memory mem;
@@ -197,13 +199,16 @@ struct TimedRig {
     p.modules = 2; // few modules: contention between the cores
     return p;
   }
-  explicit TimedRig(const std::vector<uint64_t>& quanta)
+  explicit TimedRig(const std::vector<uint64_t>& quanta,
+                    const std::vector<uint64_t>& interleave = {})
       : bus("bus", vp::Router::Params{}), mem("mem", mem_params()) {
     bus.map("dram", PLATFORM_DRAM_BASE, mem.params().size, mem.in);
     host.out.bind(bus.initiator_socket("host"));
     for (size_t i = 0; i < quanta.size(); ++i) {
       auto p = Bench::dev_params(true);
       p.quantum_cycles = quanta[i];
+      if (i < interleave.size())
+        p.cluster.interleave_cycles = interleave[i];
       devs.push_back(std::make_unique<simt::SimtDevice>(("simt" + std::to_string(i)).c_str(), p));
       irqs.push_back(
           std::make_unique<sc_core::sc_signal<bool>>(("irq" + std::to_string(i)).c_str()));
@@ -257,7 +262,7 @@ struct TimedRig {
 
 // Timed lane memory goes through the bus and the banked memory: with a quantum of one cycle
 // every core advances in lockstep (the reference, deterministic); the default quantum stays
-// close to it under contention (measured: +5.3 % cycles, +0.9 % mean load latency; docs/simt.md).
+// close to it under contention (measured: +1.2 % cycles, +1.3 % mean load latency; docs/simt.md).
 TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
   TimedRig rig({1, 1, simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES});
   std::pair<uint64_t, double> ref1, ref2, def;
@@ -280,6 +285,31 @@ TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
   // Every transaction reached the memory: its module statistics saw the lanes' bytes.
   const auto stats = rig.mem.stats().to_json();
   EXPECT_GT(stats["mem.module0.bytes_read"]["value"].get<uint64_t>(), 0u);
+}
+
+// Interleaving: with a long quantum, the cores that run a window apart still reach the shared
+// memory nearly in time order when they interleave every cycle, so the run stays close to the
+// one-cycle quantum's; without interleaving (each core runs the whole quantum in turn) it is
+// further off.
+TEST(SimtDevice, InterleavedCoresStayCloseToTheOneCycleQuantum) {
+  TimedRig rig({1, 4096, 4096}, {1, 4096, 1});
+  std::pair<uint64_t, double> ref, whole, interleaved;
+  rig.host.script = [&](vp_test::RegisterInitiator& h) {
+    ref = rig.run(h, 0, 64);
+    whole = rig.run(h, 1, 64);
+    interleaved = rig.run(h, 2, 64);
+  };
+  sc_core::sc_start();
+  const auto err = [&](double v, double r) { return std::fabs(v / r - 1.0); };
+  std::printf("k_all 64 threads, quantum 4096: load latency %.2f whole, %.2f interleaved, %.2f "
+              "at quantum 1; cycles %llu, %llu, %llu\n",
+              whole.second, interleaved.second, ref.second,
+              static_cast<unsigned long long>(whole.first),
+              static_cast<unsigned long long>(interleaved.first),
+              static_cast<unsigned long long>(ref.first));
+  EXPECT_LT(err(interleaved.second, ref.second), 0.01);
+  EXPECT_LT(err(double(interleaved.first), double(ref.first)), 0.01);
+  EXPECT_LT(err(interleaved.second, ref.second), err(whole.second, ref.second));
 }
 
 // Functional mode: the lanes' DMI traffic is reported to the memory once per coalesced
