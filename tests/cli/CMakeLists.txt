@@ -168,7 +168,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND ${GRUG_EXPECT_RUN} 0 "sweep_cluster_test: passed"
             ${GRUG_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster_test.py
             $<TARGET_FILE:grugsim> ${CMAKE_CURRENT_BINARY_DIR}/sweep_cluster)
-  set_tests_properties(tools.sweep_cluster PROPERTIES TIMEOUT 400)
+  set_tests_properties(tools.sweep_cluster PROPERTIES TIMEOUT 180)
   # A spec with an unknown field, and one naming a missing scene: errors naming the spec.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_field.json "{\"scene\": [\"a.glb\"]}")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad_scene.json "{\"scenes\": [\"missing.glb\"]}")
@@ -349,7 +349,7 @@ add_test(NAME grugsim_run.trace_and_register_log
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/trace_test.py $<TARGET_FILE:grugsim>
           ${CMAKE_CURRENT_BINARY_DIR}/trace_test ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
           ${GRUG_RUNAWAY_FW})
-set_tests_properties(grugsim_run.trace_and_register_log PROPERTIES LABELS quick TIMEOUT 300
+set_tests_properties(grugsim_run.trace_and_register_log PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 # The register log of a bus-error test ELF: the write to sim-control's read-only ID register
 # and its byte read are logged with their error responses, the good read with OK.
@@ -421,3 +421,5 @@ grug_cli_test(grugsim_gdb.bad_address 2
 grug_cli_test(grugsim_gdb.kernel_refused 2
               "^grugsim: error: --gdb / gdb\\.port: the GDB stub debugs the host core, which runs no program in grugsim kernel"
               kernel --threads 32 --gdb 1234 ${GRUG_KERNELS_ELF})
+
+grug_apply_timeouts()

@@ -94,3 +94,5 @@ add_test(NAME grugsim_elf.truncated_section_headers
   COMMAND sh -c "elf='${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf'; head -c $(($(wc -c < \"$elf\") - 20)) \"$elf\" > '${GRUG_CUT_ELF}'; out=$('$<TARGET_FILE:grugsim>' elf '${GRUG_CUT_ELF}' 2>&1); s=$?; printf '%s\\n' \"$out\"; test $s -eq 2 && printf '%s\\n' \"$out\" | grep -qE '^grugsim: error: .*hello_cut.elf: e_shoff 0x[0-9a-f]+ \\+ [0-9]+ section headers of 40 bytes run past the end of the file \\([0-9]+ bytes\\): truncated$'")
 set_tests_properties(grugsim_elf.truncated_section_headers PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+grug_apply_timeouts()

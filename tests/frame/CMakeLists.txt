@@ -72,3 +72,5 @@ add_test(NAME grugsim.version
   COMMAND ${GRUG_EXPECT_RUN} 0 "^grugsim [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit [0-9A-Za-z._/+-]+, [A-Za-z]+\\)$"
           $<TARGET_FILE:grugsim> --version)
 set_tests_properties(grugsim.version PROPERTIES LABELS quick TIMEOUT 10)
+
+grug_apply_timeouts()

@@ -6,3 +6,5 @@ target_compile_options(test_grug_projection PRIVATE -ffp-contract=off) # as the 
 grug_add_gtest(test_hash_cache SOURCES test_hash_cache.cpp LIBS grug_core)
 grug_add_gtest(test_grug_isa SOURCES test_grug_isa.cpp LIBS grug_core)
 grug_add_gtest(test_grug_unit SOURCES test_grug_unit.cpp LIBS grug_unit SYSTEMC)
+
+grug_apply_timeouts()

@@ -48,5 +48,7 @@ set_tests_properties(package.grug_unit_example package.driver_template package.i
                      package.installed_views PROPERTIES FIXTURES_REQUIRED grugsim_package)
 set_tests_properties(package.install package.grug_unit_example package.driver_template
                      package.installed_run package.installed_views PROPERTIES LABELS package
-                     TIMEOUT 300
+                     TIMEOUT 180
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
+
+grug_apply_timeouts()

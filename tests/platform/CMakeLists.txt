@@ -9,3 +9,5 @@ target_include_directories(test_simt_driver PRIVATE ${PROJECT_SOURCE_DIR}/firmwa
 if(TARGET firmware)
   add_dependencies(test_simt_driver firmware)
 endif()
+
+grug_apply_timeouts()

@@ -1,6 +1,6 @@
 grug_add_gtest(test_scene_loader SOURCES test_gltf_loader.cpp LIBS grug_scene SYSTEMC)
 grug_add_gtest(test_scene_builders SOURCES test_builders.cpp layout_check.c LIBS grug_scene SYSTEMC)
-grug_add_gtest(test_scene_tracers SOURCES test_tracers.cpp traverse_check.c LIBS grug_scene SYSTEMC)
+grug_add_gtest(test_scene_tracers SOURCES test_tracers.cpp traverse_check.c LIBS grug_scene TIMEOUT 120 SYSTEMC)
 grug_add_gtest(test_scene_cache SOURCES test_scene_cache.cpp LIBS grug_scene SYSTEMC)
 # Like the firmware: the traversal headers are compiled (as C too) without FMA contraction.
 target_compile_options(test_scene_tracers PRIVATE -ffp-contract=off)
@@ -13,3 +13,5 @@ if(GRUG_RISCV_GCC)
             -o ${CMAKE_CURRENT_BINARY_DIR}/traverse_check.rv32.o)
   set_tests_properties(SceneFirmwareHeaders.CompileForRv32 PROPERTIES LABELS quick)
 endif()
+
+grug_apply_timeouts()

@@ -26,3 +26,5 @@ grug_add_gtest(test_simt_translate SOURCES test_run_translator.cpp LIBS grug_sim
 if(TARGET firmware)
   add_dependencies(test_simt_translate firmware)
 endif()
+
+grug_apply_timeouts()

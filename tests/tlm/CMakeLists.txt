@@ -18,3 +18,5 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/rdl/test_export_cpp.py)
   set_tests_properties(test_export_cpp PROPERTIES LABELS quick)
 endif()
+
+grug_apply_timeouts()
