@@ -7,6 +7,7 @@ add_library(grug_simt STATIC
   reconvergence_table.cpp
   run_translator.cpp
   simt_cluster.cpp
+  simt_cluster_timed.cpp
   simt_core.cpp
   simt_device.cpp
   simt_params.cpp

@@ -1,11 +1,12 @@
 #pragma once
-/// The functional SIMT cluster: `cores` SimtCores of resident warps, one shared predecode
+/// The SIMT cluster: `cores` SimtCores of resident warps, one shared predecode
 /// cache, the lanes' memory path and the reconvergence table of the loaded kernel image.
 /// A launch deals threads to warps (warp g of the launch to core g % cores), refills a warp
 /// whose threads all exited with the next undealt group, and ends when every thread exited
 /// or one lane faulted. SIMT efficiency is counted per kernel, per function and per kernel
-/// entry symbol. Functional mode runs each core's warps in slices; timed mode (params.timed)
-/// runs every core in cycle order (its warp that can issue first) through a CoreTiming.
+/// entry symbol. Functional mode runs each core's warps in slices; timed mode (params.timed,
+/// simt_cluster_timed.cpp) runs every core in cycle order (its warp that can issue first)
+/// through a CoreTiming.
 
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/elf_image.h"
