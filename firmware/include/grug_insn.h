@@ -23,14 +23,16 @@
 #define GRUG_INSN_FUNCT2_ORIGIN 0u
 #define GRUG_INSN_FUNCT2_DIRECTION 1u
 
-/* grug.trav rd, fs1        : 0000000 00000 fs1 000 rd 0001011 */
-#define GRUG_INSN_TRAV_MATCH 0x0000000Bu
-#define GRUG_INSN_TRAV_MASK 0xFFF0707Fu
-/* grug.seto fs1, fs2, fs3  : fs3 00 fs2 fs1 001 00000 0001011 */
-#define GRUG_INSN_SETO_MATCH 0x0000100Bu
-#define GRUG_INSN_SETO_MASK 0x06007FFFu
-/* grug.setd fs1, fs2, fs3  : fs3 01 fs2 fs1 001 00000 0001011 */
-#define GRUG_INSN_SETD_MATCH 0x0200100Bu
+/* grug.trav rd, fs1        : 0000000 00000 fs1 000 rd 0001011 (match 0x0000000B) */
+#define GRUG_INSN_TRAV_MATCH (GRUG_INSN_OPCODE | (GRUG_INSN_FUNCT3_TRAV << 12))
+#define GRUG_INSN_TRAV_MASK 0xFFF0707Fu /* funct7, rs2, funct3, opcode */
+/* grug.seto fs1, fs2, fs3  : fs3 00 fs2 fs1 001 00000 0001011 (match 0x0000100B) */
+#define GRUG_INSN_SETO_MATCH                                                                       \
+  (GRUG_INSN_OPCODE | (GRUG_INSN_FUNCT3_SETRAY << 12) | (GRUG_INSN_FUNCT2_ORIGIN << 25))
+#define GRUG_INSN_SETO_MASK 0x06007FFFu /* funct2, funct3, rd, opcode */
+/* grug.setd fs1, fs2, fs3  : fs3 01 fs2 fs1 001 00000 0001011 (match 0x0200100B) */
+#define GRUG_INSN_SETD_MATCH                                                                       \
+  (GRUG_INSN_OPCODE | (GRUG_INSN_FUNCT3_SETRAY << 12) | (GRUG_INSN_FUNCT2_DIRECTION << 25))
 #define GRUG_INSN_SETD_MASK 0x06007FFFu
 
 /* Latency of grug.trav on a hash-cache hit, in unit cycles: projection (2) + hash (5) + the
@@ -47,19 +49,27 @@
 #if defined(__riscv)
 /* Sets this hart's ray origin (three single-precision values in f registers). */
 static inline void grug_set_origin(float ox, float oy, float oz) {
-  __asm__ volatile(".insn r4 CUSTOM_0, 1, 0, x0, %0, %1, %2" : : "f"(ox), "f"(oy), "f"(oz));
+  __asm__ volatile(".insn r4 CUSTOM_0, %3, %4, x0, %0, %1, %2"
+                   :
+                   : "f"(ox), "f"(oy), "f"(oz), "i"(GRUG_INSN_FUNCT3_SETRAY),
+                     "i"(GRUG_INSN_FUNCT2_ORIGIN));
 }
 
 /* Sets this hart's ray direction. */
 static inline void grug_set_direction(float dx, float dy, float dz) {
-  __asm__ volatile(".insn r4 CUSTOM_0, 1, 1, x0, %0, %1, %2" : : "f"(dx), "f"(dy), "f"(dz));
+  __asm__ volatile(".insn r4 CUSTOM_0, %3, %4, x0, %0, %1, %2"
+                   :
+                   : "f"(dx), "f"(dy), "f"(dz), "i"(GRUG_INSN_FUNCT3_SETRAY),
+                     "i"(GRUG_INSN_FUNCT2_DIRECTION));
 }
 
 /* Address of the GrUG group containing origin + tmin * direction (fused, see grug_project),
    or GRUG_INSN_NO_GROUP. Volatile: it reads the ray set by grug_set_origin/direction. */
 static inline uint32_t grug_trav(float tmin) {
   uint32_t group;
-  __asm__ volatile(".insn r CUSTOM_0, 0, 0, %0, %1, x0" : "=r"(group) : "f"(tmin));
+  __asm__ volatile(".insn r CUSTOM_0, %2, 0, %0, %1, x0"
+                   : "=r"(group)
+                   : "f"(tmin), "i"(GRUG_INSN_FUNCT3_TRAV));
   return group;
 }
 #endif
