@@ -255,8 +255,9 @@ uint64_t GrugStructure::memory_bytes() const {
 GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
                                  const std::vector<uint8_t>& excluded, const GrugParams& params) {
   const uint32_t g = params.grid;
-  if (g < 2 || g > 512 || (g & (g - 1)) != 0)
-    throw SceneError(fmt::format("GrUG grid {}: must be a power of two from 2 to 512", g));
+  constexpr uint32_t lo = 1u << grug::COMPILER_GRID_LOG2_MIN, hi = 1u << grug::GRID_LOG2_MAX;
+  if (g < lo || g > hi || (g & (g - 1)) != 0)
+    throw SceneError(fmt::format("GrUG grid {}: must be a power of two from {} to {}", g, lo, hi));
   GrugStructure out;
   out.grid = g;
   out.cell_order = params.cell_order;

@@ -17,7 +17,8 @@ namespace scene {
 enum class HashEntrySize { AUTO, TWO, FOUR };
 
 struct GrugParams {
-  uint32_t grid = 512; ///< cells per axis: 128, 256 or 512 (any power of two 2..512)
+  uint32_t grid =
+      512; ///< cells per axis: the unit's (grug::unit_grids()), or a smaller power of two
   HashEntrySize entry = HashEntrySize::AUTO;
   grug::CellOrder cell_order = grug::CellOrder::XMAJOR; ///< hash-table index order
   KdBuildParams kd; ///< costs for both the constrained tree and the subtrees

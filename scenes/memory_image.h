@@ -2,6 +2,8 @@
 /// Named memory regions placed from the boot descriptor's fixed address, ready for the
 /// platform to copy into global memory (and label in traces and statistics).
 
+#include "firmware/include/platform_map.h"
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,8 +21,8 @@ struct MemoryRegion {
 
 class MemoryImage {
 public:
-  static constexpr uint64_t DEFAULT_BASE = 0x90000000u;
-  static constexpr uint64_t DEFAULT_LIMIT = 0x100000000u; // end of the 2 GiB DRAM window
+  static constexpr uint64_t DEFAULT_BASE = PLATFORM_BOOT_DESCRIPTOR; // the firmware's address
+  static constexpr uint64_t DEFAULT_LIMIT = 0x100000000u;            // end of the 2 GiB DRAM window
 
   explicit MemoryImage(uint64_t base = DEFAULT_BASE, uint64_t limit = DEFAULT_LIMIT)
       : m_next(base), m_limit(limit) {}

@@ -12,6 +12,7 @@
 #include "models/cli/heatmap.h"
 #include "models/cli/png_writer.h"
 #include "models/frame/frame_run.h"
+#include "models/grug/grug_hash.h"
 #include "models/platform/platform.h"
 #include "scenes/agreement.h"
 #include "scenes/embree_tracer.h"
@@ -158,10 +159,11 @@ struct RunSettings {
         c.get_enum("run.rays", "all", {"all", "visible"},
                    "all: one ray per pixel; visible: only the pixels whose primary "
                    "ray hits the scene (Embree), as the paper's figures count") == "visible";
-    s.grid = c.get<uint32_t>("run.grid", 512, "GrUG grid size: 128, 256 or 512 cells per axis");
-    if (s.grid != 128 && s.grid != 256 && s.grid != 512)
-      throw vp::ConfigError(
-          fmt::format("config key 'run.grid': expected 128, 256 or 512, got {}", s.grid));
+    s.grid = c.get<uint32_t>("run.grid", 512,
+                             "GrUG grid size: " + grug::unit_grids_text() + " cells per axis");
+    if (!grug::unit_grid_log2(s.grid))
+      throw vp::ConfigError(fmt::format("config key 'run.grid': expected {}, got {}",
+                                        grug::unit_grids_text(), s.grid));
     s.cell_order = c.get_enum("run.cell_order", "xmajor", {"xmajor", "morton"},
                               "GrUG hash-table index order (the unit's CONFIG.CELL_ORDER): xmajor, "
                               "the axis indices concatenated (the paper's); morton, their bits "
@@ -752,7 +754,7 @@ void add_run_command(CLI::App& app, Action& action) {
   };
   flag("--scene", "run.scene", "glTF scene (.glb or .gltf)");
   flag("--kernel", "run.kernel", "kdtree or grug");
-  flag("--grid", "run.grid", "GrUG grid size: 128, 256 or 512");
+  flag("--grid", "run.grid", "GrUG grid size: " + grug::unit_grids_text());
   flag("--mode", "platform.mode", "functional or timed");
   flag("--width", "run.width", "image width");
   flag("--height", "run.height", "image height");

@@ -4,6 +4,7 @@
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
+#include "models/grug/grug_hash.h"
 #include "scenes/agreement.h"
 #include "scenes/camera.h"
 #include "scenes/embree_tracer.h"
@@ -266,9 +267,10 @@ void add_scene_command(CLI::App& app, Action& action) {
       app.add_subcommand("scene", "compile a glTF scene into kd-tree and GrUG memory images");
   cmd->add_option("file", opts->file, "glTF scene (.glb or .gltf)")->required();
   cmd->add_option("--grid", opts->grids,
-                  "GrUG grid sizes (repeatable or comma list; default 128,256,512)")
+                  "GrUG grid sizes, the unit's " + grug::unit_grids_text() +
+                      " (repeatable or comma list; default all three)")
       ->delimiter(',')
-      ->check(CLI::IsMember({128u, 256u, 512u, 2u, 4u, 8u, 16u, 32u, 64u}));
+      ->check(CLI::IsMember(grug::unit_grids()));
   cmd->add_flag("--verify", opts->verify,
                 "trace the camera's primary rays natively and with Embree");
   cmd->add_option("--agree-threshold", opts->agree_threshold,
@@ -286,7 +288,7 @@ void add_scene_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"auto", "2", "4"}));
   cmd->callback([opts, &action] {
     if (opts->grids.empty())
-      opts->grids = {128, 256, 512};
+      opts->grids = grug::unit_grids();
     action = [opts] { return run_scene(*opts); };
   });
 }

@@ -12,7 +12,9 @@
 
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace grug {
 
@@ -20,8 +22,23 @@ namespace grug {
 constexpr unsigned HASH_PIPELINE_DEPTH = 5;
 /// Index bits per axis of the datapath (512 grid).
 constexpr unsigned HASH_AXIS_BITS = 9;
+/// The grids the unit runs: CONFIG.GRID_LOG2 in GRID_LOG2_MIN..GRID_LOG2_MAX (128, 256, 512
+/// cells per axis). The scene compiler also builds the smaller powers of two down to
+/// 2^COMPILER_GRID_LOG2_MIN (structure tests), which no platform command accepts.
 constexpr unsigned GRID_LOG2_MIN = 7;
 constexpr unsigned GRID_LOG2_MAX = 9;
+constexpr unsigned COMPILER_GRID_LOG2_MIN = 1;
+
+/// log2 of `cells` when the unit runs that grid, else std::nullopt.
+constexpr std::optional<unsigned> unit_grid_log2(uint32_t cells) {
+  for (unsigned b = GRID_LOG2_MIN; b <= GRID_LOG2_MAX; ++b)
+    if (cells == 1u << b)
+      return b;
+  return std::nullopt;
+}
+/// The unit's grids, smallest first (128, 256, 512), and as text ("128, 256 or 512").
+std::vector<uint32_t> unit_grids();
+std::string unit_grids_text();
 
 /// Error causes of one hash (bit mask); the unit ORs them into its sticky input-error flag.
 enum HashError : uint32_t {

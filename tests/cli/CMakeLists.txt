@@ -22,6 +22,9 @@ add_test(NAME grugsim_run.bad_grid
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb
           --grid 100
           --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+# grugsim scene takes the same grids as grugsim run: the unit's (grug::unit_grids()).
+grug_cli_test(grugsim_scene.grid_not_the_units 2 "--grid: 64 not in \\{128,256,512\\}"
+              scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb --grid 64)
 # A malformed scene file is an error naming the file.
 add_test(NAME grugsim_run.bad_scene
   COMMAND ${GRUG_EXPECT_RUN} 2 "SOURCES\\.md"

@@ -80,6 +80,19 @@ std::vector<uint32_t> sampled_patterns() {
   return patterns;
 }
 
+// The unit's grids, one contract for the unit, the scene compiler and every command.
+TEST(GrugHash, UnitGridsAreTheGridLog2Range) {
+  EXPECT_EQ(grug::unit_grids(), (std::vector<uint32_t>{128, 256, 512}));
+  EXPECT_EQ(grug::unit_grids_text(), "128, 256 or 512");
+  EXPECT_EQ(grug::unit_grid_log2(128), 7u);
+  EXPECT_EQ(grug::unit_grid_log2(512), 9u);
+  for (uint32_t cells : {0u, 1u, 64u, 100u, 1024u, 0x80000000u})
+    EXPECT_FALSE(grug::unit_grid_log2(cells).has_value()) << cells;
+  for (uint32_t cells : grug::unit_grids())
+    EXPECT_EQ(GridSize(*grug::unit_grid_log2(cells)).cells_per_axis(), cells);
+  EXPECT_THROW(GridSize(6), std::invalid_argument);
+}
+
 TEST(GrugHash, SampledValuesMatchExactFloor) {
   int failures = 0;
   for (uint32_t bits : sampled_patterns()) {
