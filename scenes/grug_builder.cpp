@@ -79,38 +79,38 @@ public:
 
   void node(std::vector<CellRef>& refs, const CellBox& cb, uint32_t depth) {
     const Aabb box = world(cb);
-    const float KT = m_p.kd.traversal_cost, KI = m_p.kd.intersect_cost;
+    const float kt = m_p.kd.traversal_cost, ki = m_p.kd.intersect_cost;
     const size_t n = refs.size();
-    float best_cost = KI * static_cast<float>(n);
+    float best_cost = ki * static_cast<float>(n);
     int best_axis = -1;
     uint32_t best_c = 0;
     if (n > 0 && static_cast<int>(depth) < m_max_depth) {
       const float inv_area = 1.0f / box.area();
       const glm::vec3 e = box.hi - box.lo;
       for (int k = 0; k < 3; ++k) {
-        const uint32_t L = cb.lo[k], H = cb.hi[k];
-        if (H - L < 2)
+        const uint32_t lo = cb.lo[k], hi = cb.hi[k];
+        if (hi - lo < 2)
           continue;
         // left of plane c when lo <= plane(c); right when hi >= plane(c) (touching: both).
-        m_lo_hist.assign(H - L + 1, 0);
-        m_hi_hist.assign(H - L + 1, 0);
+        m_lo_hist.assign(hi - lo + 1, 0);
+        m_hi_hist.assign(hi - lo + 1, 0);
         for (const CellRef& r : refs) {
-          ++m_lo_hist[std::clamp<uint32_t>(r.first[k], L, H) - L];
-          ++m_hi_hist[std::clamp<uint32_t>(r.last[k], L, H) - L];
+          ++m_lo_hist[std::clamp<uint32_t>(r.first[k], lo, hi) - lo];
+          ++m_hi_hist[std::clamp<uint32_t>(r.last[k], lo, hi) - lo];
         }
         // NR(c) = #{hi index >= c}: suffix sums.
-        for (uint32_t i = H - L; i-- > 0;)
+        for (uint32_t i = hi - lo; i-- > 0;)
           m_hi_hist[i] += m_hi_hist[i + 1];
         const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
         const float cross = e[k1] * e[k2], side = e[k1] + e[k2];
         size_t nl = m_lo_hist[0];
-        for (uint32_t c = L + 1; c < H; ++c) {
-          nl += m_lo_hist[c - L];
-          const size_t nr = m_hi_hist[c - L];
+        for (uint32_t c = lo + 1; c < hi; ++c) {
+          nl += m_lo_hist[c - lo];
+          const size_t nr = m_hi_hist[c - lo];
           const float p = plane(c);
           const float al = 2.0f * (cross + (p - box.lo[k]) * side) * inv_area;
           const float ar = 2.0f * (cross + (box.hi[k] - p) * side) * inv_area;
-          float cost = KT + KI * (al * static_cast<float>(nl) + ar * static_cast<float>(nr));
+          float cost = kt + ki * (al * static_cast<float>(nl) + ar * static_cast<float>(nr));
           if (nl == 0 || nr == 0)
             cost *= m_p.kd.empty_bonus;
           if (cost < best_cost) {
@@ -255,7 +255,7 @@ uint64_t GrugStructure::memory_bytes() const {
 GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
                                  const std::vector<uint8_t>& excluded, const GrugParams& params) {
   const uint32_t g = params.grid;
-  constexpr uint32_t lo = 1u << grug::COMPILER_GRID_LOG2_MIN, hi = 1u << grug::GRID_LOG2_MAX;
+  const uint32_t lo = 1u << grug::COMPILER_GRID_LOG2_MIN, hi = 1u << grug::GRID_LOG2_MAX;
   if (g < lo || g > hi || (g & (g - 1)) != 0)
     throw SceneError(fmt::format("GrUG grid {}: must be a power of two from {} to {}", g, lo, hi));
   GrugStructure out;

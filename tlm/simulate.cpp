@@ -6,12 +6,14 @@
 
 // The sanitizer's fiber interface, weak so that a build without it links and skips the calls
 // (the same declarations as <sanitizer/common_interface_defs.h>, which a plain build may lack).
+// NOLINTBEGIN(bugprone-reserved-identifier, readability-identifier-naming): the runtime's names.
 extern "C" {
 void __sanitizer_start_switch_fiber(void** fake_stack_save, const void* bottom, size_t size)
     __attribute__((weak));
 void __sanitizer_finish_switch_fiber(void* fake_stack_save, const void** bottom_old,
                                      size_t* size_old) __attribute__((weak));
 }
+// NOLINTEND(bugprone-reserved-identifier, readability-identifier-naming)
 
 namespace vp {
 

@@ -24,7 +24,7 @@ void write_png(const std::string& path, uint32_t width, uint32_t height,
 
 namespace {
 
-void write_exr_image(const std::string& path, OIIO::ImageSpec spec, OIIO::TypeDesc type,
+void write_exr_image(const std::string& path, OIIO::ImageSpec spec, const OIIO::TypeDesc& type,
                      const void* data) {
   spec.attribute("compression", "zip");
   auto out = OIIO::ImageOutput::create(path);

@@ -134,10 +134,9 @@ bool csr_write(HartState& s, uint32_t csr, uint32_t v) {
   case csr::MSTATUS:
     s.mstatus = v & mstatus::WRITABLE;
     return true;
-  case csr::MSTATUSH:
+  case csr::MSTATUSH: // no writable field (little-endian, no MBE)
+  case csr::MISA:     // WARL: the extensions cannot be changed
     return true;
-  case csr::MISA:
-    return true; // WARL: the extensions cannot be changed
   case csr::MIE:
     s.mie = v & irq::MIE_WRITABLE;
     return true;

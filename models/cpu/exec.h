@@ -95,7 +95,7 @@ __attribute__((always_inline)) inline bool with_branch_op(Op op, F&& f) {
         return detail::trap(pc, Exception::LOAD_ACCESS, a);                                        \
       ev = Event::SYNC;                                                                            \
     }                                                                                              \
-    x[d.rd] = static_cast<uint32_t>(static_cast<EXT>(v));                                          \
+    x[d.rd] = static_cast<uint32_t>(static_cast<int32_t>(static_cast<EXT>(v))); /* sign/zero */    \
   } while (0)
 
 #define GRUG_STORE(T, VALUE)                                                                       \

@@ -338,7 +338,7 @@ void Platform::load_region(const std::string& name, uint64_t address, const void
 }
 
 void Platform::load_region(const std::string& name, uint64_t address,
-                           std::shared_ptr<const std::vector<uint8_t>> data) {
+                           const std::shared_ptr<const std::vector<uint8_t>>& data) {
   const uint64_t size = data->size();
   load_region(name, address, nullptr, size); // checks and labels the range
   dram.share(address - PLATFORM_DRAM_BASE, size, data->data(), data);

@@ -109,10 +109,12 @@ public:
   /// As above with `data` (its size() bytes) shared, not copied (vp::Memory::share): global
   /// memory reads the caller's bytes until the simulation writes them.
   void load_region(const std::string& name, uint64_t address,
-                   std::shared_ptr<const std::vector<uint8_t>> data);
+                   const std::shared_ptr<const std::vector<uint8_t>>& data);
 
   const PlatformParams& params() const { return m_params; }
+  /// The Perfetto trace, or nullptr when the run writes none.
   vp::Trace* trace() { return m_trace.get(); }
+  using sc_core::sc_module::trace; // sc_object's VCD tracing, not hidden by the one above
   /// The register-access log, or nullptr when log.registers is empty.
   vp::RegisterLog* register_log() { return m_register_log.get(); }
   const std::vector<std::unique_ptr<vp::TrafficGenerator>>& traffic() const { return m_traffic; }

@@ -662,6 +662,7 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
           d += at;
         }
         flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
+        // NOLINTNEXTLINE(bugprone-infinite-loop): `ended` only guards entry; break leaves.
         for (; !ended;) {
           loop.d = d;
           if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
