@@ -1,6 +1,7 @@
 # Reusable TLM infrastructure (namespace vp): no GrUG knowledge here.
 add_library(grug_tlm STATIC
   config.cpp
+  device.cpp
   initiator.cpp
   log.cpp
   memory.cpp

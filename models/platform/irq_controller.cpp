@@ -51,18 +51,17 @@ IrqControllerParams IrqControllerParams::from_config(vp::Config& config,
                                                      const sc_core::sc_time& cycle) {
   IrqControllerParams p;
   p.cycle = cycle;
-  p.register_latency = config.get<uint32_t>("irq_controller.register_latency", p.register_latency,
-                                            "cycles per interrupt-controller register access");
+  p.register_latency = vp::Device::register_latency_key(config, "irq_controller.register_latency",
+                                                        p.register_latency, "interrupt-controller");
   return p;
 }
 
 IrqController::IrqController(const sc_core::sc_module_name& name, const IrqControllerParams& params,
                              vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name),
+    : vp::Device(name, rdl::BLOCK, params.cycle, params.register_latency, stats_parent),
       m_num_sources(count_bits(source_mask_of(rdl::REGISTERS[rdl::RAW_INDEX]))),
       m_source_mask(source_mask_of(rdl::REGISTERS[rdl::RAW_INDEX])),
-      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
-      in(regs.in), irq_in("irq_in", m_num_sources), irq("irq") {
+      irq_in("irq_in", m_num_sources), irq("irq") {
   for (size_t index : {rdl::PENDING_INDEX, rdl::ENABLE_INDEX, rdl::ACK_INDEX}) {
     const vp::Register& r = regs.reg(index);
     if (r.defined_mask() != m_source_mask)
@@ -76,16 +75,10 @@ IrqController::IrqController(const sc_core::sc_module_name& name, const IrqContr
   for (size_t i = 0; i < raw.num_fields; ++i)
     m_source_names[raw.fields[i].lsb] = raw.fields[i].name;
 
-  if (stats_parent != nullptr) {
-    m_stats = &stats_parent->child(basename());
-  } else {
-    m_own_stats = std::make_unique<vp::StatGroup>(basename());
-    m_stats = m_own_stats.get();
-  }
   m_stat_assertions =
-      &m_stats->counter("assertions", "count", "rising edges of the core's interrupt output");
+      &stats().counter("assertions", "count", "rising edges of the core's interrupt output");
   for (uint32_t s = 0; s < m_num_sources; ++s) {
-    vp::StatGroup& g = m_stats->child(lower_case(m_source_names[s]));
+    vp::StatGroup& g = stats().child(lower_case(m_source_names[s]));
     m_source_stats.push_back(
         {&g.counter("requests", "count", "rising edges of the source line (requests latched)"),
          &g.counter("acks", "count", "acknowledges of a pending request")});

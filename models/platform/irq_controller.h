@@ -9,6 +9,7 @@
 /// delta later by this module's own process (so the signal has a single writer).
 
 #include "tlm/config.h"
+#include "tlm/device.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
 
@@ -30,7 +31,7 @@ struct IrqControllerParams {
   static IrqControllerParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
 };
 
-class IrqController : public sc_core::sc_module {
+class IrqController : public vp::Device {
 public:
   using LevelListener = std::function<void(bool level)>;
   using SourcePort =
@@ -52,8 +53,6 @@ private:
   sc_core::sc_event m_drive_event;
   std::vector<LevelListener> m_listeners;
 
-  std::unique_ptr<vp::StatGroup> m_own_stats;
-  vp::StatGroup* m_stats;
   std::vector<SourceStats> m_source_stats;
   vp::Counter* m_stat_assertions;
 
@@ -67,8 +66,6 @@ private:
   void start_of_simulation() override;
 
 public:
-  vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
-  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
   sc_core::sc_vector<SourcePort> irq_in; ///< one optional line per source, by bit number
   OutputPort irq;                        ///< optional: the core's external interrupt line
 
@@ -93,7 +90,6 @@ public:
   uint32_t raw() const;
   uint32_t pending() const;
   uint32_t enabled() const;
-  vp::StatGroup& stats() { return *m_stats; }
 
   /// Power-on state: registers to reset values, then every high line latched as pending (as
   /// after an ACK); the output follows. Listeners and stats are kept.

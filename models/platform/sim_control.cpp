@@ -16,26 +16,19 @@ SimControlParams SimControlParams::from_config(vp::Config& config, const sc_core
       config.get<bool>("sim_control.stop_on_exit", p.stop_on_exit,
                        "stop the simulation (sc_stop) when firmware or the core requests an exit; "
                        "false: only notify the platform");
-  p.register_latency = config.get<uint32_t>("sim_control.register_latency", p.register_latency,
-                                            "cycles per sim-control register access");
+  p.register_latency = vp::Device::register_latency_key(config, "sim_control.register_latency",
+                                                        p.register_latency, "sim-control");
   return p;
 }
 
 SimControl::SimControl(const sc_core::sc_module_name& name, const SimControlParams& params,
                        vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name), m_params(params),
-      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
-      in(regs.in) {
-  if (stats_parent != nullptr) {
-    m_stats = &stats_parent->child(basename());
-  } else {
-    m_own_stats = std::make_unique<vp::StatGroup>(basename());
-    m_stats = m_own_stats.get();
-  }
-  m_stat_exit_requests = &m_stats->counter(
+    : vp::Device(name, rdl::BLOCK, params.cycle, params.register_latency, stats_parent),
+      m_params(params) {
+  m_stat_exit_requests = &stats().counter(
       "exit_requests", "count", "exit requests (EXIT writes, tohost, faults); the first one wins");
-  m_stats->formula("exit_code", "code", "exit code of the run (0 while none was requested)",
-                   [this] { return static_cast<double>(m_exit_code); });
+  stats().formula("exit_code", "code", "exit code of the run (0 while none was requested)",
+                  [this] { return static_cast<double>(m_exit_code); });
 
   // The exit takes effect at the writer's simulated time, not at the start of its quantum.
   regs.reg(rdl::EXIT_INDEX).sync_on_write().on_write(this, &SimControl::write_exit);

@@ -7,6 +7,7 @@
 /// reads the code the run exits with; EXIT writes after the first request change nothing.
 
 #include "tlm/config.h"
+#include "tlm/device.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
 
@@ -29,7 +30,7 @@ struct SimControlParams {
   static SimControlParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
 };
 
-class SimControl : public sc_core::sc_module {
+class SimControl : public vp::Device {
 public:
   /// Called once, at the exit request, with the code and the reason.
   using ExitListener = std::function<void(uint32_t code, const std::string& reason)>;
@@ -43,16 +44,11 @@ private:
   sc_core::sc_event m_exit_event;
   std::vector<ExitListener> m_listeners;
 
-  std::unique_ptr<vp::StatGroup> m_own_stats;
-  vp::StatGroup* m_stats;
   vp::Counter* m_stat_exit_requests;
 
   void write_exit(uint32_t old_value, uint32_t new_value);
 
 public:
-  vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
-  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
-
   /// Stats go under `stats_parent` as a child named like the module, else into an own root.
   SimControl(const sc_core::sc_module_name& name, const SimControlParams& params,
              vp::StatGroup* stats_parent = nullptr);
@@ -76,7 +72,6 @@ public:
   /// SCRATCH[index] as last written (hardware view, no side effects).
   uint32_t scratch(uint32_t index);
   const SimControlParams& params() const { return m_params; }
-  vp::StatGroup& stats() { return *m_stats; }
 
   /// sc_stop() unless the simulation is already stopping: never warns about a second stop.
   static void stop_simulation();

@@ -21,26 +21,19 @@ UartParams UartParams::from_config(vp::Config& config, const sc_core::sc_time& c
       "uart.log", p.log_path,
       "file that receives the UART's output byte for byte (empty: none; lines also go to the "
       "simulator log at info level)");
-  p.register_latency = config.get<uint32_t>("uart.register_latency", p.register_latency,
-                                            "cycles per UART register access");
+  p.register_latency =
+      vp::Device::register_latency_key(config, "uart.register_latency", p.register_latency, "UART");
   return p;
 }
 
 Uart::Uart(const sc_core::sc_module_name& name, const UartParams& params,
            vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name), m_params(params),
-      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
-      in(regs.in) {
+    : vp::Device(name, rdl::BLOCK, params.cycle, params.register_latency, stats_parent),
+      m_params(params) {
   if (!m_params.log_path.empty())
     m_log = vp::open_output_file("uart.log", m_params.log_path, this->name());
-  if (stats_parent != nullptr) {
-    m_stats = &stats_parent->child(basename());
-  } else {
-    m_own_stats = std::make_unique<vp::StatGroup>(basename());
-    m_stats = m_own_stats.get();
-  }
-  m_stat_bytes = &m_stats->counter("bytes", "bytes", "bytes written to TXDATA");
-  m_stat_lines = &m_stats->counter("lines", "lines", "output lines completed by a newline");
+  m_stat_bytes = &stats().counter("bytes", "bytes", "bytes written to TXDATA");
+  m_stat_lines = &stats().counter("lines", "lines", "output lines completed by a newline");
 
   // Output order across devices follows simulated time.
   regs.reg(rdl::TXDATA_INDEX).sync_on_write().on_write(this, &Uart::write_txdata);

@@ -8,6 +8,7 @@
 /// of the simulation and at destruction. output() keeps everything sent, for tests and tools.
 
 #include "tlm/config.h"
+#include "tlm/device.h"
 #include "tlm/output_file.h"
 #include "tlm/register_bank.h"
 #include "tlm/stats.h"
@@ -34,7 +35,7 @@ struct UartParams {
   static UartParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
 };
 
-class Uart : public sc_core::sc_module {
+class Uart : public vp::Device {
 public:
   /// Called with each byte sent, at its simulated time.
   using TransmitListener = std::function<void(uint8_t byte)>;
@@ -46,8 +47,6 @@ private:
   vp::OutputFile m_log; ///< `uart.log`, or null
   std::vector<TransmitListener> m_listeners;
 
-  std::unique_ptr<vp::StatGroup> m_own_stats;
-  vp::StatGroup* m_stats;
   vp::Counter* m_stat_bytes;
   vp::Counter* m_stat_lines;
 
@@ -56,9 +55,6 @@ private:
   void end_of_simulation() override;
 
 public:
-  vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
-  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
-
   /// Throws vp::ConfigError naming `uart.log` and the path if the log file cannot be created.
   /// Stats go under `stats_parent` as a child named like the module, else into an own root.
   Uart(const sc_core::sc_module_name& name, const UartParams& params,
@@ -74,7 +70,6 @@ public:
   /// Every byte sent since construction or reset().
   const std::string& output() const { return m_output; }
   const UartParams& params() const { return m_params; }
-  vp::StatGroup& stats() { return *m_stats; }
 
   /// Power-on state: registers to reset values; the unfinished line is flushed first and
   /// output() is cleared. Stats and the log file are kept.

@@ -31,34 +31,27 @@ SimtDeviceParams SimtDeviceParams::from_config(vp::Config& config, const sc_core
       "(1: all cores in lockstep, cycle by cycle, the reference)");
   if (p.quantum_cycles == 0)
     throw vp::ConfigError("simt.quantum_cycles: must be at least 1");
-  p.register_latency = config.get<uint32_t>("simt.register_latency", p.register_latency,
-                                            "cycles per SIMT control register access");
+  p.register_latency = vp::Device::register_latency_key(config, "simt.register_latency",
+                                                        p.register_latency, "SIMT control");
   return p;
 }
 
 SimtDevice::SimtDevice(const sc_core::sc_module_name& name, const SimtDeviceParams& params,
                        vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name), m_params(params),
-      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
-      in(regs.in), bus("bus"), trav_out("trav_out") {
+    : vp::Device(name, rdl::BLOCK, params.cycle, params.register_latency, stats_parent),
+      m_params(params), bus("bus"), trav_out("trav_out") {
   if (params.cycle.value() == 0)
     throw std::invalid_argument(fmt::format(
         "simt device '{}': the cycle must be longer than the time resolution", this->name()));
   m_clock = vp::CycleClock(params.cycle);
   m_cycle_ps = static_cast<uint64_t>(std::llround(params.cycle.to_seconds() * 1e12));
-  if (stats_parent) {
-    m_stats = &stats_parent->child(basename());
-  } else {
-    m_own_stats = std::make_unique<vp::StatGroup>(basename());
-    m_stats = m_own_stats.get();
-  }
-  m_stat_cycles = &m_stats->counter("busy_cycles", "cycles", "cycles with a kernel running");
+  m_stat_cycles = &stats().counter("busy_cycles", "cycles", "cycles with a kernel running");
   for (uint32_t c = 0; c < params.cluster.cores; ++c)
     m_core_tags.push_back(
         std::make_unique<vp::InitiatorTag>(fmt::format("{}.core{}", basename(), c)));
   m_source_tag = m_core_tags.empty() ? nullptr : m_core_tags.front().get();
   GlobalMemory& memory = *this;
-  m_cluster = std::make_unique<SimtCluster>(m_params.cluster, memory, m_stats, m_params.timing);
+  m_cluster = std::make_unique<SimtCluster>(m_params.cluster, memory, &stats(), m_params.timing);
   bus.register_invalidate_direct_mem_ptr(this, &SimtDevice::invalidate_direct_mem_ptr);
 
   regs.reg(rdl::CTRL_INDEX).on_write(this, &SimtDevice::write_ctrl);

@@ -19,6 +19,7 @@
 #include "models/simt/simt_params.h"
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"
+#include "tlm/device.h"
 #include "tlm/initiator.h"
 #include "tlm/memory.h"
 #include "tlm/register_bank.h"
@@ -52,13 +53,11 @@ struct SimtDeviceParams {
                                       bool timed = false);
 };
 
-class SimtDevice : public sc_core::sc_module, private GlobalMemory {
+class SimtDevice : public vp::Device, private GlobalMemory {
   SimtDeviceParams m_params;
   sc_core::sc_event m_start;
   sc_core::sc_event m_irq_update;
   bool m_launch_pending = false;
-  std::unique_ptr<vp::StatGroup> m_own_stats;
-  vp::StatGroup* m_stats;
   vp::Counter* m_stat_cycles;
   std::unique_ptr<SimtCluster> m_cluster;
   std::unique_ptr<GrugAccel> m_grug; // when trav_out is bound
@@ -100,8 +99,6 @@ class SimtDevice : public sc_core::sc_module, private GlobalMemory {
   void end_of_elaboration() override;
 
 public:
-  vp::RegisterBank regs; ///< the launch registers (bind the bus to `in`)
-  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
   tlm_utils::simple_initiator_socket<SimtDevice> bus; ///< lanes' loads, stores, fetches
   /// Completion interrupt: high while (IRQ_STATUS & IRQ_ENABLE) != 0. Optional.
   sc_core::sc_port<sc_core::sc_signal_inout_if<bool>, 1, sc_core::SC_ZERO_OR_MORE_BOUND> irq;
@@ -129,7 +126,6 @@ public:
   void set_accelerator(AccelPort* accel) { m_cluster->set_accelerator(accel); }
   GrugAccel* grug() { return m_grug.get(); }
   SimtCluster& cluster() { return *m_cluster; }
-  vp::StatGroup& stats() { return *m_stats; }
   /// Records, per core ("simt" / "core3"), one complete event per kernel launch (from the
   /// launch to the core's last result, named by the kernel) and, timed, one "stall" event per
   /// idle gap of the core's issue port of at least `stall_cycles` cycles; nullptr: off.
