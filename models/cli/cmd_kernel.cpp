@@ -1,15 +1,14 @@
 /// `grugsim kernel ELF --threads N`: runs a SIMT kernel image (firmware/simt/link.ld, linked
-/// at 0x80000000) on the platform's SIMT cluster with no host program. A built-in launcher
-/// on the bus programs the launch registers like the host driver does (ENTRY_PC, ARG_PTR,
-/// THREAD_COUNT, IRQ_ENABLE, CTRL.START), sleeps until the completion interrupt and reads
-/// STATUS / FAULT_INFO. Exits 0 on completion, 3 (STATUS_INCOMPLETE) with the fault report on a
-/// fault or when the kernel does not complete; the statistics and the memory dumps are written
-/// either way.
+/// at 0x80000000) on the platform's SIMT cluster with no host program; a
+/// platform::KernelLauncher on the bus starts it through the launch registers. Exits 0 on
+/// completion, 3 (STATUS_INCOMPLETE) with the fault report on a fault or when the kernel does not
+/// complete; the statistics and the memory dumps are written either way.
 
 #include "firmware/include/platform_map.h"
 #include "models/cli/command.h"
 #include "models/cli/memory_options.h"
 #include "models/cpu/elf_image.h"
+#include "models/platform/kernel_launcher.h"
 #include "models/platform/platform.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_cluster.h"
@@ -21,8 +20,6 @@
 #include <nlohmann/json.hpp>
 
 #include <systemc>
-#include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include <algorithm>
 #include <chrono>
@@ -92,84 +89,6 @@ MemoryRange parse_load(const cpu::ElfImage& elf, const std::string& spec,
   return r;
 }
 
-/// The launcher: the host side of the launch registers, as an LT initiator on the bus.
-class KernelLauncher : public sc_core::sc_module {
-public:
-  struct Launch {
-    uint32_t entry = 0;
-    uint32_t arg = 0;
-    uint32_t threads = 0;
-  };
-  struct Outcome {
-    bool finished = false;
-    uint32_t status = 0;
-    uint32_t fault_info = 0;
-    uint32_t fault_pc = 0;
-    uint64_t cycles = 0; ///< START to the completion interrupt
-  };
-
-  tlm_utils::simple_initiator_socket<KernelLauncher> bus{"bus"};
-
-  SC_HAS_PROCESS(KernelLauncher);
-  KernelLauncher(const sc_core::sc_module_name& name, platform::Platform& soc, const Launch& launch)
-      : sc_module(name), m_soc(soc), m_launch(launch) {
-    SC_THREAD(run);
-  }
-  const Outcome& outcome() const { return m_outcome; }
-
-private:
-  platform::Platform& m_soc;
-  Launch m_launch;
-  Outcome m_outcome;
-
-  uint32_t access(bool write, uint32_t offset, uint32_t value) {
-    tlm::tlm_generic_payload tx;
-    tx.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
-    tx.set_address(PLATFORM_SIMT_CONTROL_BASE + offset);
-    tx.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-    tx.set_data_length(4);
-    tx.set_streaming_width(4);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    bus->b_transport(tx, delay);
-    if (tx.is_response_error())
-      throw std::runtime_error(fmt::format("kernel launcher: {} of SIMT register {:#x}: {}",
-                                           write ? "write" : "read", offset,
-                                           tx.get_response_string()));
-    wait(delay);
-    return value;
-  }
-  uint32_t read(uint32_t offset) { return access(false, offset, 0); }
-  void write(uint32_t offset, uint32_t value) { access(true, offset, value); }
-
-  void run() {
-    const uint32_t id = read(rdl::ID_OFFSET);
-    if (id != rdl::ID_RESET)
-      throw std::runtime_error(
-          fmt::format("kernel launcher: SIMT ID register reads {:#010x}, expected {:#010x}", id,
-                      rdl::ID_RESET));
-    write(rdl::ENTRY_PC_OFFSET, m_launch.entry);
-    write(rdl::ARG_PTR_OFFSET, m_launch.arg);
-    write(rdl::THREAD_COUNT_OFFSET, m_launch.threads);
-    write(rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
-    write(rdl::IRQ_ENABLE_OFFSET, rdl::IRQ_ENABLE_DONE_MASK | rdl::IRQ_ENABLE_FAULT_MASK);
-    write(rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
-    const sc_core::sc_time start = sc_core::sc_time_stamp();
-    // The device's completion line (DONE or FAULT enabled above).
-    sc_core::sc_signal_inout_if<bool>& irq = *m_soc.simt.irq[0];
-    while (!irq.read())
-      wait(irq.posedge_event());
-    const sc_core::sc_time end = sc_core::sc_time_stamp();
-    m_outcome.status = read(rdl::STATUS_OFFSET);
-    m_outcome.fault_info = read(rdl::FAULT_INFO_OFFSET);
-    m_outcome.fault_pc = read(rdl::FAULT_PC_OFFSET);
-    write(rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
-    m_outcome.cycles = static_cast<uint64_t>((end - start) / m_soc.params().cycle + 0.5);
-    m_outcome.finished = true;
-    sc_core::sc_stop();
-  }
-};
-
 int run_kernel_command(const KernelOptions& o) {
   const uint32_t threads = static_cast<uint32_t>(
       parse_count("--threads", o.threads, 1, simt::SimtCluster::MAX_LAUNCH_THREADS));
@@ -179,7 +98,7 @@ int run_kernel_command(const KernelOptions& o) {
   apply_config(config, o.config_files, o.flag_sets, o.sets);
 
   auto elf = std::make_shared<cpu::ElfImage>(cpu::ElfImage::load_file(o.file));
-  KernelLauncher::Launch launch;
+  platform::KernelLauncher::Launch launch;
   launch.entry = o.entry.empty() ? elf->entry() : resolve_address(*elf, "--entry", o.entry);
   launch.arg = resolve_address(*elf, "--arg", o.arg);
   launch.threads = threads;
@@ -236,7 +155,7 @@ int run_kernel_command(const KernelOptions& o) {
   soc.simt.load_image(elf);
   // No host program: the host core stops before its first instruction.
   soc.host.request_exit(0);
-  KernelLauncher launcher("launcher", soc, launch);
+  platform::KernelLauncher launcher("launcher", soc, launch);
   launcher.bus.bind(soc.bus.initiator_socket("launcher"));
 
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -245,7 +164,7 @@ int run_kernel_command(const KernelOptions& o) {
   const double host_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const KernelLauncher::Outcome& out = launcher.outcome();
+  const platform::KernelLauncher::Outcome& out = launcher.outcome();
   const simt::SimtCluster& cluster = soc.simt.cluster();
   const simt::SimtCluster::KernelSummary& k = cluster.kernel();
   const double efficiency = k.efficiency(cluster.params().warp_size);
