@@ -381,7 +381,7 @@ uint64_t GrugUnit::fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cy
   return std::max(cycle + 1, to_cycle(sc_core::sc_time_stamp() + delay));
 }
 
-void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core::sc_time& delay) {
+void GrugUnit::check_request(const TravRequest& request) const {
   if (request.lane_count > TRAV_MAX_LANES)
     throw std::invalid_argument(std::string("grug::GrugUnit '") + name() +
                                 "': request lane_count " + std::to_string(request.lane_count) +
@@ -397,39 +397,195 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
                                 std::to_string(request.source) + " is at or above " +
                                 std::to_string(GRUG_MAX_INSTANCES) +
                                 " (the most cores a per_core unit serves)");
-  response = TravResponse{};
-  const uint64_t arrival = to_cycle(sc_core::sc_time_stamp() + delay);
-  const uint64_t now = now_cycle();
+}
 
-  if (!enabled()) {
-    if (!m_warned_disabled)
-      vp::log_warning(COMPONENT, "{}: grug.trav while CTRL.ENABLE is 0: every lane gets no group",
-                      name());
-    m_warned_disabled = true;
-    for (uint32_t lane = 0; lane < request.lane_count; ++lane)
-      if (request.active_mask >> lane & 1u)
-        response.group[lane] = GRUG_INSN_NO_GROUP;
-    delay = m_params.cycle * static_cast<double>(arrival + 1) - sc_core::sc_time_stamp();
-    return;
-  }
+void GrugUnit::answer_disabled(const TravRequest& request, TravResponse& response, uint64_t arrival,
+                               sc_core::sc_time& delay) {
+  if (!m_warned_disabled)
+    vp::log_warning(COMPONENT, "{}: grug.trav while CTRL.ENABLE is 0: every lane gets no group",
+                    name());
+  m_warned_disabled = true;
+  for (uint32_t lane = 0; lane < request.lane_count; ++lane)
+    if (request.active_mask >> lane & 1u)
+      response.group[lane] = GRUG_INSN_NO_GROUP;
+  delay = m_params.cycle * static_cast<double>(arrival + 1) - sc_core::sc_time_stamp();
+}
 
-  Pipeline& pipe = pipeline_for(request.source);
+void GrugUnit::prune(Pipeline& pipe, uint64_t now) {
   pipe.issue.prune(now);
   if (pipe.inflight.size() > 4096) {
     for (auto it = pipe.inflight.begin(); it != pipe.inflight.end();)
       it = it->second <= now ? pipe.inflight.erase(it) : std::next(it);
   }
-  const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
-  const GridSize grid(config.field(rdl::CONFIG_GRID_LOG2_MASK)); // validated at enable
-  const uint32_t entry_bytes = config.field(rdl::CONFIG_ENTRY_BYTES_MASK);
-  const auto order = static_cast<CellOrder>(config.field(rdl::CONFIG_CELL_ORDER_MASK));
-  const uint64_t hash_base = regs.find(rdl::HASH_TABLE_BASE_OFFSET)->get();
-  const uint64_t group_base = regs.find(rdl::GROUP_TABLE_BASE_OFFSET)->get();
-  constexpr uint64_t PIPE = PROJECTION_PIPELINE_DEPTH + HASH_PIPELINE_DEPTH;
-  const uint64_t hit_latency = m_params.hit_latency;
+}
 
-  uint64_t rays = 0, hits = 0, misses = 0, merged = 0, stalls = 0;
-  uint64_t range_lanes = 0, nan_inf_lanes = 0, bus_errors = 0;
+GrugUnit::TableConfig GrugUnit::table_config() const {
+  const vp::Register& config = *regs.find(rdl::CONFIG_OFFSET);
+  return TableConfig{GridSize(config.field(rdl::CONFIG_GRID_LOG2_MASK)), // validated at enable
+                     config.field(rdl::CONFIG_ENTRY_BYTES_MASK),
+                     static_cast<CellOrder>(config.field(rdl::CONFIG_CELL_ORDER_MASK)),
+                     regs.find(rdl::HASH_TABLE_BASE_OFFSET)->get(),
+                     regs.find(rdl::GROUP_TABLE_BASE_OFFSET)->get()};
+}
+
+uint64_t GrugUnit::fetch_miss(Pipeline& pipe, uint64_t line_address, uint64_t at, TravTally& tally,
+                              uint64_t& beat_stall, bool& bus_error) {
+  uint64_t start = at;
+  size_t mshr = 0;
+  if (!pipe.mshr_free.empty()) {
+    // Non-blocking: wait only if every MSHR is busy.
+    mshr = static_cast<size_t>(std::min_element(pipe.mshr_free.begin(), pipe.mshr_free.end()) -
+                               pipe.mshr_free.begin());
+    if (pipe.mshr_free[mshr] > at) {
+      start = pipe.mshr_free[mshr];
+      beat_stall += start - at;
+      tally.stalls += start - at;
+    }
+  }
+  const uint64_t back = fetch_line(pipe, line_address, start, bus_error);
+  if (__builtin_expect(m_trace != nullptr, 0)) {
+    if (!pipe.traced)
+      trace_tracks(pipe);
+    m_trace->complete(pipe.fetch_tracks[pipe.mshr_free.empty() ? 0 : mshr],
+                      bus_error ? "line fetch (bus error)" : "line fetch", start * m_cycle_ps,
+                      (back - start) * m_cycle_ps, line_address, m_line.size(), &pipe.tag);
+  }
+  if (pipe.mshr_free.empty()) {
+    beat_stall += back - start; // blocking: the pipeline waits for the line
+    tally.stalls += back - start;
+  } else {
+    pipe.mshr_free[mshr] = back;
+  }
+  return back;
+}
+
+GrugUnit::LineAccess GrugUnit::access_line(Pipeline& pipe, uint64_t address, uint64_t at,
+                                           TravTally& tally, uint64_t& beat_stall) {
+  const uint64_t hit_latency = m_params.hit_latency;
+  const HashCacheLookup r = pipe.cache.lookup(address);
+  if (r.hit) {
+    const auto inflight = pipe.inflight.find(r.line_address);
+    if (inflight != pipe.inflight.end() && inflight->second > at) {
+      ++tally.merged;
+      return {r.line, r.line_address, inflight->second + hit_latency, false};
+    }
+    ++tally.hits;
+    return {r.line, r.line_address, at + hit_latency, false};
+  }
+  ++tally.misses;
+  bool bus_error = false;
+  const uint64_t back = fetch_miss(pipe, r.line_address, at, tally, beat_stall, bus_error);
+  if (bus_error) {
+    ++tally.bus_errors;
+    return {nullptr, r.line_address, back + hit_latency, true};
+  }
+  pipe.cache.fill(r.line_address, m_line.data());
+  pipe.inflight[r.line_address] = back;
+  return {m_line.data(), r.line_address, back + hit_latency, false};
+}
+
+uint64_t GrugUnit::trav_lane(Pipeline& pipe, const TravRequest& request, uint32_t lane,
+                             const TableConfig& table, uint64_t at, TravResponse& response,
+                             TravTally& tally, uint64_t& beat_stall) {
+  const RayRegisters& ray = request.ray[lane];
+  const float t = request.tmin[lane];
+  const CellHash h = hash_cell(float_bits(project_axis(ray.origin[0], ray.direction[0], t)),
+                               float_bits(project_axis(ray.origin[1], ray.direction[1], t)),
+                               float_bits(project_axis(ray.origin[2], ray.direction[2], t)),
+                               table.grid, table.order);
+  response.cell[lane] = h.cell;
+  response.errors[lane] = h.errors;
+  if (h.errors & (HASH_ERR_NAN | HASH_ERR_INFINITE)) {
+    ++tally.nan_inf_lanes;
+    response.group[lane] = GRUG_INSN_NO_GROUP;
+    return at + m_params.hit_latency;
+  }
+  if (h.errors & HASH_ERR_RANGE)
+    ++tally.range_lanes;
+
+  const uint64_t address = table.hash_base + uint64_t{h.cell} * table.entry_bytes;
+  const LineAccess line = access_line(pipe, address, at, tally, beat_stall);
+  if (line.bus_error) {
+    response.group[lane] = GRUG_INSN_NO_GROUP;
+    return line.ready;
+  }
+  const uint8_t* entry = line.bytes + (address - line.line_address);
+  uint32_t index = uint32_t{entry[0]} | uint32_t{entry[1]} << 8;
+  if (table.entry_bytes == 4)
+    index |= uint32_t{entry[2]} << 16 | uint32_t{entry[3]} << 24;
+  response.group[lane] =
+      static_cast<uint32_t>(table.group_base + uint64_t{index} * sizeof(GrugGroup));
+  return line.ready;
+}
+
+uint64_t GrugUnit::trav_beat(Pipeline& pipe, const TravRequest& request, const TableConfig& table,
+                             uint64_t earliest, uint32_t& lane, TravResponse& response,
+                             TravTally& tally, uint64_t& done) {
+  constexpr uint64_t PIPE = PROJECTION_PIPELINE_DEPTH + HASH_PIPELINE_DEPTH;
+  const uint64_t issue = pipe.issue.reserve(earliest, 1).first;
+  const uint64_t lookup = issue + PIPE;
+  uint64_t beat_stall = 0;
+  uint32_t in_beat = 0;
+  const uint64_t hits0 = tally.hits + tally.merged, misses0 = tally.misses;
+  for (; lane < request.lane_count && in_beat < m_params.lanes; ++lane) {
+    if ((request.active_mask >> lane & 1u) == 0)
+      continue;
+    ++in_beat;
+    ++tally.rays;
+    const uint64_t at = lookup + beat_stall;
+    const uint64_t ready = trav_lane(pipe, request, lane, table, at, response, tally, beat_stall);
+    done = std::max(done, ready);
+  }
+  if (beat_stall > 0)
+    pipe.issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
+  if (__builtin_expect(m_trace != nullptr, 0) && m_trace->wants(issue * m_cycle_ps, &pipe.tag)) {
+    if (!pipe.traced)
+      trace_tracks(pipe);
+    const uint64_t beat_misses = tally.misses - misses0;
+    m_trace->slice(pipe.beat_track, beat_misses ? "miss" : "hit", issue * m_cycle_ps,
+                   (1 + beat_stall) * m_cycle_ps, &pipe.tag,
+                   fmt::format("\"lanes\":{},\"hits\":{},\"misses\":{},\"stall_cycles\":{}",
+                               in_beat, tally.hits + tally.merged - hits0, beat_misses,
+                               beat_stall));
+  }
+  return issue;
+}
+
+void GrugUnit::account_request(const TravTally& tally) {
+  m_stat_requests->add(1);
+  m_stat_rays->add(tally.rays);
+  m_stat_hits->add(tally.hits + tally.merged);
+  m_stat_misses->add(tally.misses);
+  m_stat_merged->add(tally.merged);
+  m_stat_stall_cycles->add(tally.stalls);
+  m_stat_bus_errors->add(tally.bus_errors);
+  add_perf(rdl::PERF_REQUESTS_INDEX, 1);
+  add_perf(rdl::PERF_RAYS_INDEX, tally.rays);
+  add_perf(rdl::PERF_CACHE_HITS_INDEX, tally.hits + tally.merged);
+  add_perf(rdl::PERF_CACHE_MISSES_INDEX, tally.misses);
+  add_perf(rdl::PERF_STALL_CYCLES_INDEX, tally.stalls);
+  if (tally.range_lanes > 0)
+    raise_error(rdl::ERROR_RANGE_MASK, tally.range_lanes);
+  if (tally.nan_inf_lanes > 0)
+    raise_error(rdl::ERROR_NAN_INF_MASK, tally.nan_inf_lanes);
+  if (tally.bus_errors > 0)
+    raise_error(rdl::ERROR_BUS_ERROR_MASK, tally.bus_errors);
+}
+
+void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core::sc_time& delay) {
+  check_request(request);
+  response = TravResponse{};
+  const uint64_t arrival = to_cycle(sc_core::sc_time_stamp() + delay);
+  const uint64_t now = now_cycle();
+  if (!enabled()) {
+    answer_disabled(request, response, arrival, delay);
+    return;
+  }
+
+  Pipeline& pipe = pipeline_for(request.source);
+  prune(pipe, now);
+  const TableConfig table = table_config();
+  TravTally tally;
   uint64_t done = arrival;
   uint64_t beat_earliest = arrival;
   uint32_t lane = 0;
@@ -438,129 +594,9 @@ void GrugUnit::trav(const TravRequest& request, TravResponse& response, sc_core:
       ++lane;
     if (lane == request.lane_count)
       break;
-    // One beat: the next `lanes` active lanes enter the pipeline in one cycle.
-    const uint64_t issue = pipe.issue.reserve(beat_earliest, 1).first;
-    const uint64_t lookup = issue + PIPE;
-    uint64_t beat_stall = 0;
-    uint32_t in_beat = 0;
-    const uint64_t hits0 = hits + merged, misses0 = misses;
-    for (; lane < request.lane_count && in_beat < m_params.lanes; ++lane) {
-      if ((request.active_mask >> lane & 1u) == 0)
-        continue;
-      ++in_beat;
-      ++rays;
-      const RayRegisters& ray = request.ray[lane];
-      const float t = request.tmin[lane];
-      const CellHash h =
-          hash_cell(float_bits(project_axis(ray.origin[0], ray.direction[0], t)),
-                    float_bits(project_axis(ray.origin[1], ray.direction[1], t)),
-                    float_bits(project_axis(ray.origin[2], ray.direction[2], t)), grid, order);
-      response.cell[lane] = h.cell;
-      response.errors[lane] = h.errors;
-      const uint64_t at = lookup + beat_stall;
-      if (h.errors & (HASH_ERR_NAN | HASH_ERR_INFINITE)) {
-        ++nan_inf_lanes;
-        response.group[lane] = GRUG_INSN_NO_GROUP;
-        done = std::max(done, at + hit_latency);
-        continue;
-      }
-      if (h.errors & HASH_ERR_RANGE)
-        ++range_lanes;
-
-      const uint64_t address = hash_base + uint64_t{h.cell} * entry_bytes;
-      const HashCacheLookup r = pipe.cache.lookup(address);
-      const uint8_t* line = r.line;
-      uint64_t ready = at + hit_latency;
-      if (r.hit) {
-        const auto inflight = pipe.inflight.find(r.line_address);
-        if (inflight != pipe.inflight.end() && inflight->second > at) {
-          ++merged;
-          ready = inflight->second + hit_latency;
-        } else {
-          ++hits;
-        }
-      } else {
-        ++misses;
-        uint64_t start = at;
-        size_t mshr = 0;
-        if (!pipe.mshr_free.empty()) {
-          // Non-blocking: wait only if every MSHR is busy.
-          mshr =
-              static_cast<size_t>(std::min_element(pipe.mshr_free.begin(), pipe.mshr_free.end()) -
-                                  pipe.mshr_free.begin());
-          if (pipe.mshr_free[mshr] > at) {
-            start = pipe.mshr_free[mshr];
-            beat_stall += start - at;
-            stalls += start - at;
-          }
-        }
-        bool bus_error = false;
-        const uint64_t back = fetch_line(pipe, r.line_address, start, bus_error);
-        if (__builtin_expect(m_trace != nullptr, 0)) {
-          if (!pipe.traced)
-            trace_tracks(pipe);
-          m_trace->complete(pipe.fetch_tracks[pipe.mshr_free.empty() ? 0 : mshr],
-                            bus_error ? "line fetch (bus error)" : "line fetch", start * m_cycle_ps,
-                            (back - start) * m_cycle_ps, r.line_address, m_line.size(), &pipe.tag);
-        }
-        if (pipe.mshr_free.empty()) {
-          beat_stall += back - start; // blocking: the pipeline waits for the line
-          stalls += back - start;
-        } else {
-          pipe.mshr_free[mshr] = back;
-        }
-        ready = back + hit_latency;
-        done = std::max(done, ready);
-        if (bus_error) {
-          ++bus_errors;
-          response.group[lane] = GRUG_INSN_NO_GROUP;
-          continue;
-        }
-        pipe.cache.fill(r.line_address, m_line.data());
-        pipe.inflight[r.line_address] = back;
-        line = m_line.data();
-      }
-      const uint8_t* entry = line + (address - r.line_address);
-      uint32_t index = uint32_t{entry[0]} | uint32_t{entry[1]} << 8;
-      if (entry_bytes == 4)
-        index |= uint32_t{entry[2]} << 16 | uint32_t{entry[3]} << 24;
-      response.group[lane] =
-          static_cast<uint32_t>(group_base + uint64_t{index} * sizeof(GrugGroup));
-      done = std::max(done, ready);
-    }
-    if (beat_stall > 0)
-      pipe.issue.reserve(issue + 1, beat_stall); // the frozen pipeline admits nothing meanwhile
-    if (__builtin_expect(m_trace != nullptr, 0) && m_trace->wants(issue * m_cycle_ps, &pipe.tag)) {
-      if (!pipe.traced)
-        trace_tracks(pipe);
-      const uint64_t beat_misses = misses - misses0;
-      m_trace->slice(pipe.beat_track, beat_misses ? "miss" : "hit", issue * m_cycle_ps,
-                     (1 + beat_stall) * m_cycle_ps, &pipe.tag,
-                     fmt::format("\"lanes\":{},\"hits\":{},\"misses\":{},\"stall_cycles\":{}",
-                                 in_beat, hits + merged - hits0, beat_misses, beat_stall));
-    }
-    beat_earliest = issue + 1;
+    beat_earliest = trav_beat(pipe, request, table, beat_earliest, lane, response, tally, done) + 1;
   }
-
-  // Counters once per request.
-  m_stat_requests->add(1);
-  m_stat_rays->add(rays);
-  m_stat_hits->add(hits + merged);
-  m_stat_misses->add(misses);
-  m_stat_merged->add(merged);
-  m_stat_stall_cycles->add(stalls);
-  m_stat_bus_errors->add(bus_errors);
-  add_perf(rdl::PERF_REQUESTS_INDEX, 1);
-  add_perf(rdl::PERF_RAYS_INDEX, rays);
-  add_perf(rdl::PERF_CACHE_HITS_INDEX, hits + merged);
-  add_perf(rdl::PERF_CACHE_MISSES_INDEX, misses);
-  add_perf(rdl::PERF_STALL_CYCLES_INDEX, stalls);
-  if (range_lanes > 0)
-    raise_error(rdl::ERROR_RANGE_MASK, range_lanes);
-  if (nan_inf_lanes > 0)
-    raise_error(rdl::ERROR_NAN_INF_MASK, nan_inf_lanes);
-  if (bus_errors > 0)
-    raise_error(rdl::ERROR_BUS_ERROR_MASK, bus_errors);
+  account_request(tally); // counters once per request
 
   pipe.busy_until = std::max(pipe.busy_until, done);
   m_stat_latency->sample(static_cast<double>(done - arrival));

@@ -99,6 +99,26 @@ private:
     Pipeline(const GrugUnitParams& params, std::string initiator);
     void idle(); ///< cache invalid, no miss in flight, nothing issued
   };
+  /// The table registers a request reads (CONFIG, HASH_TABLE_BASE, GROUP_TABLE_BASE).
+  struct TableConfig {
+    GridSize grid;
+    uint32_t entry_bytes;
+    CellOrder order;
+    uint64_t hash_base;
+    uint64_t group_base;
+  };
+  /// One request's counts, added to the stats, PERF and ERROR once (account_request()).
+  struct TravTally {
+    uint64_t rays = 0, hits = 0, misses = 0, merged = 0, stalls = 0;
+    uint64_t range_lanes = 0, nan_inf_lanes = 0, bus_errors = 0;
+  };
+  /// A lane's hash-table line: its bytes (none after a bus error) and when its entry is ready.
+  struct LineAccess {
+    const uint8_t* bytes;
+    uint64_t line_address;
+    uint64_t ready;
+    bool bus_error;
+  };
 
   GrugUnitParams m_params;
   std::vector<std::unique_ptr<Pipeline>> m_pipelines; ///< [per_core ? source : 0], null: unused
@@ -150,6 +170,35 @@ private:
   uint64_t fetch_line(Pipeline& pipe, uint64_t line_address, uint64_t cycle, bool& bus_error);
   /// Makes `pipe`'s trace tracks on its first traced event.
   void trace_tracks(Pipeline& pipe);
+
+  // grug.trav, in the order a request goes through them.
+  /// Throws std::invalid_argument on a malformed request.
+  void check_request(const TravRequest& request) const;
+  /// A disabled unit's answer: no group for every active lane, one cycle after `arrival`.
+  void answer_disabled(const TravRequest& request, TravResponse& response, uint64_t arrival,
+                       sc_core::sc_time& delay);
+  /// Forgets `pipe`'s issue slots before `now` and, past 4096 entries, its landed lines.
+  void prune(Pipeline& pipe, uint64_t now);
+  TableConfig table_config() const;
+  /// Issues one beat, the next `lanes` active lanes from `lane` (advanced past them), at
+  /// `earliest` or the next free slot; returns its issue cycle, raises `done` to its results.
+  uint64_t trav_beat(Pipeline& pipe, const TravRequest& request, const TableConfig& table,
+                     uint64_t earliest, uint32_t& lane, TravResponse& response, TravTally& tally,
+                     uint64_t& done);
+  /// One lane looked up at cycle `at`: projection, hash, hash-table entry, group address.
+  /// Returns the cycle its result is ready.
+  uint64_t trav_lane(Pipeline& pipe, const TravRequest& request, uint32_t lane,
+                     const TableConfig& table, uint64_t at, TravResponse& response,
+                     TravTally& tally, uint64_t& beat_stall);
+  /// The cache lookup of `address` at `at`: a hit, a hit on a line still in flight (merged),
+  /// or a miss fetched (fetch_miss) and filled.
+  LineAccess access_line(Pipeline& pipe, uint64_t address, uint64_t at, TravTally& tally,
+                         uint64_t& beat_stall);
+  /// A miss's fetch from `at`: waits for the first free MSHR, or stalls the beat for the whole
+  /// fetch with a blocking cache; returns the cycle the line is back.
+  uint64_t fetch_miss(Pipeline& pipe, uint64_t line_address, uint64_t at, TravTally& tally,
+                      uint64_t& beat_stall, bool& bus_error);
+  void account_request(const TravTally& tally);
 
 public:
   vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
