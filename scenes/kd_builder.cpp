@@ -157,119 +157,118 @@ uint32_t KdBuilder::build_all(const std::vector<uint8_t>& excluded, KdArrays& ou
   return build(refs, all, out, stats);
 }
 
-void KdBuilder::node(uint32_t index, EventLists& ev, bool pooled, size_t n, const Aabb& box,
-                     int depth, KdArrays& out, KdStats& stats) {
+void KdBuilder::sweep_axis(const Events& list, int k, size_t n, const Aabb& box, float inv_area,
+                           Split& best) const {
   const float KT = m_params.traversal_cost;
   const float KI = m_params.intersect_cost;
-  // Step 1: the best SAH plane over the three sorted event lists.
-  float best_cost = KI * static_cast<float>(n);
-  int best_axis = -1;
-  float best_pos = 0.0f;
-  bool best_planar_left = false;
+  const glm::vec3 e = box.hi - box.lo;
+  const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+  const float cross = e[k1] * e[k2];
+  const float side = e[k1] + e[k2];
+  size_t nl = 0, nr = n;
+  for (size_t i = 0; i < list.size();) {
+    const float p = list[i].pos;
+    size_t pe = 0, pp = 0, ps = 0;
+    while (i < list.size() && list[i].pos == p && list[i].type == END) {
+      ++pe;
+      ++i;
+    }
+    while (i < list.size() && list[i].pos == p && list[i].type == PLANAR) {
+      ++pp;
+      ++i;
+    }
+    while (i < list.size() && list[i].pos == p && list[i].type == START) {
+      ++ps;
+      ++i;
+    }
+    nr -= pp + pe;
+    if (p > box.lo[k] && p < box.hi[k]) {
+      const float al = 2.0f * (cross + (p - box.lo[k]) * side) * inv_area;
+      const float ar = 2.0f * (cross + (box.hi[k] - p) * side) * inv_area;
+      auto cost = [&](size_t cl, size_t cr) {
+        float c = KT + KI * (al * static_cast<float>(cl) + ar * static_cast<float>(cr));
+        return (cl == 0 || cr == 0) ? c * m_params.empty_bonus : c;
+      };
+      const float c_left = cost(nl + pp, nr);
+      const float c_right = cost(nl, nr + pp);
+      if (c_left < best.cost)
+        best = {c_left, k, p, true};
+      if (c_right < best.cost)
+        best = {c_right, k, p, false};
+    }
+    nl += ps + pp;
+  }
+}
+
+KdBuilder::Split KdBuilder::find_split(const EventLists& ev, size_t n, const Aabb& box,
+                                       int depth) const {
+  Split best{m_params.intersect_cost * static_cast<float>(n), -1, 0.0f, false};
   const float area = box.area();
   if (n > 0 && depth < m_max_depth && area > 0.0f) {
     const float inv_area = 1.0f / area;
-    const glm::vec3 e = box.hi - box.lo;
-    for (int k = 0; k < 3; ++k) {
-      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-      const float cross = e[k1] * e[k2];
-      const float side = e[k1] + e[k2];
-      size_t nl = 0, nr = n;
-      const Events& list = ev[k];
-      for (size_t i = 0; i < list.size();) {
-        const float p = list[i].pos;
-        size_t pe = 0, pp = 0, ps = 0;
-        while (i < list.size() && list[i].pos == p && list[i].type == END) {
-          ++pe;
-          ++i;
-        }
-        while (i < list.size() && list[i].pos == p && list[i].type == PLANAR) {
-          ++pp;
-          ++i;
-        }
-        while (i < list.size() && list[i].pos == p && list[i].type == START) {
-          ++ps;
-          ++i;
-        }
-        nr -= pp + pe;
-        if (p > box.lo[k] && p < box.hi[k]) {
-          const float al = 2.0f * (cross + (p - box.lo[k]) * side) * inv_area;
-          const float ar = 2.0f * (cross + (box.hi[k] - p) * side) * inv_area;
-          auto cost = [&](size_t cl, size_t cr) {
-            float c = KT + KI * (al * static_cast<float>(cl) + ar * static_cast<float>(cr));
-            return (cl == 0 || cr == 0) ? c * m_params.empty_bonus : c;
-          };
-          const float c_left = cost(nl + pp, nr);
-          const float c_right = cost(nl, nr + pp);
-          if (c_left < best_cost) {
-            best_cost = c_left;
-            best_axis = k;
-            best_pos = p;
-            best_planar_left = true;
-          }
-          if (c_right < best_cost) {
-            best_cost = c_right;
-            best_axis = k;
-            best_pos = p;
-            best_planar_left = false;
-          }
-        }
-        nl += ps + pp;
-      }
-    }
+    for (int k = 0; k < 3; ++k)
+      sweep_axis(ev[k], k, n, box, inv_area, best);
   }
+  return best;
+}
 
-  if (best_axis < 0) {
-    // Leaf: the triangle ids, one START or PLANAR event each on axis 0.
-    const uint32_t first = static_cast<uint32_t>(out.indices.size());
-    for (const Event& e : ev[0])
-      if (e.type != END)
-        out.indices.push_back(e.tri);
-    const uint32_t count = static_cast<uint32_t>(out.indices.size()) - first;
-    if (count > GRUG_KD_MAX_CHILD)
-      throw SceneError(fmt::format("kd-tree: leaf of {} triangles is too large", count));
-    out.nodes[index] = {first, GRUG_KD_LEAF | (count << GRUG_KD_SHIFT)};
-    stats.depth = std::max(stats.depth, static_cast<uint32_t>(depth));
-    ++stats.leaves;
-    stats.empty_leaves += count == 0;
-    stats.references += count;
-    stats.largest_leaf = std::max(stats.largest_leaf, count);
-    stats.large_leaves += count > KdStats::LARGE_LEAF;
-    if (!pooled)
-      for (auto& list : ev)
-        Events().swap(list);
-    return;
-  }
+void KdBuilder::leaf(uint32_t index, EventLists& ev, bool pooled, int depth, KdArrays& out,
+                     KdStats& stats) {
+  // The triangle ids, one START or PLANAR event each on axis 0.
+  const uint32_t first = static_cast<uint32_t>(out.indices.size());
+  for (const Event& e : ev[0])
+    if (e.type != END)
+      out.indices.push_back(e.tri);
+  const uint32_t count = static_cast<uint32_t>(out.indices.size()) - first;
+  if (count > GRUG_KD_MAX_CHILD)
+    throw SceneError(fmt::format("kd-tree: leaf of {} triangles is too large", count));
+  out.nodes[index] = {first, GRUG_KD_LEAF | (count << GRUG_KD_SHIFT)};
+  stats.depth = std::max(stats.depth, static_cast<uint32_t>(depth));
+  ++stats.leaves;
+  stats.empty_leaves += count == 0;
+  stats.references += count;
+  stats.largest_leaf = std::max(stats.largest_leaf, count);
+  stats.large_leaves += count > KdStats::LARGE_LEAF;
+  if (!pooled)
+    for (auto& list : ev)
+      Events().swap(list);
+}
 
-  // Step 2: classify (split-preserving): straddlers stay BOTH.
-  const int k = best_axis;
+void KdBuilder::classify(const EventLists& ev, const Split& split) {
   for (const Event& e : ev[0])
     if (e.type != END)
       m_side[e.tri] = BOTH;
-  for (const Event& e : ev[k]) {
-    if (e.type == END && e.pos <= best_pos)
+  for (const Event& e : ev[split.axis]) {
+    if (e.type == END && e.pos <= split.pos)
       m_side[e.tri] = LEFT;
-    else if (e.type == START && e.pos >= best_pos)
+    else if (e.type == START && e.pos >= split.pos)
       m_side[e.tri] = RIGHT;
     else if (e.type == PLANAR) {
-      if (e.pos < best_pos || (e.pos == best_pos && best_planar_left))
+      if (e.pos < split.pos || (e.pos == split.pos && split.planar_left))
         m_side[e.tri] = LEFT;
       else
         m_side[e.tri] = RIGHT;
     }
   }
-  Aabb lbox = box, rbox = box;
-  lbox.hi[k] = best_pos;
-  rbox.lo[k] = best_pos;
+}
 
-  // Step 3: split the lists; straddlers get new clipped events, sorted and merged.
-  const bool child_pooled = n <= SMALL_NODE;
-  EventLists left_heap, right_heap;
-  EventLists& left = child_pooled ? m_pool[depth + 1][0] : left_heap;
-  EventLists& right = child_pooled ? m_pool[depth + 1][1] : right_heap;
-  EventLists& bl = m_extra_left;
-  EventLists& br = m_extra_right;
-  size_t nl = 0, nr = 0;
+void KdBuilder::clip_straddlers(int k, const Aabb& lbox, const Aabb& rbox) {
+  for (uint32_t id : m_straddlers) {
+    const Triangle& t = m_tris[id];
+    Aabb tb;
+    for (const glm::vec3& v : t)
+      tb.extend(v);
+    Aabb lfb = tb.intersection(lbox), rfb = tb.intersection(rbox);
+    lfb.hi[k] = std::max(lfb.hi[k], lfb.lo[k]);
+    rfb.lo[k] = std::min(rfb.lo[k], rfb.hi[k]);
+    add_events(m_extra_left, id, clip(t, lbox, lfb));
+    add_events(m_extra_right, id, clip(t, rbox, rfb));
+  }
+}
+
+void KdBuilder::split_events(EventLists& ev, bool pooled, size_t n, int k, const Aabb& lbox,
+                             const Aabb& rbox, EventLists& left, EventLists& right, size_t& nl,
+                             size_t& nr) {
   m_straddlers.clear();
   for (const Event& e : ev[0])
     if (e.type != END) {
@@ -294,21 +293,36 @@ void KdBuilder::node(uint32_t index, EventLists& ev, bool pooled, size_t n, cons
     if (!pooled)
       Events().swap(ev[a]);
   }
-  for (uint32_t id : m_straddlers) {
-    const Triangle& t = m_tris[id];
-    Aabb tb;
-    for (const glm::vec3& v : t)
-      tb.extend(v);
-    Aabb lfb = tb.intersection(lbox), rfb = tb.intersection(rbox);
-    lfb.hi[k] = std::max(lfb.hi[k], lfb.lo[k]);
-    rfb.lo[k] = std::min(rfb.lo[k], rfb.hi[k]);
-    add_events(bl, id, clip(t, lbox, lfb));
-    add_events(br, id, clip(t, rbox, rfb));
-  }
+  clip_straddlers(k, lbox, rbox);
   for (int a = 0; a < 3; ++a) {
-    merge_into(left[a], bl[a]);
-    merge_into(right[a], br[a]);
+    merge_into(left[a], m_extra_left[a]);
+    merge_into(right[a], m_extra_right[a]);
   }
+}
+
+void KdBuilder::node(uint32_t index, EventLists& ev, bool pooled, size_t n, const Aabb& box,
+                     int depth, KdArrays& out, KdStats& stats) {
+  // Step 1: the best SAH plane over the three sorted event lists, else a leaf.
+  const Split split = find_split(ev, n, box, depth);
+  if (split.axis < 0) {
+    leaf(index, ev, pooled, depth, out, stats);
+    return;
+  }
+
+  // Step 2: classify (split-preserving): straddlers stay BOTH.
+  classify(ev, split);
+  const int k = split.axis;
+  Aabb lbox = box, rbox = box;
+  lbox.hi[k] = split.pos;
+  rbox.lo[k] = split.pos;
+
+  // Step 3: split the lists; straddlers get new clipped events, sorted and merged.
+  const bool child_pooled = n <= SMALL_NODE;
+  EventLists left_heap, right_heap;
+  EventLists& left = child_pooled ? m_pool[depth + 1][0] : left_heap;
+  EventLists& right = child_pooled ? m_pool[depth + 1][1] : right_heap;
+  size_t nl = 0, nr = 0;
+  split_events(ev, pooled, n, k, lbox, rbox, left, right, nl, nr);
 
   // Step 4: children adjacent, below-split first.
   const size_t child = out.nodes.size();
@@ -316,7 +330,7 @@ void KdBuilder::node(uint32_t index, EventLists& ev, bool pooled, size_t n, cons
     throw SceneError("kd-tree: more nodes than the 30-bit child index can address");
   out.nodes.push_back({});
   out.nodes.push_back({});
-  out.nodes[index] = {float_bits(best_pos),
+  out.nodes[index] = {float_bits(split.pos),
                       static_cast<uint32_t>(k) | (static_cast<uint32_t>(child) << GRUG_KD_SHIFT)};
   ++stats.inner_nodes;
   node(static_cast<uint32_t>(child), left, child_pooled, nl, lbox, depth + 1, out, stats);

@@ -77,8 +77,32 @@ private:
   /// capacity, no allocation); larger ones allocate and free theirs.
   static constexpr size_t SMALL_NODE = 4096;
 
+  /// A split plane and its SAH cost; axis -1: none beats a leaf.
+  struct Split {
+    float cost;
+    int axis;
+    float pos;
+    bool planar_left; ///< triangles in the plane go to the lower child
+  };
+
+  /// Builds node `index` over the events `ev` of its `n` triangles: a leaf or two children.
   void node(uint32_t index, EventLists& ev, bool pooled, size_t n, const Aabb& box, int depth,
             KdArrays& out, KdStats& stats);
+  /// The cheapest SAH plane of `ev`, or axis -1 (a leaf: no plane is cheaper, depth limit).
+  Split find_split(const EventLists& ev, size_t n, const Aabb& box, int depth) const;
+  /// Sweeps axis `k`'s sorted events; a cheaper plane than `best` replaces it.
+  void sweep_axis(const Events& list, int k, size_t n, const Aabb& box, float inv_area,
+                  Split& best) const;
+  /// Makes node `index` a leaf of the triangles of `ev`; frees `ev` unless pooled.
+  void leaf(uint32_t index, EventLists& ev, bool pooled, int depth, KdArrays& out, KdStats& stats);
+  /// m_side of every triangle of `ev`: LEFT, RIGHT or BOTH (straddles the plane).
+  void classify(const EventLists& ev, const Split& split);
+  /// Moves `ev` into `left` and `right` by m_side (counting each side's triangles in `nl` and
+  /// `nr`); straddlers get clipped events on both sides. Frees `ev` unless pooled.
+  void split_events(EventLists& ev, bool pooled, size_t n, int k, const Aabb& lbox,
+                    const Aabb& rbox, EventLists& left, EventLists& right, size_t& nl, size_t& nr);
+  /// Events of m_straddlers clipped to `lbox` and `rbox`, into m_extra_left and m_extra_right.
+  void clip_straddlers(int k, const Aabb& lbox, const Aabb& rbox);
   static void add_events(EventLists& ev, uint32_t id, const Aabb& b);
   static void merge_into(Events& dst, Events& extra);
 
