@@ -159,8 +159,8 @@ uint32_t KdBuilder::build_all(const std::vector<uint8_t>& excluded, KdArrays& ou
 
 void KdBuilder::sweep_axis(const Events& list, int k, size_t n, const Aabb& box, float inv_area,
                            Split& best) const {
-  const float KT = m_params.traversal_cost;
-  const float KI = m_params.intersect_cost;
+  const float kt = m_params.traversal_cost;
+  const float ki = m_params.intersect_cost;
   const glm::vec3 e = box.hi - box.lo;
   const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
   const float cross = e[k1] * e[k2];
@@ -186,7 +186,7 @@ void KdBuilder::sweep_axis(const Events& list, int k, size_t n, const Aabb& box,
       const float al = 2.0f * (cross + (p - box.lo[k]) * side) * inv_area;
       const float ar = 2.0f * (cross + (box.hi[k] - p) * side) * inv_area;
       auto cost = [&](size_t cl, size_t cr) {
-        float c = KT + KI * (al * static_cast<float>(cl) + ar * static_cast<float>(cr));
+        float c = kt + ki * (al * static_cast<float>(cl) + ar * static_cast<float>(cr));
         return (cl == 0 || cr == 0) ? c * m_params.empty_bonus : c;
       };
       const float c_left = cost(nl + pp, nr);

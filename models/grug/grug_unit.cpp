@@ -61,8 +61,8 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
   p.mshrs = static_cast<uint32_t>(checked_key(
       config, "grug.cache.mshrs", p.mshrs, 0, 64,
       "outstanding hash-table cache misses; 0: blocking cache, a miss stalls the pipeline"));
-  p.register_latency = static_cast<uint32_t>(checked_key(
-      config, "grug.register_latency", p.register_latency, 0, 1000, "cycles per register access"));
+  p.register_latency = vp::Device::register_latency_key(config, "grug.register_latency",
+                                                        p.register_latency, "GrUG unit");
   p.instances = parse_instances(config.get_enum(
       "grug.instances", to_string(p.instances), {"shared", "per_core"},
       "per_core: each issuing core gets its own pipeline and hash-table cache (the paper's "
@@ -103,9 +103,9 @@ void GrugUnit::Pipeline::idle() {
 
 GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& params,
                    vp::StatGroup* stats_parent)
-    : sc_core::sc_module(name), m_params(params), m_line(params.cache.line_bytes),
-      regs("regs", rdl::BLOCK, params.cycle * static_cast<double>(params.register_latency)),
-      in(regs.in), out("out"), trav_in("trav_in"), irq("irq") {
+    : vp::Device(name, rdl::BLOCK, params.cycle, params.register_latency, stats_parent),
+      m_params(params), m_line(params.cache.line_bytes), out("out"), trav_in("trav_in"),
+      irq("irq") {
   check_param(params.lanes >= 1 && params.lanes <= TRAV_MAX_LANES, this->name(),
               "lanes " + std::to_string(params.lanes) + " is outside 1.." +
                   std::to_string(TRAV_MAX_LANES));
@@ -121,37 +121,31 @@ GrugUnit::GrugUnit(const sc_core::sc_module_name& name, const GrugUnitParams& pa
   trav_in.bind(*this);
   irq.initialize(false);
 
-  if (stats_parent != nullptr) {
-    m_stats = &stats_parent->child(basename());
-  } else {
-    m_own_stats = std::make_unique<vp::StatGroup>(basename());
-    m_stats = m_own_stats.get();
-  }
-  m_stat_requests = &m_stats->counter("requests", "count", "warp-wide grug.trav requests");
-  m_stat_rays = &m_stats->counter("rays", "count", "rays (active lanes) hashed");
-  vp::StatGroup& cache = m_stats->child("cache");
+  m_stat_requests = &stats().counter("requests", "count", "warp-wide grug.trav requests");
+  m_stat_rays = &stats().counter("rays", "count", "rays (active lanes) hashed");
+  vp::StatGroup& cache = stats().child("cache");
   m_stat_hits = &cache.counter("hits", "count", "hash-table cache lookups that hit");
   m_stat_misses =
       &cache.counter("misses", "count", "hash-table cache lookups that missed and fetched a line");
   m_stat_merged = &cache.counter("mshr_merges", "count",
                                  "lookups of a line already being fetched (waited for it)");
   m_stat_stall_cycles =
-      &m_stats->counter("stall_cycles", "cycles", "cycles the pipeline stalled on cache misses");
-  m_stat_errors = &m_stats->counter("errors", "count", "lanes that raised an ERROR flag");
+      &stats().counter("stall_cycles", "cycles", "cycles the pipeline stalled on cache misses");
+  m_stat_errors = &stats().counter("errors", "count", "lanes that raised an ERROR flag");
   m_stat_bus_errors =
-      &m_stats->counter("bus_errors", "count", "line fetches answered with a bus error");
+      &stats().counter("bus_errors", "count", "line fetches answered with a bus error");
   // Log2 buckets: a unit shared by 30 cores answers in tens of thousands of cycles, one per
   // core in tens.
-  m_stat_latency = &m_stats->log2_histogram(
+  m_stat_latency = &stats().log2_histogram(
       "latency", "cycles", "request latency, issue to last lane's result (log2 buckets)", 40);
   cache.formula("hit_rate", "ratio", "cache hits / lookups", [this] {
     const double lookups = static_cast<double>(m_stat_hits->value() + m_stat_misses->value());
     return lookups > 0 ? static_cast<double>(m_stat_hits->value()) / lookups : 0.0;
   });
-  m_stats->formula("instances", "count",
-                   "GrUG pipelines with their own hash-table cache (grug.instances: shared 1, "
-                   "per_core one per core that has issued)",
-                   [this] { return static_cast<double>(m_instance_count); });
+  stats().formula("instances", "count",
+                  "GrUG pipelines with their own hash-table cache (grug.instances: shared 1, "
+                  "per_core one per core that has issued)",
+                  [this] { return static_cast<double>(m_instance_count); });
 
   regs.reg(rdl::CTRL_INDEX).on_write(this, &GrugUnit::write_ctrl);
   for (size_t index :

@@ -34,6 +34,7 @@
 #include "models/grug/trav_if.h"
 
 #include "tlm/config.h"
+#include "tlm/device.h"
 #include "tlm/initiator.h"
 #include "tlm/register_bank.h"
 #include "tlm/reservation.h"
@@ -79,7 +80,7 @@ struct GrugUnitParams {
   static GrugUnitParams from_config(vp::Config& config, const sc_core::sc_time& cycle);
 };
 
-class GrugUnit : public sc_core::sc_module, public TravIf {
+class GrugUnit : public vp::Device, public TravIf {
 private:
   /// One projection/hash pipeline with its hash-table cache and miss state.
   struct Pipeline {
@@ -128,8 +129,6 @@ private:
   vp::Trace* m_trace = nullptr;
   uint64_t m_cycle_ps = 1000;
 
-  std::unique_ptr<vp::StatGroup> m_own_stats;
-  vp::StatGroup* m_stats;
   vp::Counter* m_stat_requests;
   vp::Counter* m_stat_rays;
   vp::Counter* m_stat_hits;
@@ -201,8 +200,6 @@ private:
   void account_request(const TravTally& tally);
 
 public:
-  vp::RegisterBank regs; ///< the register block (bind the bus to `in`)
-  tlm_utils::simple_target_socket<vp::RegisterBank>& in;
   tlm_utils::simple_initiator_socket<GrugUnit> out; ///< hash-table line fetches
   sc_core::sc_export<TravIf> trav_in;               ///< warp-wide requests from the cores
   sc_core::sc_out<bool> irq;                        ///< high while (ERROR & INT_ENABLE) != 0
@@ -222,7 +219,6 @@ public:
   const HashCache& cache(uint32_t source = 0) const;
   /// Instances created so far: 1 with `shared`, the distinct sources seen with `per_core`.
   size_t instances() const { return m_instance_count; }
-  vp::StatGroup& stats() { return *m_stats; }
 
   /// Records, per pipeline ("grug" / "pipeline3"), one complete event per beat (its issue
   /// cycle and stall; named "hit", or "miss" when a lane of it missed, with its lanes, hits,
