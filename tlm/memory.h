@@ -1,22 +1,10 @@
 #pragma once
-/// Global memory: sparse paged backing store behind M interleaved modules with their own
-/// bandwidth and latency. Addresses are offsets within the memory (the router translates).
-///
-/// Timing (timed mode): an access is cut into interleave chunks; chunk c lives in module
-/// (c / interleave) % modules. Each touched module reserves ceil(bytes_in_module / B) beat
-/// cycles on its ReservationTimeline at or after the request's time; the access completes
-/// L - 1 cycles after the last beat of the slowest module, so an unloaded single-beat access
-/// takes exactly L cycles. DRAM timing (Params::timing = DRAM): each module is a channel of
-/// banks with an open row each; an access first waits for its bank (tRCD to open a row in a
-/// precharged bank, tRP + tRCD to close another row first; the open-page policy keeps a row
-/// open, the closed-page policy precharges after every access), so an unloaded single-beat
-/// access takes L on a row hit, L + tRCD on a miss and L + tRP + tRCD on a conflict.
-/// Functional mode: no delay, DMI granted one page at a time.
-///
-/// Attribution: a transaction's InitiatorTag (set by the router) names the initiator whose
-/// group under `initiators` counts it (requests, bytes, queueing, bandwidth; the router has
-/// each initiator's latency).
-/// Accuracy of out-of-order (temporally decoupled) arrivals: docs/timing.md.
+/// Global memory: a sparse paged store behind M interleaved modules, each with its own
+/// bandwidth and latency: fixed, or a DRAM channel of banks with row buffers
+/// (Params::timing). Addresses are offsets within the memory (the router translates). Timed
+/// mode: each module reserves its beats on a ReservationTimeline; an unloaded single-beat
+/// access takes L cycles. Functional mode: no delay, DMI one page at a time. Traffic is
+/// counted per initiator (InitiatorTag). The timing model and its accuracy: docs/timing.md.
 
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"

@@ -1,19 +1,10 @@
 #pragma once
-/// TLM-2.0 interconnect with a named address map. Each initiator gets its own target socket
-/// (initiator_socket("cpu0")); each target is reached through an initiator socket the router
-/// creates when a region is mapped to it. Targets see the offset within their region.
-///
-/// Timing (timed mode): a transaction of n bytes holds the bus for ceil(n / width) beat
-/// cycles on a ReservationTimeline (one shared timeline, or one per target port when
-/// `crossbar`), at or after its request time; the target sees it `latency` cycles after its
-/// last beat, so an unloaded single-beat transfer adds exactly `latency` cycles. Concurrent
-/// initiators queue; equal request times are served in arrival order, which SystemC's
-/// process order makes the same on every run.
-///
-/// Attribution: a transaction without an InitiatorTag gets its socket's tag (named like the
-/// socket) for the call, so that targets see who issued it; one that carries a tag (a SIMT
-/// core behind the cluster's one port) is counted under its socket and under the tag's own
-/// group (`<router>.<tag name>.*`, made when first seen).
+/// TLM-2.0 interconnect with a named address map: one target socket per initiator
+/// (initiator_socket("cpu0")), one initiator socket per mapped region, whose target sees the
+/// offset within it. Timed mode: n bytes hold the bus (with `crossbar`, the target's port)
+/// for ceil(n / width) beats on a ReservationTimeline and reach the target `latency` cycles
+/// after the last beat. A transaction without an InitiatorTag carries its socket's for the
+/// call; each tag is counted under its own group. Details: docs/timing.md.
 
 #include "tlm/config.h"
 #include "tlm/cycle_clock.h"

@@ -1,15 +1,10 @@
 #pragma once
-/// The SIMT cluster as a platform device: the launch registers (models/simt/simt_regs.rdl,
-/// docs/registers/simt.md), the completion interrupt and the cluster's bus port. A START
-/// launches the kernel on the SimtCluster in this module's thread. Functional mode: a quantum
-/// of warp instructions at a time; simulated time advances by the cores' issue slots (each
-/// core issues one warp instruction every ceil(warp_size / lanes) cycles); lanes reach memory
-/// through DMI pages of the bus target (else b_transport). Timed mode (platform.mode=timed):
-/// a quantum of simt.quantum_cycles kernel cycles at a time, every core in cycle order
-/// (CoreTiming: latencies, scoreboard, latency hiding), the cores interleaved every
-/// simt.interleave_cycles within the quantum; each coalesced transaction is a timed
-/// b_transport at the issuing core's cycle, a grug.trav reaches the unit at that cycle too. A
-/// quantum of 1 advances all cores in lockstep, cycle by cycle (the reference).
+/// The SIMT cluster as a platform device: the launch registers (simt_regs.rdl,
+/// docs/registers/simt.md), the completion interrupt and the cluster's bus port. A START runs
+/// the kernel on the SimtCluster in this module's thread, a quantum at a time
+/// (simt.quantum_instructions in functional mode, simt.quantum_cycles timed), simulated time
+/// catching up after each. Lanes reach memory through DMI pages (functional) or one timed
+/// b_transport per coalesced transaction at the issuing core's cycle. Modes: docs/simt.md.
 
 #include "models/cpu/elf_image.h"
 #include "models/grug/trav_if.h"
