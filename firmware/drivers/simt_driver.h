@@ -67,7 +67,7 @@ typedef enum SimtStatus {
 } SimtStatus;
 
 /* FAULT_INFO.CAUSE (models/simt/simt_regs.rdl, enum fault_cause_e; the C header generator
-   drops enums, tests/platform/test_simt_driver.cpp checks these against the model's). */
+   drops enums, tests/drivers/test_simt_driver.cpp checks these against the model's). */
 typedef enum SimtFaultCause {
   SIMT_FAULT_NONE = 0,
   SIMT_FAULT_ILLEGAL_INSTRUCTION = 1,

@@ -1,14 +1,10 @@
 grug_add_gtest(test_cpu_isa SOURCES test_isa.cpp test_fpu.cpp test_exec.cpp LIBS grug_cpu)
 grug_add_gtest(test_cpu_elf SOURCES test_elf.cpp LIBS grug_cpu)
-grug_add_gtest(test_host_core SOURCES test_host_core.cpp LIBS grug_platform SYSTEMC)
-grug_add_gtest(test_grug_driver SOURCES test_grug_driver.cpp LIBS grug_platform SYSTEMC)
 grug_add_gtest(test_qemu_reference SOURCES test_fp_reference.cpp test_isa_random.cpp
                LIBS grug_platform grug_test_reference SYSTEMC)
 # The ELF tests read the firmware's test programs.
 if(TARGET firmware)
   add_dependencies(test_cpu_elf firmware)
-  add_dependencies(test_host_core firmware)
-  add_dependencies(test_grug_driver firmware)
   add_dependencies(test_qemu_reference firmware)
 endif()
 # `grugsim elf`: exit status 0 for a program that exits with 0, 3 (incomplete) after a fault,

@@ -164,7 +164,7 @@ std::string write_huge_bss_elf() {
   ph.p_memsz = 0x60000000u; // 1.5 GiB
   ph.p_flags = PF_R | PF_W | PF_X;
   ph.p_align = 4;
-  const std::string path = std::string(GRUG_BINARY_DIR) + "/tests/cpu/huge_bss.elf";
+  const std::string path = std::string(GRUG_BINARY_DIR) + "/tests/host/huge_bss.elf";
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(&eh), sizeof(eh));
   out.write(reinterpret_cast<const char*>(&ph), sizeof(ph));
