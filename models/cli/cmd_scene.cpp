@@ -22,6 +22,7 @@
 #include <ctime>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,67 +64,125 @@ void print_agreement(const scene::Agreement& a) {
   }
 }
 
-int run_scene(const SceneOptions& o) {
+/// One `grugsim scene` run, a stage per method: the scene and its kd-tree, the kd-tree's check
+/// against Embree (--verify), each GrUG grid, then the JSON file and the verdict.
+struct SceneJob {
+  explicit SceneJob(const SceneOptions& opts) : o(opts) {}
+
+  int run() {
+    compile();
+    if (o.verify)
+      verify_kd();
+    const scene::HashEntrySize entry = o.entry == "2"   ? scene::HashEntrySize::TWO
+                                       : o.entry == "4" ? scene::HashEntrySize::FOUR
+                                                        : scene::HashEntrySize::AUTO;
+    for (uint32_t grid : o.grids)
+      grug_grid(grid, entry);
+    if (o.verify && !o.grids.empty())
+      out["verify.grug.agree_fraction"] = worst_grug;
+
+    fmt::print("\n  Table III    triangles {}  kd-tree depth {}", n_tris, cs.kd_stats.depth);
+    for (const Row& r : rows)
+      fmt::print("  GrUG {} depth {} ({} groups)", r.grid, r.depth, r.groups);
+    fmt::print("\n");
+    if (!o.json.empty()) {
+      std::ofstream f(o.json);
+      if (!f)
+        throw OutputError(fmt::format("{}: cannot write the JSON file", o.json));
+      f << out.dump(2) << "\n";
+      f.close(); // a full disk shows only when the buffer is flushed
+      if (!f)
+        throw OutputError(fmt::format("{}: writing the JSON file failed", o.json));
+    }
+    if (!below.empty()) {
+      std::string list;
+      for (const std::string& b : below)
+        list += (list.empty() ? "" : ", ") + b;
+      std::fflush(stdout); // the figures first, then the verdict
+      fmt::print(stderr, "grugsim scene: agreement with Embree below {:.4f}%: {}\n",
+                 100.0 * o.agree_threshold, list);
+      return STATUS_CHECK_FAILED;
+    }
+    return STATUS_OK;
+  }
+
+  struct Row {
+    uint32_t grid, groups, top_depth, depth;
+  };
+  const SceneOptions& o;
   nlohmann::json out = nlohmann::json::object();
-  auto t_load = std::chrono::steady_clock::now();
-  scene::Scene loaded = scene::GltfLoader::load_file(o.file);
-  const double load_s = seconds_since(t_load);
-  scene::CompiledScene cs = scene::SceneCompiler::compile(std::move(loaded));
-  const size_t n_tris = cs.scene.triangles.size();
-  size_t n_degenerate = 0;
-  for (uint8_t d : cs.degenerate)
-    n_degenerate += d;
-
-  scene::CameraSpec spec;
-  std::string camera_source;
-  const scene::Camera camera =
-      o.camera.resolve(cs, o.file, builtin_view_table(), o.width, o.height, spec, camera_source);
-
-  fmt::print("scene {}\n", o.file);
-  fmt::print("  triangles          {} ({} degenerate, never hit; {} exact duplicates, left out)\n",
-             n_tris, n_degenerate, cs.duplicates);
-  fmt::print("  normalisation      center ({:.6g}, {:.6g}, {:.6g}) scale {:.6g} margin {}\n",
-             cs.norm.center.x, cs.norm.center.y, cs.norm.center.z, cs.norm.scale, cs.norm.margin);
-  fmt::print("  camera             {} eye ({:.4g}, {:.4g}, {:.4g}) fov {:.4g} deg, {}x{}\n",
-             camera_source, spec.position.x, spec.position.y, spec.position.z, spec.yfov_deg,
-             o.width, o.height);
-  fmt::print("  load               {:.3f} s\n", load_s);
-  fmt::print("  kd-tree            depth {}, {} nodes ({} inner, {} leaves, {} empty), {} refs, "
-             "built in {:.3f} s ({:.3f} s CPU)\n",
-             cs.kd_stats.depth, cs.kd.nodes.size(), cs.kd_stats.inner_nodes, cs.kd_stats.leaves,
-             cs.kd_stats.empty_leaves, cs.kd_stats.references, cs.kd_seconds, cs.kd_cpu_seconds);
-  fmt::print("  kd-tree leaves     largest {} triangles, {} with more than {}\n",
-             cs.kd_stats.largest_leaf, cs.kd_stats.large_leaves, scene::KdStats::LARGE_LEAF);
-  if (cs.kd_stats.largest_leaf > 16 * scene::KdStats::LARGE_LEAF)
-    fmt::print(stderr,
-               "grugsim scene: warning: a kd-tree leaf holds {} triangles that no plane separates "
-               "(coincident or overlapping triangles, or the depth limit): every ray reaching it "
-               "tests them all\n",
-               cs.kd_stats.largest_leaf);
-  fmt::print("  memory kd-tree     {} (nodes+ids) + triangles {} = {}\n", mib(cs.kd_memory_bytes()),
-             mib(cs.triangle_bytes()), mib(cs.kd_memory_bytes() + cs.triangle_bytes()));
-  out["file"] = o.file;
-  out["triangles"] = n_tris;
-  out["triangles_degenerate"] = n_degenerate;
-  out["triangles_duplicate"] = cs.duplicates;
-  out["normalisation.scale"] = cs.norm.scale;
-  out["kdtree.depth"] = cs.kd_stats.depth;
-  out["kdtree.nodes"] = cs.kd.nodes.size();
-  out["kdtree.leaves"] = cs.kd_stats.leaves;
-  out["kdtree.references"] = cs.kd_stats.references;
-  out["kdtree.largest_leaf"] = cs.kd_stats.largest_leaf;
-  out["kdtree.large_leaves"] = cs.kd_stats.large_leaves;
-  out["kdtree.build_seconds"] = cs.kd_seconds;
-  out["kdtree.build_cpu_seconds"] = cs.kd_cpu_seconds;
-  out["kdtree.memory_bytes"] = cs.kd_memory_bytes();
-  out["triangles.memory_bytes"] = cs.triangle_bytes();
-
+  scene::CompiledScene cs;
+  size_t n_tris = 0;
+  std::optional<scene::Camera> camera;
   std::vector<scene::Ray> rays;
   std::vector<scene::Hit> reference;
   std::unique_ptr<scene::EmbreeTracer> embree;
   std::vector<std::string> below; // tracers whose agreement is below the threshold
-  if (o.verify) {
-    rays = camera.primary_rays();
+  std::vector<Row> rows;
+  double worst_grug = 1.0;
+
+  /// The scene, its normalisation, camera and kd-tree, printed and into `out`.
+  void compile() {
+    auto t_load = std::chrono::steady_clock::now();
+    scene::Scene loaded = scene::GltfLoader::load_file(o.file);
+    const double load_s = seconds_since(t_load);
+    cs = scene::SceneCompiler::compile(std::move(loaded));
+    n_tris = cs.scene.triangles.size();
+    size_t n_degenerate = 0;
+    for (uint8_t d : cs.degenerate)
+      n_degenerate += d;
+
+    scene::CameraSpec spec;
+    std::string camera_source;
+    camera.emplace(
+        o.camera.resolve(cs, o.file, builtin_view_table(), o.width, o.height, spec, camera_source));
+
+    fmt::print("scene {}\n", o.file);
+    fmt::print(
+        "  triangles          {} ({} degenerate, never hit; {} exact duplicates, left out)\n",
+        n_tris, n_degenerate, cs.duplicates);
+    fmt::print("  normalisation      center ({:.6g}, {:.6g}, {:.6g}) scale {:.6g} margin {}\n",
+               cs.norm.center.x, cs.norm.center.y, cs.norm.center.z, cs.norm.scale, cs.norm.margin);
+    fmt::print("  camera             {} eye ({:.4g}, {:.4g}, {:.4g}) fov {:.4g} deg, {}x{}\n",
+               camera_source, spec.position.x, spec.position.y, spec.position.z, spec.yfov_deg,
+               o.width, o.height);
+    fmt::print("  load               {:.3f} s\n", load_s);
+    fmt::print("  kd-tree            depth {}, {} nodes ({} inner, {} leaves, {} empty), {} refs, "
+               "built in {:.3f} s ({:.3f} s CPU)\n",
+               cs.kd_stats.depth, cs.kd.nodes.size(), cs.kd_stats.inner_nodes, cs.kd_stats.leaves,
+               cs.kd_stats.empty_leaves, cs.kd_stats.references, cs.kd_seconds, cs.kd_cpu_seconds);
+    fmt::print("  kd-tree leaves     largest {} triangles, {} with more than {}\n",
+               cs.kd_stats.largest_leaf, cs.kd_stats.large_leaves, scene::KdStats::LARGE_LEAF);
+    if (cs.kd_stats.largest_leaf > 16 * scene::KdStats::LARGE_LEAF)
+      fmt::print(
+          stderr,
+          "grugsim scene: warning: a kd-tree leaf holds {} triangles that no plane separates "
+          "(coincident or overlapping triangles, or the depth limit): every ray reaching it "
+          "tests them all\n",
+          cs.kd_stats.largest_leaf);
+    fmt::print("  memory kd-tree     {} (nodes+ids) + triangles {} = {}\n",
+               mib(cs.kd_memory_bytes()), mib(cs.triangle_bytes()),
+               mib(cs.kd_memory_bytes() + cs.triangle_bytes()));
+    out["file"] = o.file;
+    out["triangles"] = n_tris;
+    out["triangles_degenerate"] = n_degenerate;
+    out["triangles_duplicate"] = cs.duplicates;
+    out["normalisation.scale"] = cs.norm.scale;
+    out["kdtree.depth"] = cs.kd_stats.depth;
+    out["kdtree.nodes"] = cs.kd.nodes.size();
+    out["kdtree.leaves"] = cs.kd_stats.leaves;
+    out["kdtree.references"] = cs.kd_stats.references;
+    out["kdtree.largest_leaf"] = cs.kd_stats.largest_leaf;
+    out["kdtree.large_leaves"] = cs.kd_stats.large_leaves;
+    out["kdtree.build_seconds"] = cs.kd_seconds;
+    out["kdtree.build_cpu_seconds"] = cs.kd_cpu_seconds;
+    out["kdtree.memory_bytes"] = cs.kd_memory_bytes();
+    out["triangles.memory_bytes"] = cs.triangle_bytes();
+  }
+
+  /// Embree's answer for every primary ray, and the kd-tree tracer's agreement with it.
+  void verify_kd() {
+    rays = camera->primary_rays();
     const auto t0 = std::chrono::steady_clock::now();
     embree = std::make_unique<scene::EmbreeTracer>(cs.scene.triangles);
     reference.reserve(rays.size());
@@ -157,15 +216,8 @@ int run_scene(const SceneOptions& o) {
       out["verify.kdtree.causes." + cause] = n;
   }
 
-  struct Row {
-    uint32_t grid, groups, top_depth, depth;
-  };
-  std::vector<Row> rows;
-  double worst_grug = 1.0;
-  const scene::HashEntrySize entry = o.entry == "2"   ? scene::HashEntrySize::TWO
-                                     : o.entry == "4" ? scene::HashEntrySize::FOUR
-                                                      : scene::HashEntrySize::AUTO;
-  for (uint32_t grid : o.grids) {
+  /// One GrUG grid: its structure's figures and, with --verify, its tracer's agreement.
+  void grug_grid(uint32_t grid, scene::HashEntrySize entry) {
     scene::GrugParams params;
     params.grid = grid;
     params.entry = entry;
@@ -202,7 +254,7 @@ int run_scene(const SceneOptions& o) {
     out[key + "subtree_bytes"] = tree_bytes;
     out[key + "build_seconds"] = build_s;
     out[key + "build_cpu_seconds"] = build_cpu_s;
-    const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, g, camera);
+    const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, g, *camera);
     out[key + "image_bytes"] = image.end() - scene::MemoryImage::DEFAULT_BASE;
     if (o.verify) {
       const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
@@ -230,33 +282,10 @@ int run_scene(const SceneOptions& o) {
     rows.push_back(
         {grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, g.subtree_stats.depth});
   }
-  if (o.verify && !o.grids.empty())
-    out["verify.grug.agree_fraction"] = worst_grug;
+};
 
-  fmt::print("\n  Table III    triangles {}  kd-tree depth {}", n_tris, cs.kd_stats.depth);
-  for (const Row& r : rows)
-    fmt::print("  GrUG {} depth {} ({} groups)", r.grid, r.depth, r.groups);
-  fmt::print("\n");
-
-  if (!o.json.empty()) {
-    std::ofstream f(o.json);
-    if (!f)
-      throw OutputError(fmt::format("{}: cannot write the JSON file", o.json));
-    f << out.dump(2) << "\n";
-    f.close(); // a full disk shows only when the buffer is flushed
-    if (!f)
-      throw OutputError(fmt::format("{}: writing the JSON file failed", o.json));
-  }
-  if (!below.empty()) {
-    std::string list;
-    for (const std::string& b : below)
-      list += (list.empty() ? "" : ", ") + b;
-    std::fflush(stdout); // the figures first, then the verdict
-    fmt::print(stderr, "grugsim scene: agreement with Embree below {:.4f}%: {}\n",
-               100.0 * o.agree_threshold, list);
-    return STATUS_CHECK_FAILED;
-  }
-  return STATUS_OK;
+int run_scene(const SceneOptions& o) {
+  return SceneJob(o).run();
 }
 
 } // namespace
