@@ -6,6 +6,7 @@ add_library(grug_simt STATIC
   post_dominators.cpp
   reconvergence_table.cpp
   run_translator.cpp
+  run_translator_ops.cpp
   simt_cluster.cpp
   simt_cluster_timed.cpp
   simt_core.cpp

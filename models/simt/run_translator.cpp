@@ -4,6 +4,7 @@
 #include "models/cpu/fpu.h"
 #include "models/simt/global_memory.h"
 #include "models/simt/lane_memory.h"
+#include "models/simt/run_translator_ops.h"
 #include "models/simt/x86_encoder.h"
 
 #include <algorithm>
@@ -24,6 +25,13 @@ namespace {
 
 using cpu::Decoded;
 using cpu::Op;
+using run_ops::F_BASE;
+using run_ops::Kind;
+using run_ops::kind_of;
+using run_ops::Operands;
+using run_ops::operands;
+using run_ops::REGS;
+using run_ops::store_size;
 
 using namespace x86; // registers, conditions, Mem, Encoder
 
@@ -43,13 +51,6 @@ constexpr Reg X_HOST[] = {RSI, RDI, R8, R9, R10, R11, R12, R14, R15};
 /// xmm0 and xmm15 are scratch; xmm1..14 hold guest f registers.
 constexpr unsigned F_HOST_FIRST = 1, F_HOST_COUNT = 14, XMM_SCRATCH2 = 15;
 
-/// Whether the host has the fused multiply-add instructions (the same single rounding and
-/// flags as the interpreter's std::fma, which uses them too where they exist).
-bool host_has_fma() {
-  static const bool has = __builtin_cpu_supports("fma");
-  return has;
-}
-
 constexpr int32_t x_off(unsigned r) {
   return static_cast<int32_t>(offsetof(cpu::HartState, x) + 4 * r);
 }
@@ -58,168 +59,6 @@ constexpr int32_t f_off(unsigned r) {
 }
 Mem rz(int32_t off) {
   return {RSP, off};
-}
-
-/// Whether `op` is translated, and what it needs.
-enum class Kind { NONE, INT, LOAD, FLOAD, FP_HOST, FP_OTHER };
-
-Kind kind_of(const Decoded& d) {
-  switch (d.op) {
-  case Op::LUI:
-  case Op::AUIPC:
-  case Op::ADDI:
-  case Op::SLTI:
-  case Op::SLTIU:
-  case Op::XORI:
-  case Op::ORI:
-  case Op::ANDI:
-  case Op::SLLI:
-  case Op::SRLI:
-  case Op::SRAI:
-  case Op::ADD:
-  case Op::SUB:
-  case Op::SLL:
-  case Op::SLT:
-  case Op::SLTU:
-  case Op::XOR:
-  case Op::SRL:
-  case Op::SRA:
-  case Op::OR:
-  case Op::AND:
-  case Op::FENCE:
-  case Op::FENCE_I:
-  case Op::MUL:
-  case Op::MULH:
-  case Op::MULHSU:
-  case Op::MULHU:
-  case Op::DIV:
-  case Op::DIVU:
-  case Op::REM:
-  case Op::REMU:
-    return Kind::INT;
-  case Op::LB:
-  case Op::LH:
-  case Op::LW:
-  case Op::LBU:
-  case Op::LHU:
-    return Kind::LOAD;
-  case Op::FLW:
-    return Kind::FLOAD;
-  case Op::FMADD_S:
-  case Op::FMSUB_S:
-  case Op::FNMSUB_S:
-  case Op::FNMADD_S:
-    if (!host_has_fma())
-      return Kind::NONE;
-    [[fallthrough]];
-  case Op::FADD_S:
-  case Op::FSUB_S:
-  case Op::FMUL_S:
-  case Op::FDIV_S:
-  case Op::FSQRT_S:
-  case Op::FCVT_S_W:
-  case Op::FCVT_S_WU:
-    // Rounded on the host FPU: RNE only (the dynamic mode is checked per run).
-    return d.rm == cpu::fp::RNE || d.rm == cpu::fp::DYN ? Kind::FP_HOST : Kind::NONE;
-  case Op::FSGNJ_S:
-  case Op::FSGNJN_S:
-  case Op::FSGNJX_S:
-  case Op::FMIN_S:
-  case Op::FMAX_S:
-  case Op::FMV_X_W:
-  case Op::FMV_W_X:
-  case Op::FEQ_S:
-  case Op::FLT_S:
-  case Op::FLE_S:
-    return Kind::FP_OTHER;
-  default:
-    return Kind::NONE;
-  }
-}
-
-/// The bytes a store writes (0: not a store).
-unsigned store_size(const Decoded& d) {
-  switch (d.op) {
-  case Op::SB:
-    return 1;
-  case Op::SH:
-    return 2;
-  case Op::SW:
-  case Op::FSW:
-    return 4;
-  default:
-    return 0;
-  }
-}
-
-/// The registers a translated instruction reads and writes: index 0..32 for x, 64 + n for f,
-/// -1 for none.
-struct Operands {
-  int rd = -1, rs1 = -1, rs2 = -1, rs3 = -1;
-};
-constexpr int F = 64;
-
-Operands operands(const Decoded& d) {
-  const int x1 = d.rs1, x2 = d.rs2, xd = d.rd, f1 = F + d.rs1, f2 = F + d.rs2, fd = F + d.rd;
-  switch (d.op) {
-  case Op::LUI:
-  case Op::AUIPC:
-    return {xd, -1, -1};
-  case Op::ADDI:
-  case Op::SLTI:
-  case Op::SLTIU:
-  case Op::XORI:
-  case Op::ORI:
-  case Op::ANDI:
-  case Op::SLLI:
-  case Op::SRLI:
-  case Op::SRAI:
-  case Op::LB:
-  case Op::LH:
-  case Op::LW:
-  case Op::LBU:
-  case Op::LHU:
-    return {xd, x1, -1};
-  case Op::FENCE:
-  case Op::FENCE_I:
-    return {};
-  case Op::FLW:
-  case Op::FCVT_S_W:
-  case Op::FCVT_S_WU:
-  case Op::FMV_W_X:
-    return {fd, x1, -1};
-  case Op::FSQRT_S:
-    return {fd, f1, -1};
-  case Op::FMV_X_W:
-    return {xd, f1, -1};
-  case Op::FMADD_S:
-  case Op::FMSUB_S:
-  case Op::FNMSUB_S:
-  case Op::FNMADD_S:
-    return {fd, f1, f2, F + d.rs3};
-  case Op::FADD_S:
-  case Op::FSUB_S:
-  case Op::FMUL_S:
-  case Op::FDIV_S:
-  case Op::FSGNJ_S:
-  case Op::FSGNJN_S:
-  case Op::FSGNJX_S:
-  case Op::FMIN_S:
-  case Op::FMAX_S:
-    return {fd, f1, f2};
-  case Op::FEQ_S:
-  case Op::FLT_S:
-  case Op::FLE_S:
-    return {xd, f1, f2};
-  case Op::SB:
-  case Op::SH:
-  case Op::SW:
-    return {-1, x1, x2};
-  case Op::FSW:
-    return {-1, x1, f2};
-  default: // the integer register-register operations
-    return {xd, x1, x2};
-  }
 }
 
 /// A guest register's home during the run: a host register (GPR or xmm) or its HartState word.
@@ -238,15 +77,15 @@ public:
     std::fill(std::begin(m_host), std::end(m_host), -1);
   }
 
-  /// Gives guest register `g` (0..31 x, F + n f) host register `host` for the run.
+  /// Gives guest register `g` (0..31 x, F_BASE + n f) host register `host` for the run.
   void assign(int g, int host) { m_host[g] = static_cast<int8_t>(host); }
   Loc loc(int g) const {
     if (m_host[g] >= 0)
       return {true, static_cast<unsigned>(m_host[g]), {}};
-    return {false, 0, {LANE_STATE, g >= F ? f_off(g - F) : x_off(g)}};
+    return {false, 0, {LANE_STATE, g >= F_BASE ? f_off(g - F_BASE) : x_off(g)}};
   }
   Loc X(unsigned r) const { return loc(static_cast<int>(r)); }
-  Loc Fr(unsigned r) const { return loc(F + static_cast<int>(r)); }
+  Loc Fr(unsigned r) const { return loc(F_BASE + static_cast<int>(r)); }
 
   // Moves between a scratch GPR and a guest register.
   void get(Reg dst, const Loc& l) {
@@ -648,7 +487,7 @@ private:
   Encoder& e;
   const LaneMemory::Layout& m;
   std::vector<size_t>& bail;
-  int8_t m_host[F + 32];
+  int8_t m_host[REGS];
 };
 
 } // namespace
@@ -715,8 +554,8 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   // writes it.
   unsigned count = 0, loads = 0, saved = 0;
   bool ended_at_sp = false;
-  unsigned uses[F + 32] = {};
-  bool read_first[F + 32] = {}, written_reg[F + 32] = {};
+  unsigned uses[REGS] = {};
+  bool read_first[REGS] = {}, written_reg[REGS] = {};
   const auto count_reads = [&](const Operands& o) {
     for (int reg : {o.rs1, o.rs2, o.rs3})
       if (reg >= 0) {
@@ -739,8 +578,9 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
     count_reads(o);
     if (fresh) {
       written_reg[o.rd] = true;
-      t.save_off[saved++] = static_cast<uint16_t>(o.rd >= F ? f_off(static_cast<unsigned>(o.rd - F))
-                                                            : x_off(static_cast<unsigned>(o.rd)));
+      t.save_off[saved++] =
+          static_cast<uint16_t>(o.rd >= F_BASE ? f_off(static_cast<unsigned>(o.rd - F_BASE))
+                                               : x_off(static_cast<unsigned>(o.rd)));
     }
     if (o.rd >= 0)
       ++uses[o.rd];
@@ -773,7 +613,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   for (int g = 1; g < 32; ++g)
     if (uses[g])
       xs.push_back(g);
-  for (int g = F; g < F + 32; ++g)
+  for (int g = F_BASE; g < REGS; ++g)
     if (uses[g])
       fs.push_back(g);
   const auto by_uses = [&](int a, int b) { return uses[a] != uses[b] ? uses[a] > uses[b] : a < b; };
@@ -817,7 +657,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
       body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
   for (int g : fs)
     if (read_first[g])
-      body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F)}});
+      body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F_BASE)}});
   e.load64(RAX, rz(RZ_SAVE));
   for (unsigned i = 0; i < saved; ++i) {
     e.load32(RCX, {LANE_STATE, t.save_off[i]});
@@ -841,7 +681,7 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
       body.put({false, 0, {LANE_STATE, x_off(g)}}, static_cast<Reg>(body.loc(g).reg));
   for (int g : fs)
     if (written_reg[g])
-      body.put_x({false, 0, {LANE_STATE, f_off(g - F)}}, body.loc(g).reg);
+      body.put_x({false, 0, {LANE_STATE, f_off(g - F_BASE)}}, body.loc(g).reg);
   // The next lane.
   e.alu_imm(0, SEGS, 4, true);
   e.load32(RAX, rz(RZ_LANE));
