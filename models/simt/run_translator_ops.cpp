@@ -107,67 +107,37 @@ unsigned store_size(const Decoded& d) {
 }
 
 Operands operands(const Decoded& d) {
-  const int x1 = d.rs1, x2 = d.rs2, xd = d.rd, f1 = F_BASE + d.rs1, f2 = F_BASE + d.rs2,
-            fd = F_BASE + d.rd;
-  switch (d.op) {
-  case Op::LUI:
-  case Op::AUIPC:
-    return {xd, -1, -1};
-  case Op::ADDI:
-  case Op::SLTI:
-  case Op::SLTIU:
-  case Op::XORI:
-  case Op::ORI:
-  case Op::ANDI:
-  case Op::SLLI:
-  case Op::SRLI:
-  case Op::SRAI:
-  case Op::LB:
-  case Op::LH:
-  case Op::LW:
-  case Op::LBU:
-  case Op::LHU:
-    return {xd, x1, -1};
-  case Op::FENCE:
-  case Op::FENCE_I:
-    return {};
-  case Op::FLW:
-  case Op::FCVT_S_W:
-  case Op::FCVT_S_WU:
-  case Op::FMV_W_X:
-    return {fd, x1, -1};
-  case Op::FSQRT_S:
-    return {fd, f1, -1};
-  case Op::FMV_X_W:
-    return {xd, f1, -1};
-  case Op::FMADD_S:
-  case Op::FMSUB_S:
-  case Op::FNMSUB_S:
-  case Op::FNMADD_S:
-    return {fd, f1, f2, F_BASE + d.rs3};
-  case Op::FADD_S:
-  case Op::FSUB_S:
-  case Op::FMUL_S:
-  case Op::FDIV_S:
-  case Op::FSGNJ_S:
-  case Op::FSGNJN_S:
-  case Op::FSGNJX_S:
-  case Op::FMIN_S:
-  case Op::FMAX_S:
-    return {fd, f1, f2};
-  case Op::FEQ_S:
-  case Op::FLT_S:
-  case Op::FLE_S:
-    return {xd, f1, f2};
-  case Op::SB:
-  case Op::SH:
-  case Op::SW:
-    return {-1, x1, x2};
-  case Op::FSW:
-    return {-1, x1, f2};
-  default: // the integer register-register operations
-    return {xd, x1, x2};
-  }
+  // The decode table's operand template names them (its letters: insn_table.inc).
+  Operands o;
+  for (const char* t = cpu::insn_info(d.op).operands; *t; ++t)
+    switch (*t) {
+    case 'D':
+      o.rd = d.rd;
+      break;
+    case 'S':
+    case 'o': // imm(rs1): a load's or jalr's address
+    case 'p': // imm(rs1): a store's address
+      o.rs1 = d.rs1;
+      break;
+    case 'T':
+      o.rs2 = d.rs2;
+      break;
+    case 'd':
+      o.rd = F_BASE + d.rd;
+      break;
+    case 's':
+      o.rs1 = F_BASE + d.rs1;
+      break;
+    case 't':
+      o.rs2 = F_BASE + d.rs2;
+      break;
+    case 'r':
+      o.rs3 = F_BASE + d.rs3;
+      break;
+    default: // immediates, CSR, rounding mode, punctuation
+      break;
+    }
+  return o;
 }
 
 } // namespace simt::run_ops

@@ -23,7 +23,8 @@ constexpr int REGS = F_BASE + 32;
 struct Operands {
   int rd = -1, rs1 = -1, rs2 = -1, rs3 = -1;
 };
-/// Those of an instruction kind_of() translates or a store.
+/// Those of an instruction kind_of() translates or a store, read from the decode table's
+/// operand template (cpu::InsnInfo::operands), as the disassembler and the trace read them.
 Operands operands(const cpu::Decoded& d);
 
 } // namespace simt::run_ops
