@@ -147,7 +147,56 @@ public:
       e.ucomiss_mem(x, l.mem);
   }
 
+  /// The code of `d` at `pc`, an instruction kind_of() translates; `load_index`: the loads
+  /// before it in the run.
   void insn(const Decoded& d, uint32_t pc, unsigned load_index) {
+    switch (kind_of(d)) {
+    case Kind::INT:
+      return integer(d, pc);
+    case Kind::LOAD:
+    case Kind::FLOAD:
+      return load_insn(d, load_index);
+    case Kind::FP_HOST:
+      return fp_host(d);
+    case Kind::FP_OTHER:
+      return fp_other(d);
+    case Kind::NONE:
+      break;
+    }
+    untranslated();
+  }
+
+  /// The run's last instruction, a store of `size` bytes: staged in the lane's StagedStore
+  /// (RZ_STORE), or, when the lane cannot stage it (misaligned, stack overflow, no DMI page),
+  /// RunLanes::store_refused set and the lane goes on (the interpreter runs the store).
+  void store(const Decoded& d, unsigned size) {
+    std::vector<size_t> refuse;
+    access(d, size, refuse);
+    e.load64(RCX, rz(RZ_STORE));
+    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
+    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
+    e.alu_rr(0x01, RDX, RAX, true); // the host address
+    e.store64({RCX, static_cast<int32_t>(offsetof(StagedStore, host))}, RDX);
+    if (d.op == Op::FSW)
+      get_f(RAX, Fr(d.rs2));
+    else
+      get(RAX, X(d.rs2));
+    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, value))}, RAX);
+    const size_t done = e.jmp();
+    for (size_t at : refuse)
+      e.bind(at);
+    e.load64(RCX, rz(RZ_ARGS));
+    e.store_imm32({RCX, static_cast<int32_t>(offsetof(RunLanes, store_refused))}, 1);
+    e.bind(done);
+  }
+
+private:
+  [[noreturn]] static void untranslated() {
+    throw std::logic_error("RunEmitter: an instruction that kind_of() does not translate");
+  }
+
+  /// RV32I but control, CSR and system instructions; M through mul_div().
+  void integer(const Decoded& d, uint32_t pc) {
     const uint32_t imm = static_cast<uint32_t>(d.imm);
     switch (d.op) {
     case Op::LUI:
@@ -204,6 +253,21 @@ public:
     case Op::FENCE_I: // (the decode cache is kept coherent on every store)
       return;
     case Op::MUL:
+    case Op::MULH:
+    case Op::MULHSU:
+    case Op::MULHU:
+    case Op::DIV:
+    case Op::DIVU:
+    case Op::REM:
+    case Op::REMU:
+      return mul_div(d);
+    default:
+      untranslated();
+    }
+  }
+  void mul_div(const Decoded& d) {
+    switch (d.op) {
+    case Op::MUL:
       get(RAX, X(d.rs1));
       imul(RAX, X(d.rs2));
       return put(X(d.rd), RAX);
@@ -221,29 +285,35 @@ public:
       e.imul_rr64(RAX, RCX);
       e.shift_imm(5, RAX, 32, true);
       return put(X(d.rd), RAX);
-    case Op::DIV:
-    case Op::DIVU:
-    case Op::REM:
-    case Op::REMU: {
-      // A zero divisor or INT32_MIN / -1 gives up (the interpreter has RISC-V's results).
-      const bool is_signed = d.op == Op::DIV || d.op == Op::REM;
-      get(RCX, X(d.rs2));
-      get(RAX, X(d.rs1));
-      e.test_rr(RCX, RCX);
-      bail.push_back(e.jcc(E));
-      if (is_signed) {
-        e.alu_imm(7, RCX, ~0u);
-        const size_t ok = e.jcc(NE);
-        e.alu_imm(7, RAX, 0x80000000u);
-        bail.push_back(e.jcc(E));
-        e.bind(ok);
-        e.cdq();
-      } else {
-        e.alu_rr(0x31, RDX, RDX);
-      }
-      e.div(RCX, is_signed);
-      return put(X(d.rd), d.op == Op::DIV || d.op == Op::DIVU ? RAX : RDX);
+    default:
+      return div_rem(d);
     }
+  }
+  /// DIV, DIVU, REM, REMU. A zero divisor or INT32_MIN / -1 gives up (the interpreter has
+  /// RISC-V's results).
+  void div_rem(const Decoded& d) {
+    const bool is_signed = d.op == Op::DIV || d.op == Op::REM;
+    get(RCX, X(d.rs2));
+    get(RAX, X(d.rs1));
+    e.test_rr(RCX, RCX);
+    bail.push_back(e.jcc(E));
+    if (is_signed) {
+      e.alu_imm(7, RCX, ~0u);
+      const size_t ok = e.jcc(NE);
+      e.alu_imm(7, RAX, 0x80000000u);
+      bail.push_back(e.jcc(E));
+      e.bind(ok);
+      e.cdq();
+    } else {
+      e.alu_rr(0x31, RDX, RDX);
+    }
+    e.div(RCX, is_signed);
+    put(X(d.rd), d.op == Op::DIV || d.op == Op::DIVU ? RAX : RDX);
+  }
+
+  /// LB, LBU, LH, LHU, LW, FLW.
+  void load_insn(const Decoded& d, unsigned load_index) {
+    switch (d.op) {
     case Op::LB:
       return load(
           d, load_index, 1, [&](Reg r, const Mem& a) { e.movsx8(r, a); }, false);
@@ -262,6 +332,14 @@ public:
     case Op::FLW:
       return load(
           d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, true);
+    default:
+      untranslated();
+    }
+  }
+
+  /// The F arithmetic rounded on the host FPU.
+  void fp_host(const Decoded& d) {
+    switch (d.op) {
     case Op::FMADD_S:
       return fp_fma(0xa9, d); // a * b + c
     case Op::FMSUB_S:
@@ -294,6 +372,14 @@ public:
       e.xorps(0, 0);
       e.cvtsi2ss_r64(0, RAX);
       return put_x(Fr(d.rd), 0);
+    default:
+      untranslated();
+    }
+  }
+
+  /// The F instructions without rounding: sign injection, moves, compares, fmin/fmax.
+  void fp_other(const Decoded& d) {
+    switch (d.op) {
     case Op::FSGNJ_S:
     case Op::FSGNJN_S:
     case Op::FSGNJX_S:
@@ -315,41 +401,45 @@ public:
     case Op::FEQ_S:
     case Op::FLT_S:
     case Op::FLE_S:
-      // A NaN operand gives up (its flags are the interpreter's); ucomiss raises no IEEE flag
-      // on ordered operands.
-      e.alu_rr(0x31, RCX, RCX);
-      get_x(0, Fr(d.rs1));
-      ucomiss(0, Fr(d.rs2)); // ordered: CF a < b, ZF a == b
-      bail.push_back(e.jcc(P));
-      e.setcc(d.op == Op::FEQ_S ? E : d.op == Op::FLT_S ? B : BE, RCX);
-      return put(X(d.rd), RCX);
+      return fp_compare(d);
     case Op::FMIN_S:
-    case Op::FMAX_S: {
-      // A NaN operand gives up; equal operands (+0 and -0, or the same value): fmin takes the
-      // sign of either (or), fmax of both (and).
-      const bool is_max = d.op == Op::FMAX_S;
-      get_x(0, Fr(d.rs1));
-      ucomiss(0, Fr(d.rs2));
-      bail.push_back(e.jcc(P));
-      get_f(RAX, Fr(d.rs1)); // (moves keep the flags)
-      get_f(RCX, Fr(d.rs2));
-      const size_t ne = e.jcc(NE);
-      e.alu_rr(is_max ? 0x21 : 0x09, RAX, RCX);
-      const size_t done = e.jmp();
-      e.bind(ne);
-      // rs1 < rs2 (below): fmin keeps rax, fmax takes rcx; above: the other way.
-      const size_t keep = e.jcc(is_max ? A : B);
-      e.mov_rr32(RAX, RCX);
-      e.bind(keep);
-      e.bind(done);
-      return put_f(Fr(d.rd), RAX);
-    }
+    case Op::FMAX_S:
+      return fp_min_max(d);
     default:
-      throw std::logic_error("RunEmitter: an instruction that kind_of() does not translate");
+      untranslated();
     }
   }
+  /// FEQ, FLT, FLE. A NaN operand gives up (its flags are the interpreter's); ucomiss raises
+  /// no IEEE flag on ordered operands.
+  void fp_compare(const Decoded& d) {
+    e.alu_rr(0x31, RCX, RCX);
+    get_x(0, Fr(d.rs1));
+    ucomiss(0, Fr(d.rs2)); // ordered: CF a < b, ZF a == b
+    bail.push_back(e.jcc(P));
+    e.setcc(d.op == Op::FEQ_S ? E : d.op == Op::FLT_S ? B : BE, RCX);
+    put(X(d.rd), RCX);
+  }
+  /// FMIN, FMAX. A NaN operand gives up; equal operands (+0 and -0, or the same value): fmin
+  /// takes the sign of either (or), fmax of both (and).
+  void fp_min_max(const Decoded& d) {
+    const bool is_max = d.op == Op::FMAX_S;
+    get_x(0, Fr(d.rs1));
+    ucomiss(0, Fr(d.rs2));
+    bail.push_back(e.jcc(P));
+    get_f(RAX, Fr(d.rs1)); // (moves keep the flags)
+    get_f(RCX, Fr(d.rs2));
+    const size_t ne = e.jcc(NE);
+    e.alu_rr(is_max ? 0x21 : 0x09, RAX, RCX);
+    const size_t done = e.jmp();
+    e.bind(ne);
+    // rs1 < rs2 (below): fmin keeps rax, fmax takes rcx; above: the other way.
+    const size_t keep = e.jcc(is_max ? A : B);
+    e.mov_rr32(RAX, RCX);
+    e.bind(keep);
+    e.bind(done);
+    put_f(Fr(d.rd), RAX);
+  }
 
-private:
   void imul(Reg dst, const Loc& l) {
     if (l.in_reg)
       e.imul_rr(dst, static_cast<Reg>(l.reg));
@@ -418,32 +508,6 @@ private:
       put(X(d.rd), RCX);
   }
 
-public:
-  /// The run's last instruction, a store of `size` bytes: staged in the lane's StagedStore
-  /// (RZ_STORE), or, when the lane cannot stage it (misaligned, stack overflow, no DMI page),
-  /// RunLanes::store_refused set and the lane goes on (the interpreter runs the store).
-  void store(const Decoded& d, unsigned size) {
-    std::vector<size_t> refuse;
-    access(d, size, refuse);
-    e.load64(RCX, rz(RZ_STORE));
-    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
-    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
-    e.alu_rr(0x01, RDX, RAX, true); // the host address
-    e.store64({RCX, static_cast<int32_t>(offsetof(StagedStore, host))}, RDX);
-    if (d.op == Op::FSW)
-      get_f(RAX, Fr(d.rs2));
-    else
-      get(RAX, X(d.rs2));
-    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, value))}, RAX);
-    const size_t done = e.jmp();
-    for (size_t at : refuse)
-      e.bind(at);
-    e.load64(RCX, rz(RZ_ARGS));
-    e.store_imm32({RCX, static_cast<int32_t>(offsetof(RunLanes, store_refused))}, 1);
-    e.bind(done);
-  }
-
-private:
   /// The lane's access of `size` bytes at x[rs1] + imm: eax its physical address, rdx its DMI
   /// page; a misaligned address, a stack overflow or a page without DMI jumps to one of `out`.
   void access(const Decoded& d, unsigned size, std::vector<size_t>& out) {
