@@ -554,6 +554,202 @@ private:
   int8_t m_host[REGS];
 };
 
+/// The prefix of a run that is translated (up to the first word it does not handle, and within
+/// the table sizes) and, per guest register, its uses and whether the prefix reads it before it
+/// writes it.
+struct Prefix {
+  unsigned count = 0, loads = 0, saved = 0;
+  unsigned stored = 0; ///< its last instruction is a store of this many bytes (0: none)
+  unsigned uses[REGS] = {};
+  bool read_first[REGS] = {}, written[REGS] = {};
+};
+
+/// The prefix of the `len` words `d`; sets `t`'s save_off, host_fp, uses_fp and store_size.
+/// `end_after_sp`: it ends after the first word whose rd field is sp.
+Prefix scan_prefix(RunTranslator::Run& t, const Decoded* d, uint32_t len, bool end_after_sp) {
+  Prefix p;
+  bool ended_at_sp = false;
+  const auto count_reads = [&](const Operands& o) {
+    for (int reg : {o.rs1, o.rs2, o.rs3})
+      if (reg >= 0) {
+        ++p.uses[reg];
+        p.read_first[reg] |= !p.written[reg];
+      }
+  };
+  for (; p.count < len; ++p.count) {
+    const Decoded& w = d[p.count];
+    const Kind k = kind_of(w);
+    if (k == Kind::NONE)
+      break;
+    const bool is_load = k == Kind::LOAD || k == Kind::FLOAD;
+    if (is_load && p.loads == RunTranslator::MAX_LOADS)
+      break;
+    const Operands o = operands(w);
+    const bool fresh = o.rd >= 0 && o.rd != cpu::X_SINK && !p.written[o.rd];
+    if (fresh && p.saved == RunTranslator::MAX_SAVED)
+      break;
+    count_reads(o);
+    if (fresh) {
+      p.written[o.rd] = true;
+      t.save_off[p.saved++] =
+          static_cast<uint16_t>(o.rd >= F_BASE ? f_off(static_cast<unsigned>(o.rd - F_BASE))
+                                               : x_off(static_cast<unsigned>(o.rd)));
+    }
+    if (o.rd >= 0)
+      ++p.uses[o.rd];
+    p.loads += is_load;
+    t.host_fp |= k == Kind::FP_HOST;
+    t.uses_fp |= k == Kind::FP_HOST || k == Kind::FP_OTHER || k == Kind::FLOAD;
+    if (end_after_sp && w.rd == SP_FIELD) {
+      ended_at_sp = true; // (an f2 destination too, as the run loop counts it)
+      ++p.count;
+      break;
+    }
+  }
+  // The store that ends the run, staged (it needs its operands; it writes no register).
+  p.stored = p.count < len && !ended_at_sp ? store_size(d[p.count]) : 0;
+  if (p.stored) {
+    count_reads(operands(d[p.count]));
+    t.uses_fp |= d[p.count].op == Op::FSW;
+    t.store_size = static_cast<uint8_t>(p.stored);
+    ++p.count;
+  }
+  return p;
+}
+
+/// The guest registers held in host registers during a lane's run.
+struct HostRegs {
+  std::vector<int> xs, fs;
+};
+
+/// Host registers for the most used guest registers (x0 and the sink stay in memory).
+HostRegs assign_host_registers(const Prefix& p, RunEmitter& body) {
+  HostRegs h;
+  for (int g = 1; g < 32; ++g)
+    if (p.uses[g])
+      h.xs.push_back(g);
+  for (int g = F_BASE; g < REGS; ++g)
+    if (p.uses[g])
+      h.fs.push_back(g);
+  const auto by_uses = [&](int a, int b) {
+    return p.uses[a] != p.uses[b] ? p.uses[a] > p.uses[b] : a < b;
+  };
+  std::sort(h.xs.begin(), h.xs.end(), by_uses);
+  std::sort(h.fs.begin(), h.fs.end(), by_uses);
+  h.xs.resize(std::min(h.xs.size(), std::size(X_HOST)));
+  h.fs.resize(std::min<size_t>(h.fs.size(), F_HOST_COUNT));
+  for (size_t i = 0; i < h.xs.size(); ++i)
+    body.assign(h.xs[i], X_HOST[i]);
+  for (size_t i = 0; i < h.fs.size(); ++i)
+    body.assign(h.fs[i], static_cast<int>(F_HOST_FIRST + i));
+  return h;
+}
+
+/// The callee-saved registers; the arguments in the red zone; lane 0.
+void emit_prologue(Encoder& e) {
+  for (Reg reg : {RBX, RBP, R12, R13, R14, R15})
+    e.push(reg);
+  e.store64(rz(RZ_ARGS), RDI);
+  e.load64(PAGES, {RDI, static_cast<int32_t>(offsetof(RunLanes, pages))});
+  e.load64(RAX, {RDI, static_cast<int32_t>(offsetof(RunLanes, save))});
+  e.store64(rz(RZ_SAVE), RAX);
+  e.load64(SEGS, {RDI, static_cast<int32_t>(offsetof(RunLanes, segs))});
+  e.store_imm32(rz(RZ_LANE), 0);
+}
+
+/// The lane: its state and slot (and StagedStore); its registers into host registers; the
+/// registers the run writes, saved (`save_off`).
+void emit_lane_entry(Encoder& e, RunEmitter& body, const Prefix& p, const HostRegs& h,
+                     const uint16_t* save_off) {
+  e.load64(RCX, rz(RZ_ARGS));
+  e.load32(RAX, rz(RZ_LANE));
+  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, state))});
+  e.load64(LANE_STATE, {RDX, 0, RAX, 8});
+  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, slot))});
+  e.load32(RDX, {RDX, 0, RAX, 4});
+  e.store32(rz(RZ_SLOT), RDX);
+  if (p.stored) {
+    e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, store))});
+    e.shift_imm(4, RAX, 4, true); // lane * sizeof(StagedStore)
+    e.alu_rr(0x01, RDX, RAX, true);
+    e.store64(rz(RZ_STORE), RDX);
+  }
+  // (A register the run writes before it reads it needs no load: every write is taken.)
+  for (int g : h.xs)
+    if (p.read_first[g])
+      body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
+  for (int g : h.fs)
+    if (p.read_first[g])
+      body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F_BASE)}});
+  e.load64(RAX, rz(RZ_SAVE));
+  for (unsigned i = 0; i < p.saved; ++i) {
+    e.load32(RCX, {LANE_STATE, save_off[i]});
+    e.store32({RAX, static_cast<int32_t>(4 * i)}, RCX);
+  }
+  if (p.saved) {
+    e.lea(RAX, {RAX, static_cast<int32_t>(4 * p.saved)}, true);
+    e.store64(rz(RZ_SAVE), RAX);
+  }
+}
+
+/// The registers the run wrote, back from host registers.
+void emit_lane_exit(RunEmitter& body, const Prefix& p, const HostRegs& h) {
+  for (int g : h.xs)
+    if (p.written[g])
+      body.put({false, 0, {LANE_STATE, x_off(g)}}, static_cast<Reg>(body.loc(g).reg));
+  for (int g : h.fs)
+    if (p.written[g])
+      body.put_x({false, 0, {LANE_STATE, f_off(g - F_BASE)}}, body.loc(g).reg);
+}
+
+/// The next lane (back to `loop`) until RunLanes::n; returns 0, or on a jump in `bail`
+/// 1 + the lane.
+void emit_epilogue(Encoder& e, size_t loop, const std::vector<size_t>& bail) {
+  e.alu_imm(0, SEGS, 4, true);
+  e.load32(RAX, rz(RZ_LANE));
+  e.inc(RAX);
+  e.store32(rz(RZ_LANE), RAX);
+  e.load64(RCX, rz(RZ_ARGS));
+  e.alu_mem(0x3b, RAX, {RCX, static_cast<int32_t>(offsetof(RunLanes, n))});
+  e.jcc_to(B, loop);
+  e.alu_rr(0x31, RAX, RAX);
+  const size_t out = e.here();
+  for (Reg reg : {R15, R14, R13, R12, RBP, RBX})
+    e.pop(reg);
+  e.ret();
+  // Give up: 1 + the lane.
+  const size_t give_up = e.here();
+  e.load32(RAX, rz(RZ_LANE));
+  e.inc(RAX);
+  e.bind(e.jmp(), out);
+  for (size_t at : bail)
+    e.bind(at, give_up);
+}
+
+/// The host code of prefix `p` of the run at `pc` (`d`: its words; `save_off`: the saved
+/// registers' offsets), a RunTranslator::Code.
+std::vector<uint8_t> emit_run(const Prefix& p, const uint16_t* save_off, const Decoded* d,
+                              uint32_t pc, const LaneMemory::Layout& layout) {
+  Encoder e;
+  std::vector<size_t> bail;
+  RunEmitter body(e, layout, bail);
+  const HostRegs h = assign_host_registers(p, body);
+  emit_prologue(e);
+  const size_t loop = e.here();
+  emit_lane_entry(e, body, p, h, save_off);
+  unsigned li = 0;
+  for (unsigned i = 0; i < p.count - (p.stored ? 1 : 0); ++i) {
+    const Kind k = kind_of(d[i]);
+    body.insn(d[i], pc + 4 * i, li);
+    li += k == Kind::LOAD || k == Kind::FLOAD;
+  }
+  if (p.stored)
+    body.store(d[p.count - 1], p.stored);
+  emit_lane_exit(body, p, h);
+  emit_epilogue(e, loop, bail);
+  return std::move(e.code);
+}
+
 } // namespace
 
 bool RunTranslator::available() {
@@ -613,177 +809,27 @@ void RunTranslator::translate(Run& r, uint32_t pc, uint32_t len, const cpu::Deco
   r = t; // (not translated, until it is)
   if (!m_arena)
     return;
-  // The prefix of the run that is translated: up to the first word it does not handle, and
-  // within the table sizes. Per guest register: uses, and whether the run reads it before it
-  // writes it.
-  unsigned count = 0, loads = 0, saved = 0;
-  bool ended_at_sp = false;
-  unsigned uses[REGS] = {};
-  bool read_first[REGS] = {}, written_reg[REGS] = {};
-  const auto count_reads = [&](const Operands& o) {
-    for (int reg : {o.rs1, o.rs2, o.rs3})
-      if (reg >= 0) {
-        ++uses[reg];
-        read_first[reg] |= !written_reg[reg];
-      }
-  };
-  for (; count < len; ++count) {
-    const Decoded& w = d[count];
-    const Kind k = kind_of(w);
-    if (k == Kind::NONE)
-      break;
-    const bool is_load = k == Kind::LOAD || k == Kind::FLOAD;
-    if (is_load && loads == MAX_LOADS)
-      break;
-    const Operands o = operands(w);
-    const bool fresh = o.rd >= 0 && o.rd != cpu::X_SINK && !written_reg[o.rd];
-    if (fresh && saved == MAX_SAVED)
-      break;
-    count_reads(o);
-    if (fresh) {
-      written_reg[o.rd] = true;
-      t.save_off[saved++] =
-          static_cast<uint16_t>(o.rd >= F_BASE ? f_off(static_cast<unsigned>(o.rd - F_BASE))
-                                               : x_off(static_cast<unsigned>(o.rd)));
-    }
-    if (o.rd >= 0)
-      ++uses[o.rd];
-    loads += is_load;
-    t.host_fp |= k == Kind::FP_HOST;
-    t.uses_fp |= k == Kind::FP_HOST || k == Kind::FP_OTHER || k == Kind::FLOAD;
-    if (m_end_after_sp && w.rd == SP_FIELD) {
-      ended_at_sp = true; // (an f2 destination too, as the run loop counts it)
-      ++count;
-      break;
-    }
-  }
-  // The store that ends the run, staged (it needs its operands; it writes no register).
-  const unsigned stored = count < len && !ended_at_sp ? store_size(d[count]) : 0;
-  if (stored) {
-    count_reads(operands(d[count]));
-    t.uses_fp |= d[count].op == Op::FSW;
-    t.store_size = static_cast<uint8_t>(stored);
-    ++count;
-  }
-  if (count < MIN_LENGTH)
+  const Prefix p = scan_prefix(t, d, len, m_end_after_sp);
+  if (p.count < MIN_LENGTH)
     return;
-
-  const LaneMemory::Layout layout = m_memory.layout();
-  Encoder e;
-  std::vector<size_t> bail;
-  RunEmitter body(e, layout, bail);
-  // Host registers for the most used guest registers (x0 and the sink stay in memory).
-  std::vector<int> xs, fs;
-  for (int g = 1; g < 32; ++g)
-    if (uses[g])
-      xs.push_back(g);
-  for (int g = F_BASE; g < REGS; ++g)
-    if (uses[g])
-      fs.push_back(g);
-  const auto by_uses = [&](int a, int b) { return uses[a] != uses[b] ? uses[a] > uses[b] : a < b; };
-  std::sort(xs.begin(), xs.end(), by_uses);
-  std::sort(fs.begin(), fs.end(), by_uses);
-  xs.resize(std::min(xs.size(), std::size(X_HOST)));
-  fs.resize(std::min<size_t>(fs.size(), F_HOST_COUNT));
-  for (size_t i = 0; i < xs.size(); ++i)
-    body.assign(xs[i], X_HOST[i]);
-  for (size_t i = 0; i < fs.size(); ++i)
-    body.assign(fs[i], static_cast<int>(F_HOST_FIRST + i));
-
-  // Prologue: the callee-saved registers; the arguments in the red zone.
-  for (Reg reg : {RBX, RBP, R12, R13, R14, R15})
-    e.push(reg);
-  e.store64(rz(RZ_ARGS), RDI);
-  e.load64(PAGES, {RDI, static_cast<int32_t>(offsetof(RunLanes, pages))});
-  e.load64(RAX, {RDI, static_cast<int32_t>(offsetof(RunLanes, save))});
-  e.store64(rz(RZ_SAVE), RAX);
-  e.load64(SEGS, {RDI, static_cast<int32_t>(offsetof(RunLanes, segs))});
-  e.store_imm32(rz(RZ_LANE), 0);
-  const size_t loop = e.here();
-  // The lane: its state and slot; its registers into host registers; the registers the run
-  // writes, saved.
-  e.load64(RCX, rz(RZ_ARGS));
-  e.load32(RAX, rz(RZ_LANE));
-  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, state))});
-  e.load64(LANE_STATE, {RDX, 0, RAX, 8});
-  e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, slot))});
-  e.load32(RDX, {RDX, 0, RAX, 4});
-  e.store32(rz(RZ_SLOT), RDX);
-  if (stored) {
-    e.load64(RDX, {RCX, static_cast<int32_t>(offsetof(RunLanes, store))});
-    e.shift_imm(4, RAX, 4, true); // lane * sizeof(StagedStore)
-    e.alu_rr(0x01, RDX, RAX, true);
-    e.store64(rz(RZ_STORE), RDX);
-  }
-  // (A register the run writes before it reads it needs no load: every write is taken.)
-  for (int g : xs)
-    if (read_first[g])
-      body.get(static_cast<Reg>(body.loc(g).reg), {false, 0, {LANE_STATE, x_off(g)}});
-  for (int g : fs)
-    if (read_first[g])
-      body.get_x(body.loc(g).reg, {false, 0, {LANE_STATE, f_off(g - F_BASE)}});
-  e.load64(RAX, rz(RZ_SAVE));
-  for (unsigned i = 0; i < saved; ++i) {
-    e.load32(RCX, {LANE_STATE, t.save_off[i]});
-    e.store32({RAX, static_cast<int32_t>(4 * i)}, RCX);
-  }
-  if (saved) {
-    e.lea(RAX, {RAX, static_cast<int32_t>(4 * saved)}, true);
-    e.store64(rz(RZ_SAVE), RAX);
-  }
-  unsigned li = 0;
-  for (unsigned i = 0; i < count - (stored ? 1 : 0); ++i) {
-    const Kind k = kind_of(d[i]);
-    body.insn(d[i], pc + 4 * i, li);
-    li += k == Kind::LOAD || k == Kind::FLOAD;
-  }
-  if (stored)
-    body.store(d[count - 1], stored);
-  // The registers the run wrote, back from host registers.
-  for (int g : xs)
-    if (written_reg[g])
-      body.put({false, 0, {LANE_STATE, x_off(g)}}, static_cast<Reg>(body.loc(g).reg));
-  for (int g : fs)
-    if (written_reg[g])
-      body.put_x({false, 0, {LANE_STATE, f_off(g - F_BASE)}}, body.loc(g).reg);
-  // The next lane.
-  e.alu_imm(0, SEGS, 4, true);
-  e.load32(RAX, rz(RZ_LANE));
-  e.inc(RAX);
-  e.store32(rz(RZ_LANE), RAX);
-  e.load64(RCX, rz(RZ_ARGS));
-  e.alu_mem(0x3b, RAX, {RCX, static_cast<int32_t>(offsetof(RunLanes, n))});
-  e.jcc_to(B, loop);
-  e.alu_rr(0x31, RAX, RAX);
-  const size_t out = e.here();
-  for (Reg reg : {R15, R14, R13, R12, RBP, RBX})
-    e.pop(reg);
-  e.ret();
-  // Give up: 1 + the lane.
-  const size_t give_up = e.here();
-  e.load32(RAX, rz(RZ_LANE));
-  e.inc(RAX);
-  e.bind(e.jmp(), out);
-  for (size_t at : bail)
-    e.bind(at, give_up);
-
-  Code code = install(e.code);
+  const std::vector<uint8_t> host = emit_run(p, t.save_off, d, pc, m_memory.layout());
+  Code code = install(host);
   if (!code && m_arena) {
     // The arena is full: every translation goes (each is made again on its next use).
     std::fill(m_runs.begin(), m_runs.end(), Run{});
     m_used = 0;
-    code = install(e.code);
+    code = install(host);
   }
   if (!code) {
     r = t;
     return;
   }
-  t.count = count;
-  t.loads = loads;
-  t.saved = saved;
+  t.count = p.count;
+  t.loads = p.loads;
+  t.saved = p.saved;
   t.code = code;
-  const Kind last = kind_of(d[count - 1]);
-  t.last_load = !stored && (last == Kind::LOAD || last == Kind::FLOAD);
+  const Kind last = kind_of(d[p.count - 1]);
+  t.last_load = !p.stored && (last == Kind::LOAD || last == Kind::FLOAD);
   r = t;
   ++m_translated;
 }
