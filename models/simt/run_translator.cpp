@@ -68,8 +68,8 @@ struct Loc {
   Mem mem;
 };
 
-/// Emits the code of one run for one lane (LANE_STATE, SEGS, the red zone set); `bail`
-/// collects the jumps to the give-up exit.
+/// Emits a run's instructions for the lane in LANE_STATE (SEGS and the red zone set by
+/// emit_lane_entry()); `bail` collects the jumps to the give-up exit.
 class RunEmitter {
 public:
   RunEmitter(Encoder& e, const LaneMemory::Layout& layout, std::vector<size_t>& bail)

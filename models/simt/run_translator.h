@@ -1,25 +1,13 @@
 #pragma once
-/// Translation of a warp's sequential runs into x86-64 host code (functional mode).
-///
-/// The interpreter runs every instruction of a run on all its lanes before the next one, so a
-/// lane's registers live in memory and every instruction pays its dispatch and its lane loop.
-/// A translated run is one host function that runs the run's instructions lane after lane: the
-/// dispatch, the decoded fields and the lane memory's constants are in the code. It is exact
-/// because of what the run loop guarantees (docs/simt.md, "Translated runs"):
-///  - a run ends after its first store and so does a translation, so a translated run only
-///    reads memory, lane after lane what lockstep reads, up to its last instruction; when that
-///    is a store, each lane stages it (address, DMI page, value) and LaneMemory::replay_store()
-///    writes them after every lane ran (every lane's store after every lane's loads, as in
-///    lockstep), or the interpreter runs it when some lane could not stage it;
-///  - every load stores its segment in a table that LaneMemory::replay_load() counts after the
-///    lanes, with the coalescer's own rule and in its lane order;
-///  - anything the code does not handle itself (a misaligned or faulting address, a page
-///    without DMI, a stack overflow, a NaN compare operand, a division by zero or overflow, a
-///    host flag outside the flags every live lane holds) makes it give up: the caller puts the
-///    lanes' registers back (each lane saves the ones the run writes before it starts) and
-///    interprets the run, which then finds and reports what the interpreter always reports.
-/// Translation is available on x86-64 hosts (RunTranslator::available()); elsewhere runs are
-/// interpreted.
+/// Translation of a warp's sequential runs into x86-64 host code (functional mode): one host
+/// function runs a run's instructions lane after lane, with the decoded fields and the lane
+/// memory's constants in the code. It gives the interpreter's results and statistics bit for bit
+/// (docs/simt.md, "Translated runs"): only the last instruction may store (each lane stages it;
+/// LaneMemory::replay_store() writes them after every lane ran), LaneMemory::replay_load() counts
+/// the loads' segments after the lanes, and whatever the code does not handle makes the lane give
+/// up (the caller puts back the registers each lane saved and interprets the run). Per-operation
+/// facts: run_translator_ops.h; the encoder: x86_encoder.h. x86-64 Linux hosts only
+/// (RunTranslator::available()); elsewhere runs are interpreted.
 
 #include "models/cpu/decode_cache.h"
 #include "models/cpu/hart_state.h"
