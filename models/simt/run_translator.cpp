@@ -73,7 +73,7 @@ struct Loc {
 class RunEmitter {
 public:
   RunEmitter(Encoder& e, const LaneMemory::Layout& layout, std::vector<size_t>& bail)
-      : e(e), m(layout), bail(bail) {
+      : m_enc(e), m_layout(layout), m_bail(bail) {
     std::fill(std::begin(m_host), std::end(m_host), -1);
   }
 
@@ -84,67 +84,68 @@ public:
       return {true, static_cast<unsigned>(m_host[g]), {}};
     return {false, 0, {LANE_STATE, g >= F_BASE ? f_off(g - F_BASE) : x_off(g)}};
   }
-  Loc X(unsigned r) const { return loc(static_cast<int>(r)); }
-  Loc Fr(unsigned r) const { return loc(F_BASE + static_cast<int>(r)); }
+  /// The home of guest register x`r` / f`r`.
+  Loc x_reg(unsigned r) const { return loc(static_cast<int>(r)); }
+  Loc f_reg(unsigned r) const { return loc(F_BASE + static_cast<int>(r)); }
 
   // Moves between a scratch GPR and a guest register.
   void get(Reg dst, const Loc& l) {
     if (l.in_reg)
-      e.mov_rr32(dst, static_cast<Reg>(l.reg));
+      m_enc.mov_rr32(dst, static_cast<Reg>(l.reg));
     else
-      e.load32(dst, l.mem);
+      m_enc.load32(dst, l.mem);
   }
   void put(const Loc& l, Reg src) {
     if (l.in_reg)
-      e.mov_rr32(static_cast<Reg>(l.reg), src);
+      m_enc.mov_rr32(static_cast<Reg>(l.reg), src);
     else
-      e.store32(l.mem, src);
+      m_enc.store32(l.mem, src);
   }
   /// A guest f register to/from a scratch GPR (its bits).
   void get_f(Reg dst, const Loc& l) {
     if (l.in_reg)
-      e.movd_from_xmm(dst, l.reg);
+      m_enc.movd_from_xmm(dst, l.reg);
     else
-      e.load32(dst, l.mem);
+      m_enc.load32(dst, l.mem);
   }
   void put_f(const Loc& l, Reg src) {
     if (l.in_reg)
-      e.movd_to_xmm(l.reg, src);
+      m_enc.movd_to_xmm(l.reg, src);
     else
-      e.store32(l.mem, src);
+      m_enc.store32(l.mem, src);
   }
   /// A guest f register to/from xmm `x`.
   void get_x(unsigned x, const Loc& l) {
     if (l.in_reg)
-      e.movaps(x, l.reg);
+      m_enc.movaps(x, l.reg);
     else
-      e.movd_load(x, l.mem);
+      m_enc.movd_load(x, l.mem);
   }
   void put_x(const Loc& l, unsigned x) {
     if (l.in_reg)
-      e.movaps(l.reg, x);
+      m_enc.movaps(l.reg, x);
     else
-      e.movd_store(l.mem, x);
+      m_enc.movd_store(l.mem, x);
   }
   /// r32 op= guest register (the r32, r/m32 opcode forms: add 03, or 0b, and 23, sub 2b,
   /// xor 33, cmp 3b; imul 0f af).
   void alu(uint8_t opc, Reg dst, const Loc& l) {
     if (l.in_reg)
-      e.op_rr(0, false, {opc}, dst, l.reg);
+      m_enc.op_rr(0, false, {opc}, dst, l.reg);
     else
-      e.alu_mem(opc, dst, l.mem);
+      m_enc.alu_mem(opc, dst, l.mem);
   }
   void ss(uint8_t opc, unsigned x, const Loc& l) {
     if (l.in_reg)
-      e.ss_rr(opc, x, l.reg);
+      m_enc.ss_rr(opc, x, l.reg);
     else
-      e.ss_mem(opc, x, l.mem);
+      m_enc.ss_mem(opc, x, l.mem);
   }
   void ucomiss(unsigned x, const Loc& l) {
     if (l.in_reg)
-      e.ucomiss_rr(x, l.reg);
+      m_enc.ucomiss_rr(x, l.reg);
     else
-      e.ucomiss_mem(x, l.mem);
+      m_enc.ucomiss_mem(x, l.mem);
   }
 
   /// The code of `d` at `pc`, an instruction kind_of() translates; `load_index`: the loads
@@ -172,22 +173,22 @@ public:
   void store(const Decoded& d, unsigned size) {
     std::vector<size_t> refuse;
     access(d, size, refuse);
-    e.load64(RCX, rz(RZ_STORE));
-    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
-    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
-    e.alu_rr(0x01, RDX, RAX, true); // the host address
-    e.store64({RCX, static_cast<int32_t>(offsetof(StagedStore, host))}, RDX);
+    m_enc.load64(RCX, rz(RZ_STORE));
+    m_enc.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, paddr))}, RAX);
+    m_enc.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
+    m_enc.alu_rr(0x01, RDX, RAX, true); // the host address
+    m_enc.store64({RCX, static_cast<int32_t>(offsetof(StagedStore, host))}, RDX);
     if (d.op == Op::FSW)
-      get_f(RAX, Fr(d.rs2));
+      get_f(RAX, f_reg(d.rs2));
     else
-      get(RAX, X(d.rs2));
-    e.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, value))}, RAX);
-    const size_t done = e.jmp();
+      get(RAX, x_reg(d.rs2));
+    m_enc.store32({RCX, static_cast<int32_t>(offsetof(StagedStore, value))}, RAX);
+    const size_t done = m_enc.jmp();
     for (size_t at : refuse)
-      e.bind(at);
-    e.load64(RCX, rz(RZ_ARGS));
-    e.store_imm32({RCX, static_cast<int32_t>(offsetof(RunLanes, store_refused))}, 1);
-    e.bind(done);
+      m_enc.bind(at);
+    m_enc.load64(RCX, rz(RZ_ARGS));
+    m_enc.store_imm32({RCX, static_cast<int32_t>(offsetof(RunLanes, store_refused))}, 1);
+    m_enc.bind(done);
   }
 
 private:
@@ -201,8 +202,8 @@ private:
     switch (d.op) {
     case Op::LUI:
     case Op::AUIPC:
-      e.mov_imm32(RAX, d.op == Op::LUI ? imm : pc + imm);
-      return put(X(d.rd), RAX);
+      m_enc.mov_imm32(RAX, d.op == Op::LUI ? imm : pc + imm);
+      return put(x_reg(d.rd), RAX);
     case Op::ADDI:
       return alu_imm(0, d, imm);
     case Op::XORI:
@@ -213,17 +214,17 @@ private:
       return alu_imm(4, d, imm);
     case Op::SLTI:
     case Op::SLTIU:
-      e.alu_rr(0x31, RCX, RCX); // xor ecx, ecx (before the compare's flags)
-      get(RAX, X(d.rs1));
-      e.alu_imm(7, RAX, imm);
-      e.setcc(d.op == Op::SLTI ? L : B, RCX);
-      return put(X(d.rd), RCX);
+      m_enc.alu_rr(0x31, RCX, RCX); // xor ecx, ecx (before the compare's flags)
+      get(RAX, x_reg(d.rs1));
+      m_enc.alu_imm(7, RAX, imm);
+      m_enc.setcc(d.op == Op::SLTI ? L : B, RCX);
+      return put(x_reg(d.rd), RCX);
     case Op::SLLI:
     case Op::SRLI:
     case Op::SRAI:
-      get(RAX, X(d.rs1));
-      e.shift_imm(d.op == Op::SLLI ? 4 : d.op == Op::SRLI ? 5 : 7, RAX, d.rs2);
-      return put(X(d.rd), RAX);
+      get(RAX, x_reg(d.rs1));
+      m_enc.shift_imm(d.op == Op::SLLI ? 4 : d.op == Op::SRLI ? 5 : 7, RAX, d.rs2);
+      return put(x_reg(d.rd), RAX);
     case Op::ADD:
       return alu3(0x03, d);
     case Op::SUB:
@@ -238,17 +239,17 @@ private:
     case Op::SRL:
     case Op::SRA:
       // x86 masks a 32-bit shift count to 5 bits, as RV32 does.
-      get(RCX, X(d.rs2));
-      get(RAX, X(d.rs1));
-      e.shift_cl(d.op == Op::SLL ? 4 : d.op == Op::SRL ? 5 : 7, RAX);
-      return put(X(d.rd), RAX);
+      get(RCX, x_reg(d.rs2));
+      get(RAX, x_reg(d.rs1));
+      m_enc.shift_cl(d.op == Op::SLL ? 4 : d.op == Op::SRL ? 5 : 7, RAX);
+      return put(x_reg(d.rd), RAX);
     case Op::SLT:
     case Op::SLTU:
-      e.alu_rr(0x31, RCX, RCX);
-      get(RAX, X(d.rs1));
-      alu(0x3b, RAX, X(d.rs2));
-      e.setcc(d.op == Op::SLT ? L : B, RCX);
-      return put(X(d.rd), RCX);
+      m_enc.alu_rr(0x31, RCX, RCX);
+      get(RAX, x_reg(d.rs1));
+      alu(0x3b, RAX, x_reg(d.rs2));
+      m_enc.setcc(d.op == Op::SLT ? L : B, RCX);
+      return put(x_reg(d.rd), RCX);
     case Op::FENCE:
     case Op::FENCE_I: // (the decode cache is kept coherent on every store)
       return;
@@ -268,23 +269,23 @@ private:
   void mul_div(const Decoded& d) {
     switch (d.op) {
     case Op::MUL:
-      get(RAX, X(d.rs1));
-      imul(RAX, X(d.rs2));
-      return put(X(d.rd), RAX);
+      get(RAX, x_reg(d.rs1));
+      imul(RAX, x_reg(d.rs2));
+      return put(x_reg(d.rd), RAX);
     case Op::MULH:
     case Op::MULHSU:
     case Op::MULHU:
       // The 64-bit product of the sign- or zero-extended operands (|a| <= 2^31, b < 2^32 for
       // MULHSU: it fits), its high word.
-      get(RAX, X(d.rs1));
+      get(RAX, x_reg(d.rs1));
       if (d.op != Op::MULHU)
-        e.movsxd_rr(RAX, RAX);
-      get(RCX, X(d.rs2));
+        m_enc.movsxd_rr(RAX, RAX);
+      get(RCX, x_reg(d.rs2));
       if (d.op == Op::MULH)
-        e.movsxd_rr(RCX, RCX);
-      e.imul_rr64(RAX, RCX);
-      e.shift_imm(5, RAX, 32, true);
-      return put(X(d.rd), RAX);
+        m_enc.movsxd_rr(RCX, RCX);
+      m_enc.imul_rr64(RAX, RCX);
+      m_enc.shift_imm(5, RAX, 32, true);
+      return put(x_reg(d.rd), RAX);
     default:
       return div_rem(d);
     }
@@ -293,22 +294,22 @@ private:
   /// RISC-V's results).
   void div_rem(const Decoded& d) {
     const bool is_signed = d.op == Op::DIV || d.op == Op::REM;
-    get(RCX, X(d.rs2));
-    get(RAX, X(d.rs1));
-    e.test_rr(RCX, RCX);
-    bail.push_back(e.jcc(E));
+    get(RCX, x_reg(d.rs2));
+    get(RAX, x_reg(d.rs1));
+    m_enc.test_rr(RCX, RCX);
+    m_bail.push_back(m_enc.jcc(E));
     if (is_signed) {
-      e.alu_imm(7, RCX, ~0u);
-      const size_t ok = e.jcc(NE);
-      e.alu_imm(7, RAX, 0x80000000u);
-      bail.push_back(e.jcc(E));
-      e.bind(ok);
-      e.cdq();
+      m_enc.alu_imm(7, RCX, ~0u);
+      const size_t ok = m_enc.jcc(NE);
+      m_enc.alu_imm(7, RAX, 0x80000000u);
+      m_bail.push_back(m_enc.jcc(E));
+      m_enc.bind(ok);
+      m_enc.cdq();
     } else {
-      e.alu_rr(0x31, RDX, RDX);
+      m_enc.alu_rr(0x31, RDX, RDX);
     }
-    e.div(RCX, is_signed);
-    put(X(d.rd), d.op == Op::DIV || d.op == Op::DIVU ? RAX : RDX);
+    m_enc.div(RCX, is_signed);
+    put(x_reg(d.rd), d.op == Op::DIV || d.op == Op::DIVU ? RAX : RDX);
   }
 
   /// LB, LBU, LH, LHU, LW, FLW.
@@ -316,22 +317,22 @@ private:
     switch (d.op) {
     case Op::LB:
       return load(
-          d, load_index, 1, [&](Reg r, const Mem& a) { e.movsx8(r, a); }, false);
+          d, load_index, 1, [&](Reg r, const Mem& a) { m_enc.movsx8(r, a); }, false);
     case Op::LBU:
       return load(
-          d, load_index, 1, [&](Reg r, const Mem& a) { e.movzx8(r, a); }, false);
+          d, load_index, 1, [&](Reg r, const Mem& a) { m_enc.movzx8(r, a); }, false);
     case Op::LH:
       return load(
-          d, load_index, 2, [&](Reg r, const Mem& a) { e.movsx16(r, a); }, false);
+          d, load_index, 2, [&](Reg r, const Mem& a) { m_enc.movsx16(r, a); }, false);
     case Op::LHU:
       return load(
-          d, load_index, 2, [&](Reg r, const Mem& a) { e.movzx16(r, a); }, false);
+          d, load_index, 2, [&](Reg r, const Mem& a) { m_enc.movzx16(r, a); }, false);
     case Op::LW:
       return load(
-          d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, false);
+          d, load_index, 4, [&](Reg r, const Mem& a) { m_enc.load32(r, a); }, false);
     case Op::FLW:
       return load(
-          d, load_index, 4, [&](Reg r, const Mem& a) { e.load32(r, a); }, true);
+          d, load_index, 4, [&](Reg r, const Mem& a) { m_enc.load32(r, a); }, true);
     default:
       untranslated();
     }
@@ -357,21 +358,21 @@ private:
     case Op::FDIV_S:
       return fp_arith(0x5e, d);
     case Op::FSQRT_S:
-      e.xorps(0, 0);
-      ss(0x51, 0, Fr(d.rs1));
+      m_enc.xorps(0, 0);
+      ss(0x51, 0, f_reg(d.rs1));
       return store_canonical(d.rd);
     case Op::FCVT_S_W:
-      e.xorps(0, 0);
-      if (X(d.rs1).in_reg)
-        e.cvtsi2ss_r32(0, static_cast<Reg>(X(d.rs1).reg));
+      m_enc.xorps(0, 0);
+      if (x_reg(d.rs1).in_reg)
+        m_enc.cvtsi2ss_r32(0, static_cast<Reg>(x_reg(d.rs1).reg));
       else
-        e.cvtsi2ss_mem(0, X(d.rs1).mem);
-      return put_x(Fr(d.rd), 0); // (never a NaN)
+        m_enc.cvtsi2ss_mem(0, x_reg(d.rs1).mem);
+      return put_x(f_reg(d.rd), 0); // (never a NaN)
     case Op::FCVT_S_WU:
-      get(RAX, X(d.rs1)); // zero-extended: the 64-bit conversion rounds it once
-      e.xorps(0, 0);
-      e.cvtsi2ss_r64(0, RAX);
-      return put_x(Fr(d.rd), 0);
+      get(RAX, x_reg(d.rs1)); // zero-extended: the 64-bit conversion rounds it once
+      m_enc.xorps(0, 0);
+      m_enc.cvtsi2ss_r64(0, RAX);
+      return put_x(f_reg(d.rd), 0);
     default:
       untranslated();
     }
@@ -383,21 +384,21 @@ private:
     case Op::FSGNJ_S:
     case Op::FSGNJN_S:
     case Op::FSGNJX_S:
-      get_f(RAX, Fr(d.rs1));
-      get_f(RCX, Fr(d.rs2));
+      get_f(RAX, f_reg(d.rs1));
+      get_f(RCX, f_reg(d.rs2));
       if (d.op == Op::FSGNJN_S)
-        e.alu_imm(6, RCX, ~0u); // not
-      e.alu_imm(4, RCX, 0x80000000u);
+        m_enc.alu_imm(6, RCX, ~0u); // not
+      m_enc.alu_imm(4, RCX, 0x80000000u);
       if (d.op != Op::FSGNJX_S)
-        e.alu_imm(4, RAX, 0x7fffffffu);
-      e.alu_rr(d.op == Op::FSGNJX_S ? 0x31 : 0x09, RAX, RCX);
-      return put_f(Fr(d.rd), RAX);
+        m_enc.alu_imm(4, RAX, 0x7fffffffu);
+      m_enc.alu_rr(d.op == Op::FSGNJX_S ? 0x31 : 0x09, RAX, RCX);
+      return put_f(f_reg(d.rd), RAX);
     case Op::FMV_X_W:
-      get_f(RAX, Fr(d.rs1));
-      return put(X(d.rd), RAX);
+      get_f(RAX, f_reg(d.rs1));
+      return put(x_reg(d.rd), RAX);
     case Op::FMV_W_X:
-      get(RAX, X(d.rs1));
-      return put_f(Fr(d.rd), RAX);
+      get(RAX, x_reg(d.rs1));
+      return put_f(f_reg(d.rd), RAX);
     case Op::FEQ_S:
     case Op::FLT_S:
     case Op::FLE_S:
@@ -412,145 +413,145 @@ private:
   /// FEQ, FLT, FLE. A NaN operand gives up (its flags are the interpreter's); ucomiss raises
   /// no IEEE flag on ordered operands.
   void fp_compare(const Decoded& d) {
-    e.alu_rr(0x31, RCX, RCX);
-    get_x(0, Fr(d.rs1));
-    ucomiss(0, Fr(d.rs2)); // ordered: CF a < b, ZF a == b
-    bail.push_back(e.jcc(P));
-    e.setcc(d.op == Op::FEQ_S ? E : d.op == Op::FLT_S ? B : BE, RCX);
-    put(X(d.rd), RCX);
+    m_enc.alu_rr(0x31, RCX, RCX);
+    get_x(0, f_reg(d.rs1));
+    ucomiss(0, f_reg(d.rs2)); // ordered: CF a < b, ZF a == b
+    m_bail.push_back(m_enc.jcc(P));
+    m_enc.setcc(d.op == Op::FEQ_S ? E : d.op == Op::FLT_S ? B : BE, RCX);
+    put(x_reg(d.rd), RCX);
   }
   /// FMIN, FMAX. A NaN operand gives up; equal operands (+0 and -0, or the same value): fmin
   /// takes the sign of either (or), fmax of both (and).
   void fp_min_max(const Decoded& d) {
     const bool is_max = d.op == Op::FMAX_S;
-    get_x(0, Fr(d.rs1));
-    ucomiss(0, Fr(d.rs2));
-    bail.push_back(e.jcc(P));
-    get_f(RAX, Fr(d.rs1)); // (moves keep the flags)
-    get_f(RCX, Fr(d.rs2));
-    const size_t ne = e.jcc(NE);
-    e.alu_rr(is_max ? 0x21 : 0x09, RAX, RCX);
-    const size_t done = e.jmp();
-    e.bind(ne);
+    get_x(0, f_reg(d.rs1));
+    ucomiss(0, f_reg(d.rs2));
+    m_bail.push_back(m_enc.jcc(P));
+    get_f(RAX, f_reg(d.rs1)); // (moves keep the flags)
+    get_f(RCX, f_reg(d.rs2));
+    const size_t ne = m_enc.jcc(NE);
+    m_enc.alu_rr(is_max ? 0x21 : 0x09, RAX, RCX);
+    const size_t done = m_enc.jmp();
+    m_enc.bind(ne);
     // rs1 < rs2 (below): fmin keeps rax, fmax takes rcx; above: the other way.
-    const size_t keep = e.jcc(is_max ? A : B);
-    e.mov_rr32(RAX, RCX);
-    e.bind(keep);
-    e.bind(done);
-    put_f(Fr(d.rd), RAX);
+    const size_t keep = m_enc.jcc(is_max ? A : B);
+    m_enc.mov_rr32(RAX, RCX);
+    m_enc.bind(keep);
+    m_enc.bind(done);
+    put_f(f_reg(d.rd), RAX);
   }
 
   void imul(Reg dst, const Loc& l) {
     if (l.in_reg)
-      e.imul_rr(dst, static_cast<Reg>(l.reg));
+      m_enc.imul_rr(dst, static_cast<Reg>(l.reg));
     else
-      e.imul_mem(dst, l.mem);
+      m_enc.imul_mem(dst, l.mem);
   }
   void alu3(uint8_t opc, const Decoded& d) {
-    get(RAX, X(d.rs1));
-    alu(opc, RAX, X(d.rs2));
-    put(X(d.rd), RAX);
+    get(RAX, x_reg(d.rs1));
+    alu(opc, RAX, x_reg(d.rs2));
+    put(x_reg(d.rd), RAX);
   }
   void alu_imm(unsigned n, const Decoded& d, uint32_t imm) {
-    get(RAX, X(d.rs1));
+    get(RAX, x_reg(d.rs1));
     if (n != 0 || imm != 0)
-      e.alu_imm(n, RAX, imm);
-    put(X(d.rd), RAX);
+      m_enc.alu_imm(n, RAX, imm);
+    put(x_reg(d.rd), RAX);
   }
   /// xmm0 = f[rs1] op f[rs2]; a NaN result canonical.
   void fp_arith(uint8_t opc, const Decoded& d) {
-    get_x(0, Fr(d.rs1));
-    ss(opc, 0, Fr(d.rs2));
+    get_x(0, f_reg(d.rs1));
+    ss(opc, 0, f_reg(d.rs2));
     store_canonical(d.rd);
   }
   /// xmm0 = f[rs1] * f[rs2] +- f[rs3] with one rounding. A NaN result gives up: the
   /// interpreter adds NV for inf * 0 with a quiet NaN addend, which the host does not raise.
   void fp_fma(uint8_t opc, const Decoded& d) {
-    get_x(0, Fr(d.rs1));
-    const Loc b = Fr(d.rs2), c = Fr(d.rs3);
+    get_x(0, f_reg(d.rs1));
+    const Loc b = f_reg(d.rs2), c = f_reg(d.rs3);
     unsigned v = XMM_SCRATCH2;
     if (b.in_reg)
       v = b.reg;
     else
-      e.movd_load(XMM_SCRATCH2, b.mem);
+      m_enc.movd_load(XMM_SCRATCH2, b.mem);
     if (c.in_reg)
-      e.vex_fma213(opc, 0, v, nullptr, c.reg);
+      m_enc.vex_fma213(opc, 0, v, nullptr, c.reg);
     else
-      e.vex_fma213(opc, 0, v, &c.mem, 0);
-    e.ucomiss_rr(0, 0);
-    bail.push_back(e.jcc(P));
-    put_x(Fr(d.rd), 0);
+      m_enc.vex_fma213(opc, 0, v, &c.mem, 0);
+    m_enc.ucomiss_rr(0, 0);
+    m_bail.push_back(m_enc.jcc(P));
+    put_x(f_reg(d.rd), 0);
   }
   void store_canonical(unsigned rd) {
-    e.ucomiss_rr(0, 0); // (a result is never a signalling NaN: no flag)
-    const size_t nan = e.jcc(P);
-    put_x(Fr(rd), 0);
-    const size_t done = e.jmp();
-    e.bind(nan);
-    e.mov_imm32(RAX, cpu::fp::CANONICAL_NAN);
-    put_f(Fr(rd), RAX);
-    e.bind(done);
+    m_enc.ucomiss_rr(0, 0); // (a result is never a signalling NaN: no flag)
+    const size_t nan = m_enc.jcc(P);
+    put_x(f_reg(rd), 0);
+    const size_t done = m_enc.jmp();
+    m_enc.bind(nan);
+    m_enc.mov_imm32(RAX, cpu::fp::CANONICAL_NAN);
+    put_f(f_reg(rd), RAX);
+    m_enc.bind(done);
   }
   /// The lane's load of `size` bytes at x[rs1] + imm (access()), its segment into the table;
   /// `read(reg, mem)` loads the value into reg, put into x[rd] or f[rd].
   template <typename Read>
   void load(const Decoded& d, unsigned load_index, unsigned size, Read&& read, bool to_f) {
-    access(d, size, bail);
+    access(d, size, m_bail);
     // The segment, for LaneMemory::replay_load().
-    e.mov_rr32(RCX, RAX);
-    e.shift_imm(5, RCX, m.seg_shift);
-    e.store32({SEGS, static_cast<int32_t>(load_index * RunTranslator::MAX_LANES * 4)}, RCX);
-    e.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
+    m_enc.mov_rr32(RCX, RAX);
+    m_enc.shift_imm(5, RCX, m_layout.seg_shift);
+    m_enc.store32({SEGS, static_cast<int32_t>(load_index * RunTranslator::MAX_LANES * 4)}, RCX);
+    m_enc.alu_imm(4, RAX, (1u << GlobalMemory::PAGE_BITS) - 1);
     read(RCX, Mem{RDX, 0, RAX, 1});
     if (to_f)
-      put_f(Fr(d.rd), RCX);
+      put_f(f_reg(d.rd), RCX);
     else
-      put(X(d.rd), RCX);
+      put(x_reg(d.rd), RCX);
   }
 
   /// The lane's access of `size` bytes at x[rs1] + imm: eax its physical address, rdx its DMI
   /// page; a misaligned address, a stack overflow or a page without DMI jumps to one of `out`.
   void access(const Decoded& d, unsigned size, std::vector<size_t>& out) {
-    get(RAX, X(d.rs1));
+    get(RAX, x_reg(d.rs1));
     if (d.imm)
-      e.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
+      m_enc.alu_imm(0, RAX, static_cast<uint32_t>(d.imm));
     if (size > 1) {
-      e.test_imm(RAX, size - 1);
-      out.push_back(e.jcc(NE));
+      m_enc.test_imm(RAX, size - 1);
+      out.push_back(m_enc.jcc(NE));
     }
     translate_address(size, out);
-    e.mov_rr32(RDX, RAX);
-    e.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
-    e.load64(RDX, {PAGES, 0, RDX, 8});
-    e.test_rr(RDX, RDX, true);
-    out.push_back(e.jcc(E));
+    m_enc.mov_rr32(RDX, RAX);
+    m_enc.shift_imm(5, RDX, GlobalMemory::PAGE_BITS);
+    m_enc.load64(RDX, {PAGES, 0, RDX, 8});
+    m_enc.test_rr(RDX, RDX, true);
+    out.push_back(m_enc.jcc(E));
   }
   /// eax: a virtual address -> its physical one (LaneMemory::translate); a stack overflow jumps
   /// to one of `out`.
   void translate_address(unsigned size, std::vector<size_t>& out) {
     // off = a - SIMT_STACK_VBASE; outside the region: the address itself.
-    e.lea(RCX, {RAX, static_cast<int32_t>(0u - SIMT_STACK_VBASE)});
-    e.alu_imm(7, RCX, m.stack_region);
-    const size_t global = e.jcc(AE);
-    e.alu_imm(5, RCX, m.stack_low); // o = off - low; below: a stack overflow
-    out.push_back(e.jcc(B));
+    m_enc.lea(RCX, {RAX, static_cast<int32_t>(0u - SIMT_STACK_VBASE)});
+    m_enc.alu_imm(7, RCX, m_layout.stack_region);
+    const size_t global = m_enc.jcc(AE);
+    m_enc.alu_imm(5, RCX, m_layout.stack_low); // o = off - low; below: a stack overflow
+    out.push_back(m_enc.jcc(B));
     // paddr = base + ((o >> 2) * slots + slot) * 4 + (o & 3)
-    e.mov_rr32(RAX, RCX);
-    e.shift_imm(5, RAX, 2);
-    e.imul_imm(RAX, RAX, m.slots);
-    e.alu_mem(0x03, RAX, rz(RZ_SLOT));
-    e.shift_imm(4, RAX, 2);
+    m_enc.mov_rr32(RAX, RCX);
+    m_enc.shift_imm(5, RAX, 2);
+    m_enc.imul_imm(RAX, RAX, m_layout.slots);
+    m_enc.alu_mem(0x03, RAX, rz(RZ_SLOT));
+    m_enc.shift_imm(4, RAX, 2);
     if (size < 4) {
-      e.alu_imm(4, RCX, 3);
-      e.alu_rr(0x01, RAX, RCX);
+      m_enc.alu_imm(4, RCX, 3);
+      m_enc.alu_rr(0x01, RAX, RCX);
     }
-    e.alu_imm(0, RAX, m.stack_base);
-    e.bind(global);
+    m_enc.alu_imm(0, RAX, m_layout.stack_base);
+    m_enc.bind(global);
   }
 
-  Encoder& e;
-  const LaneMemory::Layout& m;
-  std::vector<size_t>& bail;
+  Encoder& m_enc;
+  const LaneMemory::Layout& m_layout;
+  std::vector<size_t>& m_bail;
   int8_t m_host[REGS];
 };
 
