@@ -31,18 +31,19 @@ add_test(NAME grugsim_run.bad_scene
           $<TARGET_FILE:grugsim> run --scene ${PROJECT_SOURCE_DIR}/scenes/SOURCES.md --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 
 # Issue 19: no wrong answer, no crash, no silent loss. Each case checks the exit status and
-# the message (tests/support/expect_run.sh).
+# the message (tests/support/expect_run.sh, or the script of its cases).
 set(GRUG_BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 set(GRUG_BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set(GRUG_CORNELL ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb)
-# JSON nested 30,000 deep (60 KB) overflowed the parser's stack (SIGSEGV): refused first.
-foreach(ext gltf glb)
-  add_test(NAME grugsim_scene.deep_json_${ext}
-    COMMAND ${GRUG_EXPECT_RUN} 2
-            "deep\\.${ext}: (the JSON|glb chunk 0 \\(JSON\\)) nests arrays and objects 30001 levels deep \\(at byte [0-9]+\\); the limit is 128"
-            sh -c "mkdir -p '${GRUG_BAD}' && sh '${CMAKE_CURRENT_SOURCE_DIR}/deep_gltf.sh' '${GRUG_BAD}/deep.${ext}' 30000 && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/deep.${ext}' --grid 128")
+# Scene files that tests/cli/bad_scene_test.py writes: JSON nested 30,000 deep (60 KB)
+# overflowed the parser's stack (SIGSEGV), refused first; an empty file, and random bytes named
+# .glb: what the file is not, no raw bytes quoted.
+set(GRUG_BAD_SCENE_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_scene_test.py)
+foreach(case deep_json_gltf deep_json_glb empty_file random_bytes_glb)
+  add_test(NAME grugsim_scene.${case}
+    COMMAND ${GRUG_EXPECT_RUN} 0 "bad_scene_test: passed"
+            ${GRUG_BAD_SCENE_TEST} ${case} $<TARGET_FILE:grugsim> ${GRUG_BAD})
 endforeach()
-# An empty file, and random bytes named .glb: what the file is not, no raw bytes quoted.
 # scene --verify fails (status 1) when a tracer's agreement with Embree is below the threshold:
 # the bunny's default view has 3 edge rays in 262,144 that Wald's test misses.
 grug_cli_test(grugsim_scene.verify_below_threshold 1
@@ -52,13 +53,6 @@ grug_cli_test(grugsim_scene.verify_below_threshold 1
 grug_cli_test(grugsim_scene.verify_passes 0
               "^  verify grug128 262141 of 262144 rays agree with Embree \\(99\\.9989%"
               scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128)
-add_test(NAME grugsim_scene.empty_file
-  COMMAND ${GRUG_EXPECT_RUN} 2 "empty\\.glb: the file is empty"
-          sh -c "mkdir -p '${GRUG_BAD}' && : > '${GRUG_BAD}/empty.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/empty.glb' --grid 128")
-add_test(NAME grugsim_scene.random_bytes_glb
-  COMMAND ${GRUG_EXPECT_RUN} 2
-          "junk\\.glb: neither a glb \\(it does not start with the magic 'glTF'\\) nor glTF JSON \\(it does not start with '\\{'\\); first bytes: \\\\x7fELF\\\\x01\\\\x9b\\\\x1b\\[2J\\\\x00\\\\xff"
-          sh -c "mkdir -p '${GRUG_BAD}' && printf '\\177ELF\\001\\233\\033[2J\\000\\377' > '${GRUG_BAD}/junk.glb' && '$<TARGET_FILE:grugsim>' scene '${GRUG_BAD}/junk.glb' --grid 128")
 # Scenes that cannot be normalised or traced name the real cause.
 add_test(NAME grugsim_scene.all_degenerate
   COMMAND ${GRUG_EXPECT_RUN} 2
