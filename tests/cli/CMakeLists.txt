@@ -2,9 +2,13 @@
 set(GRUG_CLI_ENV "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 set(RUN_OUT ${CMAKE_CURRENT_BINARY_DIR}/run_cornell)
 
-# `grugsim run` writes every result file and exits 0 when every ray agrees with Embree.
+# `grugsim run` writes every result file and exits 0 when every ray agrees with Embree
+# (tests/cli/run_outputs_test.py: the output folder, also of runs that fail).
+set(GRUG_RUN_OUTPUTS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.py)
 add_test(NAME grugsim_run.writes_results
-  COMMAND sh -c "rm -rf '${RUN_OUT}' && '$<TARGET_FILE:grugsim>' run --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --width 64 --height 64 --grid 128 --out '${RUN_OUT}' && for f in image.png stats.json config.json agreement.json; do test -s '${RUN_OUT}'/$f || { echo missing $f; exit 1; }; done && grep -q '\"embree.agree_fraction\"' '${RUN_OUT}/stats.json' && grep -q '\"grid\": 128' '${RUN_OUT}/config.json'")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "run_outputs_test: passed"
+          ${GRUG_RUN_OUTPUTS_TEST} writes_results $<TARGET_FILE:grugsim>
+          ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${RUN_OUT})
 # Both kernels on the teapot.
 add_test(NAME grugsim_run.kdtree_kernel
   COMMAND ${GRUG_EXPECT_RUN} 0 "agreement with Embree +100\\.0000%"
@@ -85,11 +89,10 @@ add_test(NAME grugsim_run.memory_too_small
           --set memory.size_bytes=4096 --out ${GRUG_BAD}/run_small_memory)
 # An output that cannot be written (a folder named image.png) is reported and the exit status
 # is 1; every other output is still written.
-set(GRUG_BLOCKED_OUT ${GRUG_BAD}/run_blocked_png)
 add_test(NAME grugsim_run.output_write_failure
-  COMMAND ${GRUG_EXPECT_RUN} 1
-          "(?=.*grugsim run: error: [^\\n]*run_blocked_png/image\\.png not written: )(?=.*wrote +[^\\n]*/\\{config\\.json, agreement\\.json, reference\\.json, stats\\.json\\})(?=.*1 of the outputs not written: image\\.png)"
-          sh -c "rm -rf '${GRUG_BLOCKED_OUT}' && mkdir -p '${GRUG_BLOCKED_OUT}/image.png' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --out '${GRUG_BLOCKED_OUT}'; st=$?; } && for f in config.json stats.json agreement.json reference.json; do test -s '${GRUG_BLOCKED_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "run_outputs_test: passed"
+          ${GRUG_RUN_OUTPUTS_TEST} output_write_failure $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
+          ${GRUG_BAD}/run_blocked_png)
 # grugsim scene --json to a full disk is an error naming the file, not a silent exit 0.
 add_test(NAME grugsim_scene.json_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: /dev/full: writing the JSON file failed"
@@ -97,18 +100,16 @@ add_test(NAME grugsim_scene.json_write_failure
 # A frame firmware that never ends (fault_runaway.elf loops forever) is stopped by the default
 # watchdog (run.max_cycles, 10 M + 20 k per ray) with exit status 3, and the outputs are written.
 set(GRUG_RUNAWAY_FW ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
-set(GRUG_WATCHDOG_OUT ${GRUG_BAD}/run_watchdog)
 add_test(NAME grugsim_run.watchdog
-  COMMAND ${GRUG_EXPECT_RUN} 3
-          "the frame did not complete: fault: host hart 0: watchdog at 0x[0-9a-f]{8} \\(main[^)]*\\)[^\\n]*the watchdog run\\.max_cycles = 11280000 stopped the frame before the host program exited; simulated cycle 11280000, 0 rays done"
-          sh -c "rm -rf '${GRUG_WATCHDOG_OUT}' && { '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --set 'run.firmware=${GRUG_RUNAWAY_FW}' --out '${GRUG_WATCHDOG_OUT}'; st=$?; } && for f in config.json image.png stats.json agreement.json reference.json; do test -s '${GRUG_WATCHDOG_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "run_outputs_test: passed"
+          ${GRUG_RUN_OUTPUTS_TEST} watchdog $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
+          ${GRUG_BAD}/run_watchdog ${GRUG_RUNAWAY_FW})
 # SIGINT (Ctrl-C) during a run without a watchdog (sent once config.json exists) stops the
 # frame between slices: the report, every output, exit status 130.
-set(GRUG_SIGINT_OUT ${GRUG_BAD}/run_sigint)
 add_test(NAME grugsim_run.sigint_writes_outputs
-  COMMAND ${GRUG_EXPECT_RUN} 130
-          "the frame did not complete: fault: host hart 0: interrupted at 0x[0-9a-f]{8} [^\\n]*stopped by SIGINT; simulated cycle [0-9]+"
-          sh -c "rm -rf '${GRUG_SIGINT_OUT}'; '$<TARGET_FILE:grugsim>' run --scene '${GRUG_CORNELL}' --width 8 --height 8 --grid 128 --set 'run.firmware=${GRUG_RUNAWAY_FW}' --set run.max_cycles=0 --out '${GRUG_SIGINT_OUT}' & pid=$!; n=0; while [ ! -s '${GRUG_SIGINT_OUT}/config.json' ] && [ $n -lt 600 ]; do sleep 0.1; n=$((n+1)); done; sleep 1; kill -INT $pid; wait $pid; st=$?; for f in config.json image.png stats.json agreement.json reference.json; do test -s '${GRUG_SIGINT_OUT}'/$f || { echo missing $f; exit 97; }; done; exit $st")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "run_outputs_test: passed"
+          ${GRUG_RUN_OUTPUTS_TEST} sigint $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
+          ${GRUG_BAD}/run_sigint ${GRUG_RUNAWAY_FW})
 set_tests_properties(grugsim_run.watchdog grugsim_run.sigint_writes_outputs
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}" TIMEOUT 120)
 
