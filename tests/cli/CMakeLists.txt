@@ -126,9 +126,13 @@ set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).
 if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   set(GRUG_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+  # The study and plot scripts' tests (tests/cli/tools_test.py) run them with the venv.
+  set(GRUG_TOOLS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools_test.py)
+  set(GRUG_TOOLS ${GRUG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/tools)
   # Every series, breakdown and histogram of the Cornell run above, and its function profile.
   add_test(NAME tools.plot_stats
-    COMMAND sh -c "rm -rf '${RUN_OUT}/plots' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/plot_stats.py' '${RUN_OUT}/stats.json' && for f in series_rays_completed breakdown_firmware_lane_instructions histogram_grug_latency simt_functions; do test -s '${RUN_OUT}/plots/'$f.png || { echo missing $f.png; exit 1; }; done; if test -e '${RUN_OUT}/plots/histogram_bus_grug_queue_cycles.png'; then echo 'an empty histogram was drawn'; exit 1; fi")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} plot_stats ${GRUG_TOOLS} ${RUN_OUT}/stats.json)
   set_tests_properties(grugsim_run.writes_results PROPERTIES FIXTURES_SETUP cornell_run)
   set_tests_properties(tools.plot_stats PROPERTIES FIXTURES_REQUIRED cornell_run)
   # A file that is not a stats file is refused, naming it.
@@ -140,26 +144,26 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   # the image of the quantum-1 run; the table and the figure are written.
   set(QUANTUM_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_quantum)
   add_test(NAME tools.study_quantum
-    COMMAND ${GRUG_EXPECT_RUN} 0
-            "kdtree kernel, 32x32 rays, timed.*\\n +256 +[0-9]+ +[-+][0-9.]+%"
-            sh -c "rm -rf '${QUANTUM_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --quanta 256 --out '${QUANTUM_OUT}' --plot '${QUANTUM_OUT}/quantum.png' && test -s '${QUANTUM_OUT}/quantum.png'")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} study_quantum ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim>
+            ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${QUANTUM_OUT})
   # The same study over the interleaving window at the default quantum.
   add_test(NAME tools.study_interleave
-    COMMAND ${GRUG_EXPECT_RUN} 0
-            "grug kernel, 32x32 rays, timed.*\\n +interleave .*\\n +q=1 .*\\n +4 +[0-9]+ +[-+][0-9.]+%"
-            sh -c "rm -rf '${QUANTUM_OUT}_interleave' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_quantum.py' --build '$<TARGET_FILE_DIR:grugsim>' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --vary interleave --quanta 4 --out '${QUANTUM_OUT}_interleave'")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} study_interleave ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim>
+            ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${QUANTUM_OUT}_interleave)
   # The frame study on the Cornell box, both kernels, with its figure.
   set(FRAME_STUDY_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_frame)
   add_test(NAME tools.study_frame
-    COMMAND ${GRUG_EXPECT_RUN} 0
-            "cornell_box_grug128 +0 +100\\.0000 +100\\.0000.*every run passed its checks"
-            sh -c "rm -rf '${FRAME_STUDY_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/study_frame.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --size 32 --grids 128 --out '${FRAME_STUDY_OUT}' --plot '${FRAME_STUDY_OUT}/frame.png' && test -s '${FRAME_STUDY_OUT}/frame.png'")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} study_frame ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim>
+            ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${FRAME_STUDY_OUT})
   # The paper study on the two smallest scenes at 16x16 (the teapot timed too): every run passes its checks; the report,
   # the CSV files and the figures are written.
   set(PAPER_OUT ${CMAKE_CURRENT_BINARY_DIR}/paper)
   add_test(NAME tools.paper
-    COMMAND ${GRUG_EXPECT_RUN} 0 "paper.py: wrote .*report.md"
-            sh -c "rm -rf '${PAPER_OUT}' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/paper.py' --build '$<TARGET_FILE_DIR:grugsim>' --scenes cornell_box.glb utah_teapot.glb --timed-scenes utah_teapot.glb --size 16 --out '${PAPER_OUT}' && for f in report.md table3.csv fig6_instructions.csv fig7_rays_300k.csv fig8_memory.csv fig9_gain_over_memory.csv fig10_bandwidth.csv timed_cycles.csv fig6.png fig7.png fig8.png fig9.png fig10.png; do test -s '${PAPER_OUT}'/$f || { echo missing $f; exit 1; }; done && grep -q 'Every run completed' '${PAPER_OUT}/report.md'")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} paper ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim> ${PAPER_OUT})
   # A sweep on a real Dask cluster (a scheduler and two workers on localhost, one killed
   # mid-sweep) against the same points run serially; resuming; the plot (docs/sweep.md).
   add_test(NAME tools.sweep_cluster
@@ -185,9 +189,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json
        "{\"scenes\": [\"${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb\"], \"width\": 8, \"height\": 8, \"set\": {\"run.grid\": [128, 100]}}")
   add_test(NAME tools.sweep_failed_point
-    COMMAND ${GRUG_EXPECT_RUN} 1
-            "FAILED \\(status 2\\).*expected 128, 256 or 512, got 100.*results\\.csv: 2 rows, 1 failed"
-            sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' && '${GRUG_VENV_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/sweep.py' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json' --out '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing' --grugsim '$<TARGET_FILE:grugsim>' --workers 1; s=$?; grep -q 'got 100' '${CMAKE_CURRENT_BINARY_DIR}/sweep_failing/results.csv' || { echo 'results.csv lacks the failed row'; exit 3; }; exit $s")
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} sweep_failed_point ${GRUG_TOOLS} $<TARGET_FILE:grugsim>
+            ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing)
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
                        tools.study_interleave
                        tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
