@@ -334,9 +334,12 @@ set_tests_properties(PixelBuffers.HoldTheFramesFigures PROPERTIES LABELS quick T
 grug_cli_test(grugsim.verbose 0 "^\\[info\\] simt: kernel at 0x[0-9a-f]+ done: 64 threads"
               -v run --scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb --width 8 --height 8
               --out ${CMAKE_CURRENT_BINARY_DIR}/log_verbose)
+set(GRUG_LOG_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/log_test.py)
 add_test(NAME grugsim.log_file
-  COMMAND ${GRUG_EXPECT_RUN} 0 "^log file: [1-9][0-9]* debug lines$"
-          sh -c "'$<TARGET_FILE:grugsim>' run --log-file '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt' --scene '${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb' --width 8 --height 8 --out '${CMAKE_CURRENT_BINARY_DIR}/log_file' > /dev/null 2>&1 || exit 1; echo \"log file: $(grep -c '^\\[debug\\]' '${CMAKE_CURRENT_BINARY_DIR}/log_file.txt') debug lines\"")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "log_test: passed"
+          ${GRUG_LOG_TEST} log_file $<TARGET_FILE:grugsim>
+          ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${CMAKE_CURRENT_BINARY_DIR}/log_file.txt
+          ${CMAKE_CURRENT_BINARY_DIR}/log_file)
 set_tests_properties(grugsim.log_file PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 grug_cli_test(grugsim.log_file_unwritable 2
@@ -356,11 +359,10 @@ set_tests_properties(grugsim_run.trace_and_register_log PROPERTIES LABELS quick 
 # The register log of a bus-error test ELF: the write to sim-control's read-only ID register
 # and its byte read are logged with their error responses, the good read with OK.
 set(GRUG_BUS_ERRORS_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_bus_errors.elf)
-set(GRUG_REGLOG ${CMAKE_CURRENT_BINARY_DIR}/bus_errors_registers.log)
 add_test(NAME grugsim_elf.register_log_bus_errors
-  COMMAND ${GRUG_EXPECT_RUN} 0
-          "(?=.* host sim_control write ID@0x000 0x00000001 TLM_COMMAND_ERROR_RESPONSE \\(read-only register\\)\\n)(?=.* host sim_control read ID@0x000 \\(1 byte\\) TLM_BURST_ERROR_RESPONSE \\(only aligned 32-bit accesses\\)\\n)(?=.* host sim_control read ID@0x000 0x53494d43 OK\\n)(?!.* (uart|grug|simt|irq_controller) (read|write) )"
-          sh -c "rm -f '${GRUG_REGLOG}' && '$<TARGET_FILE:grugsim>' elf --set log.registers=sim_control --set 'log.registers_file=${GRUG_REGLOG}' '${GRUG_BUS_ERRORS_ELF}' && cat '${GRUG_REGLOG}'")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "log_test: passed"
+          ${GRUG_LOG_TEST} register_log $<TARGET_FILE:grugsim> ${GRUG_BUS_ERRORS_ELF}
+          ${CMAKE_CURRENT_BINARY_DIR}/bus_errors_registers.log)
 set_tests_properties(grugsim_elf.register_log_bus_errors PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 # A command without an output folder needs the file; a block that does not exist is named.
