@@ -19,20 +19,27 @@ add_test(NAME grugsim_elf.runaway
          COMMAND ${GRUG_EXPECT_RUN} 3 "instruction limit reached.*runaway: 1000 instructions"
          $<TARGET_FILE:grugsim> elf --max-instructions 1000
          ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf)
+# The files grugsim elf writes and an ELF it refuses, checked by tests/cpu/elf_test.py.
+set(GRUG_ELF_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/elf_test.py)
 # --trace: one line per retired instruction, up to the limit.
-set(GRUG_ELF_TRACE ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
 add_test(NAME grugsim_elf.trace
-         COMMAND sh -c "rm -f '${GRUG_ELF_TRACE}'; '$<TARGET_FILE:grugsim>' elf --trace '${GRUG_ELF_TRACE}' --max-instructions 1000 '${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf'; test $? -eq 3 && test $(grep -c '^ *[0-9]* 0x[0-9a-f]\\{8\\} (0x[0-9a-f]\\{8\\}) ' '${GRUG_ELF_TRACE}') -eq 1000 && grep -q '^    1000 ' '${GRUG_ELF_TRACE}' && tail -n 1 '${GRUG_ELF_TRACE}' | grep -q '^# instruction limit reached at 0x[0-9a-f]\\{8\\}: the run stops$'")
+         COMMAND ${GRUG_EXPECT_RUN} 0 "elf_test: passed"
+         ${GRUG_ELF_TEST} trace $<TARGET_FILE:grugsim>
+         ${PROJECT_BINARY_DIR}/firmware/tests/fault_runaway.elf
+         ${CMAKE_CURRENT_BINARY_DIR}/elf_trace.txt)
 # --dump with a symbol: the host core's differential-vector records equal QEMU's, byte for
 # byte (tests/cpu/test_fp_reference.cpp compares them record by record and names a mismatch).
-set(GRUG_ELF_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fp_vectors_host.bin)
-set(GRUG_QEMU_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fp_vectors_qemu.bin)
 add_test(NAME grugsim_elf.dump
-         COMMAND sh -c "rm -f '${GRUG_ELF_DUMP}' '${GRUG_QEMU_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'fpv_records:1204224=${GRUG_ELF_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_host.elf' && qemu-riscv32 '${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_linux.elf' > '${GRUG_QEMU_DUMP}' && test $(wc -c < '${GRUG_ELF_DUMP}') -eq 1204224 && cmp '${GRUG_ELF_DUMP}' '${GRUG_QEMU_DUMP}'")
+         COMMAND ${GRUG_EXPECT_RUN} 0 "elf_test: passed"
+         ${GRUG_ELF_TEST} dump $<TARGET_FILE:grugsim>
+         ${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_host.elf
+         ${PROJECT_BINARY_DIR}/firmware/tests/fp_vectors_linux.elf ${CMAKE_CURRENT_BINARY_DIR})
 # A fault stops the run, and the dump is still written.
-set(GRUG_ELF_FAULT_DUMP ${CMAKE_CURRENT_BINARY_DIR}/fault_load_main.bin)
 add_test(NAME grugsim_elf.dump_after_fault
-         COMMAND sh -c "rm -f '${GRUG_ELF_FAULT_DUMP}'; '$<TARGET_FILE:grugsim>' elf --dump 'main:8=${GRUG_ELF_FAULT_DUMP}' '${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf'; test $? -eq 3 && test $(wc -c < '${GRUG_ELF_FAULT_DUMP}') -eq 8")
+         COMMAND ${GRUG_EXPECT_RUN} 0 "elf_test: passed"
+         ${GRUG_ELF_TEST} dump_after_fault $<TARGET_FILE:grugsim>
+         ${PROJECT_BINARY_DIR}/firmware/tests/fault_load.elf
+         ${CMAKE_CURRENT_BINARY_DIR}/fault_load_main.bin)
 # A dump of an unknown symbol, and one outside global memory, are refused before the run.
 add_test(NAME grugsim_elf.dump_unknown_symbol
          COMMAND ${GRUG_EXPECT_RUN} 2
@@ -85,9 +92,10 @@ foreach(mode functional timed)
 endforeach()
 # A copy of test_hello.elf cut inside its section header table is refused before the run,
 # naming the file and the table (it used to load without symbols, miss tohost and spin).
-set(GRUG_CUT_ELF ${CMAKE_CURRENT_BINARY_DIR}/hello_cut.elf)
 add_test(NAME grugsim_elf.truncated_section_headers
-  COMMAND sh -c "elf='${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf'; head -c $(($(wc -c < \"$elf\") - 20)) \"$elf\" > '${GRUG_CUT_ELF}'; out=$('$<TARGET_FILE:grugsim>' elf '${GRUG_CUT_ELF}' 2>&1); s=$?; printf '%s\\n' \"$out\"; test $s -eq 2 && printf '%s\\n' \"$out\" | grep -qE '^grugsim: error: .*hello_cut.elf: e_shoff 0x[0-9a-f]+ \\+ [0-9]+ section headers of 40 bytes run past the end of the file \\([0-9]+ bytes\\): truncated$'")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "elf_test: passed"
+          ${GRUG_ELF_TEST} truncated_section_headers $<TARGET_FILE:grugsim>
+          ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf ${CMAKE_CURRENT_BINARY_DIR}/hello_cut.elf)
 set_tests_properties(grugsim_elf.truncated_section_headers PROPERTIES LABELS quick TIMEOUT 60
                      ENVIRONMENT "SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1")
 
