@@ -7,9 +7,11 @@ if(NOT GRUG_SANITIZE STREQUAL "" OR NOT GRUG_BUILD_FIRMWARE)
 endif()
 set(GRUG_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(GRUG_PREFIX ${GRUG_PACKAGE_DIR}/prefix)
-# The consumers' configure arguments (one shell word each: no spaces in these paths).
-string(JOIN " " GRUG_CONSUMER_ARGS "-G '${CMAKE_GENERATOR}'" -DCMAKE_BUILD_TYPE=Release
-       "-DCMAKE_PREFIX_PATH='${GRUG_PREFIX}'" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+# The consumers' configure arguments, and their test (tests/package/consumer_test.py: configure,
+# build, run, check the output).
+set(GRUG_CONSUMER_ARGS -G "${CMAKE_GENERATOR}" -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${GRUG_PREFIX} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+set(GRUG_CONSUMER_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.py)
 
 add_test(NAME package.install
   COMMAND ${GRUG_EXPECT_RUN} 0 "install_check: [0-9]+ files installed, none naming"
@@ -18,19 +20,20 @@ add_test(NAME package.install
 set_tests_properties(package.install PROPERTIES FIXTURES_SETUP grugsim_package)
 
 # examples/grug_unit: its own sc_main, initiator, router and memory around grugsim::grug.
-set(GRUG_EXAMPLE_BUILD ${GRUG_PACKAGE_DIR}/grug_unit)
 add_test(NAME package.grug_unit_example
-  COMMAND ${GRUG_EXPECT_RUN} 0
-          "GrUG unit: ID 0x47525547, version 1\\.0.*lane 2: p = \\(0\\.6, 0\\.6, 0\\.6\\) -> cell 0x[0-9a-f]{6}, group 7 .*lane 5: p = \\(2, 0, -0\\.5\\) -> cell 0x1fe020, group 6 .*outside the cube.*lane 6: p = \\(0, inf, 0\\) -> no group.*ERROR 0x3\\ngrug_unit_example: passed"
-          sh -c "rm -rf '${GRUG_EXAMPLE_BUILD}' && { '${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/examples/grug_unit' -B '${GRUG_EXAMPLE_BUILD}' -DCMAKE_CXX_COMPILER='${CMAKE_CXX_COMPILER}' ${GRUG_CONSUMER_ARGS} && '${CMAKE_COMMAND}' --build '${GRUG_EXAMPLE_BUILD}'; } > '${GRUG_EXAMPLE_BUILD}.log' 2>&1 || { cat '${GRUG_EXAMPLE_BUILD}.log'; exit 97; }; '${GRUG_EXAMPLE_BUILD}/grug_unit_example'")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "consumer_test: passed"
+          ${GRUG_CONSUMER_TEST} grug_unit_example ${CMAKE_COMMAND} ${GRUG_PREFIX}
+          ${PROJECT_SOURCE_DIR}/examples/grug_unit ${GRUG_PACKAGE_DIR}/grug_unit
+          ${GRUG_CONSUMER_ARGS} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
 
 # firmware/examples/driver_template: cross-built with the installed toolchain file and firmware
 # kit, run by the installed grugsim.
-set(GRUG_DRIVER_BUILD ${GRUG_PACKAGE_DIR}/driver_template)
 add_test(NAME package.driver_template
-  COMMAND ${GRUG_EXPECT_RUN} 0
-          "GrUG at 0x10020000: ID 0x47525547 'GRUG', version 1\\.0\\ngrug_init: GRUG_OK\\nhash-table cache: 65536 bytes, 2 ways, 64-byte lines\\n"
-          sh -c "rm -rf '${GRUG_DRIVER_BUILD}' && { '${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/firmware/examples/driver_template' -B '${GRUG_DRIVER_BUILD}' --toolchain '${GRUG_PREFIX}/share/grugsim/firmware/riscv32-toolchain.cmake' ${GRUG_CONSUMER_ARGS} && '${CMAKE_COMMAND}' --build '${GRUG_DRIVER_BUILD}'; } > '${GRUG_DRIVER_BUILD}.log' 2>&1 || { cat '${GRUG_DRIVER_BUILD}.log'; exit 97; }; '${GRUG_PREFIX}/bin/grugsim' elf '${GRUG_DRIVER_BUILD}/driver.elf'")
+  COMMAND ${GRUG_EXPECT_RUN} 0 "consumer_test: passed"
+          ${GRUG_CONSUMER_TEST} driver_template ${CMAKE_COMMAND} ${GRUG_PREFIX}
+          ${PROJECT_SOURCE_DIR}/firmware/examples/driver_template
+          ${GRUG_PACKAGE_DIR}/driver_template ${GRUG_CONSUMER_ARGS}
+          --toolchain ${GRUG_PREFIX}/share/grugsim/firmware/riscv32-toolchain.cmake)
 
 # The installed grugsim finds its default scene and frame firmware, and the view table of the
 # bundled scenes, in share/grugsim.
