@@ -115,6 +115,8 @@ def case_sigint(grugsim, scene, out, firmware):
                 fail(f"no config.json after {CONFIG_WAIT} s: the run did not start")
             time.sleep(0.1)
         time.sleep(1)  # into the simulation
+        if p.poll() is not None:
+            fail(f"grugsim run exited {p.returncode} by itself, before SIGINT")
         p.send_signal(signal.SIGINT)
         try:
             status = p.wait(timeout=SIGINT_WAIT)
