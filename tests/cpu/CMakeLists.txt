@@ -10,7 +10,8 @@ endif()
 # `grugsim elf`: exit status 0 for a program that exits with 0, 3 (incomplete) after a fault,
 # which prints its report.
 add_test(NAME grugsim_elf.exit_code
-         COMMAND grugsim elf ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
+         COMMAND ${GRUG_EXPECT_RUN} 0 "grugsim: [0-9]+ instructions in [0-9.]+ s host time"
+         $<TARGET_FILE:grugsim> elf ${PROJECT_BINARY_DIR}/firmware/tests/test_rv32im.elf)
 add_test(NAME grugsim_elf.fault_report
          COMMAND ${GRUG_EXPECT_RUN} 3
          "host hart 0: illegal instruction at 0x[0-9a-f]+ \\(write_hartid\\+0x4\\): 0xf1401073 csrrw zero, mhartid, zero"
