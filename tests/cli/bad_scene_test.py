@@ -16,14 +16,11 @@ import re
 import struct
 import subprocess
 import sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, expect  # noqa: E402
 
 DEPTH = 30000
 JUNK = b"\x7fELF\x01\x9b\x1b[2J\x00\xff"
-
-
-def fail(msg):
-    print(f"bad_scene_test: FAILED: {msg}")
-    sys.exit(1)
 
 
 def deep_gltf(path, depth):
@@ -51,11 +48,6 @@ def scene(grugsim, path):
     if re.search(r"^ +triangles ", text, re.M):
         fail("grugsim scene went on past the file: it reported the scene's triangles")
     return p.stdout, text
-
-
-def expect(text, pattern, what):
-    if not re.search(pattern, text, re.M):
-        fail(f"no {what} in the output (no line matching {pattern!r})")
 
 
 def case_deep_json(grugsim, work, ext):

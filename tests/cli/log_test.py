@@ -11,23 +11,9 @@ Cases:
 Prints "log_test: passed" and exits 0, else names the failed check and exits 1."""
 import os
 import re
-import subprocess
 import sys
-
-
-def fail(msg):
-    print(f"log_test: FAILED: {msg}")
-    sys.exit(1)
-
-
-def run(cmd, status=0):
-    """Runs `cmd`, prints its output (stdout and stderr as one stream) and returns it; fails
-    unless it exits with `status`."""
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    print(p.stdout)
-    if p.returncode != status:
-        fail(f"grugsim {cmd[1]} exited {p.returncode}, expected {status}")
-    return p.stdout
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, run  # noqa: E402
 
 
 def read_lines(path):

@@ -18,44 +18,18 @@ Cases:
 Prints "run_outputs_test: passed" and exits 0, else names the failed check and exits 1."""
 import json
 import os
-import re
 import shutil
 import signal
 import subprocess
 import sys
 import time
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, run, expect, check_written  # noqa: E402
 
 FRAME = ["--width", "8", "--height", "8", "--grid", "128"]
 OUTPUTS = ["config.json", "image.png", "stats.json", "agreement.json", "reference.json"]
 CONFIG_WAIT = 60  # seconds for config.json to appear before SIGINT (the run has started)
 SIGINT_WAIT = 60  # seconds for grugsim to stop after SIGINT
-
-
-def fail(msg):
-    print(f"run_outputs_test: FAILED: {msg}")
-    sys.exit(1)
-
-
-def run(cmd, status):
-    """Runs `cmd`, prints its output (stdout and stderr as one stream) and returns it; fails
-    unless it exits with `status`."""
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    print(p.stdout)
-    if p.returncode != status:
-        fail(f"grugsim {cmd[1]} exited {p.returncode}, expected {status}")
-    return p.stdout
-
-
-def expect(text, pattern, what):
-    if not re.search(pattern, text, re.M):
-        fail(f"no {what} in the output (no line matching {pattern!r})")
-
-
-def check_written(out, names):
-    missing = [n for n in names if not os.path.isfile(os.path.join(out, n))
-               or os.path.getsize(os.path.join(out, n)) == 0]
-    if missing:
-        fail(f"missing or empty in {out}: {', '.join(missing)}")
 
 
 def load(out, name):

@@ -26,17 +26,13 @@ Cases:
 Prints "tools_test: passed" and exits 0, else names the failed check and exits 1."""
 import csv
 import os
-import re
 import shutil
 import subprocess
 import sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, expect  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"
-
-
-def fail(msg):
-    print(f"tools_test: FAILED: {msg}")
-    sys.exit(1)
 
 
 def run(python, tools, script, args, status=0):
@@ -48,11 +44,6 @@ def run(python, tools, script, args, status=0):
     if p.returncode != status:
         fail(f"{script} exited {p.returncode}, expected {status}")
     return p.stdout
-
-
-def expect(text, pattern, what):
-    if not re.search(pattern, text, re.M):
-        fail(f"no {what} in the output (nothing matching {pattern!r})")
 
 
 def check_written(folder, names):

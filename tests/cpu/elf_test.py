@@ -21,24 +21,11 @@ import shutil
 import struct
 import subprocess
 import sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, run  # noqa: E402
 
 LIMIT = 1000
 FPV_BYTES = 1204224
-
-
-def fail(msg):
-    print(f"elf_test: FAILED: {msg}")
-    sys.exit(1)
-
-
-def run(cmd, status):
-    """Runs `cmd`, prints its output (stdout and stderr as one stream) and returns it; fails
-    unless it exits with `status`."""
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    print(p.stdout)
-    if p.returncode != status:
-        fail(f"{os.path.basename(cmd[0])} {cmd[1]} exited {p.returncode}, expected {status}")
-    return p.stdout
 
 
 def remove(*paths):

@@ -23,33 +23,14 @@ Cases:
 Prints "frame_run_test: passed" and exits 0, else names the failed check and exits 1."""
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail, run, expect  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MATCH_REFERENCE = r"match with native reference +100\.0000%"
-
-
-def fail(msg):
-    print(f"frame_run_test: FAILED: {msg}")
-    sys.exit(1)
-
-
-def run(cmd, status=0):
-    """Runs `cmd`, prints its output (stdout and stderr as one stream) and returns it; fails
-    unless it exits with `status`."""
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    print(p.stdout)
-    if p.returncode != status:
-        fail(f"{os.path.basename(cmd[0])} {cmd[1]} exited {p.returncode}, expected {status}")
-    return p.stdout
-
-
-def expect(text, pattern, what):
-    if not re.search(pattern, text, re.M):
-        fail(f"no {what} in the output (nothing matching {pattern!r})")
 
 
 def load(path):

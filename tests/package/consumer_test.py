@@ -16,6 +16,8 @@ import re
 import shutil
 import subprocess
 import sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_check import fail  # noqa: E402
 
 EXPECTED = {
     "grug_unit_example": [
@@ -31,11 +33,6 @@ EXPECTED = {
         r"hash-table cache: 65536 bytes, 2 ways, 64-byte lines$",
     ],
 }
-
-
-def fail(msg):
-    print(f"consumer_test: FAILED: {msg}")
-    sys.exit(1)
 
 
 def configure_and_build(cmake, source, build, args):
