@@ -6,9 +6,9 @@
 ///            along its rays (mostly hits), loosely timed
 /// usage: bench_grug [OPERATIONS_PER_CASE]   (default 20000000; the device case runs 1/20)
 
-#include "models/grug/grug_hash.h"
 #include "models/grug/grug_unit.h"
-#include "models/grug/hash_cache.h"
+#include "models/grug_core/grug_hash.h"
+#include "models/grug_core/hash_cache.h"
 
 #include "tlm/memory.h"
 

@@ -36,7 +36,8 @@ install(EXPORT grugsimTargets NAMESPACE grugsim:: DESTINATION ${GRUG_INSTALL_CMA
 
 # Headers of the exported libraries, at their source-tree paths (the generated register
 # tables are committed beside them; the models include the firmware's shared headers).
-foreach(dir tlm models/cpu models/host models/grug models/simt models/platform firmware/include)
+foreach(dir tlm models/cpu models/host models/grug_core models/grug models/simt models/platform
+            firmware/include)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${GRUG_INSTALL_INCLUDEDIR}/${dir}
     FILES_MATCHING PATTERN "*.h" PATTERN "*.inc"
     PATTERN fuzz EXCLUDE)

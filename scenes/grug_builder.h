@@ -5,7 +5,7 @@
 /// group (x-major or Morton cell id, see grug_layout.h).
 
 #include "firmware/include/grug_layout.h"
-#include "models/grug/grug_hash.h"
+#include "models/grug_core/grug_hash.h"
 #include "scenes/kd_builder.h"
 
 #include <cstdint>

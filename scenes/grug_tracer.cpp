@@ -1,8 +1,8 @@
 #include "scenes/grug_tracer.h"
 
 #include "firmware/include/grug_traverse.h"
-#include "models/grug/grug_hash.h"
-#include "models/grug/grug_projection.h"
+#include "models/grug_core/grug_hash.h"
+#include "models/grug_core/grug_projection.h"
 
 namespace scene {
 

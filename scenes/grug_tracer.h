@@ -1,7 +1,7 @@
 #pragma once
 /// Reference GrUG traversal (paper Algorithm 1), computing exactly what the GrUG unit and the
 /// firmware kernel compute: the unit's fused projection and bit-accurate hash
-/// (models/grug/grug_projection.h, grug_hash.h) for the group at tmin, and the firmware's own
+/// (models/grug_core/grug_projection.h, grug_hash.h) for the group at tmin, and the firmware's own
 /// scene clip (the kd-tree kernel's slab clip to the scene box), tmax and progress rule
 /// (firmware/include/grug_traverse.h) and kd-subtree traversal (firmware/include/kd_traverse.h).
 /// See docs/scene.md, "Reference tracers".

@@ -13,7 +13,7 @@
 #include "models/cli/png_writer.h"
 #include "models/frame/frame_job.h"
 #include "models/frame/frame_run.h"
-#include "models/grug/grug_hash.h"
+#include "models/grug_core/grug_hash.h"
 #include "models/platform/platform.h"
 #include "scenes/agreement.h"
 #include "scenes/embree_tracer.h"

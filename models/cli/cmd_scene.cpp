@@ -4,7 +4,7 @@
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
-#include "models/grug/grug_hash.h"
+#include "models/grug_core/grug_hash.h"
 #include "scenes/agreement.h"
 #include "scenes/camera.h"
 #include "scenes/embree_tracer.h"

@@ -1,6 +1,6 @@
 #include "models/frame/frame_job.h"
 
-#include "models/grug/grug_hash.h"
+#include "models/grug_core/grug_hash.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/grug_tracer.h"
 #include "scenes/kd_tracer.h"

@@ -1,14 +1,4 @@
-# The GrUG unit (namespace grug).
-# grug_core: the functional core without SystemC -- hash and projection stages, hash-table
-# cache, ISA decode -- for the device, the scene compiler's reference tracer and tests.
-add_library(grug_core STATIC
-  grug_hash.cpp
-  grug_isa.cpp
-  hash_cache.cpp
-)
-target_include_directories(grug_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(grug_core PRIVATE $<BUILD_INTERFACE:grug_warnings>)
-
+# The GrUG unit (namespace grug): the TLM device over grug_core (models/grug_core/).
 # grug_unit: the TLM device (registers, pipeline timing, cache misses over the bus).
 add_library(grug_unit STATIC
   grug_unit.cpp

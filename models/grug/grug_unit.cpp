@@ -1,7 +1,7 @@
 #include "models/grug/grug_unit.h"
 
 #include "models/grug/generated/grug_regs.h"
-#include "models/grug/grug_projection.h"
+#include "models/grug_core/grug_projection.h"
 
 #include "firmware/include/grug_layout.h"
 #include "tlm/log.h"

@@ -29,9 +29,9 @@
 // delays the beats issued after the missing one, not beats of requests that were already
 // answered (they would have been frozen too in hardware).
 
-#include "models/grug/grug_hash.h"
-#include "models/grug/hash_cache.h"
 #include "models/grug/trav_if.h"
+#include "models/grug_core/grug_hash.h"
+#include "models/grug_core/hash_cache.h"
 
 #include "tlm/config.h"
 #include "tlm/device.h"

@@ -4,7 +4,7 @@
 // Loosely timed, blocking: the caller passes its local time offset and gets back the offset at
 // which every lane's result is available (the unit's pipeline, cache and bus timing included).
 
-#include "models/grug/grug_isa.h"
+#include "models/grug_core/grug_isa.h"
 
 #include <systemc>
 

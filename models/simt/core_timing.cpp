@@ -1,6 +1,6 @@
 #include "models/simt/core_timing.h"
 
-#include "models/grug/grug_isa.h"
+#include "models/grug_core/grug_isa.h"
 
 #include <algorithm>
 #include <array>

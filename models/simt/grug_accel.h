@@ -4,8 +4,8 @@
 /// a warp-wide grug.trav sends every active lane's ray and tmin to the unit in one
 /// grug::TravRequest and writes each lane's group address to rd (docs/isa.md, GrUG section).
 
-#include "models/grug/grug_isa.h"
 #include "models/grug/trav_if.h"
+#include "models/grug_core/grug_isa.h"
 #include "models/simt/accel_port.h"
 
 #include <systemc>

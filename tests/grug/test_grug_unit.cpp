@@ -4,9 +4,9 @@
 // misses, and hit/miss sequences against the reference cache model.
 
 #include "models/grug/generated/grug_regs.h"
-#include "models/grug/grug_projection.h"
 #include "models/grug/grug_unit.h"
-#include "tests/grug/reference_cache.h"
+#include "models/grug_core/grug_projection.h"
+#include "tests/grug_core/reference_cache.h"
 
 #include "firmware/include/grug_layout.h"
 #include "tlm/log.h"

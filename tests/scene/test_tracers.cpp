@@ -11,8 +11,8 @@
 #include "scenes/wald_triangle.h"
 #include "tests/scene/random_scene.h"
 
-#include "models/grug/grug_hash.h"
-#include "models/grug/grug_projection.h"
+#include "models/grug_core/grug_hash.h"
+#include "models/grug_core/grug_projection.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The GrUG hash stage against the exact reference: sampled (1M values and every neighbourhood
 // that matters), and dedicated cases for +-0.5, +-0.25, +-1, -0.0, denormals, NaN, infinity.
 
-#include "models/grug/grug_hash.h"
-#include "tests/grug/hash_reference.h"
+#include "models/grug_core/grug_hash.h"
+#include "tests/grug_core/hash_reference.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 
 // Exact reference for the GrUG hash: floor((x + 1) / 2 * N) clamped to [0, N-1], evaluated
 // with integer arithmetic on the float's value M * 2^-k (no floating point, no shifter/sticky
-// structure like the datapath's). Independent of models/grug/grug_hash.h by construction.
+// structure like the datapath's). Independent of models/grug_core/grug_hash.h by construction.
 
 #include <cstdint>
 

@@ -1,9 +1,9 @@
 #pragma once
 
-// Independent reference for the GrUG hash-table cache (models/grug/hash_cache.h): per-set
+// Independent reference for the GrUG hash-table cache (models/grug_core/hash_cache.h): per-set
 // lists of line numbers instead of stamped ways. Shared by the cache and device tests.
 
-#include "models/grug/hash_cache.h"
+#include "models/grug_core/hash_cache.h"
 
 #include <algorithm>
 #include <cstdint>

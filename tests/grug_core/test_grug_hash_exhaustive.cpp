@@ -1,8 +1,8 @@
 // Every float32 in [-1, 1] (2 * 0x3F800001 patterns, -0.0 included) through the GrUG hash for
 // the 128, 256 and 512 grids, against the exact integer reference. Label `full`.
 
-#include "models/grug/grug_hash.h"
-#include "tests/grug/hash_reference.h"
+#include "models/grug_core/grug_hash.h"
+#include "tests/grug_core/hash_reference.h"
 
 #include <gtest/gtest.h>
 

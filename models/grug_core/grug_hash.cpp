@@ -1,4 +1,4 @@
-#include "models/grug/grug_hash.h"
+#include "models/grug_core/grug_hash.h"
 
 #include <stdexcept>
 

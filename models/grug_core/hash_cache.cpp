@@ -1,4 +1,4 @@
-#include "models/grug/hash_cache.h"
+#include "models/grug_core/hash_cache.h"
 
 #include <cstdio>
 #include <cstring>

@@ -1,8 +1,8 @@
 // The hash-table cache against an independent reference model (per-set recency/arrival lists
 // of line numbers instead of stamped ways), directed cases per policy, data and validation.
 
-#include "models/grug/hash_cache.h"
-#include "tests/grug/reference_cache.h"
+#include "models/grug_core/hash_cache.h"
+#include "tests/grug_core/reference_cache.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "models/grug/grug_isa.h"
+#include "models/grug_core/grug_isa.h"
 
 #include <cstdio>
 #include <cstring>

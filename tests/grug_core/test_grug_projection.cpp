@@ -1,8 +1,8 @@
 // The projection stage (fused o + t * d) and the firmware's traversal arithmetic from
 // firmware/include/grug_traverse.h, checked against the model's projection and hash.
 
-#include "models/grug/grug_hash.h"
-#include "models/grug/grug_projection.h"
+#include "models/grug_core/grug_hash.h"
+#include "models/grug_core/grug_projection.h"
 
 #include "firmware/include/grug_insn.h"
 #include "firmware/include/grug_traverse.h"

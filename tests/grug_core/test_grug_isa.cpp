@@ -1,7 +1,7 @@
 // GrUG instruction decode against words produced by the RISC-V assembler from the
 // firmware's .insn wrappers (riscv64-unknown-elf-gcc -march=rv32imf, objdump).
 
-#include "models/grug/grug_isa.h"
+#include "models/grug_core/grug_isa.h"
 
 #include <gtest/gtest.h>
 
