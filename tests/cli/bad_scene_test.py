@@ -16,6 +16,7 @@ import re
 import struct
 import subprocess
 import sys
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from cli_check import fail, expect  # noqa: E402
 

@@ -12,6 +12,7 @@ Prints "log_test: passed" and exits 0, else names the failed check and exits 1."
 import os
 import re
 import sys
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from cli_check import fail, run  # noqa: E402
 

@@ -23,6 +23,7 @@ import signal
 import subprocess
 import sys
 import time
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from cli_check import fail, run, expect, check_written  # noqa: E402
 
