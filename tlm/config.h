@@ -43,6 +43,10 @@ public:
   /// second declaration with another type or default, throws ConfigError naming the key.
   template <typename T>
   T get(const std::string& key, T default_value, std::string desc);
+  /// get() of an integer key whose value must lie in [min, max]; outside it, ConfigError
+  /// "config key 'KEY' = VALUE is outside MIN..MAX".
+  template <typename T>
+  T get_in_range(const std::string& key, T default_value, T min, T max, std::string desc);
   /// A string key with a string-literal default.
   std::string get(const std::string& key, const char* default_value, std::string desc) {
     return get<std::string>(key, std::string(default_value), std::move(desc));
@@ -151,6 +155,16 @@ T Config::get(const std::string& key, T default_value, std::string desc) {
   const KeyType type = type_of<T>();
   const nlohmann::json& v = declare(key, type, nlohmann::json(default_value), std::move(desc));
   return v.get<T>();
+}
+
+template <typename T>
+T Config::get_in_range(const std::string& key, T default_value, T min, T max, std::string desc) {
+  static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>, "an integer key");
+  const T value = get<T>(key, default_value, std::move(desc));
+  if (value < min || value > max)
+    throw ConfigError("config key '" + key + "' = " + std::to_string(value) + " is outside " +
+                      std::to_string(min) + ".." + std::to_string(max));
+  return value;
 }
 
 } // namespace vp

@@ -16,13 +16,8 @@ Device::Device(const sc_core::sc_module_name& name, const RegisterBlockSpec& blo
 
 uint32_t Device::register_latency_key(Config& config, const std::string& key,
                                       uint32_t default_cycles, const std::string& block) {
-  constexpr uint64_t MAX_CYCLES = 1000;
-  const uint32_t cycles =
-      config.get<uint32_t>(key, default_cycles, "cycles per " + block + " register access");
-  if (cycles > MAX_CYCLES)
-    throw ConfigError("config key '" + key + "' = " + std::to_string(cycles) + " is outside 0.." +
-                      std::to_string(MAX_CYCLES));
-  return cycles;
+  return config.get_in_range<uint32_t>(key, default_cycles, 0, 1000,
+                                       "cycles per " + block + " register access");
 }
 
 } // namespace vp

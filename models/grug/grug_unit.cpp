@@ -21,15 +21,6 @@ namespace {
 
 constexpr const char* COMPONENT = "grug";
 
-uint64_t checked_key(vp::Config& config, const std::string& key, uint64_t default_value,
-                     uint64_t min, uint64_t max, const std::string& desc) {
-  const uint64_t value = config.get<uint64_t>(key, default_value, desc);
-  if (value < min || value > max)
-    throw vp::ConfigError("config key '" + key + "' = " + std::to_string(value) + " is outside " +
-                          std::to_string(min) + ".." + std::to_string(max));
-  return value;
-}
-
 void check_param(bool ok, const std::string& unit, const std::string& what) {
   if (!ok)
     throw std::invalid_argument("grug::GrugUnit '" + unit + "': " + what);
@@ -52,14 +43,14 @@ const char* to_string(GrugInstances instances) {
 GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc_time& cycle) {
   GrugUnitParams p;
   p.cycle = cycle;
-  p.lanes = static_cast<uint32_t>(
-      checked_key(config, "grug.lanes", p.lanes, 1, TRAV_MAX_LANES,
-                  "rays the GrUG projection/hash pipeline accepts per cycle (vector width)"));
-  p.hit_latency = static_cast<uint32_t>(
-      checked_key(config, "grug.cache.hit_latency", p.hit_latency, 1, 1000,
-                  "cycles from a hash-table cache lookup to the result on a hit"));
-  p.mshrs = static_cast<uint32_t>(checked_key(
-      config, "grug.cache.mshrs", p.mshrs, 0, 64,
+  p.lanes = static_cast<uint32_t>(config.get_in_range<uint64_t>(
+      "grug.lanes", p.lanes, 1, TRAV_MAX_LANES,
+      "rays the GrUG projection/hash pipeline accepts per cycle (vector width)"));
+  p.hit_latency = static_cast<uint32_t>(config.get_in_range<uint64_t>(
+      "grug.cache.hit_latency", p.hit_latency, 1, 1000,
+      "cycles from a hash-table cache lookup to the result on a hit"));
+  p.mshrs = static_cast<uint32_t>(config.get_in_range<uint64_t>(
+      "grug.cache.mshrs", p.mshrs, 0, 64,
       "outstanding hash-table cache misses; 0: blocking cache, a miss stalls the pipeline"));
   p.register_latency = vp::Device::register_latency_key(config, "grug.register_latency",
                                                         p.register_latency, "GrUG unit");
@@ -69,12 +60,13 @@ GrugUnitParams GrugUnitParams::from_config(vp::Config& config, const sc_core::sc
       "'stand-alone processing block inside of a processor', Table II's cache per processor "
       "core), behind the one register block and bus port; shared: one pipeline and cache for "
       "every core (a study option)"));
-  p.cache.size_bytes = checked_key(config, "grug.cache.size", p.cache.size_bytes, 4,
-                                   uint64_t{1} << 30, "hash-table cache capacity in bytes");
-  p.cache.ways = static_cast<uint32_t>(
-      checked_key(config, "grug.cache.ways", p.cache.ways, 1, 1024, "hash-table cache ways"));
-  p.cache.line_bytes = static_cast<uint32_t>(checked_key(
-      config, "grug.cache.line", p.cache.line_bytes, 4, 4096,
+  p.cache.size_bytes =
+      config.get_in_range<uint64_t>("grug.cache.size", p.cache.size_bytes, 4, uint64_t{1} << 30,
+                                    "hash-table cache capacity in bytes");
+  p.cache.ways = static_cast<uint32_t>(config.get_in_range<uint64_t>(
+      "grug.cache.ways", p.cache.ways, 1, 1024, "hash-table cache ways"));
+  p.cache.line_bytes = static_cast<uint32_t>(config.get_in_range<uint64_t>(
+      "grug.cache.line", p.cache.line_bytes, 4, 4096,
       "hash-table cache line size in bytes (the paper does not give it; one 64-byte burst)"));
   p.cache.replacement =
       parse_replacement(config.get_enum("grug.cache.replacement", "lru", {"lru", "fifo", "random"},

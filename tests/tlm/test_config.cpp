@@ -158,6 +158,21 @@ TEST(Config, UnsignedIntegerValues) {
   EXPECT_THAT(json_error<uint32_t>("abc"), HasSubstr("invalid value \"abc\" for type uint32"));
 }
 
+// A ranged integer key: its bounds are inclusive, a value outside them names the key and them.
+TEST(Config, IntegerKeysInARange) {
+  const auto get = [](const std::string& text) {
+    vp::Config c;
+    c.set_from_string("k=" + text);
+    return c.get_in_range<uint32_t>("k", 5, 1, 1000, "d");
+  };
+  EXPECT_EQ(get("1"), 1u);
+  EXPECT_EQ(get("1000"), 1000u);
+  EXPECT_EQ(config_error([&] { get("0"); }), "config key 'k' = 0 is outside 1..1000");
+  EXPECT_EQ(config_error([&] { get("1001"); }), "config key 'k' = 1001 is outside 1..1000");
+  vp::Config c;
+  EXPECT_EQ(c.get_in_range<int32_t>("k", -3, -5, 5, "d"), -3); // the default, not given
+}
+
 TEST(Config, DoubleValues) {
   EXPECT_DOUBLE_EQ(set_and_get<double>("1e-3"), 1e-3);
   EXPECT_DOUBLE_EQ(set_and_get<double>("-2.5"), -2.5);
