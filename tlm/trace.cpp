@@ -180,21 +180,26 @@ uint32_t Trace::track(const std::string& process, const std::string& thread) {
   return static_cast<uint32_t>(m_tracks.size() - 1);
 }
 
-void Trace::complete(uint32_t track, std::string_view name, uint64_t start_ps, uint64_t duration_ps,
-                     uint64_t address, uint64_t bytes, const InitiatorTag* initiator) {
-  if ((!m_file && !m_gz) || track >= m_tracks.size() || !wants(start_ps, initiator) ||
-      !wants_address(address, bytes))
-    return;
+void Trace::begin_complete(uint32_t track, std::string_view name, uint64_t start_ps,
+                           uint64_t duration_ps) {
   begin_event();
   const Track& t = m_tracks[track];
   // "ts" and "dur" are microseconds: picoseconds as an exact decimal.
   m_buffer += "{\"name\":";
   append_json_string(m_buffer, name);
   fmt::format_to(std::back_inserter(m_buffer),
-                 ",\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":{}.{:06},\"dur\":{}.{:06},\"args\":{{"
-                 "\"addr\":\"0x{:x}\",\"bytes\":{}",
+                 ",\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":{}.{:06},\"dur\":{}.{:06},\"args\":{{",
                  t.pid, t.tid, start_ps / 1000000, start_ps % 1000000, duration_ps / 1000000,
-                 duration_ps % 1000000, address, bytes);
+                 duration_ps % 1000000);
+}
+
+void Trace::complete(uint32_t track, std::string_view name, uint64_t start_ps, uint64_t duration_ps,
+                     uint64_t address, uint64_t bytes, const InitiatorTag* initiator) {
+  if ((!m_file && !m_gz) || track >= m_tracks.size() || !wants(start_ps, initiator) ||
+      !wants_address(address, bytes))
+    return;
+  begin_complete(track, name, start_ps, duration_ps);
+  fmt::format_to(std::back_inserter(m_buffer), "\"addr\":\"0x{:x}\",\"bytes\":{}", address, bytes);
   if (initiator) {
     m_buffer += ",\"initiator\":";
     append_json_string(m_buffer, initiator->name());
@@ -206,14 +211,7 @@ void Trace::slice(uint32_t track, std::string_view name, uint64_t start_ps, uint
                   const InitiatorTag* initiator, std::string_view args) {
   if ((!m_file && !m_gz) || track >= m_tracks.size() || !wants(start_ps, initiator))
     return;
-  begin_event();
-  const Track& t = m_tracks[track];
-  m_buffer += "{\"name\":";
-  append_json_string(m_buffer, name);
-  fmt::format_to(std::back_inserter(m_buffer),
-                 ",\"ph\":\"X\",\"pid\":{},\"tid\":{},\"ts\":{}.{:06},\"dur\":{}.{:06},\"args\":{{",
-                 t.pid, t.tid, start_ps / 1000000, start_ps % 1000000, duration_ps / 1000000,
-                 duration_ps % 1000000);
+  begin_complete(track, name, start_ps, duration_ps);
   m_buffer += args;
   m_buffer += "}}";
 }

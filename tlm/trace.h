@@ -83,6 +83,9 @@ private:
 
   bool initiator_selected(const InitiatorTag& tag);
   void begin_event();
+  /// begin_event() and a complete ("X") event's fields up to its open "args" object.
+  void begin_complete(uint32_t track, std::string_view name, uint64_t start_ps,
+                      uint64_t duration_ps);
   void flush_buffer();
 
   std::string m_path;
