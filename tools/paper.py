@@ -217,14 +217,15 @@ def main():
     for f, paper_name, ours, _ in scenes:
         sj = runs.get(f, {})
         p = PAPER_TABLE3.get(paper_name, ("-", "-", "-"))
-        kd_mem = sj.get("kdtree.memory_bytes", 0) + sj.get("triangles.memory_bytes", 0)
-        t3_rows.append([paper_name, ours, sj.get("triangles", 0), sj.get("kdtree.depth", 0),
-                        *[sj.get(f"grug.{g}.depth", 0) for g in GRIDS], *p])
-        row = [ours, kd_mem]
+        kd_mem = value(sj, "kdtree.memory_bytes") + value(sj, "scene.triangle_bytes")
+        t3_rows.append([paper_name, ours, int(value(sj, "scene.triangles")),
+                        int(value(sj, "kdtree.depth")),
+                        *[int(value(sj, f"grug.{g}.depth")) for g in GRIDS], *p])
+        row = [ours, int(kd_mem)]
         for g in GRIDS:
-            mem = sum(sj.get(f"grug.{g}.{k}", 0) for k in ("hash_bytes", "groups_bytes",
-                                                             "subtree_bytes"))
-            mem += sj.get("triangles.memory_bytes", 0)
+            mem = sum(value(sj, f"grug.{g}.{k}") for k in ("hash_bytes", "groups_bytes",
+                                                           "subtree_bytes"))
+            mem = int(mem + value(sj, "scene.triangle_bytes"))
             row += [mem, mem / kd_mem if kd_mem else 0.0]
         f8_rows.append(row)
     write_csv(os.path.join(args.out, "table3.csv"),

@@ -13,9 +13,9 @@
 #include "scenes/grug_tracer.h"
 #include "scenes/kd_tracer.h"
 #include "scenes/scene_compiler.h"
+#include "tlm/stats.h"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -64,6 +64,18 @@ void print_agreement(const scene::Agreement& a) {
   }
 }
 
+/// A tracer's agreement with Embree as statistics of `g`.
+void agreement_stats(const scene::Agreement& a, vp::StatGroup& g) {
+  g.scalar("agree_fraction", "fraction", "rays agreeing with Embree").set(a.fraction());
+  g.counter("disagree", "count", "rays disagreeing with Embree") += a.rays() - a.agreed();
+  g.counter("ties", "count",
+            "rays that agree only through a tie (another of Embree's hits at the same t)") +=
+      a.ties();
+  vp::Breakdown& causes = g.breakdown("causes", "count", "disagreeing rays by cause");
+  for (const auto& [cause, n] : a.causes())
+    causes.add(cause, n);
+}
+
 /// One `grugsim scene` run, a stage per method: the scene and its kd-tree, the kd-tree's check
 /// against Embree (--verify), each GrUG grid, then the JSON file and the verdict.
 struct SceneJob {
@@ -79,7 +91,9 @@ struct SceneJob {
     for (uint32_t grid : o.grids)
       grug_grid(grid, entry);
     if (o.verify && !o.grids.empty())
-      out["verify.grug.agree_fraction"] = worst_grug;
+      stats.group("verify.grug")
+          .scalar("agree_fraction", "fraction", "lowest agreement with Embree of the grids")
+          .set(worst_grug);
 
     fmt::print("\n  Table III    triangles {}  kd-tree depth {}", n_tris, cs.kd_stats.depth);
     for (const Row& r : rows)
@@ -89,7 +103,7 @@ struct SceneJob {
       std::ofstream f(o.json);
       if (!f)
         throw OutputError(fmt::format("{}: cannot write the JSON file", o.json));
-      f << out.dump(2) << "\n";
+      f << stats.to_json().dump(2) << "\n";
       f.close(); // a full disk shows only when the buffer is flushed
       if (!f)
         throw OutputError(fmt::format("{}: writing the JSON file failed", o.json));
@@ -110,7 +124,7 @@ struct SceneJob {
     uint32_t grid, groups, top_depth, depth;
   };
   const SceneOptions& o;
-  nlohmann::json out = nlohmann::json::object();
+  vp::StatGroup stats{""}; // the --json file: the figures with units, as stats.json has them
   scene::CompiledScene cs;
   size_t n_tris = 0;
   std::optional<scene::Camera> camera;
@@ -163,21 +177,33 @@ struct SceneJob {
     fmt::print("  memory kd-tree     {} (nodes+ids) + triangles {} = {}\n",
                mib(cs.kd_memory_bytes()), mib(cs.triangle_bytes()),
                mib(cs.kd_memory_bytes() + cs.triangle_bytes()));
-    out["file"] = o.file;
-    out["triangles"] = n_tris;
-    out["triangles_degenerate"] = n_degenerate;
-    out["triangles_duplicate"] = cs.duplicates;
-    out["normalisation.scale"] = cs.norm.scale;
-    out["kdtree.depth"] = cs.kd_stats.depth;
-    out["kdtree.nodes"] = cs.kd.nodes.size();
-    out["kdtree.leaves"] = cs.kd_stats.leaves;
-    out["kdtree.references"] = cs.kd_stats.references;
-    out["kdtree.largest_leaf"] = cs.kd_stats.largest_leaf;
-    out["kdtree.large_leaves"] = cs.kd_stats.large_leaves;
-    out["kdtree.build_seconds"] = cs.kd_seconds;
-    out["kdtree.build_cpu_seconds"] = cs.kd_cpu_seconds;
-    out["kdtree.memory_bytes"] = cs.kd_memory_bytes();
-    out["triangles.memory_bytes"] = cs.triangle_bytes();
+    vp::StatGroup& st_scene = stats.child("scene");
+    st_scene.text("file", "", "the glTF file").set(o.file);
+    st_scene.counter("triangles", "count", "triangles in the file") += n_tris;
+    st_scene.counter("triangles_degenerate", "count", "zero-area triangles, never hit") +=
+        n_degenerate;
+    st_scene.counter("triangles_duplicate", "count",
+                     "exact duplicates of an earlier triangle, left out of both trees") +=
+        cs.duplicates;
+    st_scene.scalar("normalisation_scale", "ratio", "normalised units per scene unit")
+        .set(cs.norm.scale);
+    st_scene.counter("triangle_bytes", "byte", "Wald's precomputed triangles in memory") +=
+        cs.triangle_bytes();
+    vp::StatGroup& st_kd = stats.child("kdtree");
+    st_kd.counter("depth", "levels", "depth of the baseline kd-tree") += cs.kd_stats.depth;
+    st_kd.counter("nodes", "count", "kd-tree nodes") += cs.kd.nodes.size();
+    st_kd.counter("leaves", "count", "kd-tree leaves") += cs.kd_stats.leaves;
+    st_kd.counter("references", "count", "triangle references in the leaves") +=
+        cs.kd_stats.references;
+    st_kd.counter("largest_leaf", "count", "triangles in the largest leaf") +=
+        cs.kd_stats.largest_leaf;
+    st_kd.counter("large_leaves", "count",
+                  fmt::format("leaves with more than {} triangles", scene::KdStats::LARGE_LEAF)) +=
+        cs.kd_stats.large_leaves;
+    st_kd.scalar("build_seconds", "s", "host wall time of the build").set(cs.kd_seconds);
+    st_kd.scalar("build_cpu_seconds", "s", "host CPU time of the build").set(cs.kd_cpu_seconds);
+    st_kd.counter("memory_bytes", "byte", "nodes and triangle ids in memory") +=
+        cs.kd_memory_bytes();
   }
 
   /// Embree's answer for every primary ray, and the kd-tree tracer's agreement with it.
@@ -205,15 +231,12 @@ struct SceneJob {
                seconds_since(t1), static_cast<double>(counters.inner_steps) / rays.size(),
                static_cast<double>(counters.tests) / rays.size());
     print_agreement(agree);
-    out["verify.rays"] = rays.size();
-    out["verify.embree_hits"] = hits;
-    out["verify.kdtree.agree_fraction"] = agree.fraction();
+    vp::StatGroup& st_verify = stats.child("verify");
+    st_verify.counter("rays", "count", "the camera's primary rays") += rays.size();
+    st_verify.counter("embree_hits", "count", "rays that hit, by Embree") += hits;
+    agreement_stats(agree, st_verify.group("kdtree"));
     if (agree.fraction() < o.agree_threshold)
       below.push_back(fmt::format("the kd-tree {:.4f}%", 100.0 * agree.fraction()));
-    out["verify.kdtree.disagree"] = agree.rays() - agree.agreed();
-    out["verify.kdtree.ties"] = agree.ties();
-    for (const auto& [cause, n] : agree.causes())
-      out["verify.kdtree.causes." + cause] = n;
   }
 
   /// One GrUG grid: its structure's figures and, with --verify, its tracer's agreement.
@@ -241,21 +264,25 @@ struct SceneJob {
     fmt::print("  memory grug {:>3}    hash {} + groups {} + subtrees {} + triangles {} = {}\n",
                grid, mib(hash_bytes), mib(group_bytes), mib(tree_bytes), mib(cs.triangle_bytes()),
                mib(hash_bytes + group_bytes + tree_bytes + cs.triangle_bytes()));
-    const std::string key = "grug." + std::to_string(grid) + ".";
-    out[key + "groups"] = g.groups.size();
-    out[key + "empty_groups"] = g.empty_groups;
-    out[key + "depth"] = g.subtree_stats.depth;
-    out[key + "constrained_depth"] = g.top_depth;
-    out[key + "nodes"] = g.subtrees.nodes.size();
-    out[key + "references"] = g.subtree_stats.references;
-    out[key + "hash_entry_bytes"] = g.entry_bytes;
-    out[key + "hash_bytes"] = hash_bytes;
-    out[key + "groups_bytes"] = group_bytes;
-    out[key + "subtree_bytes"] = tree_bytes;
-    out[key + "build_seconds"] = build_s;
-    out[key + "build_cpu_seconds"] = build_cpu_s;
+    vp::StatGroup& st = stats.group("grug." + std::to_string(grid));
+    st.counter("groups", "count", "GrUG groups (non-empty hash cells' triangle sets)") +=
+        g.groups.size();
+    st.counter("empty_groups", "count", "groups without a triangle") += g.empty_groups;
+    st.counter("depth", "levels", "deepest group subtree") += g.subtree_stats.depth;
+    st.counter("constrained_depth", "levels", "depth of the constrained top tree") += g.top_depth;
+    st.counter("nodes", "count", "subtree nodes of all groups") += g.subtrees.nodes.size();
+    st.counter("references", "count", "triangle references in the subtrees' leaves") +=
+        g.subtree_stats.references;
+    st.counter("hash_entry_bytes", "byte", "bytes of one hash-table entry") += g.entry_bytes;
+    st.counter("hash_bytes", "byte", "the hash table in memory") += hash_bytes;
+    st.counter("groups_bytes", "byte", "the group records in memory") += group_bytes;
+    st.counter("subtree_bytes", "byte", "the subtrees' nodes and triangle ids in memory") +=
+        tree_bytes;
+    st.scalar("build_seconds", "s", "host wall time of the build").set(build_s);
+    st.scalar("build_cpu_seconds", "s", "host CPU time of the build").set(build_cpu_s);
     const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, g, *camera);
-    out[key + "image_bytes"] = image.end() - scene::MemoryImage::DEFAULT_BASE;
+    st.counter("image_bytes", "byte", "the scene's whole memory image at this grid") +=
+        image.end() - scene::MemoryImage::DEFAULT_BASE;
     if (o.verify) {
       const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
       scene::Agreement agree("grug" + std::to_string(grid), cs.scene.triangles);
@@ -270,11 +297,7 @@ struct SceneJob {
                  static_cast<double>(counters.inner_steps) / rays.size(),
                  static_cast<double>(counters.tests) / rays.size());
       print_agreement(agree);
-      out["verify.grug." + std::to_string(grid) + ".agree_fraction"] = agree.fraction();
-      out["verify.grug." + std::to_string(grid) + ".disagree"] = agree.rays() - agree.agreed();
-      out["verify.grug." + std::to_string(grid) + ".ties"] = agree.ties();
-      for (const auto& [cause, n] : agree.causes())
-        out["verify.grug." + std::to_string(grid) + ".causes." + cause] = n;
+      agreement_stats(agree, stats.group("verify.grug." + std::to_string(grid)));
       worst_grug = std::min(worst_grug, agree.fraction());
       if (agree.fraction() < o.agree_threshold)
         below.push_back(fmt::format("GrUG grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
@@ -310,7 +333,8 @@ void add_scene_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(1u, 16384u));
   cmd->add_option("--height", opts->height, "image height for --verify")
       ->check(CLI::Range(1u, 16384u));
-  cmd->add_option("--json", opts->json, "write the figures as flat JSON");
+  cmd->add_option("--json", opts->json,
+                  "write the figures as statistics with units (stats.json's format)");
   opts->camera.add_to(*cmd);
   cmd->add_option("--entry", opts->entry,
                   "hash entry size: auto, 2 (error when groups do not fit) or 4")

@@ -93,6 +93,11 @@ add_test(NAME grugsim_run.output_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 0 "run_outputs_test: passed"
           ${GRUG_RUN_OUTPUTS_TEST} output_write_failure $<TARGET_FILE:grugsim> ${GRUG_CORNELL}
           ${GRUG_BAD}/run_blocked_png)
+# grugsim scene --json: the figures as stats with units, read back.
+add_test(NAME grugsim_scene.json
+  COMMAND ${GRUG_EXPECT_RUN} 0 "scene_json_test: passed"
+          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scene_json_test.py
+          $<TARGET_FILE:grugsim> ${GRUG_CORNELL} ${CMAKE_CURRENT_BINARY_DIR}/scene.json)
 # grugsim scene --json to a full disk is an error naming the file, not a silent exit 0.
 add_test(NAME grugsim_scene.json_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: /dev/full: writing the JSON file failed"

@@ -4,7 +4,8 @@ Reads every backticked dotted name in docs/ and README.md whose first part is a 
 group (run, grug, simt, memory, ...), such as `grug.cache.size`, `--set run.rays=visible` or
 `kd.*`, and passes only when each is one of: a key that `grugsim config --list --json` lists
 (with the traffic generator `dma` of the docs' examples declared), a
-group of such keys, a statistic (or group of statistics) of a functional and a timed run, or one
+group of such keys, a statistic (or group of statistics) of a functional and a timed run or of
+`grugsim scene --json`, or one
 of the custom instructions (grug.trav, grug.seto, grug.setd). A name that is none of them is a
 doc that promises what the code does not have; each is printed with its file and line."""
 import glob
@@ -43,6 +44,13 @@ def main():
                         "--out", out] + extra, capture_output=True, check=True)
         with open(os.path.join(out, "stats.json"), encoding="utf-8") as f:
             stats |= set(json.load(f))
+    # The figures of `grugsim scene --json` (docs/scene.md) are statistics too.
+    scene_json = os.path.join(work, "scene.json")
+    subprocess.run([grugsim, "scene", os.path.join(ROOT, "scenes", "cornell_box.glb"), "--grid",
+                    "128", "--verify", "--width", "8", "--height", "8", "--json", scene_json],
+                   capture_output=True, check=True)
+    with open(scene_json, encoding="utf-8") as f:
+        stats |= set(json.load(f))
     known = keys | prefixes(keys) | stats | prefixes(stats) | INSTRUCTIONS
     groups = {k.split(".")[0] for k in keys}
     docs = sorted(glob.glob(os.path.join(ROOT, "docs", "**", "*.md"), recursive=True))

@@ -18,7 +18,7 @@ Cases:
                          passed its checks, the figure is written
   paper BUILD OUT        paper.py on the Cornell box and the teapot at 16x16 (the teapot timed
                          too): status 0, the report, the CSV files and the figures written, the
-                         report says every run completed
+                         report says every run completed, Table III has every scene's counts
   sweep_failed_point GRUGSIM SPEC OUT  sweep.py on a spec of two points, one with a bad grid:
                          status 1, the failed point reported with its status 2 and grugsim's
                          message; results.csv has both rows, the failed one with its status and
@@ -114,6 +114,16 @@ def case_paper(python, tools, build, out):
     with open(os.path.join(out, "report.md"), encoding="utf-8") as f:
         if "Every run completed" not in f.read():
             fail("report.md does not say 'Every run completed'")
+    # Table III comes from grugsim scene --json: every scene's figures were read from it.
+    with open(os.path.join(out, "table3.csv"), encoding="utf-8", newline="") as f:
+        rows = list(csv.DictReader(f))
+    if len(rows) != 2:
+        fail(f"table3.csv has {len(rows)} rows, expected 2")
+    for r in rows:
+        for col in ("triangles", "kd depth", "GrUG depth 128", "GrUG depth 512"):
+            if not r.get(col, "").isdigit() or int(r[col]) <= 0:
+                fail(f"table3.csv: {r.get('our scene')}: {col} is {r.get(col)!r}, expected a "
+                     f"positive count (from grugsim scene --json)")
 
 
 def case_sweep_failed_point(python, tools, grugsim, spec, out):
