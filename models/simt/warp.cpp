@@ -565,18 +565,20 @@ StepResult Warp::run(const WarpEnv& env, uint32_t n, RunTally& t) {
                                             : run_policy<false>(env, n, t);
 }
 
-template <bool IPDOM>
-StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
-  StepResult r;
-  // Counted in locals (host registers) and added to `t` once; the function profile counts a
-  // run of words of one function [lo, hi) and is looked up only when the pc leaves it.
+/// What run_policy() counts, in locals (host registers) added to the tally once at its end.
+/// The function profile counts a run of words of one function [lo, hi) and is looked up only
+/// when the pc leaves it.
+struct Warp::RunCounts {
+  RunTally& t;
   uint64_t issued = 0, lanes = 0, transactions = 0, divergences = 0, fn_warp = 0, fn_lane = 0;
-  uint32_t lo = 0, hi = 0, fi = t.nfunc;
+  uint32_t lo = 0, hi = 0, fi;
   uint32_t last_mask = 0, active = 0; // the mask changes rarely: count its lanes once
-  const uint32_t t_prof_base = t.prof_base;
-  // Enters the profile run [lo, hi) holding `pc` (when pc is outside the current one).
-  const auto enter = [&](uint32_t pc) __attribute__((always_inline)) {
-    const uint32_t off = (pc - t_prof_base) / 4;
+  const uint32_t base;                // t.prof_base
+
+  explicit RunCounts(RunTally& tally) : t(tally), fi(tally.nfunc), base(tally.prof_base) {}
+  /// Enters the profile run [lo, hi) holding `pc` (when pc is outside the current one).
+  __attribute__((always_inline)) void enter(uint32_t pc) {
+    const uint32_t off = (pc - base) / 4;
     if (off - lo >= hi - lo) {
       t.fn_warp[fi] += fn_warp;
       t.fn_lane[fi] += fn_lane;
@@ -586,9 +588,11 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       lo = off < t.prof_words ? t.prof_run[off].first : off;
       hi = off < t.prof_words ? t.prof_run[off].second : off + 1;
     }
-  };
-  // Counts `c` instructions of `mask` in the profile run entered last.
-  const auto add = [&](uint32_t mask, uint32_t c) __attribute__((always_inline)) {
+  }
+  /// The words from `pc` to the end of the profile run entered last.
+  uint32_t words_left(uint32_t pc) const { return hi - (pc - base) / 4; }
+  /// Counts `c` instructions of `mask` in the profile run entered last.
+  __attribute__((always_inline)) void add(uint32_t mask, uint32_t c) {
     if (mask != last_mask) {
       last_mask = mask;
       active = lanes_in(mask);
@@ -597,133 +601,173 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
     lanes += uint64_t{active} * c;
     fn_warp += c;
     fn_lane += uint64_t{active} * c;
-  };
+  }
+  void flush() {
+    t.fn_warp[fi] += fn_warp;
+    t.fn_lane[fi] += fn_lane;
+    t.issued += issued;
+    t.lanes += lanes;
+    t.transactions += transactions;
+    t.divergences += divergences;
+  }
+};
+
+inline bool Warp::selected_run(const WarpEnv& env, uint32_t& run) {
+  // IPDOM: after a divergence or a reconvergence nothing is selected yet; MinSP-PC: nothing is
+  // ever. Select now, so that a sequential instruction there starts a run.
+  uint32_t pc = 0, mask = 0;
+  const cpu::Decoded* d = nullptr;
+  if (!(m_selected || peek(env, pc, mask, d)) || !m_selected_d)
+    return false;
+  run = m_selected_d->run; // (DecodeCache::sequential_run())
+  return run || masked_branch(*m_selected_d, m_selected_pc);
+}
+
+template <bool IPDOM>
+inline uint32_t Warp::interpret_run(const WarpEnv& env, uint32_t words, uint32_t len, uint32_t mask,
+                                    uint32_t& pc, const cpu::Decoded*& d, uint8_t& flags,
+                                    uint64_t& transactions, StepResult& r) {
+  // The lane list and the lane loop are the run's (one mask); the loop's instruction is set per
+  // instruction.
+  if (mask != m_list.mask)
+    make_lane_list(mask);
+  LaneLoop<true, LaneMemory::DirectLane> loop{d,    m_lanes.data(), m_list, m_live,
+                                              m_fp, env.mem,        nullptr};
+  // The run's translated prefix first, lane after lane (MinSP-PC: its translator ends them
+  // after a write of sp too); the interpreter goes on from the first word it left.
+  uint32_t done = 0;
+  bool ended = false; // the translation ran the whole run (to its end, store or sp write)
+  if (env.translator && len >= RunTranslator::MIN_LENGTH) {
+    done = run_translated(env, pc, words, len, d, transactions, r);
+    ended = done == len ||
+            (done && ((d[done - 1].flags & OP_STORE) || (!IPDOM && d[done - 1].rd == SP)));
+    const uint32_t at = ended ? done - 1 : done; // the last word run, or the next one
+    pc += 4 * at;
+    d += at;
+  }
+  flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
+  // NOLINTNEXTLINE(bugprone-infinite-loop): `ended` only guards entry; break leaves.
+  for (; !ended;) {
+    loop.d = d;
+    if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
+      break;
+    if (flags & (OP_LOAD | OP_STORE))
+      transactions += r.transactions; // (set by memory instructions only)
+    // (MinSP-PC: any word whose rd field is 2 ends the run, an f2 destination too, which only
+    // ends it early.)
+    if (++done == len || (flags & OP_STORE) || (!IPDOM && d->rd == SP))
+      break;
+    pc += 4;
+    ++d;
+    flags = d->flags;
+  }
+  return done;
+}
+
+template <bool IPDOM>
+inline uint32_t Warp::end_run(const WarpEnv& env, uint32_t run, bool stopped, uint32_t mask,
+                              uint8_t flags, uint32_t& pc, const cpu::Decoded*& d,
+                              uint64_t& divergences, StepResult& r) {
+  // The conditional branch that ends the run (read after the run's store, if any), when the
+  // bounds leave room for it.
+  const cpu::Decoded* b = nullptr;
+  if (!stopped) {
+    b = run ? next_in_page(*d, pc) : d;
+    if (b && !masked_branch(*b, run ? pc + 4 : pc))
+      b = nullptr;
+  }
+  if (b) {
+    pc = run ? pc + 4 : pc;
+    d = b;
+    r.transactions = 0;
+    if constexpr (IPDOM)
+      divergences += take_branch(env, *b, pc, mask, r);
+    else
+      divergences += take_branch_minsp_pc(*b, pc, mask, r);
+    return 1;
+  }
+  if constexpr (IPDOM)
+    continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
+  else
+    set_lane_pcs(mask, pc + 4);
+  if (!(flags & (OP_LOAD | OP_STORE)))
+    r.transactions = 0; // the last instruction's
+  return 0;
+}
+
+template <bool IPDOM>
+inline uint32_t Warp::run_sequential(const WarpEnv& env, uint32_t room, uint32_t run, RunCounts& c,
+                                     StepResult& r) {
+  // A sequential run of the selected lanes (no branch, no CSR access, so no exit and no
+  // divergence) runs back to back, exactly as step_into() would run it, without the selection
+  // and the bookkeeping per instruction. Its length is bounded once by the decode cache's
+  // sequential run, the slice and the function-profile run, and by the policy: IPDOM, the top
+  // entry's reconvergence point (then the conditional branch after the run runs too);
+  // MinSP-PC, the pc of the nearest other lanes with the same sp (there the selection would
+  // take them in). It ends after a store (which may rewrite the code after it) and, MinSP-PC,
+  // after a write of sp (which changes the lanes' priority).
+  const uint32_t mask = m_selected_mask;
+  uint32_t pc = m_selected_pc;
+  const cpu::Decoded* d = m_selected_d;
+  m_selected = false;
+  uint32_t bound; // the policy's and the profile run's bound (what a translation covers)
+  if constexpr (IPDOM) {
+    const Entry& top = m_stack.back();
+    bound = top.depth != top.rpc_depth ? ~0u : top.rpc == RPC_RETURN ? 1 : (top.rpc - pc) / 4;
+  } else {
+    bound = minsp_pc_run_bound(pc, mask);
+  }
+  c.enter(pc);
+  bound = std::min(bound, c.words_left(pc));
+  const uint32_t limit = std::min(room, bound); // and the slice's
+  const uint32_t len = std::min(run, limit);
+  uint32_t done = 0;
+  uint8_t flags = 0;
+  if (len) {
+    done =
+        interpret_run<IPDOM>(env, std::min(run, bound), len, mask, pc, d, flags, c.transactions, r);
+    if (r.kind == StepResult::Kind::FAULT) {
+      c.add(mask, done);
+      retire(mask, done);
+      r.pc = pc; // the instruction that faulted
+      r.mask = mask;
+      r.op = d->op;
+      r.insn = d;
+      if constexpr (IPDOM)
+        m_stack.back().pc = pc;
+      else
+        set_lane_pcs(mask, pc);
+      return done;
+    }
+  }
+  done +=
+      end_run<IPDOM>(env, run, done < run || done == limit, mask, flags, pc, d, c.divergences, r);
+  c.add(mask, done);
+  retire(mask, done);
+  r.kind = StepResult::Kind::ISSUED;
+  r.pc = pc; // the last instruction
+  r.mask = mask;
+  r.op = d->op;
+  r.insn = d;
+  return done;
+}
+
+template <bool IPDOM>
+StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
+  StepResult r;
+  RunCounts c(t);
   for (uint32_t k = 0; k < n;) {
     // What step_into() may leave unset (the rest it sets for an ISSUED instruction).
     r.kind = StepResult::Kind::DONE;
     r.transactions = 0;
     r.diverged = false;
     r.exited = 0;
-    uint32_t run = 0;    // the selected instruction's sequential run
-    bool branch = false; // the selected instruction is a masked_branch()
-    {
-      // IPDOM: after a divergence or a reconvergence nothing is selected yet; MinSP-PC: nothing
-      // is ever. Select now, so that a sequential instruction there starts a run.
-      uint32_t pc = 0, mask = 0;
-      const cpu::Decoded* d = nullptr;
-      if ((m_selected || peek(env, pc, mask, d)) && m_selected_d) {
-        run = m_selected_d->run; // (DecodeCache::sequential_run())
-        branch = !run && masked_branch(*m_selected_d, m_selected_pc);
-      }
-    }
-    if (run || branch) {
-      // A sequential run of the selected lanes (no branch, no CSR access, so no exit and no
-      // divergence) runs back to back, exactly as step_into() would run it, without the
-      // selection and the bookkeeping per instruction. Its length is bounded once by the decode
-      // cache's sequential run, the slice and the function-profile run, and by the policy:
-      // IPDOM, the top entry's reconvergence point (then the conditional branch after the run
-      // runs too); MinSP-PC, the pc of the nearest other lanes with the same sp (there the
-      // selection would take them in). It ends after a store (which may rewrite the code after
-      // it) and, MinSP-PC, after a write of sp (which changes the lanes' priority).
-      const uint32_t mask = m_selected_mask;
-      uint32_t pc = m_selected_pc;
-      const cpu::Decoded* d = m_selected_d;
-      m_selected = false;
-      uint32_t bound; // the policy's and the profile run's bound (what a translation covers)
-      if constexpr (IPDOM) {
-        const Entry& top = m_stack.back();
-        bound = top.depth != top.rpc_depth ? ~0u : top.rpc == RPC_RETURN ? 1 : (top.rpc - pc) / 4;
-      } else {
-        bound = minsp_pc_run_bound(pc, mask);
-      }
-      enter(pc);
-      bound = std::min(bound, hi - (pc - t_prof_base) / 4);
-      const uint32_t limit = std::min(n - k, bound); // and the slice's
-      const uint32_t words = std::min(run, bound);
-      const uint32_t len = std::min(run, limit);
-      uint32_t done = 0;
-      uint8_t flags = 0;
-      if (len) {
-        // The lane list and the lane loop are the run's (one mask); the loop's instruction is
-        // set per instruction.
-        if (mask != m_list.mask)
-          make_lane_list(mask);
-        LaneLoop<true, LaneMemory::DirectLane> loop{d,    m_lanes.data(), m_list, m_live,
-                                                    m_fp, env.mem,        nullptr};
-        // The run's translated prefix first, lane after lane (MinSP-PC: its translator ends
-        // them after a write of sp too); the interpreter goes on from the first word it left.
-        bool ended = false; // the translation ran the whole run (to its end, store or sp write)
-        if (env.translator && len >= RunTranslator::MIN_LENGTH) {
-          done = run_translated(env, pc, words, len, d, transactions, r);
-          ended = done == len ||
-                  (done && ((d[done - 1].flags & OP_STORE) || (!IPDOM && d[done - 1].rd == SP)));
-          const uint32_t at = ended ? done - 1 : done; // the last word run, or the next one
-          pc += 4 * at;
-          d += at;
-        }
-        flags = d->flags; // (in a run: only its OP_LOAD and OP_STORE bits)
-        // NOLINTNEXTLINE(bugprone-infinite-loop): `ended` only guards entry; break leaves.
-        for (; !ended;) {
-          loop.d = d;
-          if (!execute<true>(env, 0, pc, mask, *d, flags, loop, r))
-            break;
-          if (flags & (OP_LOAD | OP_STORE))
-            transactions += r.transactions; // (set by memory instructions only)
-          // (MinSP-PC: any word whose rd field is 2 ends the run, an f2 destination too, which
-          // only ends it early.)
-          if (++done == len || (flags & OP_STORE) || (!IPDOM && d->rd == SP))
-            break;
-          pc += 4;
-          ++d;
-          flags = d->flags;
-        }
-        if (r.kind == StepResult::Kind::FAULT) {
-          add(mask, done);
-          retire(mask, done);
-          r.pc = pc; // the instruction that faulted
-          r.mask = mask;
-          r.op = d->op;
-          r.insn = d;
-          if constexpr (IPDOM)
-            m_stack.back().pc = pc;
-          else
-            set_lane_pcs(mask, pc);
-          break;
-        }
-      }
-      // The conditional branch that ends the run (read after the run's store, if any), when
-      // the bounds leave room for it.
-      const cpu::Decoded* b = nullptr;
-      if (done == run && done < limit) {
-        b = run ? next_in_page(*d, pc) : d;
-        if (b && !masked_branch(*b, run ? pc + 4 : pc))
-          b = nullptr;
-      }
-      if (b) {
-        pc = run ? pc + 4 : pc;
-        d = b;
-        ++done;
-        r.transactions = 0;
-        if constexpr (IPDOM)
-          divergences += take_branch(env, *b, pc, mask, r);
-        else
-          divergences += take_branch_minsp_pc(*b, pc, mask, r);
-      } else {
-        if constexpr (IPDOM)
-          continue_at(env, pc + 4, next_in_page(*d, pc)); // uniform, not a branch
-        else
-          set_lane_pcs(mask, pc + 4);
-        if (!(flags & (OP_LOAD | OP_STORE)))
-          r.transactions = 0; // the last instruction's
-      }
-      add(mask, done);
-      retire(mask, done);
+    uint32_t run = 0;
+    if (selected_run(env, run)) {
+      const uint32_t done = run_sequential<IPDOM>(env, n - k, run, c, r);
+      if (r.kind == StepResult::Kind::FAULT)
+        break;
       k += done;
-      r.kind = StepResult::Kind::ISSUED;
-      r.pc = pc; // the last instruction
-      r.mask = mask;
-      r.op = d->op;
-      r.insn = d;
       continue;
     }
     if constexpr (IPDOM)
@@ -732,20 +776,15 @@ StepResult Warp::run_policy(const WarpEnv& env, uint32_t n, RunTally& t) {
       step_into(env, 0, r); // MinSP-PC: every instruction outside a run
     if (r.kind != StepResult::Kind::ISSUED)
       break;
-    enter(r.pc);
-    add(r.mask, 1);
-    transactions += r.transactions;
-    divergences += r.diverged;
+    c.enter(r.pc);
+    c.add(r.mask, 1);
+    c.transactions += r.transactions;
+    c.divergences += r.diverged;
     ++k;
     if (r.exited || m_live == 0)
       break;
   }
-  t.fn_warp[fi] += fn_warp;
-  t.fn_lane[fi] += fn_lane;
-  t.issued += issued;
-  t.lanes += lanes;
-  t.transactions += transactions;
-  t.divergences += divergences;
+  c.flush();
   return r;
 }
 

@@ -194,6 +194,29 @@ private:
   /// run() under one policy (a function each, so that each loop has the host registers).
   template <bool IPDOM>
   __attribute__((noinline)) StepResult run_policy(const WarpEnv& env, uint32_t n, RunTally& t);
+  struct RunCounts; // run_policy()'s counts (warp.cpp)
+  /// Selects the next warp instruction; true when it starts a sequential run (`run`: the decode
+  /// cache's length) or is a masked_branch() alone (`run` 0).
+  __attribute__((always_inline)) bool selected_run(const WarpEnv& env, uint32_t& run);
+  /// run_policy()'s sequential run from the selected instruction, with at most `room`
+  /// instructions: how many ran; `r` is the last one's ISSUED step, or the FAULT.
+  template <bool IPDOM>
+  __attribute__((always_inline)) uint32_t run_sequential(const WarpEnv& env, uint32_t room,
+                                                         uint32_t run, RunCounts& c, StepResult& r);
+  /// The run's first `len` instructions (of `words` the bounds allow a translation) on the
+  /// lanes of `mask` from `pc` (`d`): translated, then interpreted. Returns how many ran; `pc`,
+  /// `d` and `flags` are then the last one's (after a FAULT in `r`: the one that faulted).
+  template <bool IPDOM>
+  __attribute__((always_inline)) uint32_t
+  interpret_run(const WarpEnv& env, uint32_t words, uint32_t len, uint32_t mask, uint32_t& pc,
+                const cpu::Decoded*& d, uint8_t& flags, uint64_t& transactions, StepResult& r);
+  /// After a run ending at `pc` (`d`, `flags`; `run` 0: none, `d` is a branch): the
+  /// conditional branch after it, unless the run `stopped` short of its end or at its bound,
+  /// else the lanes go on at pc + 4. Returns the instructions it ran (0 or 1).
+  template <bool IPDOM>
+  __attribute__((always_inline)) uint32_t
+  end_run(const WarpEnv& env, uint32_t run, bool stopped, uint32_t mask, uint8_t flags,
+          uint32_t& pc, const cpu::Decoded*& d, uint64_t& divergences, StepResult& r);
   /// step_into() at cycle 0 for run(), out of its sequential-run loop (which then keeps the
   /// host registers to itself).
   __attribute__((noinline)) void step_out_of_line(const WarpEnv& env, StepResult& r);
