@@ -127,6 +127,8 @@ void SimtCluster::rebuild_profile() {
   m_fn_lane.assign(fns.size() + 1, 0);
   m_fn_warp_flushed.assign(fns.size() + 1, 0);
   m_fn_lane_flushed.assign(fns.size() + 1, 0);
+  m_history.clear();
+  m_launched = false;
   m_stat_fn_warp.clear();
   m_stat_fn_lane.clear();
   if (!m_fn_stats)
@@ -191,6 +193,11 @@ SimtCluster::KernelStats& SimtCluster::kernel_stats(uint32_t entry) {
 
 void SimtCluster::launch(uint32_t entry, uint32_t arg, uint32_t threads) {
   abort();
+  if (m_launched) // the last launch goes into the history
+    m_history.push_back(current_launch());
+  m_launched = true;
+  m_fn_warp_at_launch = m_fn_warp;
+  m_fn_lane_at_launch = m_fn_lane;
   m_fault.reset();
   m_kernel = KernelSummary{};
   m_kernel.threads = threads;
@@ -459,6 +466,27 @@ std::vector<SimtCluster::FunctionProfile> SimtCluster::function_profile() const 
   for (size_t i = 0; i < m_fn_warp.size(); ++i)
     out.push_back(
         {i < fns.size() ? fns[i].name : std::string("unknown"), m_fn_warp[i], m_fn_lane[i]});
+  return out;
+}
+
+SimtCluster::LaunchRecord SimtCluster::current_launch() const {
+  LaunchRecord r;
+  r.entry = m_entry;
+  r.summary = m_kernel;
+  r.cycles = kernel_cycles();
+  r.completions = m_completions;
+  r.profile = function_profile();
+  for (size_t i = 0; i < r.profile.size() && i < m_fn_warp_at_launch.size(); ++i) {
+    r.profile[i].warp_instructions -= m_fn_warp_at_launch[i];
+    r.profile[i].lane_instructions -= m_fn_lane_at_launch[i];
+  }
+  return r;
+}
+
+std::vector<SimtCluster::LaunchRecord> SimtCluster::launches() const {
+  std::vector<LaunchRecord> out = m_history;
+  if (m_launched)
+    out.push_back(current_launch());
   return out;
 }
 

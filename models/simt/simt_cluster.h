@@ -71,6 +71,15 @@ public:
     uint64_t warp_instructions = 0;
     uint64_t lane_instructions = 0;
   };
+  /// One launch: where it started, its totals, its cycles (kernel_cycles()), its thread
+  /// completions and its own per-function counts.
+  struct LaunchRecord {
+    uint32_t entry = 0;
+    KernelSummary summary;
+    uint64_t cycles = 0;
+    std::vector<uint64_t> completions;
+    std::vector<FunctionProfile> profile;
+  };
 
   /// Stats go into `stats` (the device's group) when given, else into an own root "simt".
   SimtCluster(const SimtParams& params, GlobalMemory& memory, vp::StatGroup* stats,
@@ -107,6 +116,9 @@ public:
   /// core's cycle; functional: the issue-slot estimate at that instruction).
   const std::vector<uint64_t>& completions() const { return m_completions; }
   std::vector<FunctionProfile> function_profile() const;
+  /// Every launch since the image was loaded, in order, the current (or last) one last; empty
+  /// before the first.
+  std::vector<LaunchRecord> launches() const;
   const SimtParams& params() const { return m_params; }
   SimtCore& core(uint32_t index) { return *m_cores[index]; }
   const ReconvergenceTable& table() const { return m_table; }
@@ -233,6 +245,14 @@ private:
   std::vector<uint64_t> m_fn_lane;
   std::vector<uint64_t> m_fn_warp_flushed;
   std::vector<uint64_t> m_fn_lane_flushed;
+  // The launches before the current one (launches()), and the per-function counts at the
+  // current one's start.
+  std::vector<LaunchRecord> m_history;
+  std::vector<uint64_t> m_fn_warp_at_launch;
+  std::vector<uint64_t> m_fn_lane_at_launch;
+  bool m_launched = false; // since the image was loaded
+  /// The current launch's record.
+  LaunchRecord current_launch() const;
 
   std::unique_ptr<vp::StatGroup> m_own_stats;
   vp::StatGroup* m_stats;

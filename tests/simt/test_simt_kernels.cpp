@@ -119,6 +119,52 @@ void expect_all_lanes_match_native(simt::Reconvergence policy) {
   EXPECT_LE(done.back(), rig.cluster.kernel_cycles());
 }
 
+// Each launch keeps its own record (totals, cycles, completions, per-function counts): two
+// launches on one cluster count what the same launches count on fresh clusters.
+TEST(SimtKernels, LaunchesKeepTheirOwnRecords) {
+  const auto single = [](uint32_t n) {
+    Rig rig(small_params(simt::Reconvergence::IPDOM));
+    for (uint32_t t = 0; t < n; ++t)
+      rig.mem.write32(IN + 4 * t, input(t));
+    rig.run("k_all", n, n * KERNEL_RESULTS);
+    const auto l = rig.cluster.launches();
+    EXPECT_EQ(l.size(), 1u);
+    return l.back();
+  };
+  const SimtCluster::LaunchRecord a = single(40), b = single(100);
+  Rig rig(small_params(simt::Reconvergence::IPDOM));
+  EXPECT_TRUE(rig.cluster.launches().empty());
+  for (uint32_t t = 0; t < 100; ++t)
+    rig.mem.write32(IN + 4 * t, input(t));
+  rig.run("k_all", 40, 40 * KERNEL_RESULTS);
+  rig.run("k_all", 100, 100 * KERNEL_RESULTS);
+  const auto both = rig.cluster.launches();
+  ASSERT_EQ(both.size(), 2u);
+  for (const auto& [got, want] : {std::pair{both[0], a}, std::pair{both[1], b}}) {
+    EXPECT_EQ(got.entry, rig.entry("k_all"));
+    EXPECT_EQ(got.summary.threads, want.summary.threads);
+    EXPECT_EQ(got.summary.warp_instructions, want.summary.warp_instructions);
+    EXPECT_EQ(got.summary.lane_instructions, want.summary.lane_instructions);
+    EXPECT_EQ(got.cycles, want.cycles);
+    // (Completion cycles follow the order the warps ran in, which goes on from the last launch.)
+    EXPECT_EQ(got.completions.size(), want.completions.size());
+    EXPECT_TRUE(std::is_sorted(got.completions.begin(), got.completions.end()));
+    EXPECT_LE(got.completions.back(), got.cycles);
+    ASSERT_EQ(got.profile.size(), want.profile.size());
+    uint64_t warp = 0;
+    for (size_t i = 0; i < got.profile.size(); ++i) {
+      EXPECT_EQ(got.profile[i].name, want.profile[i].name);
+      EXPECT_EQ(got.profile[i].warp_instructions, want.profile[i].warp_instructions);
+      EXPECT_EQ(got.profile[i].lane_instructions, want.profile[i].lane_instructions);
+      warp += got.profile[i].warp_instructions;
+    }
+    EXPECT_EQ(warp, got.summary.warp_instructions);
+  }
+  EXPECT_EQ(both[0].completions, a.completions);
+  EXPECT_EQ(both[1].summary.warp_instructions, rig.cluster.kernel().warp_instructions);
+  EXPECT_EQ(both[1].completions, rig.cluster.completions());
+}
+
 TEST(SimtKernels, AllLanesMatchNativeUnderIpdom) {
   expect_all_lanes_match_native(simt::Reconvergence::IPDOM);
 }
