@@ -67,7 +67,7 @@ void collect(const RTCFilterFunctionNArguments* args) {
   args->valid[0] = 0;
 }
 
-RTCRayHit make_ray(const Ray& ray, float t_max) {
+RTCRayHit make_ray(const Ray& ray, float t_max, float t_min = 0.0f) {
   RTCRayHit rh{};
   rh.ray.org_x = ray.o[0];
   rh.ray.org_y = ray.o[1];
@@ -75,7 +75,7 @@ RTCRayHit make_ray(const Ray& ray, float t_max) {
   rh.ray.dir_x = ray.d[0];
   rh.ray.dir_y = ray.d[1];
   rh.ray.dir_z = ray.d[2];
-  rh.ray.tnear = 0.0f;
+  rh.ray.tnear = t_min;
   rh.ray.tfar = t_max;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -97,9 +97,13 @@ std::vector<Hit> EmbreeTracer::all_hits(const Ray& ray, float t_max) const {
 }
 
 Hit EmbreeTracer::trace(const Ray& ray) const {
+  return trace(ray, 0.0f, std::numeric_limits<float>::infinity());
+}
+
+Hit EmbreeTracer::trace(const Ray& ray, float t_min, float t_max) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh = make_ray(ray, std::numeric_limits<float>::infinity());
+  RTCRayHit rh = make_ray(ray, t_max, t_min);
   rtcIntersect1(m_scene, &ctx, &rh);
   Hit h;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {

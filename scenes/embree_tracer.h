@@ -19,6 +19,8 @@ public:
 
   /// Closest hit with t in [0, inf).
   Hit trace(const Ray& ray) const;
+  /// Closest hit with t in [t_min, t_max] (Embree's tnear and tfar): a secondary ray's occluder.
+  Hit trace(const Ray& ray, float t_min, float t_max) const;
   /// Every hit with t in [0, t_max], in no particular order (an Embree filter callback
   /// rejects each candidate so that traversal goes on).
   std::vector<Hit> all_hits(const Ray& ray, float t_max) const;

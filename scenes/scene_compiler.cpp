@@ -106,7 +106,8 @@ void SceneCompiler::build_kd(CompiledScene& cs, const KdBuildParams& params) {
 
 MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStructure& grug,
                                         const Camera& camera, uint32_t run_kernel,
-                                        const std::vector<uint32_t>& ray_list) {
+                                        const std::vector<uint32_t>& ray_list,
+                                        const GrugSecondary* secondary) {
   if (run_kernel != GRUG_RUN_KERNEL_KDTREE && run_kernel != GRUG_RUN_KERNEL_GRUG)
     throw SceneError(fmt::format("run kernel {} is neither kd-tree ({}) nor GrUG ({})", run_kernel,
                                  GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG));
@@ -129,6 +130,18 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
                                    camera.height()));
   if (!ray_list.empty())
     img.add("ray_list", bytes_of(ray_list));
+  if (secondary) {
+    const uint64_t rays = pixels * (secondary->shadow_rays + secondary->ao_rays);
+    img.add_zero("secondary", sizeof(GrugSecondary));
+    img.add_zero("secondary_hits", rays * sizeof(GrugHit));
+    img.add_zero("secondary_stats", rays * sizeof(GrugRayStats));
+    GrugSecondary block = *secondary;
+    block.hits = region(img, "secondary_hits");
+    block.ray_stats = region(img, "secondary_stats");
+    auto bytes = std::make_shared<std::vector<uint8_t>>(sizeof block);
+    std::memcpy(bytes->data(), &block, sizeof block);
+    img.set_data("secondary", bytes);
+  }
 
   GrugBootDescriptor d{};
   d.magic = GRUG_BOOT_MAGIC;
@@ -150,6 +163,8 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
       ray_list.empty() ? static_cast<uint32_t>(pixels) : static_cast<uint32_t>(ray_list.size());
   if (!ray_list.empty())
     d.ray_list = region(img, "ray_list");
+  if (secondary)
+    d.secondary = region(img, "secondary");
   d.kd_root = cs.kd_root;
   d.group_count = static_cast<uint32_t>(grug.groups.size());
   d.grid_log2 = grug.grid_log2;

@@ -51,9 +51,12 @@ public:
   /// from 0x9000_0000; the boot descriptor asks the host program for `run_kernel`
   /// (GRUG_RUN_KERNEL_*, grug_layout.h). A non-empty `ray_list` (pixel indices, each below
   /// the image's pixel count) adds region "ray_list": the kernels then trace those pixels only.
+  /// A `secondary` block (its regions are set here) adds, last, "secondary" and its outputs
+  /// "secondary_hits" and "secondary_stats": the host program then launches the second pass.
   static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
                                   const Camera& camera, uint32_t run_kernel = GRUG_RUN_KERNEL_GRUG,
-                                  const std::vector<uint32_t>& ray_list = {});
+                                  const std::vector<uint32_t>& ray_list = {},
+                                  const GrugSecondary* secondary = nullptr);
 };
 
 } // namespace scene

@@ -48,7 +48,40 @@ static const char* check_descriptor(const GrugBootDescriptor* bd) {
   if (bd->run_kernel == GRUG_RUN_KERNEL_GRUG &&
       (bd->grug_hash.base == 0 || bd->grug_groups.base == 0 || bd->group_count == 0))
     return "GrUG kernel without GrUG tables";
+  if (bd->secondary.base) {
+    const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
+    if (bd->secondary.size < sizeof *sec || sec->shadow_rays > 1u ||
+        sec->ao_rays > GRUG_MAX_AO_RAYS || sec->shadow_rays + sec->ao_rays == 0u)
+      return "secondary-ray block malformed (shadow_rays 0 or 1, ao_rays 0..64, not both 0)";
+    const uint32_t per = sec->shadow_rays + sec->ao_rays;
+    if (!region_holds(&sec->hits, rays * per, sizeof(GrugHit)) ||
+        !region_holds(&sec->ray_stats, rays * per, sizeof(GrugRayStats)))
+      return "a secondary-ray output region is smaller than the image's secondary rays";
+  }
   return NULL;
+}
+
+/* Launches `threads` threads of the kernel at `entry` and waits for its interrupt: 0, or the
+   exit code of what went wrong (the UART line says what). */
+static int run_kernel(SimtDevice* simt, uint32_t entry, uint32_t threads) {
+  SimtStatus s = simt_launch(simt, entry, PLATFORM_BOOT_DESCRIPTOR, threads);
+  SimtFault fault;
+  while (s == SIMT_OK || s == SIMT_ERR_TIMEOUT) {
+    s = simt_wait(simt, &fault, SIMT_DEFAULT_MAX_WAITS);
+    if (s != SIMT_ERR_TIMEOUT)
+      break;
+  }
+  if (s == SIMT_ERR_FAULT) {
+    printf("frame: kernel fault: %s at pc 0x%08lx (core %lu warp %lu lane %lu)\n",
+           simt_fault_cause_name(fault.cause), U(fault.pc), U(fault.core), U(fault.warp),
+           U(fault.lane));
+    return FRAME_EXIT_FAULT;
+  }
+  if (s != SIMT_OK) {
+    printf("frame: kernel launch: %s\n", simt_status_name(s));
+    return FRAME_EXIT_DEVICE;
+  }
+  return 0;
 }
 
 static int start_grug(GrugDevice* grug, const GrugBootDescriptor* bd) {
@@ -109,22 +142,15 @@ int main(void) {
          U(simt.geometry.cores), U(simt.geometry.warps_per_core), U(simt.geometry.warp_size));
 
   const uint32_t entry = (uint32_t)(uintptr_t)(use_grug ? frame_grug_entry : frame_kdtree_entry);
-  s = simt_launch(&simt, entry, PLATFORM_BOOT_DESCRIPTOR, rays);
-  SimtFault fault;
-  while (s == SIMT_OK || s == SIMT_ERR_TIMEOUT) {
-    s = simt_wait(&simt, &fault, SIMT_DEFAULT_MAX_WAITS);
-    if (s != SIMT_ERR_TIMEOUT)
-      break;
-  }
-  int code = 0;
-  if (s == SIMT_ERR_FAULT) {
-    printf("frame: kernel fault: %s at pc 0x%08lx (core %lu warp %lu lane %lu)\n",
-           simt_fault_cause_name(fault.cause), U(fault.pc), U(fault.core), U(fault.warp),
-           U(fault.lane));
-    code = FRAME_EXIT_FAULT;
-  } else if (s != SIMT_OK) {
-    printf("frame: kernel launch: %s\n", simt_status_name(s));
-    code = FRAME_EXIT_DEVICE;
+  int code = run_kernel(&simt, entry, rays);
+  if (code == 0 && bd->secondary.base) {
+    const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
+    printf("frame: secondary rays: %lu shadow and %lu ambient-occlusion rays per hit\n",
+           U(sec->shadow_rays), U(sec->ao_rays));
+    code = run_kernel(
+        &simt,
+        (uint32_t)(uintptr_t)(use_grug ? frame_grug_secondary_entry : frame_kdtree_secondary_entry),
+        rays);
   }
   if (use_grug && !finish_grug(&grug) && code == 0)
     code = FRAME_EXIT_GRUG_ERROR;

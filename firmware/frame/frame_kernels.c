@@ -16,6 +16,7 @@
 #include "grug_insn.h"
 #include "grug_layout.h"
 #include "grug_traverse.h"
+#include "secondary_rays.h"
 #include "simt.h"
 #include "wald_intersect.h"
 
@@ -170,4 +171,151 @@ void frame_grug(void* arg) {
   if (trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &tmin, &tabsmax))
     grugsw_traverse(bd, o, d, inv_d, tmin, tabsmax, &hit, &c, &groups);
   write_results(bd, pixel, &hit, &c, groups, d, y);
+}
+
+/* ---- Secondary rays (docs/frame.md, "Secondary rays") ---- */
+
+/* The occluder of the ray (o, d) with t in [t_lo, t_hi] by the kd-tree from the root: the
+   closest triangle hit there, or hit->tri_id GRUG_NO_HIT. The interval is clipped to the scene
+   box (the same trav_clip as a primary ray) and ends at t_hi. */
+NOINLINE static void trav_occluder_kd(const GrugBootDescriptor* bd, const float o[3],
+                                      const float d[3], const float inv_d[3], float t_lo,
+                                      float t_hi, GrugHit* hit, KdTraverseCounts* c) {
+  float t0, t1;
+  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
+    return;
+  if (t1 > t_hi)
+    t1 = t_hi;
+  if (t0 <= t1)
+    trav_kd((const GrugKdNode*)bd->kd_nodes.base, (const uint32_t*)bd->kd_indices.base,
+            (const GrugWaldTriangle*)bd->triangles.base, bd->kd_root, o, d, inv_d, t0, t1, t_lo,
+            t_hi, hit, c);
+}
+
+/* The same through the GrUG loop (grugsw_traverse's): from the scene box's entry, group after
+   group along the ray until one's subtree holds a hit with t in [t_lo, t_hi] within the group's
+   interval, or the ray passes t_hi. */
+NOINLINE static void grugsw_occluder(const GrugBootDescriptor* bd, const float o[3],
+                                     const float d[3], const float inv_d[3], float t_lo, float t_hi,
+                                     GrugHit* hit, KdTraverseCounts* c, uint32_t* groups) {
+  float tmin, tabsmax;
+  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &tmin, &tabsmax))
+    return;
+  if (tabsmax > t_hi)
+    tabsmax = t_hi;
+  const GrugKdNode* nodes = (const GrugKdNode*)bd->grug_nodes.base;
+  const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
+  const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
+  GrugRay ray;
+  grug_ray_init(&ray, o, d, inv_d);
+  grug_set_origin(o[0], o[1], o[2]);
+  grug_set_direction(d[0], d[1], d[2]);
+  uint32_t n = 0;
+  do {
+    const uint32_t address = grug_trav(tmin);
+    if (address == GRUG_INSN_NO_GROUP)
+      break;
+    const GrugGroup* group = (const GrugGroup*)address;
+    const float tmax = grug_ray_exit(&ray, group, tmin);
+    ++n;
+    const float lo = tmin > t_lo ? tmin : t_lo;
+    const float hi = tmax < t_hi ? tmax : t_hi;
+    if (group->tri_count > 0 && lo <= hi &&
+        trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, lo, hi, hit, c))
+      break;
+    tmin = tmax;
+  } while (tmin < tabsmax);
+  *groups = n;
+}
+
+/* One secondary ray from p in direction dir (unit) over [tnear, t_hi]: its occluder and work. */
+static void secondary_ray(const GrugBootDescriptor* bd, int use_grug, const float p[3],
+                          const float dir[3], float tnear, float t_hi, GrugHit* out,
+                          GrugRayStats* st) {
+  float inv_d[3];
+  grug_inverse(dir, inv_d);
+  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
+  KdTraverseCounts c = {0, 0, 0};
+  uint32_t groups = 0;
+  if (use_grug)
+    grugsw_occluder(bd, p, dir, inv_d, tnear, t_hi, &hit, &c, &groups);
+  else
+    trav_occluder_kd(bd, p, dir, inv_d, tnear, t_hi, &hit, &c);
+  *out = hit;
+  st->inner_steps = c.inner_steps;
+  st->leaves = c.leaves;
+  st->tests = c.tests;
+  st->groups = groups;
+}
+
+/* Diffuse shading from the secondary rays: the light's cosine where the shadow ray reached it
+   (the headlight's without shadow rays), scaled by the unoccluded fraction of the AO rays. */
+static uint32_t shade_secondary(float lit, float ao) {
+  const float v = ao * (0.06f + 0.64f * lit);
+  const uint32_t g = (uint32_t)(255.0f * __builtin_sqrtf(v) + 0.5f);
+  return 0xFF000000u | g << 16 | g << 8 | g;
+}
+
+/* The second pass: this thread's pixel's secondary rays (none when its primary ray missed),
+   then its shaded pixel. */
+static void frame_secondary(const GrugBootDescriptor* bd, int use_grug) {
+  const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
+  const uint32_t pixel = frame_pixel(bd);
+  const uint32_t per = sec->shadow_rays + sec->ao_rays;
+  GrugHit* out = &((GrugHit*)sec->hits.base)[pixel * per];
+  GrugRayStats* st = &((GrugRayStats*)sec->ray_stats.base)[pixel * per];
+  const GrugHit primary = ((const GrugHit*)bd->framebuffer.base)[pixel];
+  const GrugRayStats none = {0, 0, 0, 0};
+  if (primary.tri_id == GRUG_NO_HIT) {
+    for (uint32_t j = 0; j < per; ++j) {
+      out[j].t = 0.0f;
+      out[j].tri_id = GRUG_NOT_TRACED;
+      st[j] = none;
+    }
+    return;
+  }
+  const uint32_t x = pixel % bd->image_width;
+  const uint32_t y = pixel / bd->image_width;
+  float o[3], d[3], p[3], n[3], dir[3];
+  raygen(bd, x, y, o, d);
+  grug_sec_hit_point(o, d, primary.t, p);
+  const GrugWaldTriangle* w = &((const GrugWaldTriangle*)bd->triangles.base)[primary.tri_id];
+  grug_sec_normal(w, d, n);
+  float lit;
+  uint32_t j = 0;
+  if (sec->shadow_rays) {
+    float t_light;
+    lit = 0.0f;
+    if (grug_sec_shadow_ray(p, n, sec->light, dir, &t_light)) {
+      secondary_ray(bd, use_grug, p, dir, sec->tnear, t_light, &out[0], &st[0]);
+      if (out[0].tri_id == GRUG_NO_HIT)
+        lit = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2];
+    } else {
+      out[0].t = 0.0f;
+      out[0].tri_id = GRUG_NOT_TRACED;
+      st[0] = none;
+    }
+    j = 1;
+  } else { /* the headlight: the normal's cosine with the primary ray */
+    const float dd = __builtin_sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    lit = -(n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / dd;
+  }
+  uint32_t open = 0;
+  for (uint32_t k = 0; k < sec->ao_rays; ++k, ++j) {
+    grug_sec_ao_dir(n, sec->ao_seed, pixel, k, dir);
+    secondary_ray(bd, use_grug, p, dir, sec->tnear, sec->ao_distance, &out[j], &st[j]);
+    open += out[j].tri_id == GRUG_NO_HIT;
+  }
+  const float ao = sec->ao_rays ? (float)open / (float)sec->ao_rays : 1.0f;
+  ((uint32_t*)bd->image.base)[pixel] = shade_secondary(lit, ao);
+}
+
+SIMT_KERNEL(frame_kdtree_secondary);
+void frame_kdtree_secondary(void* arg) {
+  frame_secondary((const GrugBootDescriptor*)arg, 0);
+}
+
+SIMT_KERNEL(frame_grug_secondary);
+void frame_grug_secondary(void* arg) {
+  frame_secondary((const GrugBootDescriptor*)arg, 1);
 }

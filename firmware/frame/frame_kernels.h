@@ -6,5 +6,8 @@
 
 void frame_kdtree_entry(void);
 void frame_grug_entry(void);
+/* The second pass (secondary rays), when the descriptor has a GrugSecondary block. */
+void frame_kdtree_secondary_entry(void);
+void frame_grug_secondary_entry(void);
 
 #endif

@@ -13,6 +13,8 @@
      framebuffer   GrugHit[image_width * image_height], written by the kernels
      image         uint32_t[image_width * image_height]: shaded pixels, 0xAABBGGRR (RGBA8)
      ray_stats     GrugRayStats[image_width * image_height]: per-ray work counts
+     secondary     GrugSecondary, then its hits and ray_stats regions (secondary rays only;
+                   last, so that no other region moves)
 
    Cell id (x-major, the three axis indices concatenated, as the paper's hash does):
      b = grid_log2, N = 1 << b, cell(p) = clamp(floor((p + 1) / 2 * N), 0, N - 1) per axis,
@@ -37,7 +39,7 @@
 #endif
 
 #define GRUG_BOOT_MAGIC 0x47555247u /* "GRUG" little-endian */
-#define GRUG_LAYOUT_VERSION 3u
+#define GRUG_LAYOUT_VERSION 4u
 #define GRUG_REGION_ALIGN 64u /* every region starts on a 64-byte boundary */
 
 #define GRUG_KD_LEAF 3u
@@ -46,6 +48,10 @@
 #define GRUG_KD_MAX_CHILD ((1u << 30) - 1u)
 
 #define GRUG_NO_HIT 0xFFFFFFFFu /* GrugHit.tri_id of a ray that hit nothing */
+/* GrugHit.tri_id of a secondary ray that was not traced: its primary ray missed, or (a shadow
+   ray) the light is behind the surface. */
+#define GRUG_NOT_TRACED 0xFFFFFFFEu
+#define GRUG_MAX_AO_RAYS 64u /* GrugBootDescriptor.ao_rays at most */
 
 /* Hash-table index order (GrugBootDescriptor.cell_order, the unit's CONFIG.CELL_ORDER): x-major
    as above, or Morton: bit i of iz, iy, ix at 3i, 3i + 1, 3i + 2. */
@@ -102,6 +108,23 @@ typedef struct GrugRegion {
   uint32_t size; /* bytes */
 } GrugRegion;
 
+/* Secondary rays (docs/frame.md, "Secondary rays"): after the primary pass a second launch,
+   one thread per traced pixel, traces from each primary hit a shadow ray toward `light`
+   (shadow_rays 1) and ao_rays ambient-occlusion rays of length ao_distance (secondary_rays.h),
+   and shades the pixel with them. Secondary ray j of pixel p is entry
+   p * (shadow_rays + ao_rays) + j of `hits` and `ray_stats`, the shadow ray first. */
+typedef struct GrugSecondary {
+  uint32_t shadow_rays; /* 0 or 1 */
+  uint32_t ao_rays;     /* 0..GRUG_MAX_AO_RAYS */
+  float light[3];       /* the point light, normalised coordinates */
+  float ao_distance;    /* normalised units */
+  float tnear;          /* secondary rays count hits at t >= tnear (no self-hit) */
+  uint32_t ao_seed;     /* seed of the AO directions' hash */
+  GrugRegion hits;      /* GrugHit per secondary ray: the occluder, GRUG_NO_HIT or
+                           GRUG_NOT_TRACED */
+  GrugRegion ray_stats; /* GrugRayStats per secondary ray */
+} GrugSecondary;
+
 /* Pinhole camera: the primary ray of pixel (x, y), y = 0 the top row, is
    origin + t * dir with dir = corner + (x + 0.5f) * du + (y + 0.5f) * dv, evaluated
    per component as ((corner + fx * du) + fy * dv) without fused multiply-add; corner is
@@ -141,6 +164,7 @@ typedef struct GrugBootDescriptor {
                            indices, thread t traces pixel ray_list[t] (e.g. the visible rays) */
   uint32_t cell_order;  /* GRUG_CELL_ORDER_*: how grug_hash is indexed */
   uint32_t reserved;
+  GrugRegion secondary; /* GrugSecondary, or absent (base 0): no secondary rays */
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
@@ -162,6 +186,9 @@ GRUG_STATIC_ASSERT(sizeof(GrugRayStats) == 16, "ray stats are 16 bytes");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image) == 192, "frame outputs");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, run_kernel) == 208, "run choice");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, ray_list) == 216, "ray list after the count");
-GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 232, "boot descriptor is 232 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, secondary) == 232, "secondary rays last");
+GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 240, "boot descriptor is 240 bytes");
+GRUG_STATIC_ASSERT(sizeof(GrugSecondary) == 48, "secondary-ray block is 48 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugSecondary, hits) == 32, "secondary outputs");
 
 #endif

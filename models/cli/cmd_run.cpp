@@ -272,6 +272,33 @@ void add_run_stats(vp::StatGroup& stats, std::chrono::steady_clock::time_point t
       .set(prov["binary"].get<std::string>());
 }
 
+/// The summary's lines of the secondary rays, per kind.
+void print_secondary_summary(const frame::FrameJob& job, double cycles) {
+  const frame::FrameSettings& s = job.settings();
+  std::vector<std::string> rays, embree, reference;
+  for (const frame::RayKind kind : {frame::RayKind::SHADOW, frame::RayKind::AO}) {
+    const frame::SecondaryCheck& k = job.secondary(kind);
+    if (kind == frame::RayKind::SHADOW ? !s.secondary.shadows : s.secondary.ao_rays == 0)
+      continue;
+    const char* name = frame::kind_name(kind);
+    rays.push_back(fmt::format("{} {} ({} occluded{})", name, k.traced, k.occluded,
+                               kind == frame::RayKind::SHADOW
+                                   ? fmt::format(", {} facing away from the light", k.not_traced)
+                                   : ""));
+    embree.push_back(fmt::format("{} {:.4f}% ({} disagree, {} ties){}", name,
+                                 100.0 * k.embree.fraction(), k.embree.rays() - k.embree.agreed(),
+                                 k.embree.ties(),
+                                 k.embree.fraction() >= s.agree_threshold ? "" : " BELOW"));
+    reference.push_back(fmt::format("{} {:.4f}% ({} differ)", name, 100.0 * k.reference.fraction(),
+                                    k.reference.rays - k.reference.matched));
+  }
+  fmt::print("  {:<30} {}\n", "secondary rays", fmt::join(rays, ", "));
+  fmt::print("  {:<30} {:.0f} kernel cycles\n", "secondary pass", cycles);
+  fmt::print("  {:<30} {}\n", "  agreement with Embree", fmt::join(embree, ", "));
+  if (s.reference)
+    fmt::print("  {:<30} {}\n", "  match with native reference", fmt::join(reference, ", "));
+}
+
 /// The printed summary of a run.
 void print_summary(const frame::FrameJob& job, const vp::StatGroup& stats,
                    const std::string& camera_source, const std::string& out_dir,
@@ -311,7 +338,8 @@ void print_summary(const frame::FrameJob& job, const vp::StatGroup& stats,
              stat("simt.lane_instructions"), stat("simt.efficiency"));
   if (lanes)
     for (const auto& [group, count] : lanes->parts())
-      fmt::print("  {:<30} {:.1f}\n", fmt::format("  {} / ray", group),
+      fmt::print("  {:<30} {:.1f}\n",
+                 fmt::format(s.secondary.enabled() ? "  {} / primary ray" : "  {} / ray", group),
                  static_cast<double>(count) / rays);
   fmt::print("  {:<30} {:.2f}\n", "down-traversal steps / ray",
              static_cast<double>(job.work().inner_steps) / rays);
@@ -328,6 +356,8 @@ void print_summary(const frame::FrameJob& job, const vp::StatGroup& stats,
   if (s.reference)
     fmt::print("  {:<30} {:.4f}% ({} differ)\n", "match with native reference",
                100.0 * ref.fraction(), ref.rays - ref.matched);
+  if (s.secondary.enabled())
+    print_secondary_summary(job, stat("secondary.cycles"));
   fmt::print("  {:<30} {:.2f} s ({:.1f} M lane instructions/s)\n", "host time of the simulation",
              fo.host_seconds, stat("sim.lane_instructions_per_second") / 1e6);
   fmt::print("  {:<30} {}/{{{}}}\n", "wrote", out_dir, fmt::join(writer.written(), ", "));

@@ -128,6 +128,7 @@ FrameSettings FrameSettings::from_config(vp::Config& c) {
       "folder of compiled scenes (kd-tree and GrUG structure, one file per scene, kd.* "
       "parameters, grid and cell order; docs/scene.md): a later run of the same scene loads "
       "them instead of building; empty: no cache");
+  s.secondary = SecondarySettings::from_config(c);
   return s;
 }
 
@@ -171,8 +172,12 @@ FrameJob::FrameJob(const FrameSettings& settings, std::string scene_path, platfo
 FrameJob::~FrameJob() = default;
 
 bool FrameJob::passed() const {
+  bool secondary = true;
+  for (const SecondaryCheck& k : m_sec)
+    secondary = secondary && k.embree.fraction() >= m_s.agree_threshold &&
+                k.reference.matched == k.reference.rays;
   return completed() && m_agree && m_agree->fraction() >= m_s.agree_threshold &&
-         (!m_s.reference || m_ref.matched == m_ref.rays);
+         (!m_s.reference || m_ref.matched == m_ref.rays) && secondary;
 }
 
 void FrameJob::compile(const CameraFn& camera_for) {
@@ -250,9 +255,11 @@ void FrameJob::compile(const CameraFn& camera_for) {
   }
   if (!grug_kernel)
     m_grug.hash = std::make_shared<std::vector<uint8_t>>();
+  if (m_s.secondary.enabled())
+    m_block = secondary_block(m_s.secondary, m_cs);
   m_image.emplace(scene::SceneCompiler::memory_image(
       m_cs, m_grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE,
-      m_s.visible_only ? m_traced : std::vector<uint32_t>{}));
+      m_s.visible_only ? m_traced : std::vector<uint32_t>{}, m_block ? &*m_block : nullptr));
 
   vp::StatGroup& st_scene = m_stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += m_cs.scene.triangles.size();
@@ -332,6 +339,54 @@ void FrameJob::verify() {
     m_work.tests += m_out.ray_stats[i].tests;
     m_work.groups += m_out.ray_stats[i].groups;
   }
+  if (m_block)
+    verify_secondary();
+}
+
+void FrameJob::verify_secondary() {
+  // Each traced pixel's secondary rays from its simulated primary hit (which matched the
+  // reference above), as the kernel made them; the simulated occluder and work against the
+  // native query of the same structure, and occlusion against Embree's.
+  const GrugSecondary& b = *m_block;
+  const uint32_t per = b.shadow_rays + b.ao_rays;
+  const bool grug_kernel = m_s.grug_kernel();
+  const scene::KdTracer kd(m_cs.kd.nodes, m_cs.kd.indices, m_cs.wald);
+  const scene::KdTracer subtrees(m_grug.subtrees.nodes, m_grug.subtrees.indices, m_cs.wald);
+  const size_t outputs = m_out.secondary_hits.size();
+  for (size_t i = 0; i < m_traced.size(); ++i) {
+    const uint32_t pixel = m_traced[i];
+    const GrugHit& primary = m_out.hits[i];
+    if (primary.tri_id == GRUG_NO_HIT || primary.tri_id >= m_cs.wald.size())
+      continue;
+    const std::vector<SecondaryRay> rays =
+        secondary_rays(b, m_cs.wald, m_all_rays[pixel], primary, pixel);
+    for (uint32_t j = 0; j < per; ++j) {
+      const SecondaryRay& r = rays[j];
+      SecondaryCheck& k = m_sec[static_cast<size_t>(r.kind)];
+      const size_t at = size_t{pixel} * per + j;
+      const GrugHit sim = at < outputs ? m_out.secondary_hits[at] : GrugHit{0.0f, 0u};
+      const GrugRayStats sim_work = at < outputs ? m_out.secondary_stats[at] : GrugRayStats{};
+      scene::TraceCounters c;
+      scene::Hit ref;
+      if (!r.traced) {
+        ++k.not_traced;
+        ref.tri = GRUG_NOT_TRACED;
+      } else {
+        ref = grug_kernel ? grug_occluder(m_grug, subtrees, m_cs.kd_bounds, r, c)
+                          : kd_occluder(kd, m_cs.kd_root, m_cs.kd_bounds, r, c);
+        ++k.traced;
+        const scene::Hit ours{sim.t, sim.tri_id};
+        k.occluded += ours.hit();
+        k.embree.compare(r, ours, m_embree->trace(r.ray, r.t_lo, r.t_hi));
+        k.work.inner_steps += sim_work.inner_steps;
+        k.work.leaves += sim_work.leaves;
+        k.work.tests += sim_work.tests;
+        k.work.groups += sim_work.groups;
+      }
+      if (m_s.reference)
+        k.reference.compare(static_cast<uint32_t>(at), sim, sim_work, ref, c);
+    }
+  }
 }
 
 void FrameJob::report() {
@@ -359,6 +414,46 @@ void FrameJob::report() {
   st_ref.counter("mismatches", "ray", "rays that differ from the native reference tracer") +=
       m_ref.rays - m_ref.matched;
   st_ref.scalar("host_seconds", "s", "host time of the native reference trace").set(m_ref_seconds);
+  if (m_block)
+    report_secondary();
+}
+
+void FrameJob::report_secondary() {
+  vp::StatGroup& sec = m_stats.child("secondary");
+  if (m_out.launches.size() > 1) {
+    add_instruction_breakdowns(m_out.launches[1], sec, "the secondary pass");
+    sec.counter("cycles", "cycle", "kernel cycles of the secondary pass") +=
+        m_out.launches[1].cycles;
+  }
+  for (const RayKind kind : {RayKind::SHADOW, RayKind::AO}) {
+    const SecondaryCheck& k = m_sec[static_cast<size_t>(kind)];
+    const std::string what = kind == RayKind::SHADOW ? "shadow rays" : "ambient-occlusion rays";
+    vp::StatGroup& g = sec.child(kind_name(kind));
+    g.counter("rays", "ray", what + " traced") += k.traced;
+    if (kind == RayKind::SHADOW)
+      g.counter("not_traced", "ray", "shadow rays not traced: the light is behind the surface") +=
+          k.not_traced;
+    g.counter("occluded", "ray", what + " stopped by an occluder") += k.occluded;
+    g.counter("down_steps", "step", "kd-tree inner-node visits of the " + what) +=
+        k.work.inner_steps;
+    g.counter("leaves", "count", "kd-tree leaves visited by the " + what) += k.work.leaves;
+    g.counter("intersection_tests", "count", "ray-triangle tests of the " + what) += k.work.tests;
+    g.counter("grug_iterations", "count", "GrUG loop iterations of the " + what) += k.work.groups;
+    vp::StatGroup& e = g.child("embree");
+    e.scalar("agree_fraction", "fraction", what + " whose occlusion agrees with Embree")
+        .set(k.embree.fraction());
+    e.counter("disagree", "ray", what + " whose occlusion disagrees with Embree") +=
+        k.embree.rays() - k.embree.agreed();
+    e.counter("ties", "ray", what + " agreeing through an occluder at an end of the range") +=
+        k.embree.ties();
+    vp::StatGroup& r = g.child("reference");
+    r.scalar("match_fraction", "fraction",
+             what + " whose occluder, t (bit for bit) and work counts equal the native "
+                    "reference's (1 when not checked)")
+        .set(k.reference.fraction());
+    r.counter("mismatches", "ray", what + " that differ from the native reference") +=
+        k.reference.rays - k.reference.matched;
+  }
 }
 
 } // namespace frame

@@ -7,6 +7,7 @@
 /// statistics. The command line maps its flags to the run.* keys and writes the files.
 
 #include "models/frame/frame_run.h"
+#include "models/frame/secondary.h"
 #include "models/platform/platform.h"
 #include "scenes/agreement.h"
 #include "scenes/camera.h"
@@ -51,6 +52,7 @@ struct FrameSettings {
   uint32_t series_points;
   uint64_t max_cycles;
   std::string scene_cache;
+  SecondarySettings secondary; ///< run.shadows, run.ao_rays, ...
 
   bool grug_kernel() const { return kernel == "grug"; }
   /// Declares and reads the run.* and kd.* keys; vp::ConfigError naming a bad value.
@@ -67,6 +69,16 @@ struct ReferenceCheck {
   void compare(uint32_t ray, const GrugHit& sim, const GrugRayStats& sim_work,
                const scene::Hit& ref, const scene::TraceCounters& ref_work);
   double fraction() const { return rays ? static_cast<double>(matched) / rays : 1.0; }
+};
+
+/// The checks of one kind of secondary ray: its rays, their reference and Embree checks.
+struct SecondaryCheck {
+  uint64_t traced = 0;     ///< rays traced
+  uint64_t not_traced = 0; ///< shadow rays not traced: the light behind the surface
+  uint64_t occluded = 0;   ///< traced rays that an occluder stopped
+  scene::TraceCounters work;
+  ReferenceCheck reference;
+  OcclusionAgreement embree;
 };
 
 class FrameJob {
@@ -87,7 +99,8 @@ public:
   /// The frame on the platform; the per-ray outputs then keep the traced rays only.
   void run(std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
            const FrameLimits& limits);
-  /// Every traced ray against the native reference tracer (run.reference) and Embree.
+  /// Every traced ray against the native reference tracer (run.reference) and Embree, the
+  /// secondary rays too.
   void verify();
   /// The frame's statistics (add_frame_stats), traversal.*, embree.* and reference.*.
   void report();
@@ -107,6 +120,8 @@ public:
   const ReferenceCheck& reference() const { return m_ref; }
   const scene::TraceCounters& work() const { return m_work; }
   uint64_t hit_rays() const { return m_hit_rays; }
+  /// The checks of the shadow rays and of the AO rays (empty without secondary rays).
+  const SecondaryCheck& secondary(RayKind kind) const { return m_sec[static_cast<size_t>(kind)]; }
   /// Completed, agreeing with Embree on at least run.agree_threshold of the rays and, when
   /// checked, matching the reference on every ray.
   bool passed() const;
@@ -129,6 +144,11 @@ private:
   std::optional<scene::Agreement> m_agree;
   scene::TraceCounters m_work;
   uint64_t m_hit_rays = 0;
+  std::optional<GrugSecondary> m_block; ///< the secondary rays' block, when run.shadows/ao_rays
+  SecondaryCheck m_sec[2];              ///< by RayKind
+
+  void verify_secondary();
+  void report_secondary();
 };
 
 } // namespace frame

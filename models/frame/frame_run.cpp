@@ -130,25 +130,43 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
   out.hits = read_region<GrugHit>(soc, bd.framebuffer, n);
   out.ray_stats = read_region<GrugRayStats>(soc, bd.ray_stats, n);
   out.pixels = read_region<uint32_t>(soc, bd.image, n);
-  out.completions = soc.simt.cluster().completions();
+  out.launches = soc.simt.cluster().launches();
+  if (!out.launches.empty())
+    out.completions = out.launches.front().completions;
+  if (bd.secondary.base >= PLATFORM_DRAM_BASE) {
+    GrugSecondary sec{};
+    soc.dram.read(bd.secondary.base - PLATFORM_DRAM_BASE, &sec, sizeof sec);
+    const size_t m = n * (sec.shadow_rays + sec.ao_rays);
+    out.secondary_hits = read_region<GrugHit>(soc, sec.hits, m);
+    out.secondary_stats = read_region<GrugRayStats>(soc, sec.ray_stats, m);
+  }
   return out;
 }
 
-void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatGroup& stats,
-                     uint32_t series_points) {
-  // Instructions per function group (from the ELF's function symbols).
-  vp::StatGroup& fw = stats.child("firmware");
-  vp::Breakdown& lane = fw.breakdown("lane_instructions", "instructions",
-                                     "SIMT lane instructions per firmware function group "
-                                     "(traversal, intersection, grug_software, other)");
-  vp::Breakdown& warp = fw.breakdown("warp_instructions", "instructions",
-                                     "SIMT warp instructions per firmware function group");
-  for (const auto& f : soc.simt.cluster().function_profile()) {
+void add_instruction_breakdowns(const simt::SimtCluster::LaunchRecord& launch, vp::StatGroup& g,
+                                const std::string& what) {
+  vp::Breakdown& lane = g.breakdown("lane_instructions", "instructions",
+                                    "SIMT lane instructions of " + what +
+                                        " per firmware function group (traversal, "
+                                        "intersection, grug_software, other)");
+  vp::Breakdown& warp =
+      g.breakdown("warp_instructions", "instructions",
+                  "SIMT warp instructions of " + what + " per firmware function group");
+  for (const auto& f : launch.profile) {
     if (!f.warp_instructions)
       continue;
     lane.add(function_group(f.name), f.lane_instructions);
     warp.add(function_group(f.name), f.warp_instructions);
   }
+}
+
+void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatGroup& stats,
+                     uint32_t series_points) {
+  // Instructions per function group (from the ELF's function symbols), of the primary pass.
+  vp::StatGroup& fw = stats.child("firmware");
+  add_instruction_breakdowns(out.launches.empty() ? simt::SimtCluster::LaunchRecord{}
+                                                  : out.launches.front(),
+                             fw, "the primary pass");
 
   // The paper's Fig. 10 quantities: bytes read per region and per memory module.
   vp::StatGroup& mem = soc.dram.stats();
@@ -196,7 +214,9 @@ void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatG
   sim.counter("cycles", "cycle", "simulated cycles until the host program exited") += out.cycles;
   sim.scalar("host_seconds", "s", "host wall-clock time of the simulation").set(out.host_seconds);
   sim.scalar("cpu_seconds", "s", "host CPU time of the simulation").set(out.cpu_seconds);
-  const uint64_t lanes = lane.total();
+  uint64_t lanes = 0; // every launch's
+  for (const auto& l : out.launches)
+    lanes += l.summary.lane_instructions;
   sim.scalar("lane_instructions_per_second", "instructions/s",
              "simulated SIMT lane instructions per host second")
       .set(out.host_seconds > 0 ? static_cast<double>(lanes) / out.host_seconds : 0.0);

@@ -44,7 +44,11 @@ struct FrameOutputs {
   std::vector<GrugHit> hits;           ///< framebuffer region, one per pixel
   std::vector<GrugRayStats> ray_stats; ///< ray_stats region
   std::vector<uint32_t> pixels;        ///< image region, RGBA8
-  std::vector<uint64_t> completions;   ///< kernel cycle of the k-th ray's completion
+  std::vector<uint64_t> completions;   ///< the primary pass: kernel cycle of the k-th completion
+  /// Every kernel launch of the frame (the primary pass, then the secondary rays' if any).
+  std::vector<simt::SimtCluster::LaunchRecord> launches;
+  std::vector<GrugHit> secondary_hits;       ///< secondary_hits region (secondary rays only)
+  std::vector<GrugRayStats> secondary_stats; ///< secondary_stats region
 };
 
 /// The instruction group of a SIMT firmware function, by name prefix: "trav_"/"kd_" traversal,
@@ -62,10 +66,15 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
                        std::shared_ptr<const cpu::ElfImage> firmware, const ProgressFn& progress,
                        uint64_t slice_cycles = 200000, const FrameLimits& limits = {});
 
-/// Adds the frame's derived statistics under `stats`: the per-group instruction breakdowns
-/// (`firmware.lane_instructions`, `firmware.warp_instructions`), `memory.bytes_by_region` and
-/// `memory.bytes_by_module` (bytes read) to the memory's group, `rays.total`, `rays.hit`, the
-/// completion series `rays.completed` (at most `series_points` points) and `sim.cycles`.
+/// Lane and warp instructions of one launch per firmware function group (function_group()).
+void add_instruction_breakdowns(const simt::SimtCluster::LaunchRecord& launch, vp::StatGroup& g,
+                                const std::string& what);
+
+/// Adds the frame's derived statistics under `stats`: the primary pass's per-group instruction
+/// breakdowns (`firmware.lane_instructions`, `firmware.warp_instructions`),
+/// `memory.bytes_by_region` and `memory.bytes_by_module` (bytes read) to the memory's group,
+/// `rays.total`, `rays.hit`, the completion series `rays.completed` (at most `series_points`
+/// points) and `sim.cycles`.
 void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatGroup& stats,
                      uint32_t series_points = 512);
 
