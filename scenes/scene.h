@@ -21,6 +21,8 @@ struct CameraSpec {
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
   float yfov_deg = 45.0f;
+  /// The view's point light for shadow rays (run.light auto; the view table's "light").
+  std::optional<glm::vec3> light;
 };
 
 struct Scene {

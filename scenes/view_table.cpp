@@ -65,6 +65,8 @@ std::optional<CameraSpec> ViewTable::find(const std::string& scene_path) const {
     spec.target = vec3_of(e, "target", where);
     if (e.contains("up"))
       spec.up = vec3_of(e, "up", where);
+    if (e.contains("light"))
+      spec.light = vec3_of(e, "light", where);
     if (e.contains("fov")) {
       if (!e["fov"].is_number() ||
           !(e["fov"].get<double>() > 0.0 && e["fov"].get<double>() < 179.0))

@@ -38,6 +38,8 @@ scene::Camera CameraOptions::resolve(const scene::CompiledScene& cs, const std::
     spec = *listed;
     spec.position = cs.norm.to_normalised(spec.position);
     spec.target = cs.norm.to_normalised(spec.target);
+    if (spec.light)
+      spec.light = cs.norm.to_normalised(*spec.light);
     source = "view table";
   } else {
     spec = scene::Camera::frame(cs.kd_bounds);

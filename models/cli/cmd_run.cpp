@@ -401,8 +401,7 @@ int run(RunOptions& o) {
   const std::string views = s.views.empty()     ? builtin_view_table()
                             : s.views == "none" ? std::string()
                                                 : s.views;
-  job.compile([&](const scene::CompiledScene& cs) {
-    scene::CameraSpec spec;
+  job.compile([&](const scene::CompiledScene& cs, scene::CameraSpec& spec) {
     return o.camera.resolve(cs, scene_path, views, s.width, s.height, spec, camera_source);
   });
 

@@ -226,7 +226,8 @@ void FrameJob::compile(const CameraFn& camera_for) {
     scene::SceneCompiler::build_kd(m_cs, m_s.kd);
   }
   double compile_seconds = seconds_since(t_compile);
-  const scene::Camera camera = camera_for(m_cs);
+  scene::CameraSpec view;
+  const scene::Camera camera = camera_for(m_cs, view);
   // Embree traces every primary ray: the ground truth, and the visible pixels for run.rays.
   m_all_rays = camera.primary_rays();
   m_embree = std::make_unique<scene::EmbreeTracer>(m_cs.scene.triangles);
@@ -256,7 +257,7 @@ void FrameJob::compile(const CameraFn& camera_for) {
   if (!grug_kernel)
     m_grug.hash = std::make_shared<std::vector<uint8_t>>();
   if (m_s.secondary.enabled())
-    m_block = secondary_block(m_s.secondary, m_cs);
+    m_block = secondary_block(m_s.secondary, m_cs, view.light);
   m_image.emplace(scene::SceneCompiler::memory_image(
       m_cs, m_grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE,
       m_s.visible_only ? m_traced : std::vector<uint32_t>{}, m_block ? &*m_block : nullptr));

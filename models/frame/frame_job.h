@@ -83,8 +83,10 @@ struct SecondaryCheck {
 
 class FrameJob {
 public:
-  /// The camera of the compiled scene (the view table, the command line, or framed).
-  using CameraFn = std::function<scene::Camera(const scene::CompiledScene&)>;
+  /// The camera of the compiled scene (the view table, the command line, or framed); `spec`
+  /// is the view it came from, normalised (its light, if any, is run.light's auto).
+  using CameraFn =
+      std::function<scene::Camera(const scene::CompiledScene&, scene::CameraSpec& spec)>;
 
   /// `scene_path` is the scene to load (the settings' or the caller's default).
   FrameJob(const FrameSettings& settings, std::string scene_path, platform::Platform& soc,

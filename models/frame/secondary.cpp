@@ -27,38 +27,10 @@ SecondarySettings SecondarySettings::from_config(vp::Config& c) {
       "ambient-occlusion rays per primary hit, cosine-distributed about the normal (0: none)");
   s.light = c.get<std::string>(
       "run.light", "auto",
-      "the point light of the shadow rays, x,y,z in the scene's coordinates; auto: above the "
-      "middle of the scene box, at nine tenths of its height");
-  const auto positive = [&](const char* key, double def, const char* desc) {
-    const double v = c.get<double>(key, def, desc);
-    if (!(v > 0.0 && v <= 4.0))
-      throw vp::ConfigError(
-          fmt::format("config key '{}': expected a value in (0, 4], got {}", key, v));
-    return static_cast<float>(v);
-  };
-  s.ao_distance = positive("run.ao_distance", 0.1,
-                           "length of an ambient-occlusion ray in normalised units (the scene's "
-                           "longest side spans 2 - 2/64 of them)");
-  s.tnear = positive("run.secondary_tnear", 1e-4,
-                     "secondary rays count hits from this distance on (normalised units), so "
-                     "that they do not hit the surface they start on");
-  s.seed = c.get<uint32_t>("run.ao_seed", 1, "seed of the ambient-occlusion directions' hash");
-  return s;
-}
-
-GrugSecondary secondary_block(const SecondarySettings& s, const scene::CompiledScene& cs) {
-  GrugSecondary b{};
-  b.shadow_rays = s.shadows ? 1u : 0u;
-  b.ao_rays = s.ao_rays;
-  b.ao_distance = s.ao_distance;
-  b.tnear = s.tnear;
-  b.ao_seed = s.seed;
-  glm::vec3 light;
-  if (s.light == "auto") {
-    const scene::Aabb& box = cs.kd_bounds;
-    light = glm::vec3(0.5f * (box.lo.x + box.hi.x), box.lo.y + 0.9f * (box.hi.y - box.lo.y),
-                      0.5f * (box.lo.z + box.hi.z));
-  } else {
+      "the point light of the shadow rays, x,y,z in the scene's coordinates; auto: the view "
+      "table's light for the scene, else above the middle of the scene box at nine tenths of "
+      "its height");
+  if (s.light != "auto") {
     std::istringstream in(s.light);
     std::string part;
     int n = 0;
@@ -76,7 +48,42 @@ GrugSecondary secondary_block(const SecondarySettings& s, const scene::CompiledS
       throw vp::ConfigError(fmt::format(
           "config key 'run.light': expected auto or x,y,z (three finite numbers), got '{}'",
           s.light));
-    light = cs.norm.to_normalised(glm::vec3(p));
+    s.light_position = p;
+  }
+  const auto positive = [&](const char* key, double def, const char* desc) {
+    const double v = c.get<double>(key, def, desc);
+    if (!(v > 0.0 && v <= 4.0))
+      throw vp::ConfigError(
+          fmt::format("config key '{}': expected a value in (0, 4], got {}", key, v));
+    return static_cast<float>(v);
+  };
+  s.ao_distance = positive("run.ao_distance", 0.1,
+                           "length of an ambient-occlusion ray in normalised units (the scene's "
+                           "longest side spans 2 - 2/64 of them)");
+  s.tnear = positive("run.secondary_tnear", 1e-4,
+                     "secondary rays count hits from this distance on (normalised units), so "
+                     "that they do not hit the surface they start on");
+  s.seed = c.get<uint32_t>("run.ao_seed", 1, "seed of the ambient-occlusion directions' hash");
+  return s;
+}
+
+GrugSecondary secondary_block(const SecondarySettings& s, const scene::CompiledScene& cs,
+                              const std::optional<glm::vec3>& view_light) {
+  GrugSecondary b{};
+  b.shadow_rays = s.shadows ? 1u : 0u;
+  b.ao_rays = s.ao_rays;
+  b.ao_distance = s.ao_distance;
+  b.tnear = s.tnear;
+  b.ao_seed = s.seed;
+  glm::vec3 light;
+  if (!s.light_position && view_light) {
+    light = *view_light;
+  } else if (!s.light_position) {
+    const scene::Aabb& box = cs.kd_bounds;
+    light = glm::vec3(0.5f * (box.lo.x + box.hi.x), box.lo.y + 0.9f * (box.hi.y - box.lo.y),
+                      0.5f * (box.lo.z + box.hi.z));
+  } else {
+    light = cs.norm.to_normalised(glm::vec3(*s.light_position));
   }
   for (int k = 0; k < 3; ++k)
     b.light[k] = light[k];

@@ -12,8 +12,11 @@
 #include "scenes/scene_compiler.h"
 #include "tlm/config.h"
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,21 +29,24 @@ const char* kind_name(RayKind kind); ///< "shadow", "ao"
 struct SecondarySettings {
   bool shadows = false;
   uint32_t ao_rays = 0;
-  std::string light = "auto"; ///< "x,y,z" in scene coordinates, or auto
-  float ao_distance = 0.1f;   ///< normalised units
-  float tnear = 1e-4f;        ///< normalised units
+  std::string light = "auto";               ///< "x,y,z" in scene coordinates, or auto
+  std::optional<glm::dvec3> light_position; ///< run.light's point; none: auto
+  float ao_distance = 0.1f;                 ///< normalised units
+  float tnear = 1e-4f;                      ///< normalised units
   uint32_t seed = 1;
 
   bool enabled() const { return shadows || ao_rays > 0; }
   uint32_t per_hit() const { return (shadows ? 1u : 0u) + ao_rays; }
-  /// Declares and reads the keys; vp::ConfigError naming a bad value.
+  /// Declares and reads the keys; vp::ConfigError naming a bad value (a run.light that is not
+  /// auto or three finite numbers).
   static SecondarySettings from_config(vp::Config& config);
 };
 
-/// The block the kernels read for `cs` (its regions not yet placed): the light in normalised
-/// coordinates (auto: above the middle of the scene box, at nine tenths of its height).
-/// vp::ConfigError for a run.light that is not three finite numbers.
-GrugSecondary secondary_block(const SecondarySettings& s, const scene::CompiledScene& cs);
+/// The block the kernels read for `cs` (its regions not yet placed), the light in normalised
+/// coordinates: run.light's point, else (auto) the view's `view_light` (normalised; the view
+/// table's "light"), else above the middle of the scene box at nine tenths of its height.
+GrugSecondary secondary_block(const SecondarySettings& s, const scene::CompiledScene& cs,
+                              const std::optional<glm::vec3>& view_light = std::nullopt);
 
 /// A secondary ray as the kernel traces it: hits with t in [t_lo, t_hi] occlude it.
 struct SecondaryRay {

@@ -377,6 +377,9 @@ grug_cli_test(grugsim_elf.register_log_needs_a_file 2
 grug_cli_test(grugsim_run.register_log_unknown_block 2
               "config key 'log\\.registers': 'irq' is not a block \\(one of: sim_control, uart, irq_controller, simt, grug, all\\)"
               run --set log.registers=grug,irq --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+grug_cli_test(grugsim_run.light_not_a_point 2
+              "config key 'run\\.light': expected auto or x,y,z \\(three finite numbers\\), got '1,2'"
+              run --set run.shadows=true --set run.light=1,2 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 grug_cli_test(grugsim_run.interleave_zero 2
               "^grugsim: error: simt\\.interleave_cycles: must be at least 1"
               run --set simt.interleave_cycles=0 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)

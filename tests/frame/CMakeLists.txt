@@ -2,6 +2,8 @@
 # against the native reference tracers and Embree (docs/frame.md).
 grug_add_gtest(test_frame SOURCES test_frame.cpp LIBS grug_frame nlohmann_json::nlohmann_json fmt::fmt SYSTEMC)
 add_dependencies(test_frame grugsim)
+# The secondary rays' shared arithmetic and keys (no simulation).
+grug_add_gtest(test_secondary SOURCES test_secondary.cpp LIBS grug_frame)
 
 # The frames below are cases of tests/frame/frame_run_test.py: grugsim's exit status, its
 # summary and the files it writes.

@@ -134,8 +134,9 @@ TEST(Frame, TimedModeGivesTheSameRaysInMoreCycles) {
 }
 
 TEST(Frame, TwoRunsGiveIdenticalStatisticsApartFromHostTime) {
-  const std::string args =
-      scene("utah_teapot.glb") + " --grid 128 --width 24 --height 24 --mode timed";
+  const std::string args = scene("utah_teapot.glb") +
+                           " --grid 128 --width 24 --height 24 --mode timed --set run.shadows=true "
+                           "--set run.ao_rays=2";
   CliRun a = grugsim_run("determinism_a", args);
   CliRun b = grugsim_run("determinism_b", args);
   ASSERT_EQ(a.status, 0) << a.log;
@@ -146,6 +147,54 @@ TEST(Frame, TwoRunsGiveIdenticalStatisticsApartFromHostTime) {
                ? r->stats.erase(it)
                : std::next(it);
   EXPECT_EQ(a.stats, b.stats);
+}
+
+// Secondary rays (run.shadows, run.ao_rays) in a second launch: both kernels in both modes on the
+// Cornell box (an interior: walls occlude), every secondary ray matching the native reference
+// bit for bit and Embree; the primary pass's figures stay the primary launch's.
+TEST(Frame, SecondaryRaysMatchTheReferenceAndEmbree) {
+  const std::string common = scene("cornell_box.glb") +
+                             " --grid 128 --width 32 --height 32 --set run.shadows=true "
+                             "--set run.ao_rays=4 --set run.ao_distance=0.5";
+  double occluded[2] = {0, 0};
+  for (const char* mode : {"functional", "timed"})
+    for (const char* kernel : {"kdtree", "grug"}) {
+      SCOPED_TRACE(fmt::format("{} {}", mode, kernel));
+      const CliRun plain =
+          grugsim_run(fmt::format("secondary_off_{}_{}", mode, kernel),
+                      fmt::format("{} --grid 128 --width 32 --height 32 --mode {} --kernel {}",
+                                  scene("cornell_box.glb"), mode, kernel));
+      expect_exact_frame(plain);
+      const CliRun r = grugsim_run(fmt::format("secondary_{}_{}", mode, kernel),
+                                   fmt::format("{} --mode {} --kernel {}", common, mode, kernel));
+      expect_exact_frame(r);
+      const double hits = value(r, "rays.hit");
+      ASSERT_GT(hits, 0);
+      EXPECT_EQ(value(r, "secondary.shadow.rays") + value(r, "secondary.shadow.not_traced"), hits);
+      EXPECT_EQ(value(r, "secondary.ao.rays"), 4 * hits);
+      EXPECT_GT(value(r, "secondary.ao.occluded"), 0);
+      EXPECT_GT(value(r, "secondary.shadow.occluded"), 0);
+      for (const char* kind : {"shadow", "ao"}) {
+        EXPECT_EQ(value(r, fmt::format("secondary.{}.reference.match_fraction", kind)), 1.0);
+        EXPECT_GE(value(r, fmt::format("secondary.{}.embree.agree_fraction", kind)), 0.9999);
+      }
+      // The primary figures are the first launch's; the second launch's are its own.
+      EXPECT_EQ(r.stats.at("firmware.lane_instructions").at("total").get<double>(),
+                plain.stats.at("firmware.lane_instructions").at("total").get<double>());
+      EXPECT_EQ(r.stats.at("firmware.lane_instructions").at("total").get<double>() +
+                    r.stats.at("secondary.lane_instructions").at("total").get<double>(),
+                value(r, "simt.lane_instructions"));
+      EXPECT_GT(value(r, "secondary.cycles"), 0);
+      if (std::string(kernel) == "grug") {
+        EXPECT_GT(value(r, "secondary.ao.grug_iterations"), 0);
+      }
+      // Both structures answer the same occlusion question.
+      double& o = occluded[std::string(mode) == "timed"];
+      const double n = value(r, "secondary.ao.occluded") + value(r, "secondary.shadow.occluded");
+      if (o == 0)
+        o = n;
+      EXPECT_EQ(n, o);
+    }
 }
 
 TEST(Frame, AFaultingKernelStillWritesTheResults) {

@@ -107,7 +107,8 @@ struct Fixture {
     s.triangles = scene_test::random_triangles(4000, 0.05f, 7);
     s.triangles.push_back(s.triangles[10]);                                     // a duplicate
     s.triangles.push_back({glm::vec3(0.1f), glm::vec3(0.1f), glm::vec3(0.2f)}); // degenerate
-    s.camera = CameraSpec{glm::vec3(0.5f, 1.5f, 3.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 40.0f};
+    s.camera = CameraSpec{glm::vec3(0.5f, 1.5f, 3.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 40.0f,
+                          std::nullopt};
     cs = SceneCompiler::compile(std::move(s));
     cs.kd_seconds = 0.125; // any value: it comes back as stored
     cs.kd_cpu_seconds = 0.0625;
