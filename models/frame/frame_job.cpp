@@ -425,6 +425,11 @@ void FrameJob::report_secondary() {
     add_instruction_breakdowns(m_out.launches[1], sec, "the secondary pass");
     sec.counter("cycles", "cycle", "kernel cycles of the secondary pass") +=
         m_out.launches[1].cycles;
+    add_completion_series(sec.series("completed", "thread",
+                                     "pixels whose secondary rays are done by the second pass's "
+                                     "kernel cycle (Fig. 7 for secondary rays)",
+                                     "cycle"),
+                          m_out.launches[1].completions, m_s.series_points);
   }
   for (const RayKind kind : {RayKind::SHADOW, RayKind::AO}) {
     const SecondaryCheck& k = m_sec[static_cast<size_t>(kind)];

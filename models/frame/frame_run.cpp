@@ -160,6 +160,16 @@ void add_instruction_breakdowns(const simt::SimtCluster::LaunchRecord& launch, v
   }
 }
 
+void add_completion_series(vp::Series& series, const std::vector<uint64_t>& done, uint32_t points) {
+  if (done.empty() || !points)
+    return;
+  const size_t step = std::max<size_t>(1, (done.size() + points - 1) / points);
+  for (size_t k = step - 1; k < done.size(); k += step)
+    series.add(static_cast<double>(done[k]), static_cast<double>(k + 1));
+  if (done.size() % step)
+    series.add(static_cast<double>(done.back()), static_cast<double>(done.size()));
+}
+
 void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatGroup& stats,
                      uint32_t series_points) {
   // Instructions per function group (from the ELF's function symbols), of the primary pass.
@@ -201,14 +211,7 @@ void add_frame_stats(platform::Platform& soc, const FrameOutputs& out, vp::StatG
   rays.counter("hit", "ray", "rays that hit a triangle") += hit;
   vp::Series& series =
       rays.series("completed", "ray", "rays completed by the kernel cycle (paper Fig. 7)", "cycle");
-  const auto& done = out.completions;
-  if (!done.empty() && series_points) {
-    const size_t step = std::max<size_t>(1, (done.size() + series_points - 1) / series_points);
-    for (size_t k = step - 1; k < done.size(); k += step)
-      series.add(static_cast<double>(done[k]), static_cast<double>(k + 1));
-    if (done.size() % step)
-      series.add(static_cast<double>(done.back()), static_cast<double>(done.size()));
-  }
+  add_completion_series(series, out.completions, series_points);
 
   vp::StatGroup& sim = stats.child("sim");
   sim.counter("cycles", "cycle", "simulated cycles until the host program exited") += out.cycles;

@@ -70,6 +70,10 @@ FrameOutputs run_frame(platform::Platform& soc, const scene::MemoryImage& image,
 void add_instruction_breakdowns(const simt::SimtCluster::LaunchRecord& launch, vp::StatGroup& g,
                                 const std::string& what);
 
+/// Adds `done` (the kernel cycle of each thread's completion, in order) to `series` as (cycle,
+/// threads done) at most `points` points, the last one at the last completion.
+void add_completion_series(vp::Series& series, const std::vector<uint64_t>& done, uint32_t points);
+
 /// Adds the frame's derived statistics under `stats`: the primary pass's per-group instruction
 /// breakdowns (`firmware.lane_instructions`, `firmware.warp_instructions`),
 /// `memory.bytes_by_region` and `memory.bytes_by_module` (bytes read) to the memory's group,
