@@ -157,6 +157,11 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
             ${GRUG_TOOLS_TEST} study_interleave ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim>
             ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${QUANTUM_OUT}_interleave)
+  # The secondary-ray study on the Cornell box, both kernels, with its tables and figures.
+  add_test(NAME tools.study_secondary
+    COMMAND ${GRUG_EXPECT_RUN} 0 "tools_test: passed"
+            ${GRUG_TOOLS_TEST} study_secondary ${GRUG_TOOLS} $<TARGET_FILE_DIR:grugsim>
+            ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb ${CMAKE_CURRENT_BINARY_DIR}/study_secondary)
   # The frame study on the Cornell box, both kernels, with its figure.
   set(FRAME_STUDY_OUT ${CMAKE_CURRENT_BINARY_DIR}/study_frame)
   add_test(NAME tools.study_frame
@@ -198,7 +203,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
             ${GRUG_TOOLS_TEST} sweep_failed_point ${GRUG_TOOLS} $<TARGET_FILE:grugsim>
             ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing.json ${CMAKE_CURRENT_BINARY_DIR}/sweep_failing)
   set_tests_properties(tools.plot_stats tools.plot_stats_bad_input tools.study_quantum
-                       tools.study_interleave
+                       tools.study_interleave tools.study_secondary
                        tools.study_frame tools.paper tools.sweep_cluster tools.sweep_bad_spec
                        tools.sweep_missing_scene tools.sweep_failed_point PROPERTIES LABELS quick
                        ENVIRONMENT "${GRUG_CLI_ENV}")

@@ -16,6 +16,9 @@ Cases:
   study_frame BUILD SCENE OUT       the frame study, both kernels at grid 128: status 0, the
                          GrUG row agrees 100 % with Embree and the reference, every run
                          passed its checks, the figure is written
+  study_secondary BUILD SCENE OUT   the secondary-ray study, both kernels at grid 128, 16x16:
+                         status 0, every run passed its checks, the tables have the GrUG row
+                         with its second-pass cache figures, the CSV and the figures written
   paper BUILD OUT        paper.py on the Cornell box and the teapot at 16x16 (the teapot timed
                          too): status 0, the report, the CSV files and the figures written, the
                          report says every run completed, Table III has every scene's counts
@@ -101,6 +104,17 @@ def case_study_frame(python, tools, build, scene, out):
     check_written(out, ["frame.png"])
 
 
+def case_study_secondary(python, tools, build, scene, out):
+    shutil.rmtree(out, ignore_errors=True)
+    text = run(python, tools, "study_secondary.py",
+               ["--build", build, "--scenes", scene, "--size", "16", "--grids", "128",
+                "--out", out])
+    expect(text, r"every run passed its checks", "line that every run passed its checks")
+    expect(text, r"^\| cornell_box \| GrUG 128 \| [0-9,]+ \| [0-9,]+ \| [0-9,]+ \| [1-9][0-9,]* \| "
+           r"0\.[0-9]+ \|", "GrUG row of the timed table with its second-pass requests")
+    check_written(out, ["secondary.md", "secondary.csv", "fig6.png", "fig7.png", "fig10.png"])
+
+
 def case_paper(python, tools, build, out):
     shutil.rmtree(out, ignore_errors=True)
     text = run(python, tools, "paper.py",
@@ -149,7 +163,7 @@ def main():
     case, python, tools = sys.argv[1:4]
     {"plot_stats": case_plot_stats, "study_quantum": case_study_quantum,
      "study_interleave": case_study_interleave, "study_frame": case_study_frame,
-     "paper": case_paper, "sweep_failed_point": case_sweep_failed_point}[case](
+     "study_secondary": case_study_secondary, "paper": case_paper, "sweep_failed_point": case_sweep_failed_point}[case](
          python, tools, *sys.argv[4:])
     print("tools_test: passed")
 
