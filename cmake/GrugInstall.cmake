@@ -61,6 +61,7 @@ install(FILES
 
 # The simulator: bin/grugsim finds its data in ../share/grugsim (models/cli/data_file.h).
 install(TARGETS grugsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS grug_image_io LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/grugsim)
 install(FILES ${PROJECT_SOURCE_DIR}/scenes/views.json DESTINATION ${GRUG_INSTALL_DATADIR}/scenes)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${GRUG_INSTALL_DATADIR}/scenes
   FILES_MATCHING PATTERN "*.glb" PATTERN fuzz EXCLUDE)

@@ -369,6 +369,7 @@ void print_summary(const frame::FrameJob& job, const vp::StatGroup& stats,
 
 int run(RunOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
+  start_loading_image_writers(); // beside the compiler and the frame (png_writer.h)
   // A signal stops the frame (after its first slice when it comes earlier); the checks and
   // outputs still run. A second one ends the process.
   const StopSignals stop_signals;

@@ -1,59 +1,101 @@
 #include "models/cli/png_writer.h"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 
+#include <filesystem>
+#include <future>
+#include <mutex>
 #include <stdexcept>
 
 namespace cli {
 
-void write_png(const std::string& path, uint32_t width, uint32_t height,
-               const std::vector<uint32_t>& rgba) {
-  std::vector<uint8_t> rgb(size_t{width} * height * 3);
-  for (size_t i = 0; i < rgb.size() / 3; ++i)
-    for (int c = 0; c < 3; ++c)
-      rgb[3 * i + c] = static_cast<uint8_t>(rgba[i] >> (8 * c));
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out)
-    throw std::runtime_error(path + ": cannot create a PNG writer");
-  const OIIO::ImageSpec spec(static_cast<int>(width), static_cast<int>(height), 3,
-                             OIIO::TypeDesc::UINT8);
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
-      !out->close())
-    throw std::runtime_error(path + ": " + out->geterror());
-}
-
 namespace {
 
-void write_exr_image(const std::string& path, OIIO::ImageSpec spec, const OIIO::TypeDesc& type,
-                     const void* data) {
-  spec.attribute("compression", "zip");
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out)
-    throw std::runtime_error(path + ": cannot create an OpenEXR writer");
-  if (!out->open(path, spec) || !out->write_image(type, data) || !out->close())
-    throw std::runtime_error(path + ": " + out->geterror());
+using WritePng = int (*)(const char*, uint32_t, uint32_t, const uint32_t*, char*, size_t);
+using WriteExr = int (*)(const char*, uint32_t, uint32_t, uint32_t, const char* const*,
+                         const float*, const uint32_t*, char*, size_t);
+
+struct Module {
+  WritePng png = nullptr;
+  WriteExr exr = nullptr;
+};
+
+/// The module beside the executable (a build folder), else where it is installed
+/// (GRUG_IMAGE_IO_DIR: relative to the executable's folder).
+Module load_module() {
+  namespace fs = std::filesystem;
+  const char* name = "libgrug_image_io.so";
+  std::error_code ec;
+  const fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  std::string tried;
+  for (const fs::path& candidate : {dir / name, dir / GRUG_IMAGE_IO_DIR / name}) {
+    tried += (tried.empty() ? "" : ", ") + candidate.lexically_normal().string();
+    if (!fs::exists(candidate, ec))
+      continue;
+    void* h = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h)
+      throw std::runtime_error("cannot load the image writers " + candidate.string() + ": " +
+                               dlerror());
+    Module m;
+    m.png = reinterpret_cast<WritePng>(dlsym(h, "grug_image_write_png"));
+    m.exr = reinterpret_cast<WriteExr>(dlsym(h, "grug_image_write_exr"));
+    if (!m.png || !m.exr)
+      throw std::runtime_error("the image writers " + candidate.string() +
+                               " lack their entry points (another grugsim's?)");
+    return m;
+  }
+  throw std::runtime_error("the image writers' module is not installed (looked for " + tried + ")");
+}
+
+std::once_flag g_started;
+std::shared_future<Module> g_module;
+
+const Module& module() {
+  start_loading_image_writers();
+  return g_module.get(); // rethrows the load's error
+}
+
+void check(int ok, const char* error) {
+  if (!ok)
+    throw std::runtime_error(error);
 }
 
 } // namespace
+
+void start_loading_image_writers() {
+  std::call_once(g_started, [] { g_module = std::async(std::launch::async, load_module).share(); });
+}
+
+void write_png(const std::string& path, uint32_t width, uint32_t height,
+               const std::vector<uint32_t>& rgba) {
+  if (rgba.size() != size_t{width} * height)
+    throw std::runtime_error(path + ": the pixels do not fill the image");
+  char error[512] = "";
+  check(module().png(path.c_str(), width, height, rgba.data(), error, sizeof error), error);
+}
 
 void write_exr(const std::string& path, uint32_t width, uint32_t height,
                const std::vector<std::string>& channels, const std::vector<float>& data) {
   if (channels.empty() || data.size() != size_t{width} * height * channels.size())
     throw std::runtime_error(path + ": the data does not fill the image's channels");
-  OIIO::ImageSpec spec(static_cast<int>(width), static_cast<int>(height),
-                       static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = channels;
-  write_exr_image(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+  std::vector<const char*> names;
+  for (const std::string& c : channels)
+    names.push_back(c.c_str());
+  char error[512] = "";
+  check(module().exr(path.c_str(), width, height, static_cast<uint32_t>(names.size()), names.data(),
+                     data.data(), nullptr, error, sizeof error),
+        error);
 }
 
 void write_exr_uint(const std::string& path, uint32_t width, uint32_t height,
                     const std::string& channel, const std::vector<uint32_t>& data) {
   if (data.size() != size_t{width} * height)
     throw std::runtime_error(path + ": the data does not fill the image");
-  OIIO::ImageSpec spec(static_cast<int>(width), static_cast<int>(height), 1,
-                       OIIO::TypeDesc::UINT32);
-  spec.channelnames = {channel};
-  write_exr_image(path, spec, OIIO::TypeDesc::UINT32, data.data());
+  const char* name = channel.c_str();
+  char error[512] = "";
+  check(module().exr(path.c_str(), width, height, 1, &name, nullptr, data.data(), error,
+                     sizeof error),
+        error);
 }
 
 } // namespace cli

@@ -1,8 +1,10 @@
 #pragma once
-/// Image files (PNG, OpenEXR): the one file of the command line that includes OpenImageIO. Its
-/// headers carry their own header-only copy of fmt in fmt's namespace; kept to this translation
-/// unit, which uses no fmt, none of its inline functions can stand in for libfmt's (an ODR clash
-/// AddressSanitizer caught as a stack overflow in fmt::vprint).
+/// Image files (PNG, OpenEXR), written by the module libgrug_image_io.so (image_module.cpp, the
+/// only code that includes OpenImageIO), which is loaded on a thread of its own: OpenImageIO's
+/// 260 shared libraries take about 0.45 s to load, which then overlaps the scene compiler and
+/// the frame. (OpenImageIO's headers also carry a header-only copy of fmt in fmt's namespace: in
+/// a module of its own, none of its inline functions can stand in for libfmt's, an ODR clash
+/// AddressSanitizer once caught as a stack overflow in fmt::vprint.)
 
 #include <cstdint>
 #include <string>
@@ -10,8 +12,11 @@
 
 namespace cli {
 
+/// Starts loading the module on a thread of its own (once; the writers below wait for it).
+void start_loading_image_writers();
+
 /// Writes `rgba` (0xAABBGGRR per pixel, rows from the top) as an 8-bit RGB PNG; throws
-/// std::runtime_error naming the file on failure.
+/// std::runtime_error naming the file on failure (or the module when it cannot be loaded).
 void write_png(const std::string& path, uint32_t width, uint32_t height,
                const std::vector<uint32_t>& rgba);
 
