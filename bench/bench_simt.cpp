@@ -1,5 +1,5 @@
 /// SIMT cluster speed. Two kernels on the default geometry (30 cores x 4 warps x 16 lanes):
-/// k_rays (firmware/simt/bench_kernels.c: one pseudo-random ray per thread through a split
+/// k_rays (firmware/simt/bench/bench_kernels.c: one pseudo-random ray per thread through a split
 /// tree with a small stack and triangle tests per leaf) and k_all (the test kernels' mix of
 /// nested if/else, loops, early returns, recursion, a jump-table switch and FP). Prints
 /// simulated lane-instructions per host second in functional mode (both reconvergence
@@ -25,8 +25,8 @@
 /// --interpreted: also the IPDOM functional row with simt.translate off, "functional interp.").
 
 #include "firmware/include/platform_map.h"
-#include "firmware/simt/bench_funcs.h"
-#include "firmware/simt/kernel_funcs.h"
+#include "firmware/simt/bench/bench_funcs.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_cluster.h"
 #include "models/simt/simt_device.h"
@@ -106,7 +106,7 @@ std::vector<Kernel> make_kernels(const Options& o) {
                   BENCH_SEED};
   };
   std::vector<Kernel> ks;
-  ks.push_back({"k_rays", load(GRUG_BINARY_DIR "/firmware/simt/simt_bench_kernels.elf"),
+  ks.push_back({"k_rays", load(GRUG_BINARY_DIR "/firmware/simt/bench/simt_bench_kernels.elf"),
                 "k_rays_entry", BT_RESULTS,
                 [=](const Writer& w, uint32_t threads) {
                   const BtArgs a = ray_args(threads);
@@ -120,7 +120,7 @@ std::vector<Kernel> make_kernels(const Options& o) {
                   for (uint32_t t = 0; t < threads; ++t)
                     bt_thread(&a, tree->data(), tris->data(), t, &out[size_t{t} * BT_RESULTS]);
                 }});
-  ks.push_back({"k_all", load(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"),
+  ks.push_back({"k_all", load(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"),
                 "k_all_entry", KERNEL_RESULTS,
                 [](const Writer& w, uint32_t threads) {
                   const KernelArgs a{IN, OUT, threads, 0};

@@ -27,32 +27,11 @@ function(grug_firmware_program name)
   target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
 endfunction()
 
-# grug_isa_random_bodies(VAR): the random instruction bodies of the ISA differential test
-# (tests/gen_isa_random.py), generated in the calling directory; VAR names the file.
-# tools/isa_sweep.sh builds other seeds and F-vector salts in a folder of its own.
-set(GRUG_ISA_RANDOM_SEED 1 CACHE STRING "Seed of the random instruction bodies")
-set(GRUG_FPV_SALT "" CACHE STRING "FPV_SALT of the F and M vectors (empty: fp_vectors.h's)")
+# Python runs the ISA test's generator (isa/gen_isa_random.py) in the folders of its programs.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-set(GRUG_ISA_RANDOM_GEN ${CMAKE_CURRENT_SOURCE_DIR}/tests/gen_isa_random.py)
-function(grug_isa_random_bodies var)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/isa_random_bodies.S)
-  add_custom_command(OUTPUT ${out}
-    COMMAND Python3::Interpreter ${GRUG_ISA_RANDOM_GEN} ${GRUG_ISA_RANDOM_SEED} ${out}
-    DEPENDS ${GRUG_ISA_RANDOM_GEN}
-    COMMENT "Generating the random instruction bodies (seed ${GRUG_ISA_RANDOM_SEED})")
-  set(${var} ${out} PARENT_SCOPE)
-endfunction()
-# The bodies' section at one address in every image that runs them, so that auipc and the
-# links of jal and jalr give the same values under QEMU, on the host core and on SIMT lanes.
-set(GRUG_ISA_RANDOM_LINK "-Wl,--section-start=.isa_random=0x80100000")
-# grug_fp_vectors_salt(TARGET): builds TARGET's F and M vectors with GRUG_FPV_SALT, if set.
-function(grug_fp_vectors_salt target)
-  if(NOT GRUG_FPV_SALT STREQUAL "")
-    target_compile_definitions(${target} PRIVATE FPV_SALT=${GRUG_FPV_SALT})
-  endif()
-endfunction()
 
 add_subdirectory(drivers)
+add_subdirectory(isa)
 add_subdirectory(tests)
 add_subdirectory(simt)
 add_subdirectory(frame)

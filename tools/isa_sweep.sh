@@ -62,7 +62,7 @@ for n in $(seq "$first" "$last"); do
   cmake --build "$fw" --target isa_random_host isa_random_linux simt_isa_random \
     fp_vectors_host fp_vectors_linux simt_fp_vectors > "$work/build.log"
   t=$fw/tests
-  s=$fw/simt
+  s=$fw/simt/tests
   states=$(symbol_size "$t/isa_random_host.elf" isa_random_states)
   records=$(symbol_size "$t/fp_vectors_host.elf" fpv_records)
   threads=$((states / 2080)) # 4 bodies x sizeof(IsaRandomState) = 4 x 520 bytes per thread

@@ -1,7 +1,9 @@
-# The project's instruction tests: self-checking programs that exit 0, or the number of the
-# first failing check. tests/cpu runs each on the host core.
-grug_firmware_program(test_rv32im rv32im.S)
-grug_firmware_program(test_fp fp.c)
+# The project's instruction tests (firmware/isa): self-checking programs that exit 0, or the
+# number of the first failing check. tests/cpu runs each on the host core.
+grug_firmware_program(test_rv32im)
+target_link_libraries(test_rv32im PRIVATE grug_isa_rv32im)
+grug_firmware_program(test_fp)
+target_link_libraries(test_fp PRIVATE grug_isa_fp)
 grug_firmware_program(test_traps traps.c trap_vector.S)
 grug_firmware_program(test_hello hello.c)
 # The program the GDB stub test debugs (tests/cli/gdb_test.py), unoptimised for the debugger.
@@ -14,7 +16,7 @@ grug_firmware_program(test_exit_tohost exit_code.c)
 target_compile_definitions(test_exit_tohost PRIVATE EXIT_TOHOST)
 grug_firmware_program(test_exit_simctl exit_code.c)
 grug_firmware_program(test_bus_errors bus_errors.c trap_vector.S)
-# The F and M differential vectors (fp_vectors.h): on the host core, and under QEMU's Linux
+# The F and M differential vectors (isa/fp_vectors.h): on the host core, and under QEMU's Linux
 # user mode as the reference (no runtime: its own _start, Linux system calls for the output).
 # grug_linux_user_program(NAME SOURCES...): such a reference program (linux_user.c's _start).
 function(grug_linux_user_program name)
@@ -22,16 +24,16 @@ function(grug_linux_user_program name)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${GRUG_RUNTIME_LD})
   target_link_options(${name} PRIVATE -T ${GRUG_RUNTIME_LD} -Wl,--no-warn-rwx-segments)
 endfunction()
-grug_firmware_program(fp_vectors_host fp_vectors_host.c fp_vectors.c)
-grug_linux_user_program(fp_vectors_linux fp_vectors_linux.c fp_vectors.c)
-grug_fp_vectors_salt(fp_vectors_host)
-grug_fp_vectors_salt(fp_vectors_linux)
-# The ISA differential test (isa_random.h): random instruction bodies, the same two ways.
+grug_firmware_program(fp_vectors_host fp_vectors_host.c)
+grug_linux_user_program(fp_vectors_linux fp_vectors_linux.c)
+target_link_libraries(fp_vectors_host PRIVATE grug_isa_fp_vectors)
+target_link_libraries(fp_vectors_linux PRIVATE grug_isa_fp_vectors)
+# The ISA differential test (isa/isa_random.h): random instruction bodies, the same two ways.
 grug_isa_random_bodies(ISA_RANDOM_BODIES_S)
-grug_firmware_program(isa_random_host isa_random_host.c isa_random.c ${ISA_RANDOM_BODIES_S})
-grug_linux_user_program(isa_random_linux isa_random_linux.c isa_random.c ${ISA_RANDOM_BODIES_S})
-target_link_options(isa_random_host PRIVATE ${GRUG_ISA_RANDOM_LINK})
-target_link_options(isa_random_linux PRIVATE ${GRUG_ISA_RANDOM_LINK})
+grug_firmware_program(isa_random_host isa_random_host.c ${ISA_RANDOM_BODIES_S})
+grug_linux_user_program(isa_random_linux isa_random_linux.c ${ISA_RANDOM_BODIES_S})
+target_link_libraries(isa_random_host PRIVATE grug_isa_random)
+target_link_libraries(isa_random_linux PRIVATE grug_isa_random)
 # Programs that must fault: tests/cpu checks the simulator's report.
 grug_firmware_program(fault_illegal fault_illegal.c)
 grug_firmware_program(fault_load fault_load.c)

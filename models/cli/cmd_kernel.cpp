@@ -1,5 +1,5 @@
-/// `grugsim kernel ELF --threads N`: runs a SIMT kernel image (firmware/simt/link.ld, linked
-/// at 0x80000000) on the platform's SIMT cluster with no host program; a
+/// `grugsim kernel ELF --threads N`: runs a SIMT kernel image (firmware/simt/runtime/link.ld,
+/// linked at 0x80000000) on the platform's SIMT cluster with no host program; a
 /// platform::KernelLauncher on the bus starts it through the launch registers. Exits 0 on
 /// completion, 3 (STATUS_INCOMPLETE) with the fault report on a fault or when the kernel does not
 /// complete; the statistics and the memory dumps are written either way.
@@ -225,7 +225,7 @@ void add_kernel_command(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "kernel", "Run a SIMT kernel image (linked at 0x80000000) on the SIMT cluster through its "
                 "launch registers; exit 0 on completion, 3 with the fault report");
-  cmd->add_option("file", opts->file, "Kernel ELF (firmware/simt/link.ld)")
+  cmd->add_option("file", opts->file, "Kernel ELF (firmware/simt/runtime/link.ld)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--entry", opts->entry,

@@ -217,7 +217,7 @@ add_dependencies(test_cmd_kernel grugsim)
 # Counts on the command line follow their config keys' rule: a negative or out-of-range value is
 # an error naming the flag (exit status 2), never "no limit"; 0 is the keys' "no limit".
 set(GRUG_HELLO_ELF ${PROJECT_BINARY_DIR}/firmware/tests/test_hello.elf)
-set(GRUG_KERNELS_ELF ${PROJECT_BINARY_DIR}/firmware/simt/simt_test_kernels.elf)
+set(GRUG_KERNELS_ELF ${PROJECT_BINARY_DIR}/firmware/simt/tests/simt_test_kernels.elf)
 set(GRUG_COUNT_RANGE "expected an integer from 0 to 18446744073709551615 \\(0: no limit\\)")
 grug_cli_test(grugsim_elf.max_instructions_minus_one 2
               "^grugsim: error: --max-instructions .-1.: ${GRUG_COUNT_RANGE}$"

@@ -1,9 +1,9 @@
 /// `grugsim kernel`, end to end: the built grugsim runs the SIMT test kernels
-/// (firmware/simt/test_kernels.c) with their inputs loaded from files; the dumped results are
+/// (firmware/simt/tests/test_kernels.c) with their inputs loaded from files; the dumped results are
 /// compared with the same C compiled natively (kernel_funcs.h), and the exit status, the
 /// report on stderr and the stats keys are checked. Each TEST is its own process.
 
-#include "firmware/simt/kernel_funcs.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -30,7 +30,8 @@ constexpr uint32_t IN = 0x80101000u;
 constexpr uint32_t OUT = 0x80200000u;
 
 const std::string GRUGSIM = std::string(GRUG_BINARY_DIR) + "/grugsim";
-const std::string KERNELS = std::string(GRUG_BINARY_DIR) + "/firmware/simt/simt_test_kernels.elf";
+const std::string KERNELS =
+    std::string(GRUG_BINARY_DIR) + "/firmware/simt/tests/simt_test_kernels.elf";
 
 uint32_t input(uint32_t t) {
   return (t * 2654435761u) % 3000u;

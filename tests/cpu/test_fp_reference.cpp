@@ -1,4 +1,4 @@
-/// The F and M differential vectors (firmware/tests/fp_vectors.h: every F operation in every
+/// The F and M differential vectors (firmware/isa/fp_vectors.h: every F operation in every
 /// static and dynamic rounding mode, every M operation, 1024 operand sets each) on the host
 /// core, record for record against QEMU's softfloat (tests/support/fp_reference.h).
 

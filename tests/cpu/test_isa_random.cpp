@@ -1,4 +1,4 @@
-/// The ISA differential test (firmware/tests/isa_random.h): four bodies of 1500 random RV32IMF
+/// The ISA differential test (firmware/isa/isa_random.h): four bodies of 1500 random RV32IMF
 /// + Zicsr instructions (ALU, M, loads and stores of every width, F in every rounding mode,
 /// conversions, fcsr accesses, forward branches and jumps), run for 77 threads' initial
 /// states on the host core, every final register, fcsr and scratch word against QEMU's.

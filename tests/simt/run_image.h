@@ -1,5 +1,5 @@
 #pragma once
-/// Runs a kernel image of the build's firmware/simt on the small test cluster
+/// Runs a kernel image of the build's firmware/simt/tests on the small test cluster
 /// (simt_test_memory.h) and reads its results back: what the ISA tests on SIMT lanes share.
 
 #include "models/simt/simt_cluster.h"
@@ -31,7 +31,7 @@ struct ImageRun {
   }
 };
 
-/// Launches `threads` threads of firmware/simt/`image`.elf at its ELF entry with
+/// Launches `threads` threads of firmware/simt/tests/`image`.elf at its ELF entry with
 /// ARG_PTR = `results`, after filling the `words` result words there with `sentinel`;
 /// `translate`: simt.translate.
 inline ImageRun run_image(const std::string& image, Reconvergence policy, bool timed,
@@ -42,7 +42,7 @@ inline ImageRun run_image(const std::string& image, Reconvergence policy, bool t
   p.translate = translate;
   SimtTestMemory mem(8u << 20, p.thread_slots() * p.stack_bytes);
   auto elf = std::make_shared<const cpu::ElfImage>(
-      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/" + image + ".elf"));
+      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/" + image + ".elf"));
   mem.load(*elf);
   SimtCluster cluster(p, mem, nullptr);
   cluster.load_image(elf);

@@ -1,6 +1,6 @@
 // The timed SIMT core: issue slots, scoreboard latencies, coalesced-transaction cost and
 // latency hiding across warps; and a timed kernel run whose cycles follow the memory latency.
-#include "firmware/simt/kernel_funcs.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/core_timing.h"
 #include "models/simt/simt_cluster.h"
 #include "tests/simt/simt_test_memory.h"
@@ -104,7 +104,7 @@ TEST(CoreTiming, TimedKernelCyclesFollowTheMemoryLatency) {
     tp.memory_latency = latency[k];
     simt::test::SimtTestMemory mem(4u << 20, sp.thread_slots() * sp.stack_bytes);
     auto elf = std::make_shared<cpu::ElfImage>(
-        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"));
+        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
     mem.load(*elf);
     simt::SimtCluster cluster(sp, mem, nullptr, tp);
     cluster.load_image(elf);

@@ -4,9 +4,9 @@
 // translations must be used (runs were translated) and dropped when the code they came from
 // changes.
 #include "firmware/include/simt.h"
-#include "firmware/simt/kernel_funcs.h"
-#include "firmware/tests/fp_vectors.h"
-#include "firmware/tests/isa_random.h"
+#include "firmware/isa/fp_vectors.h"
+#include "firmware/isa/isa_random.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/run_translator.h"
 #include "tests/simt/run_image.h"
 
@@ -46,7 +46,7 @@ Outcome run_test_kernel(const std::string& kernel, uint32_t threads, bool transl
   p.max_instructions = max_instructions;
   SimtTestMemory mem(4u << 20, p.thread_slots() * p.stack_bytes);
   const auto elf = std::make_shared<const cpu::ElfImage>(
-      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"));
+      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
   mem.load(*elf);
   SimtCluster cluster(p, mem, nullptr);
   cluster.load_image(elf);
@@ -106,7 +106,7 @@ TEST(TranslatedRuns, FaultsAreReportedAsTheInterpreterReportsThem) {
   }
 }
 
-/// An image of firmware/simt run with translation on and off (run_image's arguments).
+/// An image of firmware/simt/tests run with translation on and off (run_image's arguments).
 void expect_image_as_interpreted(const std::string& image, uint32_t threads, uint32_t results,
                                  uint32_t words) {
   for (const auto policy : {Reconvergence::IPDOM, Reconvergence::MINSP_PC}) {

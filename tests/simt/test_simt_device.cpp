@@ -1,7 +1,7 @@
 // The SIMT cluster as a device: a host-side driver launches kernels through the launch
 // registers and sleeps until the completion interrupt; lanes reach a vp::Memory over TLM (DMI).
 #include "firmware/include/platform_map.h"
-#include "firmware/simt/kernel_funcs.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_device.h"
 #include "tests/tlm/register_test_harness.h"
@@ -53,7 +53,7 @@ struct Bench {
     host.out.bind(dev.in);
     dev.irq.bind(irq);
     elf = std::make_shared<cpu::ElfImage>(
-        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"));
+        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
     elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t n) { mem.write(a, d, n); });
     dev.load_image(elf);
   }
@@ -217,7 +217,7 @@ struct TimedRig {
       devs[i]->irq.bind(*irqs[i]);
     }
     elf = std::make_shared<cpu::ElfImage>(
-        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf"));
+        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
     for (auto& d : devs)
       d->load_image(elf);
   }

@@ -1,4 +1,4 @@
-// The F and M differential vectors (firmware/tests/fp_vectors.h) on SIMT lanes, record for
+// The F and M differential vectors (firmware/isa/fp_vectors.h) on SIMT lanes, record for
 // record against QEMU's softfloat (tests/support/fp_reference.h): thread t runs vectors t,
 // t + threads, ... of every group, so each warp instruction's lanes hold different operands
 // (and raise different flags: the lanes' shared host-flag path and its per-lane fallback).

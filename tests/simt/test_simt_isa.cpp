@@ -1,4 +1,4 @@
-// The project's instruction tests (firmware/tests/rv32im.S, fp.c: M edge cases, F with every
+// The project's instruction tests (firmware/isa/rv32im.S, fp.c: M edge cases, F with every
 // rounding mode, fflags, NaN rules, fcvt saturation, fclass, fsqrt, fused multiply-add) run on
 // every lane of the SIMT cluster, under both reconvergence policies and in timed mode, with a
 // partial last warp: each lane must report 0 (the number of a failing check otherwise). The

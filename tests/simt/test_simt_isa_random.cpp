@@ -1,4 +1,4 @@
-// The ISA differential test (firmware/tests/isa_random.h) on SIMT lanes: 77 threads (two waves
+// The ISA differential test (firmware/isa/isa_random.h) on SIMT lanes: 77 threads (two waves
 // over the 64 thread slots, the last warp partial) run four bodies of 1500 random instructions
 // from their own initial states, so the bodies' random forward branches diverge and reconverge
 // the lanes all the time; every thread's final registers, fcsr and scratch words must equal

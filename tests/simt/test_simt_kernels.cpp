@@ -2,7 +2,7 @@
 // results must equal the same C compiled natively, under both reconvergence policies; code
 // after a join runs at full efficiency; faults stop the kernel with a report.
 #include "firmware/include/simt.h"
-#include "firmware/simt/kernel_funcs.h"
+#include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/grug_accel.h"
 #include "models/simt/simt_cluster.h"
@@ -40,7 +40,7 @@ struct Rig {
   explicit Rig(const simt::SimtParams& p, const std::string& image = "simt_test_kernels.elf")
       : params(p), mem(4u << 20, p.thread_slots() * p.stack_bytes),
         elf(std::make_shared<cpu::ElfImage>(
-            cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/" + image))),
+            cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/" + image))),
         cluster(p, mem, nullptr) {
     mem.load(*elf);
     cluster.load_image(elf);
@@ -176,7 +176,8 @@ TEST(SimtKernels, AllLanesMatchNativeUnderMinSpPc) {
 TEST(SimtKernels, WithoutAnImageDivergenceReconvergesAtReturns) {
   auto p = small_params(simt::Reconvergence::IPDOM);
   SimtTestMemory mem(4u << 20, p.thread_slots() * p.stack_bytes);
-  const auto elf = cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/simt_test_kernels.elf");
+  const auto elf =
+      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf");
   mem.load(elf);
   SimtCluster cluster(p, mem, nullptr); // no load_image: no CFG, no symbols
   const uint32_t n = 40;
@@ -316,7 +317,7 @@ TEST(SimtKernels, ExitOnOneSideUnderMinSpPc) {
 }
 
 // k_patch: a store rewrites a later word of its own sequential run into "ret" (a0 = t + 1), then
-// the conditional branch right after the run (firmware/simt/patch_kernel.c) into an addi.
+// the conditional branch right after the run (firmware/simt/tests/patch_kernel.c) into an addi.
 TEST(SimtKernels, AStoreIntoTheRunningCodeTakesEffectAtTheNextInstruction) {
   for (const bool timed : {false, true}) {
     auto p = small_params(simt::Reconvergence::IPDOM);

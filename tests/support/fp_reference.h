@@ -1,9 +1,9 @@
 #pragma once
-/// The F and M differential vectors (firmware/tests/fp_vectors.h) against an independent
+/// The F and M differential vectors (firmware/isa/fp_vectors.h) against an independent
 /// reference: QEMU's softfloat, through fp_vectors_linux.elf under qemu-riscv32 (Linux user
 /// mode; tools/setup.sh installs qemu-user).
 
-#include "firmware/tests/fp_vectors.h"
+#include "firmware/isa/fp_vectors.h"
 
 #include <string>
 #include <vector>

@@ -1,8 +1,8 @@
 #pragma once
-/// The ISA differential test (firmware/tests/isa_random.h: random RV32IMF + Zicsr bodies, each
+/// The ISA differential test (firmware/isa/isa_random.h: random RV32IMF + Zicsr bodies, each
 /// thread from its own initial state) against QEMU's Linux user mode.
 
-#include "firmware/tests/isa_random.h"
+#include "firmware/isa/isa_random.h"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-/* The project's instruction tests (firmware/tests: rv32im.S, fp.c) as SIMT kernels: every
+/* The project's instruction tests (firmware/isa: rv32im.S, fp.c) as SIMT kernels: every
    thread runs the test's main() on its own lane; its exit code (0, or the number of the first
    failing check) goes to word THREAD_ID of the buffer at ARG_PTR and the thread exits.
    tests/simt/test_simt_isa.cpp checks every lane's word. The tests call exit() on failure, so

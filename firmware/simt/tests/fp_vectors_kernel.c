@@ -1,7 +1,7 @@
-/* The differential vectors of firmware/tests/fp_vectors.h on SIMT lanes: thread t records
+/* The differential vectors of firmware/isa/fp_vectors.h on SIMT lanes: thread t records
    vectors t, t + threads, ... of every group into the record array at ARG_PTR
    (tests/simt/test_simt_fp_reference.cpp compares it with the QEMU reference). */
-#include "../tests/fp_vectors.h"
+#include "fp_vectors.h"
 #include "simt.h"
 
 void simt_main(void* arg) {

@@ -1,9 +1,10 @@
 /* The F and M differential vectors: every F operation in every rounding mode (the five static
    ones, and DYN under each of the five frm values) and every M operation, each on FPV_N
    operand sets, recorded as (result bits, fflags). fp_vectors.c runs them on a RISC-V hart;
-   its three front ends run it on the host core (fp_vectors_host.c), on SIMT lanes
-   (firmware/simt/fp_vectors_kernel.c) and under QEMU's Linux user mode, whose softfloat is the
-   reference (fp_vectors_linux.c). tests/support/fp_reference.h compares the records.
+   its three front ends run it on the host core (firmware/tests/fp_vectors_host.c), on SIMT
+   lanes (firmware/simt/tests/fp_vectors_kernel.c) and under QEMU's Linux user mode, whose
+   softfloat is the reference (firmware/tests/fp_vectors_linux.c).
+   tests/support/fp_reference.h compares the records.
 
    The operands are a pure function of (operation, vector, operand), in integer C only, so a
    hart computes them with no F instruction and the host-side comparison can name them. They

@@ -1,7 +1,7 @@
-/* The random instruction bodies of firmware/tests/isa_random.h on SIMT lanes: thread t writes
+/* The random instruction bodies of firmware/isa/isa_random.h on SIMT lanes: thread t writes
    its states to ((IsaRandomState*)ARG_PTR)[t * ISA_RANDOM_BODIES ...] (launch
    ISA_RANDOM_THREADS threads; tests/simt/test_simt_isa_random.cpp compares them with QEMU's). */
-#include "../tests/isa_random.h"
+#include "isa_random.h"
 #include "simt.h"
 
 void simt_main(void* arg) {

@@ -1,5 +1,5 @@
 /* Lane-dependent control flow for the SIMT tests: plain C compiled both into the kernels
-   (firmware/simt/test_kernels.c) and natively into tests/simt, which compares every lane's
+   (firmware/simt/tests/test_kernels.c) and natively into tests/simt, which compares every lane's
    result with the host's. KFUNC keeps each a real call in the kernel image. */
 #ifndef GRUG_SIMT_KERNEL_FUNCS_H
 #define GRUG_SIMT_KERNEL_FUNCS_H

@@ -1,8 +1,8 @@
 /* Ray-traversal-like SIMT benchmark (bench/bench_simt): a kd split tree over the unit cube
    with a few triangles per leaf, and per thread one pseudo-random ray traversed front to back
    with a small explicit stack. Plain C, compiled into the kernel image
-   (firmware/simt/bench_kernels.c) and natively into bench_simt, which checks that every lane's
-   result equals the host's; the kernels are built with -ffp-contract=off like the host. */
+   (firmware/simt/bench/bench_kernels.c) and natively into bench_simt, which checks that every
+   lane's result equals the host's; the kernels are built with -ffp-contract=off like the host. */
 #ifndef GRUG_SIMT_BENCH_FUNCS_H
 #define GRUG_SIMT_BENCH_FUNCS_H
 

@@ -1,5 +1,5 @@
 /* SIMT benchmark kernels (bench/bench_simt): k_rays traverses one pseudo-random ray per thread
-   through the split tree of firmware/simt/bench_funcs.h and writes BT_RESULTS words. */
+   through the split tree of firmware/simt/bench/bench_funcs.h and writes BT_RESULTS words. */
 #include "bench_funcs.h"
 #include "simt.h"
 
