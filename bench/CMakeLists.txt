@@ -30,7 +30,7 @@ target_link_libraries(bench_scene PRIVATE grug_scene fmt::fmt grug_warnings)
 target_compile_definitions(bench_scene PRIVATE GRUG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                GRUG_SHARED_SCENES_DIR="${PROJECT_SOURCE_DIR}/../shared/scenes")
 add_executable(bench_simt bench_simt.cpp)
-target_link_libraries(bench_simt PRIVATE grug_simt fmt::fmt grug_warnings)
+target_link_libraries(bench_simt PRIVATE grug_simt_rig fmt::fmt grug_warnings)
 target_compile_definitions(bench_simt PRIVATE GRUG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 if(TARGET firmware)
   add_dependencies(bench_simt firmware)

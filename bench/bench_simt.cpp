@@ -4,9 +4,9 @@
 /// nested if/else, loops, early returns, recursion, a jump-table switch and FP). Prints
 /// simulated lane-instructions per host second in functional mode (both reconvergence
 /// policies, SimtCluster on flat DMI memory) and timed mode (SimtDevice behind a vp::Router
-/// and a banked vp::Memory, transactions timed at the cores' cycles), SIMT efficiency, and
-/// the ratio to the same C compiled natively (the median of --repeat runs); every lane's result
-/// is checked against it.
+/// and a banked vp::Memory, transactions timed at the cores' cycles; both rigs are the SIMT
+/// tests' own, tests/support/simt/), SIMT efficiency, and the ratio to the same C compiled
+/// natively (the median of --repeat runs); every lane's result is checked against it.
 /// --reference also runs the timed kernels with a quantum of one cycle (all cores in
 /// lockstep) and prints the cycles and mean load latency of the default quantum against it.
 /// A functional or timed row is the median of --repeat launches of the kernel (default 5) on
@@ -24,25 +24,22 @@
 /// (--policy: the functional runs of one policy only; --mode: only functional or timed runs;
 /// --interpreted: also the IPDOM functional row with simt.translate off, "functional interp.").
 
-#include "firmware/include/platform_map.h"
 #include "firmware/simt/bench/bench_funcs.h"
 #include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_cluster.h"
 #include "models/simt/simt_device.h"
+#include "tests/support/simt/cluster_rig.h"
+#include "tests/support/simt/timed_rig.h"
 #include "tlm/memory.h"
-#include "tlm/router.h"
 
 #include <fmt/format.h>
 #include <systemc>
-#include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
@@ -142,37 +139,6 @@ std::vector<Kernel> make_kernels(const Options& o) {
   return ks;
 }
 
-/// DRAM and the stack region as flat host memory with DMI (functional runs), without traffic
-/// statistics.
-class FlatMemory final : public simt::GlobalMemory {
-public:
-  FlatMemory(uint32_t dram, uint32_t stacks) : m_dram(dram), m_stack(stacks) {}
-  uint8_t* dmi_page(uint32_t a) override { return locate(a, 1u << PAGE_BITS); }
-  bool counts_traffic() const override { return false; }
-  cpu::MemStatus access(uint32_t a, void* d, unsigned n, bool w,
-                        simt::AccessError& error) override {
-    uint8_t* p = locate(a, n);
-    if (!p) {
-      error.text = "unmapped address";
-      return cpu::MemStatus::FAULT;
-    }
-    w ? std::memcpy(p, d, n) : std::memcpy(d, p, n);
-    return cpu::MemStatus::OK;
-  }
-  uint8_t* locate(uint32_t a, uint32_t n) {
-    if (a >= PLATFORM_DRAM_BASE && a - PLATFORM_DRAM_BASE + uint64_t{n} <= m_dram.size())
-      return m_dram.data() + (a - PLATFORM_DRAM_BASE);
-    if (a >= PLATFORM_SIMT_STACK_BASE &&
-        a - PLATFORM_SIMT_STACK_BASE + uint64_t{n} <= m_stack.size())
-      return m_stack.data() + (a - PLATFORM_SIMT_STACK_BASE);
-    return nullptr;
-  }
-
-private:
-  std::vector<uint8_t> m_dram;
-  std::vector<uint8_t> m_stack;
-};
-
 /// Compares every result word with the native one; prints the first difference.
 bool check(const Kernel& k, const std::vector<uint32_t>& expect,
            const std::function<uint32_t(uint32_t)>& read, const std::string& run) {
@@ -233,113 +199,33 @@ void print_row(const std::string& kernel, const std::string& mode, const Figures
                f.ratio_lo, f.ratio_hi);
 }
 
-/// The host side of the timed runs: launches kernels through a device's registers.
-struct Driver : sc_core::sc_module {
-  tlm_utils::simple_initiator_socket<Driver> out{"out"};
-  std::function<void(Driver&)> script;
-
-  SC_HAS_PROCESS(Driver);
-  explicit Driver(const sc_core::sc_module_name& n) : sc_module(n) { SC_THREAD(run); }
-  void run() { script(*this); }
-  void write(uint64_t addr, uint32_t v) { transport(addr, v, true); }
-  uint32_t read(uint64_t addr) {
-    uint32_t v = 0;
-    transport(addr, v, false);
-    return v;
+/// Runs `k` on device `i` of `rig` (from its host's script); returns false on a fault or a
+/// wrong result.
+bool run_timed(simt::test::TimedRig& rig, size_t i, const Kernel& k, uint32_t threads,
+               const std::vector<uint32_t>& expect, Figures& f) {
+  rig.load(*k.elf);
+  k.setup([&rig](uint32_t a, const void* d, uint32_t n) { rig.write(a, d, n); }, threads);
+  simt::SimtDevice& dev = *rig.devs[i];
+  dev.load_image(k.elf);
+  const auto t0 = Clock::now();
+  rig.launch_and_wait(i, *k.elf->symbol_address(k.entry), ARGS, threads,
+                      rdl::IRQ_ENABLE_DONE_MASK | rdl::IRQ_ENABLE_FAULT_MASK);
+  f.seconds = seconds_since(t0);
+  const uint32_t status = rig.status(i);
+  rig.acknowledge(i, rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
+  const auto& s = dev.cluster().kernel();
+  f.warp = s.warp_instructions;
+  f.lane = s.lane_instructions;
+  f.efficiency = s.efficiency(dev.cluster().params().warp_size);
+  f.cycles = dev.cluster().kernel_cycles();
+  f.load_latency = s.mean_load_latency();
+  if (status != rdl::STATUS_DONE_MASK) {
+    fmt::print(stderr, "bench_simt: {} did not complete (STATUS {:#x})\n", k.name, status);
+    return false;
   }
-  void transport(uint64_t addr, uint32_t& v, bool is_write) {
-    tlm::tlm_generic_payload gp;
-    gp.set_command(is_write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
-    gp.set_address(addr);
-    gp.set_data_ptr(reinterpret_cast<unsigned char*>(&v));
-    gp.set_data_length(4);
-    gp.set_streaming_width(4);
-    gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    out->b_transport(gp, delay);
-    sc_core::wait(delay);
-    if (gp.is_response_error())
-      throw std::runtime_error(fmt::format("driver: access at {:#x} failed", addr));
-  }
-};
-
-/// The timed platform slice: a bus, the banked global memory and one SIMT device per quantum.
-struct TimedRig {
-  static constexpr uint64_t REGS = 0x10000000u;
-  static constexpr uint64_t DRAM_SIZE = 0x10000000u; // up to the top of the stack region
-  vp::Router bus;
-  vp::Memory mem;
-  std::vector<std::unique_ptr<simt::SimtDevice>> devs;
-  std::vector<std::unique_ptr<sc_core::sc_signal<bool>>> irqs;
-  Driver host{"host"};
-
-  static vp::Memory::Params mem_params() {
-    vp::Memory::Params p;
-    p.size = DRAM_SIZE;
-    return p;
-  }
-  TimedRig(const std::vector<uint64_t>& quanta, uint64_t interleave)
-      : bus("bus", vp::Router::Params{}), mem("memory", mem_params()) {
-    bus.map("dram", PLATFORM_DRAM_BASE, DRAM_SIZE, mem.in);
-    host.out.bind(bus.initiator_socket("host"));
-    for (size_t i = 0; i < quanta.size(); ++i) {
-      simt::SimtDeviceParams p;
-      p.cluster.timed = true;
-      p.cluster.interleave_cycles = interleave;
-      p.quantum_cycles = quanta[i];
-      devs.push_back(std::make_unique<simt::SimtDevice>(fmt::format("simt{}", i).c_str(), p));
-      irqs.push_back(std::make_unique<sc_core::sc_signal<bool>>(fmt::format("irq{}", i).c_str()));
-      bus.map(fmt::format("simt{}_regs", i), REGS + 0x1000 * i, 0x1000, devs[i]->in);
-      devs[i]->bus.bind(bus.initiator_socket(fmt::format("simt{}", i)));
-      devs[i]->irq.bind(*irqs[i]);
-    }
-  }
-  /// Runs `k` on device `i`; returns false on a fault or a wrong result.
-  bool run(size_t i, const Kernel& k, uint32_t threads, const std::vector<uint32_t>& expect,
-           Figures& f) {
-    mem.reset();
-    k.elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t n) {
-      mem.write(a - PLATFORM_DRAM_BASE, d, n);
-    });
-    k.setup(
-        [this](uint32_t a, const void* d, uint32_t n) { mem.write(a - PLATFORM_DRAM_BASE, d, n); },
-        threads);
-    simt::SimtDevice& dev = *devs[i];
-    dev.load_image(k.elf);
-    const uint64_t regs = REGS + 0x1000 * i;
-    host.write(regs + rdl::ENTRY_PC_OFFSET, *k.elf->symbol_address(k.entry));
-    host.write(regs + rdl::ARG_PTR_OFFSET, ARGS);
-    host.write(regs + rdl::THREAD_COUNT_OFFSET, threads);
-    host.write(regs + rdl::IRQ_ENABLE_OFFSET,
-               rdl::IRQ_ENABLE_DONE_MASK | rdl::IRQ_ENABLE_FAULT_MASK);
-    const auto t0 = Clock::now();
-    host.write(regs + rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
-    if (!irqs[i]->read())
-      sc_core::wait(irqs[i]->posedge_event());
-    f.seconds = seconds_since(t0);
-    const uint32_t status = host.read(regs + rdl::STATUS_OFFSET);
-    host.write(regs + rdl::IRQ_STATUS_OFFSET,
-               rdl::IRQ_STATUS_DONE_MASK | rdl::IRQ_STATUS_FAULT_MASK);
-    const auto& s = dev.cluster().kernel();
-    f.warp = s.warp_instructions;
-    f.lane = s.lane_instructions;
-    f.efficiency = s.efficiency(dev.cluster().params().warp_size);
-    f.cycles = dev.cluster().kernel_cycles();
-    f.load_latency = s.mean_load_latency();
-    if (status != rdl::STATUS_DONE_MASK) {
-      fmt::print(stderr, "bench_simt: {} did not complete (STATUS {:#x})\n", k.name, status);
-      return false;
-    }
-    return check(
-        k, expect,
-        [this](uint32_t a) {
-          uint32_t v;
-          mem.read(a - PLATFORM_DRAM_BASE, &v, 4);
-          return v;
-        },
-        "timed");
-  }
-};
+  return check(
+      k, expect, [&rig](uint32_t a) { return rig.read32(a); }, "timed");
+}
 
 bool parse(int argc, char* argv[], Options& o) {
   for (int i = 1; i < argc; ++i) {
@@ -450,18 +336,17 @@ int sc_main(int argc, char* argv[]) {
       simt::SimtParams p;
       p.reconvergence = policy;
       p.translate = translate;
-      FlatMemory mem(16u << 20, p.thread_slots() * p.stack_bytes);
-      const Writer w = [&](uint32_t a, const void* d, uint32_t n) {
-        std::memcpy(mem.locate(a, n), d, n);
-      };
-      simt::SimtCluster cluster(p, mem, nullptr);
-      cluster.load_image(k.elf);
+      // Flat DMI memory without traffic statistics.
+      simt::test::ClusterRig rig(p, k.elf, 16u << 20, /*counts_traffic=*/false);
+      simt::test::SimtTestMemory& mem = rig.mem;
+      simt::SimtCluster& cluster = rig.cluster;
+      const Writer w = [&](uint32_t a, const void* d, uint32_t n) { mem.write(a, d, n); };
       Figures f;
       std::vector<double> times, native;
       std::vector<uint32_t> scratch;
       bool done = true;
       for (uint32_t run = 0; run <= o.repeat && done; ++run) {
-        k.elf->write_segments([&](uint32_t a, const uint8_t* d, uint32_t n) { w(a, d, n); });
+        mem.load(*k.elf);
         k.setup(w, o.threads);
         const double native_before = native_seconds(k, o.threads, scratch);
         const auto t0 = Clock::now();
@@ -492,13 +377,7 @@ int sc_main(int argc, char* argv[]) {
                                : translate                             ? "functional ipdom"
                                                                        : "functional interp.";
       ok &= done && check(
-                        k, expect[i],
-                        [&](uint32_t a) {
-                          uint32_t v;
-                          std::memcpy(&v, mem.locate(a, 4), 4);
-                          return v;
-                        },
-                        mode);
+                        k, expect[i], [&](uint32_t a) { return mem.read32(a); }, mode);
       print_row(k.name, mode, f, native_s[i]);
     }
   }
@@ -509,19 +388,29 @@ int sc_main(int argc, char* argv[]) {
   std::vector<uint64_t> quanta{o.quantum};
   if (o.reference)
     quanta.push_back(1);
-  TimedRig rig(quanta, o.interleave);
-  rig.host.script = [&](Driver&) {
+  vp::Memory::Params memory;
+  memory.size = 0x10000000u; // up to the top of the stack region
+  std::vector<simt::SimtDeviceParams> devices;
+  for (const uint64_t quantum : quanta) {
+    simt::SimtDeviceParams p;
+    p.cluster.timed = true;
+    p.cluster.interleave_cycles = o.interleave;
+    p.quantum_cycles = quantum;
+    devices.push_back(p);
+  }
+  simt::test::TimedRig rig(memory, devices);
+  rig.host.script = [&](vp_test::RegisterInitiator&) {
     for (size_t i = 0; i < kernels.size(); ++i) {
       const Kernel& k = kernels[i];
       // Like a functional row: a warm-up launch, then the median of --repeat launches.
       Figures f;
-      ok &= rig.run(0, k, o.threads, expect[i], f);
+      ok &= run_timed(rig, 0, k, o.threads, expect[i], f);
       std::vector<double> times, native;
       std::vector<uint32_t> scratch;
       for (uint32_t run = 0; run < o.repeat; ++run) {
         Figures g;
         native.push_back(native_seconds(k, o.threads, scratch));
-        ok &= rig.run(0, k, o.threads, expect[i], g);
+        ok &= run_timed(rig, 0, k, o.threads, expect[i], g);
         if (g.warp != f.warp || g.lane != f.lane || g.cycles != f.cycles ||
             g.load_latency != f.load_latency) {
           fmt::print(stderr, "bench_simt: {} timed launch {} counted differently\n", k.name,
@@ -539,8 +428,8 @@ int sc_main(int argc, char* argv[]) {
       std::vector<uint32_t> ref_expect;
       k.native(o.ref_threads, ref_expect);
       Figures q, r;
-      ok &= rig.run(0, k, o.ref_threads, ref_expect, q);
-      ok &= rig.run(1, k, o.ref_threads, ref_expect, r);
+      ok &= run_timed(rig, 0, k, o.ref_threads, ref_expect, q);
+      ok &= run_timed(rig, 1, k, o.ref_threads, ref_expect, r);
       const double ref_native = native_s[i] * o.ref_threads / o.threads;
       print_row(k.name, row, q, ref_native);
       print_row(k.name, "timed q=1 (ref)", r, ref_native);

@@ -57,19 +57,19 @@ TEST(IrqController, ResetValuesAndAccessRules) {
   EXPECT_EQ(rdl::PENDING_GRUG_MASK, GRUG_BIT);
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     for (uint32_t off : {rdl::RAW_OFFSET, rdl::PENDING_OFFSET, rdl::ENABLE_OFFSET, rdl::ACK_OFFSET})
-      EXPECT_EQ(c.read_ok(off), 0u) << off;
+      EXPECT_EQ(read_ok(c, off), 0u) << off;
     // RAW and PENDING are read-only.
     const uint64_t before = warnings();
     EXPECT_EQ(c.write(rdl::RAW_OFFSET, 3), tlm::TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(c.write(rdl::PENDING_OFFSET, 3), tlm::TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 2);
-    EXPECT_EQ(c.read_ok(rdl::RAW_OFFSET), 0u);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::RAW_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), 0u);
     // ENABLE keeps only the source bits; ACK is write-only and reads 0.
-    c.write_ok(rdl::ENABLE_OFFSET, 0xffffffffu);
-    EXPECT_EQ(c.read_ok(rdl::ENABLE_OFFSET), SIMT_BIT | GRUG_BIT);
-    c.write_ok(rdl::ACK_OFFSET, 0xffffffffu);
-    EXPECT_EQ(c.read_ok(rdl::ACK_OFFSET), 0u);
+    write_ok(c, rdl::ENABLE_OFFSET, 0xffffffffu);
+    EXPECT_EQ(read_ok(c, rdl::ENABLE_OFFSET), SIMT_BIT | GRUG_BIT);
+    write_ok(c, rdl::ACK_OFFSET, 0xffffffffu);
+    EXPECT_EQ(read_ok(c, rdl::ACK_OFFSET), 0u);
     EXPECT_FALSE(irqc.level()); // enabled but nothing pending
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
@@ -87,26 +87,26 @@ TEST(IrqController, RaiseEnablePendingAckSequence) {
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     sc_core::wait(sc_time(10, SC_NS));
     irqc.raise(SIMT); // the SIMT cluster signals "kernel done" while masked
-    EXPECT_EQ(c.read_ok(rdl::RAW_OFFSET), SIMT_BIT);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), SIMT_BIT);
+    EXPECT_EQ(read_ok(c, rdl::RAW_OFFSET), SIMT_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), SIMT_BIT);
     EXPECT_FALSE(irqc.level());
     EXPECT_TRUE(log.changes.empty());
 
-    c.write_ok(rdl::ENABLE_OFFSET, SIMT_BIT); // at 13 ns (1 ns per access)
+    write_ok(c, rdl::ENABLE_OFFSET, SIMT_BIT); // at 13 ns (1 ns per access)
     EXPECT_TRUE(irqc.level());
     EXPECT_TRUE(meip.read());
 
     // ACK while the line is still high: the request stays pending, the level high.
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), SIMT_BIT);
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), SIMT_BIT);
     EXPECT_TRUE(irqc.level());
 
     // The driver clears the cause in the device, then acknowledges.
     irqc.lower(SIMT);
-    EXPECT_EQ(c.read_ok(rdl::RAW_OFFSET), 0u);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), SIMT_BIT); // latched
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);               // at 18 ns
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::RAW_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), SIMT_BIT); // latched
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);               // at 18 ns
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), 0u);
     EXPECT_FALSE(irqc.level());
     sc_core::wait(sc_core::SC_ZERO_TIME);
     EXPECT_FALSE(meip.read());
@@ -120,7 +120,7 @@ TEST(IrqController, RaiseEnablePendingAckSequence) {
     EXPECT_TRUE(meip.read());
     irqc.lower(SIMT);
     EXPECT_TRUE(irqc.level()); // a pulse stays latched until acknowledged
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);
     EXPECT_FALSE(irqc.level());
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
@@ -140,29 +140,29 @@ TEST(IrqController, MaskedSourceStaysPendingWithoutInterrupting) {
   vp_test::RegisterInitiator cpu("cpu");
   cpu.out.bind(irqc.in);
   cpu.script = [&](vp_test::RegisterInitiator& c) {
-    c.write_ok(rdl::ENABLE_OFFSET, SIMT_BIT);
+    write_ok(c, rdl::ENABLE_OFFSET, SIMT_BIT);
     irqc.raise(GRUG);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT);
     EXPECT_FALSE(irqc.level()); // GRUG is masked
     irqc.raise(SIMT);
     EXPECT_TRUE(irqc.level());
     irqc.lower(SIMT);
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT);
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT);
     EXPECT_FALSE(irqc.level()); // only the masked request is left
-    c.write_ok(rdl::ENABLE_OFFSET, SIMT_BIT | GRUG_BIT);
+    write_ok(c, rdl::ENABLE_OFFSET, SIMT_BIT | GRUG_BIT);
     EXPECT_TRUE(irqc.level()); // unmasking a pending request interrupts
-    c.write_ok(rdl::ENABLE_OFFSET, 0);
+    write_ok(c, rdl::ENABLE_OFFSET, 0);
     EXPECT_FALSE(irqc.level());
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT); // masking does not drop it
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT); // masking does not drop it
     // Acknowledging one source leaves the other alone.
-    c.write_ok(rdl::ENABLE_OFFSET, GRUG_BIT);
+    write_ok(c, rdl::ENABLE_OFFSET, GRUG_BIT);
     irqc.lower(GRUG);
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT);
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT);
     EXPECT_TRUE(irqc.level());
-    c.write_ok(rdl::ACK_OFFSET, GRUG_BIT);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), 0u);
+    write_ok(c, rdl::ACK_OFFSET, GRUG_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), 0u);
     EXPECT_FALSE(irqc.level());
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
@@ -215,18 +215,18 @@ TEST(IrqController, SignalDrivenSourcesAndSynchronisedReads) {
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     // A loosely timed reader 40 ns ahead reads at 41 ns: before the pulse.
     c.issue_delay = sc_time(40, SC_NS);
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT);
     EXPECT_EQ(sc_core::sc_time_stamp(), sc_time(41, SC_NS));
-    EXPECT_EQ(c.read_ok(rdl::RAW_OFFSET), GRUG_BIT); // at 82 ns: the pulse is over...
+    EXPECT_EQ(read_ok(c, rdl::RAW_OFFSET), GRUG_BIT); // at 82 ns: the pulse is over...
     EXPECT_EQ(sc_core::sc_time_stamp(), sc_time(82, SC_NS));
     c.issue_delay = sc_core::SC_ZERO_TIME;
     // ... but was latched.
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), SIMT_BIT | GRUG_BIT);
-    c.write_ok(rdl::ENABLE_OFFSET, SIMT_BIT); // at 84 ns
-    c.write_ok(rdl::ACK_OFFSET, SIMT_BIT);    // at 85 ns
-    EXPECT_EQ(c.read_ok(rdl::PENDING_OFFSET), GRUG_BIT);
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), SIMT_BIT | GRUG_BIT);
+    write_ok(c, rdl::ENABLE_OFFSET, SIMT_BIT); // at 84 ns
+    write_ok(c, rdl::ACK_OFFSET, SIMT_BIT);    // at 85 ns
+    EXPECT_EQ(read_ok(c, rdl::PENDING_OFFSET), GRUG_BIT);
     sc_core::wait(sc_time(300, SC_NS) - sc_core::sc_time_stamp() + sc_time(1, SC_NS));
-    EXPECT_EQ(c.read_ok(rdl::RAW_OFFSET), SIMT_BIT | GRUG_BIT);
+    EXPECT_EQ(read_ok(c, rdl::RAW_OFFSET), SIMT_BIT | GRUG_BIT);
     EXPECT_TRUE(irqc.level());
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
@@ -288,7 +288,7 @@ TEST(IrqController, BadAccessesAreAnsweredByTheBank) {
               tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 5);
     // None of them enabled anything.
-    EXPECT_EQ(c.read_ok(rdl::ENABLE_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::ENABLE_OFFSET), 0u);
     EXPECT_FALSE(irqc.level());
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));

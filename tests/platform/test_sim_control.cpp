@@ -37,22 +37,22 @@ TEST(SimControl, ResetValuesAndAccessRules) {
   cpu.out.bind(sim.in);
   bool done = false;
   cpu.script = [&](vp_test::RegisterInitiator& c) {
-    EXPECT_EQ(c.read_ok(rdl::ID_OFFSET), ID_VALUE);
-    EXPECT_EQ(c.read_ok(rdl::EXIT_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::ID_OFFSET), ID_VALUE);
+    EXPECT_EQ(read_ok(c, rdl::EXIT_OFFSET), 0u);
     for (uint32_t i = 0; i < rdl::SCRATCH_COUNT; ++i)
-      EXPECT_EQ(c.read_ok(rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE), 0u) << i;
+      EXPECT_EQ(read_ok(c, rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE), 0u) << i;
 
     // ID is read-only: the write is refused and changes nothing.
     const uint64_t before = warnings();
     EXPECT_EQ(c.write(rdl::ID_OFFSET, 0x12345678u), tlm::TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 1);
-    EXPECT_EQ(c.read_ok(rdl::ID_OFFSET), ID_VALUE);
+    EXPECT_EQ(read_ok(c, rdl::ID_OFFSET), ID_VALUE);
 
     // SCRATCH registers are independent read-write words without side effects.
     for (uint32_t i = 0; i < rdl::SCRATCH_COUNT; ++i)
-      c.write_ok(rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE, 0xa5a50000u + i);
+      write_ok(c, rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE, 0xa5a50000u + i);
     for (uint32_t i = 0; i < rdl::SCRATCH_COUNT; ++i) {
-      EXPECT_EQ(c.read_ok(rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE), 0xa5a50000u + i);
+      EXPECT_EQ(read_ok(c, rdl::SCRATCH_OFFSET + i * rdl::SCRATCH_STRIDE), 0xa5a50000u + i);
       EXPECT_EQ(sim.scratch(i), 0xa5a50000u + i);
     }
     EXPECT_FALSE(sim.exit_requested());
@@ -76,7 +76,7 @@ TEST(SimControl, ExitWriteStopsTheSimulationAtTheWriteTime) {
     // A loosely timed initiator 40 ns ahead of the kernel: the write syncs, so the exit happens
     // at 100 + 40 + 1 (access latency) ns, not at the start of the quantum.
     c.issue_delay = sc_time(40, SC_NS);
-    c.write_ok(rdl::EXIT_OFFSET, 3);
+    write_ok(c, rdl::EXIT_OFFSET, 3);
     c.issue_delay = sc_core::SC_ZERO_TIME;
     sc_core::wait(sc_time(1, SC_NS));
     ran_past_exit = true; // sc_stop() ended the run before this
@@ -107,9 +107,9 @@ TEST(SimControl, WithoutStopOnExitTheEventFiresAndTheRunGoesOn) {
   bool continued = false;
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     sc_core::wait(sc_time(10, SC_NS));
-    c.write_ok(rdl::EXIT_OFFSET, 0x1ff);
+    write_ok(c, rdl::EXIT_OFFSET, 0x1ff);
     // EXIT reads back the code; the process status keeps its low byte.
-    EXPECT_EQ(c.read_ok(rdl::EXIT_OFFSET), 0x1ffu);
+    EXPECT_EQ(read_ok(c, rdl::EXIT_OFFSET), 0x1ffu);
     sc_core::wait(sc_time(100, SC_NS));
     continued = true;
   };
@@ -135,8 +135,8 @@ TEST(SimControl, FirstExitRequestWins) {
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     sc_core::wait(sc_time(5, SC_NS));
     sim.request_exit(7, "HTIF tohost"); // as the host core's tohost path does
-    c.write_ok(rdl::EXIT_OFFSET, 9);    // a later EXIT write does not change the outcome
-    EXPECT_EQ(c.read_ok(rdl::EXIT_OFFSET), 7u);
+    write_ok(c, rdl::EXIT_OFFSET, 9);   // a later EXIT write does not change the outcome
+    EXPECT_EQ(read_ok(c, rdl::EXIT_OFFSET), 7u);
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
   EXPECT_EQ(calls, 1);
@@ -187,7 +187,7 @@ TEST(SimControl, BadAccessesAreAnsweredByTheBank) {
     EXPECT_EQ(c.access(tlm::TLM_WRITE_COMMAND, rdl::EXIT_OFFSET, word, 4, {0xff, 0, 0, 0}),
               tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
     EXPECT_FALSE(sim.exit_requested());
-    EXPECT_EQ(c.read_ok(rdl::EXIT_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::EXIT_OFFSET), 0u);
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
   EXPECT_FALSE(sim.exit_requested());
@@ -207,7 +207,7 @@ TEST(SimControl, ConfigKeysSetStopAndLatency) {
   vp_test::RegisterInitiator cpu("cpu");
   cpu.out.bind(sim.in);
   cpu.script = [&](vp_test::RegisterInitiator& c) {
-    EXPECT_EQ(c.read_ok(rdl::SCRATCH_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::SCRATCH_OFFSET), 0u);
     EXPECT_EQ(c.last_delay, sc_time(10, SC_NS));
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));

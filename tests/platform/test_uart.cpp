@@ -62,17 +62,17 @@ TEST(Uart, ResetValuesAndAccessRules) {
   vp_test::RegisterInitiator cpu("cpu");
   cpu.out.bind(uart.in);
   cpu.script = [&](vp_test::RegisterInitiator& c) {
-    EXPECT_EQ(c.read_ok(rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
-    EXPECT_EQ(c.read_ok(rdl::TXDATA_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
+    EXPECT_EQ(read_ok(c, rdl::TXDATA_OFFSET), 0u);
     // STATUS is read-only.
     const uint64_t before = count(vp::LogLevel::WARNING);
     EXPECT_EQ(c.write(rdl::STATUS_OFFSET, 0), tlm::TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(count(vp::LogLevel::WARNING), before + 1);
-    EXPECT_EQ(c.read_ok(rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
+    EXPECT_EQ(read_ok(c, rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
     // TXDATA is write-only: it sends and reads as 0; STATUS stays ready (instant transmit).
-    c.write_ok(rdl::TXDATA_OFFSET, 'A');
-    EXPECT_EQ(c.read_ok(rdl::TXDATA_OFFSET), 0u);
-    EXPECT_EQ(c.read_ok(rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
+    write_ok(c, rdl::TXDATA_OFFSET, 'A');
+    EXPECT_EQ(read_ok(c, rdl::TXDATA_OFFSET), 0u);
+    EXPECT_EQ(read_ok(c, rdl::STATUS_OFFSET), rdl::STATUS_TX_READY_MASK);
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
   EXPECT_EQ(uart.output(), "A");
@@ -91,13 +91,13 @@ TEST(Uart, OutputReachesConsoleLogFileSimulatorLogAndMemory) {
   std::string console_after_first_line;
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     // Bits 31:8 are ignored.
-    c.write_ok(rdl::TXDATA_OFFSET, 0xabcdef00u | 'H');
-    c.write_ok(rdl::TXDATA_OFFSET, 'i');
+    write_ok(c, rdl::TXDATA_OFFSET, 0xabcdef00u | 'H');
+    write_ok(c, rdl::TXDATA_OFFSET, 'i');
     EXPECT_EQ(contents(console.get()), ""); // line-buffered
-    c.write_ok(rdl::TXDATA_OFFSET, '\n');
+    write_ok(c, rdl::TXDATA_OFFSET, '\n');
     console_after_first_line = contents(console.get());
     for (char ch : std::string("ok"))
-      c.write_ok(rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
+      write_ok(c, rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
   EXPECT_EQ(console_after_first_line, "Hi\n");
@@ -126,7 +126,7 @@ TEST(Uart, UnfinishedLineIsWrittenAtTheEndOfTheSimulation) {
   cpu.out.bind(uart.in);
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     for (char ch : std::string("done"))
-      c.write_ok(rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
+      write_ok(c, rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
     sc_core::sc_stop();
   };
   sc_core::sc_start();
@@ -144,10 +144,10 @@ TEST(Uart, BytesAreSentAtTheWritersSimulatedTime) {
   cpu.script = [&](vp_test::RegisterInitiator& c) {
     sc_core::wait(sc_time(10, SC_NS));
     c.issue_delay = sc_time(30, SC_NS); // a loosely timed writer ahead of the kernel
-    c.write_ok(rdl::TXDATA_OFFSET, 'x');
+    write_ok(c, rdl::TXDATA_OFFSET, 'x');
     EXPECT_EQ(c.last_delay, sc_core::SC_ZERO_TIME); // the write synchronised
     c.issue_delay = sc_core::SC_ZERO_TIME;
-    c.write_ok(rdl::TXDATA_OFFSET, 'y');
+    write_ok(c, rdl::TXDATA_OFFSET, 'y');
   };
   sc_core::sc_start(sc_time(1, sc_core::SC_US));
   ASSERT_EQ(sent.size(), 2u);
@@ -176,7 +176,7 @@ TEST(Uart, EchoOffKeepsTheConsoleQuiet) {
     cpu.out.bind(uart.in);
     cpu.script = [&](vp_test::RegisterInitiator& c) {
       for (char ch : std::string("quiet\nend"))
-        c.write_ok(rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
+        write_ok(c, rdl::TXDATA_OFFSET, static_cast<uint8_t>(ch));
     };
     sc_core::sc_start(sc_time(1, sc_core::SC_US));
     EXPECT_EQ(uart.output(), "quiet\nend");

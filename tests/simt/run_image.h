@@ -1,9 +1,11 @@
 #pragma once
 /// Runs a kernel image of the build's firmware/simt/tests on the small test cluster
-/// (simt_test_memory.h) and reads its results back: what the ISA tests on SIMT lanes share.
+/// (small_params.h, on tests/support/simt/cluster_rig.h) and reads its results back: what the
+/// ISA tests on SIMT lanes share.
 
 #include "models/simt/simt_cluster.h"
-#include "tests/simt/simt_test_memory.h"
+#include "tests/simt/small_params.h"
+#include "tests/support/simt/cluster_rig.h"
 
 #include <gtest/gtest.h>
 
@@ -40,27 +42,26 @@ inline ImageRun run_image(const std::string& image, Reconvergence policy, bool t
   SimtParams p = small_params(policy);
   p.timed = timed;
   p.translate = translate;
-  SimtTestMemory mem(8u << 20, p.thread_slots() * p.stack_bytes);
-  auto elf = std::make_shared<const cpu::ElfImage>(
-      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/" + image + ".elf"));
-  mem.load(*elf);
-  SimtCluster cluster(p, mem, nullptr);
-  cluster.load_image(elf);
+  ClusterRig rig(p,
+                 std::make_shared<const cpu::ElfImage>(cpu::ElfImage::load_file(
+                     GRUG_BINARY_DIR "/firmware/simt/tests/" + image + ".elf")),
+                 8u << 20);
   for (uint32_t w = 0; w < words; ++w)
-    mem.write32(results + 4 * w, sentinel);
-  cluster.launch(elf->entry(), results, threads);
-  cluster.run_to_completion();
+    rig.mem.write32(results + 4 * w, sentinel);
+  rig.cluster.launch(rig.elf->entry(), results, threads);
+  rig.cluster.run_to_completion();
   ImageRun r;
-  r.done = cluster.state() == SimtCluster::State::DONE;
+  r.done = rig.cluster.state() == SimtCluster::State::DONE;
   if (!r.done)
     ADD_FAILURE() << image << ": the launch did not complete: "
-                  << (cluster.fault() ? cluster.fault()->report.to_string() : "no fault report");
+                  << (rig.cluster.fault() ? rig.cluster.fault()->report.to_string()
+                                          : "no fault report");
   r.words.resize(words);
   for (uint32_t w = 0; w < words; ++w)
-    r.words[w] = mem.read32(results + 4 * w);
-  r.kernel = cluster.kernel();
-  r.stats = cluster.stats().to_json().dump();
-  r.translated = cluster.translated_runs();
+    r.words[w] = rig.mem.read32(results + 4 * w);
+  r.kernel = rig.cluster.kernel();
+  r.stats = rig.cluster.stats().to_json().dump();
+  r.translated = rig.cluster.translated_runs();
   return r;
 }
 

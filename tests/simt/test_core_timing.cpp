@@ -3,7 +3,7 @@
 #include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/core_timing.h"
 #include "models/simt/simt_cluster.h"
-#include "tests/simt/simt_test_memory.h"
+#include "tests/support/simt/simt_test_memory.h"
 
 #include <gtest/gtest.h>
 

@@ -9,6 +9,8 @@
 #include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/run_translator.h"
 #include "tests/simt/run_image.h"
+#include "tests/simt/small_params.h"
+#include "tests/support/simt/simt_test_memory.h"
 
 #include <gtest/gtest.h>
 

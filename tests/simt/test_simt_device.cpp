@@ -1,12 +1,11 @@
 // The SIMT cluster as a device: a host-side driver launches kernels through the launch
 // registers and sleeps until the completion interrupt; lanes reach a vp::Memory over TLM (DMI).
-#include "firmware/include/platform_map.h"
 #include "firmware/simt/tests/kernel_funcs.h"
 #include "models/simt/generated/simt_regs.h"
 #include "models/simt/simt_device.h"
-#include "tests/tlm/register_test_harness.h"
+#include "tests/support/register_initiator.h"
+#include "tests/support/simt/timed_rig.h"
 #include "tlm/memory.h"
-#include "tlm/router.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +13,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -27,12 +27,17 @@ uint32_t input(uint32_t t) {
   return (t * 2654435761u) % 3000u;
 }
 
+std::shared_ptr<const cpu::ElfImage> test_kernels() {
+  return std::make_shared<const cpu::ElfImage>(
+      cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
+}
+
 struct Bench {
   vp::Memory mem;
   simt::SimtDevice dev;
   vp_test::RegisterInitiator host{"host"};
   sc_core::sc_signal<bool> irq{"irq"};
-  std::shared_ptr<const cpu::ElfImage> elf;
+  std::shared_ptr<const cpu::ElfImage> elf = test_kernels();
 
   static vp::Memory::Params mem_params() {
     vp::Memory::Params p;
@@ -52,8 +57,6 @@ struct Bench {
     dev.bus.bind(mem.in);
     host.out.bind(dev.in);
     dev.irq.bind(irq);
-    elf = std::make_shared<cpu::ElfImage>(
-        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
     elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t n) { mem.write(a, d, n); });
     dev.load_image(elf);
   }
@@ -182,81 +185,52 @@ TEST(SimtDevice, FaultIsReportedInRegistersAndInterrupts) {
 
 namespace {
 
-/// Timed slice of the platform: a bus, the banked memory and `quanta.size()` SIMT devices of
-/// 2 cores x 2 warps that contend for it, each with its own quantum and interleaving window
-/// (`interleave[i]`; the default when not given).
-struct TimedRig {
-  vp::Router bus;
-  vp::Memory mem;
-  std::vector<std::unique_ptr<simt::SimtDevice>> devs;
-  std::vector<std::unique_ptr<sc_core::sc_signal<bool>>> irqs;
-  vp_test::RegisterInitiator host{"host"};
-  std::shared_ptr<const cpu::ElfImage> elf;
+using simt::test::TimedRig;
 
-  static vp::Memory::Params mem_params() {
-    vp::Memory::Params p;
-    p.size = 0x10000000u;
-    p.modules = 2; // few modules: contention between the cores
-    return p;
+/// A timed rig whose `quanta.size()` SIMT devices of 2 cores x 2 warps contend for a memory of
+/// two modules, each with its own quantum and interleaving window (`interleave[i]`; the
+/// default when not given), with `elf` loaded.
+std::unique_ptr<TimedRig> timed_rig(const std::shared_ptr<const cpu::ElfImage>& elf,
+                                    const std::vector<uint64_t>& quanta,
+                                    const std::vector<uint64_t>& interleave = {}) {
+  vp::Memory::Params mem;
+  mem.size = 0x10000000u;
+  mem.modules = 2; // few modules: contention between the cores
+  std::vector<simt::SimtDeviceParams> devices;
+  for (size_t i = 0; i < quanta.size(); ++i) {
+    auto p = Bench::dev_params(true);
+    p.quantum_cycles = quanta[i];
+    if (i < interleave.size())
+      p.cluster.interleave_cycles = interleave[i];
+    devices.push_back(p);
   }
-  explicit TimedRig(const std::vector<uint64_t>& quanta,
-                    const std::vector<uint64_t>& interleave = {})
-      : bus("bus", vp::Router::Params{}), mem("mem", mem_params()) {
-    bus.map("dram", PLATFORM_DRAM_BASE, mem.params().size, mem.in);
-    host.out.bind(bus.initiator_socket("host"));
-    for (size_t i = 0; i < quanta.size(); ++i) {
-      auto p = Bench::dev_params(true);
-      p.quantum_cycles = quanta[i];
-      if (i < interleave.size())
-        p.cluster.interleave_cycles = interleave[i];
-      devs.push_back(std::make_unique<simt::SimtDevice>(("simt" + std::to_string(i)).c_str(), p));
-      irqs.push_back(
-          std::make_unique<sc_core::sc_signal<bool>>(("irq" + std::to_string(i)).c_str()));
-      bus.map("regs" + std::to_string(i), 0x10000000u + 0x1000u * i, 0x1000, devs[i]->in);
-      devs[i]->bus.bind(bus.initiator_socket("simt" + std::to_string(i)));
-      devs[i]->irq.bind(*irqs[i]);
-    }
-    elf = std::make_shared<cpu::ElfImage>(
-        cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/simt_test_kernels.elf"));
-    for (auto& d : devs)
-      d->load_image(elf);
+  auto rig = std::make_unique<TimedRig>(mem, devices);
+  for (auto& d : rig->devs)
+    d->load_image(elf);
+  return rig;
+}
+
+/// Runs k_all on device i of `rig` from a fresh memory; returns its cycles and mean load
+/// latency.
+std::pair<uint64_t, double> run_k_all(TimedRig& rig, const cpu::ElfImage& elf, size_t i,
+                                      uint32_t n) {
+  rig.load(elf);
+  rig.write32(ARGS, IN);
+  rig.write32(ARGS + 4, OUT);
+  rig.write32(ARGS + 8, n);
+  for (uint32_t t = 0; t < n; ++t)
+    rig.write32(IN + 4 * t, input(t));
+  rig.launch_and_wait(i, *elf.symbol_address("k_all_entry"), ARGS, n, rdl::IRQ_ENABLE_DONE_MASK);
+  rig.acknowledge(i, rdl::IRQ_STATUS_DONE_MASK);
+  for (uint32_t t = 0; t < n; ++t) {
+    uint32_t expect[KERNEL_RESULTS];
+    kernel_compute(t, input(t), expect);
+    for (uint32_t k = 0; k < KERNEL_RESULTS; ++k)
+      EXPECT_EQ(rig.read32(OUT + 4 * (t * KERNEL_RESULTS + k)), expect[k]) << t << " " << k;
   }
-  void put(uint32_t addr, uint32_t v) { mem.write(addr - PLATFORM_DRAM_BASE, &v, 4); }
-  uint32_t get(uint32_t addr) {
-    uint32_t v;
-    mem.read(addr - PLATFORM_DRAM_BASE, &v, 4);
-    return v;
-  }
-  /// Runs k_all on device i from a fresh memory; returns its cycles and mean load latency.
-  std::pair<uint64_t, double> run(vp_test::RegisterInitiator& h, size_t i, uint32_t n) {
-    mem.reset();
-    elf->write_segments([this](uint32_t a, const uint8_t* d, uint32_t size) {
-      mem.write(a - PLATFORM_DRAM_BASE, d, size);
-    });
-    put(ARGS, IN);
-    put(ARGS + 4, OUT);
-    put(ARGS + 8, n);
-    for (uint32_t t = 0; t < n; ++t)
-      put(IN + 4 * t, input(t));
-    const uint32_t regs = 0x10000000u + 0x1000u * static_cast<uint32_t>(i);
-    h.write(regs + rdl::ENTRY_PC_OFFSET, *elf->symbol_address("k_all_entry"));
-    h.write(regs + rdl::ARG_PTR_OFFSET, ARGS);
-    h.write(regs + rdl::THREAD_COUNT_OFFSET, n);
-    h.write(regs + rdl::IRQ_ENABLE_OFFSET, rdl::IRQ_ENABLE_DONE_MASK);
-    h.write(regs + rdl::CTRL_OFFSET, rdl::CTRL_START_MASK);
-    if (!irqs[i]->read())
-      sc_core::wait(irqs[i]->posedge_event());
-    h.write(regs + rdl::IRQ_STATUS_OFFSET, rdl::IRQ_STATUS_DONE_MASK);
-    for (uint32_t t = 0; t < n; ++t) {
-      uint32_t expect[KERNEL_RESULTS];
-      kernel_compute(t, input(t), expect);
-      for (uint32_t k = 0; k < KERNEL_RESULTS; ++k)
-        EXPECT_EQ(get(OUT + 4 * (t * KERNEL_RESULTS + k)), expect[k]) << t << " " << k;
-    }
-    const auto& c = devs[i]->cluster();
-    return {c.kernel_cycles(), c.kernel().mean_load_latency()};
-  }
-};
+  const auto& c = rig.devs[i]->cluster();
+  return {c.kernel_cycles(), c.kernel().mean_load_latency()};
+}
 
 } // namespace
 
@@ -264,12 +238,13 @@ struct TimedRig {
 // every core advances in lockstep (the reference, deterministic); the default quantum stays
 // close to it under contention (measured: +1.2 % cycles, +1.3 % mean load latency; docs/simt.md).
 TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
-  TimedRig rig({1, 1, simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES});
+  const auto elf = test_kernels();
+  const auto rig = timed_rig(elf, {1, 1, simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES});
   std::pair<uint64_t, double> ref1, ref2, def;
-  rig.host.script = [&](vp_test::RegisterInitiator& h) {
-    ref1 = rig.run(h, 0, 64);
-    ref2 = rig.run(h, 1, 64);
-    def = rig.run(h, 2, 64);
+  rig->host.script = [&](vp_test::RegisterInitiator&) {
+    ref1 = run_k_all(*rig, *elf, 0, 64);
+    ref2 = run_k_all(*rig, *elf, 1, 64);
+    def = run_k_all(*rig, *elf, 2, 64);
   };
   sc_core::sc_start();
   EXPECT_EQ(ref1.first, ref2.first);
@@ -283,7 +258,7 @@ TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
               static_cast<unsigned long long>(simt::SimtDeviceParams::DEFAULT_QUANTUM_CYCLES),
               static_cast<unsigned long long>(def.first), def.second);
   // Every transaction reached the memory: its module statistics saw the lanes' bytes.
-  const auto stats = rig.mem.stats().to_json();
+  const auto stats = rig->mem.stats().to_json();
   EXPECT_GT(stats["mem.module0.bytes_read"]["value"].get<uint64_t>(), 0u);
 }
 
@@ -292,12 +267,13 @@ TEST(SimtDevice, OneCycleQuantumIsDeterministicAndTheDefaultStaysClose) {
 // one-cycle quantum's; without interleaving (each core runs the whole quantum in turn) it is
 // further off.
 TEST(SimtDevice, InterleavedCoresStayCloseToTheOneCycleQuantum) {
-  TimedRig rig({1, 4096, 4096}, {1, 4096, 1});
+  const auto elf = test_kernels();
+  const auto rig = timed_rig(elf, {1, 4096, 4096}, {1, 4096, 1});
   std::pair<uint64_t, double> ref, whole, interleaved;
-  rig.host.script = [&](vp_test::RegisterInitiator& h) {
-    ref = rig.run(h, 0, 64);
-    whole = rig.run(h, 1, 64);
-    interleaved = rig.run(h, 2, 64);
+  rig->host.script = [&](vp_test::RegisterInitiator&) {
+    ref = run_k_all(*rig, *elf, 0, 64);
+    whole = run_k_all(*rig, *elf, 1, 64);
+    interleaved = run_k_all(*rig, *elf, 2, 64);
   };
   sc_core::sc_start();
   const auto err = [&](double v, double r) { return std::fabs(v / r - 1.0); };

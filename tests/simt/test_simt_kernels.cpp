@@ -7,7 +7,9 @@
 #include "models/simt/grug_accel.h"
 #include "models/simt/simt_cluster.h"
 #include "models/simt/simt_device.h"
-#include "tests/simt/simt_test_memory.h"
+#include "tests/simt/small_params.h"
+#include "tests/support/simt/cluster_rig.h"
+#include "tests/support/simt/simt_test_memory.h"
 #include "tlm/config.h"
 
 #include <gtest/gtest.h>
@@ -31,20 +33,13 @@ constexpr uint32_t IN = 0x80101000u;
 constexpr uint32_t OUT = 0x80200000u;
 constexpr uint32_t SENTINEL = 0xa5a5a5a5u;
 
-struct Rig {
-  simt::SimtParams params;
-  SimtTestMemory mem;
-  std::shared_ptr<const cpu::ElfImage> elf;
-  SimtCluster cluster;
-
+/// An image of firmware/simt/tests on the cluster, with 4 MiB of DRAM.
+struct Rig : simt::test::ClusterRig {
   explicit Rig(const simt::SimtParams& p, const std::string& image = "simt_test_kernels.elf")
-      : params(p), mem(4u << 20, p.thread_slots() * p.stack_bytes),
-        elf(std::make_shared<cpu::ElfImage>(
-            cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/" + image))),
-        cluster(p, mem, nullptr) {
-    mem.load(*elf);
-    cluster.load_image(elf);
-  }
+      : ClusterRig(p,
+                   std::make_shared<const cpu::ElfImage>(
+                       cpu::ElfImage::load_file(GRUG_BINARY_DIR "/firmware/simt/tests/" + image)),
+                   4u << 20) {}
   uint32_t entry(const std::string& kernel) const {
     const auto a = elf->symbol_address(kernel + "_entry");
     EXPECT_TRUE(a.has_value()) << kernel;

@@ -10,7 +10,8 @@
 #include "firmware/include/simt.h"
 #include "models/cpu/exec.h"
 #include "models/simt/simt_cluster.h"
-#include "tests/simt/simt_test_memory.h"
+#include "tests/simt/small_params.h"
+#include "tests/support/simt/simt_test_memory.h"
 
 #include <gtest/gtest.h>
 

@@ -188,23 +188,23 @@ TEST(GeneratedRegisters, GrugBankAnswersTheFirmwareHeaderOverASocket) {
   vp_test::RegisterInitiator init("init");
   init.out.bind(bank.in);
   init.script = [&](vp_test::RegisterInitiator& i) {
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, ID)), GRUG_REGS__ID__ID_reset);
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, CONFIG)),
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, ID)), GRUG_REGS__ID__ID_reset);
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, CONFIG)),
               (GRUG_REGS__CONFIG__GRID_LOG2_reset << GRUG_REGS__CONFIG__GRID_LOG2_bp) |
                   (GRUG_REGS__CONFIG__ENTRY_BYTES_reset << GRUG_REGS__CONFIG__ENTRY_BYTES_bp));
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, CACHE_WAYS)), GRUG_REGS__CACHE_WAYS__WAYS_reset);
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, CACHE_WAYS)), GRUG_REGS__CACHE_WAYS__WAYS_reset);
     // Access rules from the RDL: RO identification, W1C errors, any-write-clears counters.
     EXPECT_EQ(i.write(offsetof(grug_regs_t, ID), 0), tlm::TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(i.write(offsetof(grug_regs_t, STATUS), 0), tlm::TLM_COMMAND_ERROR_RESPONSE);
     bank.reg(gr::ERROR_INDEX).set(GRUG_REGS__ERROR__RANGE_bm | GRUG_REGS__ERROR__BUS_ERROR_bm);
-    i.write_ok(offsetof(grug_regs_t, ERROR), GRUG_REGS__ERROR__RANGE_bm);
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, ERROR)), GRUG_REGS__ERROR__BUS_ERROR_bm);
+    write_ok(i, offsetof(grug_regs_t, ERROR), GRUG_REGS__ERROR__RANGE_bm);
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, ERROR)), GRUG_REGS__ERROR__BUS_ERROR_bm);
     bank.reg(gr::PERF_RAYS_INDEX).set(1234);
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, PERF_RAYS)), 1234u);
-    i.write_ok(offsetof(grug_regs_t, PERF_RAYS), 0xffffffffu);
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, PERF_RAYS)), 0u);
-    i.write_ok(offsetof(grug_regs_t, CTRL), GRUG_REGS__CTRL__SOFT_RESET_bm);
-    EXPECT_EQ(i.read_ok(offsetof(grug_regs_t, CTRL)), 0u) << "SOFT_RESET is a write-only pulse";
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, PERF_RAYS)), 1234u);
+    write_ok(i, offsetof(grug_regs_t, PERF_RAYS), 0xffffffffu);
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, PERF_RAYS)), 0u);
+    write_ok(i, offsetof(grug_regs_t, CTRL), GRUG_REGS__CTRL__SOFT_RESET_bm);
+    EXPECT_EQ(read_ok(i, offsetof(grug_regs_t, CTRL)), 0u) << "SOFT_RESET is a write-only pulse";
     uint32_t v = 0;
     EXPECT_EQ(i.read(0x24, v), tlm::TLM_ADDRESS_ERROR_RESPONSE) << "reserved hole";
     EXPECT_EQ(i.read(sizeof(grug_regs_t), v), tlm::TLM_ADDRESS_ERROR_RESPONSE) << "past the end";

@@ -118,17 +118,17 @@ uint64_t warnings() {
 TEST(RegisterBank, ResetValuesReadBackAndResetRestoresThem) {
   Top top;
   top.run([&](RegisterInitiator& i) {
-    EXPECT_EQ(i.read_ok(ID), 0xcafef00du);
-    EXPECT_EQ(i.read_ok(CTRL), 0x120u); // MODE=2, READY=1
-    EXPECT_EQ(i.read_ok(STATUS), 0x30u);
-    EXPECT_EQ(i.read_ok(DATA), 0x12345678u);
+    EXPECT_EQ(read_ok(i, ID), 0xcafef00du);
+    EXPECT_EQ(read_ok(i, CTRL), 0x120u); // MODE=2, READY=1
+    EXPECT_EQ(read_ok(i, STATUS), 0x30u);
+    EXPECT_EQ(read_ok(i, DATA), 0x12345678u);
     for (uint32_t k = 0; k < 4; ++k)
-      EXPECT_EQ(i.read_ok(LUT + k * LUT_STRIDE), 0u);
-    i.write_ok(DATA, 1);
-    i.write_ok(CTRL, CTRL_ENABLE);
+      EXPECT_EQ(read_ok(i, LUT + k * LUT_STRIDE), 0u);
+    write_ok(i, DATA, 1);
+    write_ok(i, CTRL, CTRL_ENABLE);
     top.dev.regs.reset();
-    EXPECT_EQ(i.read_ok(DATA), 0x12345678u);
-    EXPECT_EQ(i.read_ok(CTRL), 0x120u);
+    EXPECT_EQ(read_ok(i, DATA), 0x12345678u);
+    EXPECT_EQ(read_ok(i, CTRL), 0x120u);
   });
   EXPECT_EQ(top.dev.regs.reg("CTRL").reset_value(), 0x120u);
   EXPECT_EQ(top.dev.regs.num_registers(), 12u); // 8 plain + 4 array elements
@@ -138,8 +138,8 @@ TEST(RegisterBank, ReadWriteRegisterStoresEveryBit) {
   Top top;
   top.run([&](RegisterInitiator& i) {
     for (uint32_t v : {0u, 0xffffffffu, 0xa5a55a5au}) {
-      i.write_ok(DATA, v);
-      EXPECT_EQ(i.read_ok(DATA), v);
+      write_ok(i, DATA, v);
+      EXPECT_EQ(read_ok(i, DATA), v);
     }
   });
   EXPECT_EQ(top.dev.regs.reg("DATA").get(), 0xa5a55a5au);
@@ -149,12 +149,12 @@ TEST(RegisterBank, FieldMasksApplyPerFieldPolicy) {
   Top top;
   top.run([&](RegisterInitiator& i) {
     const uint64_t before = warnings();
-    i.write_ok(CTRL, 0xffffffffu); // RW bits take it, RO and reserved bits ignore it
+    write_ok(i, CTRL, 0xffffffffu); // RW bits take it, RO and reserved bits ignore it
     EXPECT_EQ(warnings(), before) << "a write touching RO fields of a writable register is legal";
     // ENABLE=1, MODE=3, READY stays 1, START is write-only and single-pulse, reserved = 0.
-    EXPECT_EQ(i.read_ok(CTRL), CTRL_ENABLE | CTRL_MODE | CTRL_READY);
-    i.write_ok(CTRL, 0);
-    EXPECT_EQ(i.read_ok(CTRL), CTRL_READY);
+    EXPECT_EQ(read_ok(i, CTRL), CTRL_ENABLE | CTRL_MODE | CTRL_READY);
+    write_ok(i, CTRL, 0);
+    EXPECT_EQ(read_ok(i, CTRL), CTRL_READY);
   });
   const vp::Register& ctrl = top.dev.regs.reg("CTRL");
   EXPECT_EQ(ctrl.readable_mask(), CTRL_ENABLE | CTRL_MODE | CTRL_READY);
@@ -169,15 +169,15 @@ TEST(RegisterBank, WriteToReadOnlyRegisterIsCommandErrorWithOneLogLine) {
     EXPECT_EQ(i.write(ID, 0), TLM_COMMAND_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 1);
     EXPECT_EQ(i.last_delay, LATENCY) << "the bank answers errors in its access time too";
-    EXPECT_EQ(i.read_ok(ID), 0xcafef00du);
+    EXPECT_EQ(read_ok(i, ID), 0xcafef00du);
   });
 }
 
 TEST(RegisterBank, WriteOnlyReadsAsZeroAndKeepsItsValue) {
   Top top;
   top.run([&](RegisterInitiator& i) {
-    i.write_ok(KEY, 0xabcd1234u);
-    EXPECT_EQ(i.read_ok(KEY), 0u);
+    write_ok(i, KEY, 0xabcd1234u);
+    EXPECT_EQ(read_ok(i, KEY), 0u);
   });
   EXPECT_EQ(top.dev.regs.reg("KEY").get(), 0xabcd1234u);
 }
@@ -187,33 +187,33 @@ TEST(RegisterBank, WriteOneToClearClearsOnlyWrittenOnes) {
   top.dev.m_live_state = 3;
   top.run([&](RegisterInitiator& i) {
     top.dev.regs.reg("STATUS").set_bits(STATUS_ERR_A | STATUS_ERR_B); // hardware raises both
-    EXPECT_EQ(i.read_ok(STATUS), 0x33u);
-    i.write_ok(STATUS, 0); // zeros leave flags alone
-    EXPECT_EQ(i.read_ok(STATUS), 0x33u);
-    i.write_ok(STATUS, STATUS_ERR_A | STATUS_STATE); // RO STATE ignores the write
-    EXPECT_EQ(i.read_ok(STATUS), 0x32u);
-    i.write_ok(STATUS, STATUS_ERR_B);
-    EXPECT_EQ(i.read_ok(STATUS), 0x30u);
+    EXPECT_EQ(read_ok(i, STATUS), 0x33u);
+    write_ok(i, STATUS, 0); // zeros leave flags alone
+    EXPECT_EQ(read_ok(i, STATUS), 0x33u);
+    write_ok(i, STATUS, STATUS_ERR_A | STATUS_STATE); // RO STATE ignores the write
+    EXPECT_EQ(read_ok(i, STATUS), 0x32u);
+    write_ok(i, STATUS, STATUS_ERR_B);
+    EXPECT_EQ(read_ok(i, STATUS), 0x30u);
   });
 }
 
 TEST(RegisterBank, WriteOneToSetAnyWriteClearsAndReadClears) {
   Top top;
   top.run([&](RegisterInitiator& i) {
-    i.write_ok(FLAGS, 0x05);
-    i.write_ok(FLAGS, 0x100 | 0x30); // bit 8 is reserved
-    EXPECT_EQ(i.read_ok(FLAGS), 0x35u);
-    i.write_ok(FLAGS, 0);
-    EXPECT_EQ(i.read_ok(FLAGS), 0x35u) << "writing 0 to W1S bits changes nothing";
+    write_ok(i, FLAGS, 0x05);
+    write_ok(i, FLAGS, 0x100 | 0x30); // bit 8 is reserved
+    EXPECT_EQ(read_ok(i, FLAGS), 0x35u);
+    write_ok(i, FLAGS, 0);
+    EXPECT_EQ(read_ok(i, FLAGS), 0x35u) << "writing 0 to W1S bits changes nothing";
 
     top.dev.regs.reg("COUNTER").set(41);
-    EXPECT_EQ(i.read_ok(COUNTER), 41u);
-    i.write_ok(COUNTER, 0x777); // any value clears
-    EXPECT_EQ(i.read_ok(COUNTER), 0u);
+    EXPECT_EQ(read_ok(i, COUNTER), 41u);
+    write_ok(i, COUNTER, 0x777); // any value clears
+    EXPECT_EQ(read_ok(i, COUNTER), 0u);
 
     top.dev.regs.reg("EVENT").set(9);
-    EXPECT_EQ(i.read_ok(EVENT), 9u);
-    EXPECT_EQ(i.read_ok(EVENT), 0u) << "a bus read clears an RCLR field";
+    EXPECT_EQ(read_ok(i, EVENT), 9u);
+    EXPECT_EQ(read_ok(i, EVENT), 0u) << "a bus read clears an RCLR field";
     const uint64_t before = warnings();
     EXPECT_EQ(i.write(EVENT, 1), TLM_COMMAND_ERROR_RESPONSE) << "RCLR is read-only";
     EXPECT_EQ(warnings(), before + 1);
@@ -265,7 +265,7 @@ TEST(RegisterBank, PartialByteEnablesAreRejectedAndFullOnesAccepted) {
     EXPECT_EQ(i.access(TLM_WRITE_COMMAND, DATA, buf, 4, {0xff, 0x00, 0xff, 0x00}),
               TLM_BYTE_ENABLE_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 1);
-    EXPECT_EQ(i.read_ok(DATA), 0x12345678u);
+    EXPECT_EQ(read_ok(i, DATA), 0x12345678u);
     EXPECT_EQ(i.access(TLM_WRITE_COMMAND, DATA, buf, 4, {0xff, 0xff, 0xff, 0xff}), TLM_OK_RESPONSE);
     EXPECT_EQ(i.access(TLM_READ_COMMAND, DATA, buf, 4, {0xff}), TLM_OK_RESPONSE)
         << "a shorter byte-enable pattern repeats over the data";
@@ -278,9 +278,9 @@ TEST(RegisterBank, PartialByteEnablesAreRejectedAndFullOnesAccepted) {
 TEST(RegisterBank, WriteHandlerSeesOldAndNewValueAndSinglePulse) {
   Top top;
   top.run([&](RegisterInitiator& i) {
-    i.write_ok(CTRL, CTRL_ENABLE | CTRL_START);
-    EXPECT_EQ(i.read_ok(CTRL) & CTRL_START, 0u);
-    i.write_ok(CTRL, CTRL_ENABLE); // no new start
+    write_ok(i, CTRL, CTRL_ENABLE | CTRL_START);
+    EXPECT_EQ(read_ok(i, CTRL) & CTRL_START, 0u);
+    write_ok(i, CTRL, CTRL_ENABLE); // no new start
   });
   ASSERT_EQ(top.dev.m_ctrl_writes.size(), 2u);
   EXPECT_EQ(top.dev.m_ctrl_writes[0].first, 0x120u);
@@ -294,9 +294,9 @@ TEST(RegisterBank, ReadHandlerSuppliesTheLiveValue) {
   Top top;
   top.run([&](RegisterInitiator& i) {
     top.dev.m_live_state = 7;
-    EXPECT_EQ(i.read_ok(STATUS), 0x70u);
+    EXPECT_EQ(read_ok(i, STATUS), 0x70u);
     top.dev.m_live_state = 2;
-    EXPECT_EQ(i.read_ok(STATUS), 0x20u);
+    EXPECT_EQ(read_ok(i, STATUS), 0x20u);
   });
   EXPECT_EQ(top.dev.m_status_reads, 2);
 }
@@ -305,9 +305,9 @@ TEST(RegisterBank, ArraysDecodeAtTheirStrideAndPassTheIndex) {
   Top top;
   top.run([&](RegisterInitiator& i) {
     for (uint32_t k = 0; k < 4; ++k)
-      i.write_ok(LUT + k * LUT_STRIDE, 100 + k);
+      write_ok(i, LUT + k * LUT_STRIDE, 100 + k);
     for (uint32_t k = 0; k < 4; ++k)
-      EXPECT_EQ(i.read_ok(LUT + k * LUT_STRIDE), 100 + k);
+      EXPECT_EQ(read_ok(i, LUT + k * LUT_STRIDE), 100 + k);
     uint32_t v = 0;
     EXPECT_EQ(i.read(LUT + 4, v), TLM_ADDRESS_ERROR_RESPONSE) << "gap between elements";
     EXPECT_EQ(i.read(LUT + 4 * LUT_STRIDE, v), TLM_ADDRESS_ERROR_RESPONSE) << "past the end";
@@ -330,12 +330,12 @@ TEST(RegisterBank, EveryAccessAddsTheBankLatency) {
   Top top;
   top.init.issue_delay = sc_time(3, SC_NS);
   top.run([&](RegisterInitiator& i) {
-    i.read_ok(DATA);
+    read_ok(i, DATA);
     EXPECT_EQ(i.last_delay, sc_time(13, SC_NS));
-    i.write_ok(DATA, 5);
+    write_ok(i, DATA, 5);
     EXPECT_EQ(i.last_delay, sc_time(13, SC_NS));
     top.dev.regs.set_access_latency(sc_time(1, SC_NS));
-    i.read_ok(DATA);
+    read_ok(i, DATA);
     EXPECT_EQ(i.last_delay, sc_time(4, SC_NS));
     EXPECT_EQ(sc_core::sc_time_stamp(), sc_time(30, SC_NS));
   });
@@ -358,14 +358,14 @@ TEST(RegisterBank, SyncHookGetsTheAccessDelayBeforeTheHandlerRuns) {
       [&](uint32_t, uint32_t) { handler_times.push_back(sc_core::sc_time_stamp()); });
   top.init.issue_delay = sc_time(5, SC_NS);
   top.run([&](RegisterInitiator& i) {
-    i.read_ok(STATUS); // synced: t=0 + 5 + 10
+    read_ok(i, STATUS); // synced: t=0 + 5 + 10
     EXPECT_EQ(i.last_delay, sc_core::SC_ZERO_TIME) << "the sync consumed the delay";
     EXPECT_EQ(sc_core::sc_time_stamp(), sc_time(15, SC_NS));
-    i.write_ok(DATA, 1); // not synced: handler at t=15, returns 15 ns to the initiator
+    write_ok(i, DATA, 1); // not synced: handler at t=15, returns 15 ns to the initiator
     EXPECT_EQ(i.last_delay, sc_time(15, SC_NS));
-    i.write_ok(CTRL, CTRL_ENABLE); // synced write: handler at t=30 + 15
-    i.write_ok(STATUS, 0);         // sync_on_read only: no sync on a write
-    i.read_ok(CTRL);               // sync_on_write only: no sync on a read
+    write_ok(i, CTRL, CTRL_ENABLE); // synced write: handler at t=30 + 15
+    write_ok(i, STATUS, 0);         // sync_on_read only: no sync on a write
+    read_ok(i, CTRL);               // sync_on_write only: no sync on a read
   });
   ASSERT_EQ(synced.size(), 2u);
   EXPECT_EQ(synced[0], sc_time(15, SC_NS));
@@ -382,7 +382,7 @@ TEST(RegisterBank, DefaultSyncWaitsInTheCallingThread) {
       [&](uint32_t, uint32_t) { seen = sc_core::sc_time_stamp(); });
   top.init.issue_delay = sc_time(2, SC_NS);
   top.run([&](RegisterInitiator& i) {
-    i.write_ok(DATA, 3);
+    write_ok(i, DATA, 3);
     EXPECT_EQ(i.last_delay, sc_core::SC_ZERO_TIME);
   });
   EXPECT_EQ(seen, sc_time(12, SC_NS));
@@ -392,7 +392,7 @@ TEST(RegisterBank, DebugAccessBypassesHandlersAndPolicy) {
   Top top;
   top.run([&](RegisterInitiator& i) {
     top.dev.regs.reg("EVENT").set(6);
-    i.write_ok(KEY, 0x5555);
+    write_ok(i, KEY, 0x5555);
     unsigned char buf[16] = {};
     tlm::tlm_response_status status = tlm::TLM_INCOMPLETE_RESPONSE;
     // Words KEY, COUNTER, FLAGS, EVENT in one debug read: WO reads back, RCLR is not cleared.
@@ -402,12 +402,12 @@ TEST(RegisterBank, DebugAccessBypassesHandlersAndPolicy) {
     std::memcpy(words, buf, 16);
     EXPECT_EQ(words[0], 0x5555u);
     EXPECT_EQ(words[3], 6u);
-    EXPECT_EQ(i.read_ok(EVENT), 6u);
+    EXPECT_EQ(read_ok(i, EVENT), 6u);
     // A debug write sets a read-only register and calls no handler.
     uint32_t v = 0x0badcafe;
     std::memcpy(buf, &v, 4);
     EXPECT_EQ(i.debug(TLM_WRITE_COMMAND, ID, buf, 4), 4u);
-    EXPECT_EQ(i.read_ok(ID), 0x0badcafeu);
+    EXPECT_EQ(read_ok(i, ID), 0x0badcafeu);
     v = CTRL_START | CTRL_ENABLE;
     std::memcpy(buf, &v, 4);
     EXPECT_EQ(i.debug(TLM_WRITE_COMMAND, CTRL, buf, 4), 4u);
@@ -433,7 +433,7 @@ TEST(RegisterBank, IgnoreCommandIsAcceptedWithoutEffect) {
   top.run([&](RegisterInitiator& i) {
     unsigned char buf[4] = {0xff, 0xff, 0xff, 0xff};
     EXPECT_EQ(i.access(tlm::TLM_IGNORE_COMMAND, DATA, buf, 4), TLM_OK_RESPONSE);
-    EXPECT_EQ(i.read_ok(DATA), 0x12345678u);
+    EXPECT_EQ(read_ok(i, DATA), 0x12345678u);
   });
 }
 
@@ -443,7 +443,7 @@ TEST(RegisterBank, MissingDataPointerIsAGenericErrorWithOneLogLine) {
     const uint64_t before = warnings();
     EXPECT_EQ(i.access(TLM_WRITE_COMMAND, DATA, nullptr, 4), tlm::TLM_GENERIC_ERROR_RESPONSE);
     EXPECT_EQ(warnings(), before + 1);
-    EXPECT_EQ(i.read_ok(DATA), 0x12345678u);
+    EXPECT_EQ(read_ok(i, DATA), 0x12345678u);
   });
 }
 

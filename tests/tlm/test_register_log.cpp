@@ -116,14 +116,14 @@ TEST(RegisterLog, EveryBusAccessIsOneLineAndOneTraceEvent) {
     log.attach(bank, "test", 0x10002000);
     vp::InitiatorTag cpu("cpu0");
     init.script = [&](RegisterInitiator& i) {
-      i.write_ok(0x08, 0x00050001); // at 0 ns; each access waits for its 2 ns
-      EXPECT_EQ(i.read_ok(0x08), 0x00050001u);
+      write_ok(i, 0x08, 0x00050001); // at 0 ns; each access waits for its 2 ns
+      EXPECT_EQ(read_ok(i, 0x08), 0x00050001u);
       i.write(0x00, 7); // read-only: command error
       unsigned char byte = 0;
       i.access(tlm::TLM_READ_COMMAND, 0x00, &byte, 1); // burst error
       uint32_t v = 0;
       i.read(0x30, v); // no register: address error
-      i.write_ok(0x14, 9);
+      write_ok(i, 0x14, 9);
     };
     // The last access carries an initiator tag, as the router would set it.
     sc_core::sc_start();
