@@ -24,7 +24,16 @@
      inner: data is the split position (float bits); the children are nodes info >> 2
             (below the split) and (info >> 2) + 1 (above it).
      leaf:  data is the offset of the leaf's first triangle id in the indices region,
-            info >> 2 the number of triangles. */
+            info >> 2 the number of triangles.
+
+   BVH node (32 bytes; scenes/bvh_builder.h, firmware/include/bvh_traverse.h): lo[3], hi[3] the
+   node's box (closed, containing its children's boxes and its triangles' boxes);
+   info & 3 is the axis the builder partitioned along (0 x, 1 y, 2 z; informational, the
+   traversal orders the children by their entry distance) or GRUG_BVH_LEAF (3).
+     inner: data is the first child; the second is data + 1 (children adjacent).
+     leaf:  data is the offset of the leaf's first triangle id in the indices array,
+            info >> 2 the number of triangles (ascending ids).
+   Not yet a region of the memory image or a field of the boot descriptor. */
 #ifndef GRUG_LAYOUT_H
 #define GRUG_LAYOUT_H
 
@@ -47,6 +56,11 @@
 #define GRUG_KD_SHIFT 2u
 #define GRUG_KD_MAX_CHILD ((1u << 30) - 1u)
 
+#define GRUG_BVH_LEAF 3u
+#define GRUG_BVH_AXIS_MASK 3u
+#define GRUG_BVH_SHIFT 2u
+#define GRUG_BVH_MAX_COUNT ((1u << 30) - 1u) /* triangles of one leaf */
+
 #define GRUG_NO_HIT 0xFFFFFFFFu /* GrugHit.tri_id of a ray that hit nothing */
 /* GrugHit.tri_id of a secondary ray that was not traced: its primary ray missed, or (a shadow
    ray) the light is behind the surface. */
@@ -66,6 +80,13 @@ typedef struct GrugKdNode {
   uint32_t data; /* inner: split position (float bits); leaf: first index offset */
   uint32_t info; /* axis | child << 2 (inner), GRUG_KD_LEAF | count << 2 (leaf) */
 } GrugKdNode;
+
+typedef struct GrugBvhNode {
+  float lo[3]; /* the node's box */
+  float hi[3];
+  uint32_t data; /* inner: first child (the second is data + 1); leaf: first index offset */
+  uint32_t info; /* axis (inner), GRUG_BVH_LEAF | count << 2 (leaf) */
+} GrugBvhNode;
 
 /* Wald's precomputed triangle (projection method, Wald's thesis 2004, sec. 7.1):
    k is the dominant axis of the normal, u = (k + 1) % 3, v = (k + 2) % 3.
@@ -168,6 +189,10 @@ typedef struct GrugBootDescriptor {
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
+GRUG_STATIC_ASSERT(sizeof(GrugBvhNode) == 32, "BVH node is 32 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBvhNode, hi) == 12, "box corners first");
+GRUG_STATIC_ASSERT(offsetof(GrugBvhNode, data) == 24, "box is 24 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBvhNode, info) == 28, "info last");
 GRUG_STATIC_ASSERT(sizeof(GrugWaldTriangle) == 48, "Wald triangle is 48 bytes");
 GRUG_STATIC_ASSERT(offsetof(GrugWaldTriangle, k) == 12, "k after the plane");
 GRUG_STATIC_ASSERT(offsetof(GrugWaldTriangle, tri_id) == 28, "id in the first pad slot");

@@ -139,4 +139,79 @@ static inline int kd_traverse(const GrugKdNode* nodes, const uint32_t* indices,
   return found;
 }
 
+/* Any hit (shadow and ambient-occlusion rays): nonzero as soon as a triangle of the tree at
+   `root` is hit with t in [t_lo, t_hi]. The nodes over the ray interval [t0, t1] are visited as
+   kd_traverse visits them (front to back, the same rule at each split; pass t0 >= t_lo and
+   t1 <= t_hi to skip the nodes outside), without its closest-hit cut-off. Its own loop, not a
+   body shared with kd_traverse through a flag: that changes the RV32 code GCC emits for
+   kd_traverse (always inlined 10 instructions fewer, else a clone with 4 more), and the frame
+   statistics count the kernels' instructions. */
+static inline int kd_occluded(const GrugKdNode* nodes, const uint32_t* indices,
+                              const GrugWaldTriangle* tris, uint32_t root, const float o[3],
+                              const float d[3], const float inv_d[3], float t0, float t1,
+                              float t_lo, float t_hi, KdTraverseCounts* c) {
+  struct {
+    uint32_t node;
+    float t0, t1;
+  } stack[KD_TRAVERSE_STACK];
+  int sp = 0;
+  uint32_t node = root;
+  for (;;) {
+    const GrugKdNode n = nodes[node];
+    const uint32_t axis = n.info & GRUG_KD_AXIS_MASK;
+    if (axis != GRUG_KD_LEAF) {
+      ++c->inner_steps;
+      float split;
+      __builtin_memcpy(&split, &n.data, sizeof split);
+      const uint32_t child = n.info >> GRUG_KD_SHIFT;
+      const int below_first = o[axis] < split || (o[axis] == split && d[axis] <= 0.0f);
+      const uint32_t first = below_first ? child : child + 1u;
+      const uint32_t second = below_first ? child + 1u : child;
+      if (d[axis] == 0.0f) {
+        node = first;
+        continue;
+      }
+      const float t_split = (split - o[axis]) * inv_d[axis];
+      if (t_split <= 0.0f) {
+        if (t_split == 0.0f && t0 == 0.0f && sp < KD_TRAVERSE_STACK) { /* see kd_traverse */
+          stack[sp].node = second;
+          stack[sp].t0 = 0.0f;
+          stack[sp].t1 = 0.0f;
+          ++sp;
+        }
+        node = first;
+      } else if (t_split > t1) {
+        node = first;
+      } else if (t_split < t0) {
+        node = second;
+      } else {
+        if (sp < KD_TRAVERSE_STACK) {
+          stack[sp].node = second;
+          stack[sp].t0 = t_split;
+          stack[sp].t1 = t1;
+          ++sp;
+        }
+        node = first;
+        t1 = t_split;
+      }
+      continue;
+    }
+    ++c->leaves;
+    const uint32_t base = n.data;
+    const uint32_t count = n.info >> GRUG_KD_SHIFT;
+    for (uint32_t i = 0; i < count; ++i) {
+      float best = __builtin_inff();
+      ++c->tests;
+      if (KD_TRAVERSE_INTERSECT(&tris[indices[base + i]], o, d, t_lo, t_hi, &best))
+        return 1;
+    }
+    if (sp == 0)
+      return 0;
+    --sp;
+    node = stack[sp].node;
+    t0 = stack[sp].t0;
+    t1 = stack[sp].t1;
+  }
+}
+
 #endif

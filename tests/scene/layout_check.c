@@ -14,6 +14,10 @@ unsigned grug_layout_c_size(int which) {
     return (unsigned)sizeof(GrugBootDescriptor);
   case 4:
     return (unsigned)offsetof(GrugBootDescriptor, cam_origin);
+  case 5:
+    return (unsigned)sizeof(GrugBvhNode);
+  case 6:
+    return (unsigned)offsetof(GrugBvhNode, data);
   default:
     return 0u;
   }

@@ -266,6 +266,8 @@ TEST(MemoryImage, CAndCppSeeTheSameLayout) {
   EXPECT_EQ(grug_layout_c_size(2), sizeof(GrugGroup));
   EXPECT_EQ(grug_layout_c_size(3), sizeof(GrugBootDescriptor));
   EXPECT_EQ(grug_layout_c_size(4), offsetof(GrugBootDescriptor, cam_origin));
+  EXPECT_EQ(grug_layout_c_size(5), sizeof(GrugBvhNode));
+  EXPECT_EQ(grug_layout_c_size(6), offsetof(GrugBvhNode, data));
 }
 
 TEST(MemoryImage, PastTheEndOfMemoryIsAnError) {
