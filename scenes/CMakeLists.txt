@@ -1,7 +1,9 @@
-# Scene compiler (namespace scene): glTF loading, normalisation, kd-tree and GrUG builders,
+# Scene compiler (namespace scene): glTF loading, normalisation, kd-tree, BVH and GrUG builders,
 # memory image, native reference tracers and the Embree reference.
 add_library(grug_scene STATIC
   agreement.cpp
+  bvh_builder.cpp
+  bvh_tracer.cpp
   camera.cpp
   embree_tracer.cpp
   gltf_loader.cpp
@@ -23,7 +25,7 @@ target_link_libraries(grug_scene
   PRIVATE grug_warnings)
 # The reference tracers must compute exactly what the firmware computes: no fused
 # multiply-add anywhere in this library (see docs/scene.md); the per-ray arithmetic itself is
-# the firmware's headers (grug_traverse.h, kd_traverse.h, wald_intersect.h).
+# the firmware's headers (grug_traverse.h, kd_traverse.h, bvh_traverse.h, wald_intersect.h).
 target_compile_options(grug_scene PRIVATE -ffp-contract=off)
 
 # libFuzzer target for the loader (fuzz preset: clang, GRUG_BUILD_FUZZERS=ON), with the

@@ -46,4 +46,31 @@ Hit KdTracer::trace(uint32_t root, const float bounds_lo[3], const float bounds_
   return hit;
 }
 
+bool KdTracer::occluded_in(uint32_t root, const Ray& ray, const float inv_d[3], float t0, float t1,
+                           float t_lo, float t_hi, TraceCounters& c) const {
+  KdTraverseCounts n{0, 0, 0};
+  const bool hit = kd_occluded(m_nodes.data(), m_indices.data(), m_tris.data(), root, ray.o, ray.d,
+                               inv_d, t0, t1, t_lo, t_hi, &n) != 0;
+  c.inner_steps += n.inner_steps;
+  c.leaves += n.leaves;
+  c.tests += n.tests;
+  return hit;
+}
+
+bool KdTracer::occluded(uint32_t root, const float bounds_lo[3], const float bounds_hi[3],
+                        const Ray& ray, float t_lo, float t_hi, TraceCounters& c) const {
+  float inv_d[3];
+  inverse(ray, inv_d);
+  float t0, t1;
+  if (!clip_box(ray, inv_d, bounds_lo, bounds_hi, t0, t1))
+    return false;
+  if (t0 < t_lo)
+    t0 = t_lo;
+  if (t1 > t_hi)
+    t1 = t_hi;
+  if (!(t0 <= t1))
+    return false;
+  return occluded_in(root, ray, inv_d, t0, t1, t_lo, t_hi, c);
+}
+
 } // namespace scene

@@ -37,6 +37,15 @@ public:
   Hit trace(uint32_t root, const float bounds_lo[3], const float bounds_hi[3], const Ray& ray,
             TraceCounters& c) const;
 
+  /// Whether a triangle of the tree at `root` is hit with t in [t_lo, t_hi], the nodes visited
+  /// over the ray interval [t0, t1] (kd_occluded).
+  bool occluded_in(uint32_t root, const Ray& ray, const float inv_d[3], float t0, float t1,
+                   float t_lo, float t_hi, TraceCounters& c) const;
+  /// Any hit with t in [t_lo, t_hi] (0 <= t_lo) from the root: the ray clipped to `bounds` and
+  /// to [t_lo, t_hi], so only the nodes over that interval are visited.
+  bool occluded(uint32_t root, const float bounds_lo[3], const float bounds_hi[3], const Ray& ray,
+                float t_lo, float t_hi, TraceCounters& c) const;
+
   /// Slab test of a ray against a box (kd_clip_box); false when it misses or lies outside
   /// [0, inf).
   static bool clip_box(const Ray& ray, const float inv_d[3], const float lo[3], const float hi[3],

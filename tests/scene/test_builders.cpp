@@ -1,5 +1,6 @@
-/// kd-tree SAH builder, GrUG builder (cell coverage, hash layout) and memory image.
+/// kd-tree SAH builder, BVH builder, GrUG builder (cell coverage, hash layout) and memory image.
 
+#include "scenes/bvh_builder.h"
 #include "scenes/grug_builder.h"
 #include "scenes/kd_builder.h"
 #include "scenes/scene_compiler.h"
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 
@@ -135,6 +137,246 @@ TEST(KdBuilder, ReportsTheLeavesItCouldNotSplit) {
   EXPECT_EQ(st.largest_leaf, 2000u);
   EXPECT_EQ(st.large_leaves, 1u);
   EXPECT_GT(st.leaves, 1u);
+}
+
+namespace {
+
+bool contains(const Aabb& outer, const Aabb& inner) {
+  for (int k = 0; k < 3; ++k)
+    if (inner.lo[k] < outer.lo[k] || inner.hi[k] > outer.hi[k])
+      return false;
+  return true;
+}
+
+Aabb box_of(const GrugBvhNode& n) {
+  return Aabb{glm::vec3(n.lo[0], n.lo[1], n.lo[2]), glm::vec3(n.hi[0], n.hi[1], n.hi[2])};
+}
+
+Aabb box_of(const Triangle& t) {
+  Aabb b;
+  for (const auto& v : t)
+    b.extend(v);
+  return b;
+}
+
+/// Walks the BVH at `root` checking its shape: children after their parent and inside the
+/// arrays, every node's box inside its parent's, each leaf's ids ascending and their boxes
+/// (`tri_box`) inside the leaf's box. Counts each triangle id's references into `seen` and
+/// returns the deepest leaf's depth; `nodes` gets the nodes reached.
+uint32_t check_bvh(const BvhArrays& a, uint32_t root, const std::function<Aabb(uint32_t)>& tri_box,
+                   std::vector<uint32_t>& seen, uint64_t& nodes) {
+  uint32_t deepest = 0;
+  struct Item {
+    uint32_t node;
+    uint32_t depth;
+  };
+  std::vector<Item> todo{{root, 0}};
+  while (!todo.empty()) {
+    const Item it = todo.back();
+    todo.pop_back();
+    ++nodes;
+    EXPECT_LT(it.node, a.nodes.size());
+    if (it.node >= a.nodes.size())
+      return deepest;
+    const GrugBvhNode& n = a.nodes[it.node];
+    const Aabb box = box_of(n);
+    EXPECT_FALSE(box.empty()) << "node " << it.node;
+    if ((n.info & GRUG_BVH_AXIS_MASK) == GRUG_BVH_LEAF) {
+      deepest = std::max(deepest, it.depth);
+      const uint32_t count = n.info >> GRUG_BVH_SHIFT;
+      EXPECT_LE(size_t{n.data} + count, a.indices.size());
+      for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t id = a.indices[n.data + i];
+        if (i > 0) {
+          EXPECT_LT(a.indices[n.data + i - 1], id) << "leaf " << it.node << " not ascending";
+        }
+        ++seen.at(id);
+        EXPECT_TRUE(contains(box, tri_box(id))) << "triangle " << id << " outside leaf " << it.node;
+      }
+      continue;
+    }
+    EXPECT_GT(n.data, it.node) << "children before their parent";
+    EXPECT_LT(size_t{n.data} + 1, a.nodes.size());
+    for (uint32_t c = n.data; c < n.data + 2; ++c) {
+      EXPECT_TRUE(contains(box, box_of(a.nodes[c]))) << "child " << c << " outside " << it.node;
+      todo.push_back({c, it.depth + 1});
+    }
+  }
+  return deepest;
+}
+
+} // namespace
+
+TEST(BvhBuilder, EveryTriangleOnceBoxesNestAndDepthIsBounded) {
+  auto tris = scene_test::random_triangles(5000, 0.05f, 17);
+  std::vector<uint8_t> excluded(tris.size(), 0);
+  for (size_t i = 0; i < tris.size(); i += 7)
+    excluded[i] = 1;
+  BvhBuilder b(tris);
+  BvhArrays a;
+  BvhStats st;
+  Aabb bounds;
+  const uint32_t root = b.build_all(excluded, a, st, &bounds);
+  EXPECT_EQ(root, 0u);
+  std::vector<uint32_t> seen(tris.size(), 0);
+  uint64_t reached = 0;
+  const uint32_t depth = check_bvh(
+      a, root, [&](uint32_t id) { return box_of(tris[id]); }, seen, reached);
+  for (size_t i = 0; i < tris.size(); ++i)
+    ASSERT_EQ(seen[i], excluded[i] ? 0u : 1u) << "triangle " << i;
+  EXPECT_EQ(reached, a.nodes.size()) << "every node is reached once";
+  EXPECT_EQ(st.nodes, a.nodes.size());
+  EXPECT_EQ(st.inner_nodes + st.leaves, st.nodes);
+  EXPECT_EQ(st.leaves, st.inner_nodes + 1);
+  EXPECT_EQ(st.references, a.indices.size());
+  EXPECT_EQ(st.references, tris.size() - (tris.size() + 6) / 7);
+  EXPECT_EQ(st.depth, depth);
+  EXPECT_LE(st.depth, static_cast<uint32_t>(BvhBuildParams{}.max_depth));
+  EXPECT_LE(st.largest_leaf, BvhBuildParams{}.max_leaf_size);
+  EXPECT_EQ(st.empty_leaves, 0u);
+  EXPECT_TRUE(contains(box_of(a.nodes[root]), bounds) && contains(bounds, box_of(a.nodes[root])));
+  // SAH sanity: a real tree, small leaves, and a cost far below the flat list's K_I N.
+  EXPECT_GT(st.depth, 8u);
+  EXPECT_LT(static_cast<double>(st.references) / static_cast<double>(st.leaves), 4.0);
+  EXPECT_GT(st.sah_cost, 0.0);
+  EXPECT_LT(st.sah_cost, 0.05 * 20.0 * static_cast<double>(st.references));
+}
+
+TEST(BvhBuilder, TwoBuildsGiveIdenticalArrays) {
+  const auto tris = scene_test::random_triangles(4000, 0.1f, 23);
+  BvhArrays a, b;
+  BvhStats sa, sb;
+  BvhBuilder(tris).build_all({}, a, sa);
+  BvhBuilder builder(tris);
+  BvhArrays scratch;
+  builder.build_all({}, scratch, sb); // a builder used before gives the same tree again
+  sb = BvhStats{};
+  builder.build_all({}, b, sb);
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(GrugBvhNode)), 0);
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_EQ(sa.sah_cost, sb.sah_cost);
+  EXPECT_EQ(sa.depth, sb.depth);
+}
+
+TEST(BvhBuilder, DepthLimitAndLeafSizesHold) {
+  const auto tris = scene_test::random_triangles(3000, 0.05f, 29);
+  BvhBuildParams p;
+  p.max_depth = 5;
+  BvhBuilder b(tris, p);
+  BvhArrays a;
+  BvhStats st;
+  const uint32_t root = b.build_all({}, a, st);
+  EXPECT_EQ(st.depth, 5u);
+  EXPECT_GT(st.largest_leaf, p.max_leaf_size) << "the depth limit makes large leaves";
+  std::vector<uint32_t> seen(tris.size(), 0);
+  uint64_t reached = 0;
+  check_bvh(
+      a, root, [&](uint32_t id) { return box_of(tris[id]); }, seen, reached);
+  for (size_t i = 0; i < tris.size(); ++i)
+    ASSERT_EQ(seen[i], 1u) << "triangle " << i;
+  // leaf_size = max_leaf_size = 4: every node of more than 4 triangles is split, every node of
+  // at most 4 is a leaf.
+  p = BvhBuildParams{};
+  p.leaf_size = 4;
+  p.max_leaf_size = 4;
+  BvhArrays c;
+  BvhStats sc;
+  const uint32_t c_root = BvhBuilder(tris, p).build_all({}, c, sc);
+  EXPECT_EQ(sc.largest_leaf, 4u);
+  std::function<uint32_t(uint32_t)> under = [&](uint32_t i) -> uint32_t {
+    const GrugBvhNode& n = c.nodes[i];
+    if ((n.info & GRUG_BVH_AXIS_MASK) == GRUG_BVH_LEAF)
+      return n.info >> GRUG_BVH_SHIFT;
+    const uint32_t count = under(n.data) + under(n.data + 1);
+    EXPECT_GT(count, 4u) << "inner node " << i << " of at most 4 triangles";
+    return count;
+  };
+  EXPECT_EQ(under(c_root), tris.size());
+}
+
+TEST(BvhBuilder, CoincidentCentroidsAreSplitInHalves) {
+  // 200 different triangles with one box centre (scaled copies of one triangle about it), so
+  // binning cannot separate them: halves in their order, down to leaves of at most 16.
+  std::vector<Triangle> tris;
+  for (int i = 0; i < 200; ++i) {
+    const float s = 0.1f + 0.001f * static_cast<float>(i);
+    tris.push_back({glm::vec3(-s, -s, 0), glm::vec3(s, -s, 0), glm::vec3(-s, s, 0)});
+  }
+  BvhBuilder b(tris);
+  BvhArrays a;
+  BvhStats st;
+  const uint32_t root = b.build_all({}, a, st);
+  EXPECT_LE(st.largest_leaf, BvhBuildParams{}.max_leaf_size);
+  EXPECT_GT(st.leaves, 8u);
+  std::vector<uint32_t> seen(tris.size(), 0);
+  uint64_t reached = 0;
+  check_bvh(
+      a, root, [&](uint32_t id) { return box_of(tris[id]); }, seen, reached);
+  for (size_t i = 0; i < tris.size(); ++i)
+    ASSERT_EQ(seen[i], 1u) << "triangle " << i;
+}
+
+TEST(BvhBuilder, FirstSplitSeparatesTwoClusters) {
+  auto left = scene_test::random_triangles(200, 0.01f, 1);
+  auto right = scene_test::random_triangles(200, 0.01f, 2);
+  for (auto& t : left)
+    for (auto& v : t)
+      v = glm::vec3(-0.9f) + 0.05f * (v + glm::vec3(1.0f));
+  for (auto& t : right)
+    for (auto& v : t)
+      v = glm::vec3(0.8f) + 0.05f * (v + glm::vec3(1.0f));
+  left.insert(left.end(), right.begin(), right.end());
+  BvhArrays a;
+  BvhStats st;
+  const uint32_t root = BvhBuilder(left).build_all({}, a, st);
+  ASSERT_NE(a.nodes[root].info & GRUG_BVH_AXIS_MASK, GRUG_BVH_LEAF);
+  const GrugBvhNode& l = a.nodes[a.nodes[root].data];
+  const GrugBvhNode& r = a.nodes[a.nodes[root].data + 1];
+  EXPECT_LT(std::min(l.hi[0], r.hi[0]), -0.79f); // one child per cluster
+  EXPECT_GT(std::max(l.lo[0], r.lo[0]), 0.79f);
+}
+
+TEST(BvhBuilder, NoTriangleIsOneEmptyLeafAndOneIsALeaf) {
+  const std::vector<Triangle> one{{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}};
+  BvhArrays a;
+  BvhStats st;
+  BvhBuilder b(one);
+  EXPECT_EQ(b.build_all({1}, a, st), 0u);
+  EXPECT_EQ(a.nodes[0].info, GRUG_BVH_LEAF);
+  EXPECT_EQ(st.empty_leaves, 1u);
+  EXPECT_EQ(b.build_all({}, a, st), 1u);
+  EXPECT_EQ(a.nodes[1].info, GRUG_BVH_LEAF | (1u << GRUG_BVH_SHIFT));
+  EXPECT_EQ(a.nodes[1].hi[1], 1.0f);
+  EXPECT_EQ(st.depth, 0u);
+}
+
+TEST(BvhBuilder, ParametersOutOfRangeAreAnError) {
+  const std::vector<Triangle> none;
+  for (int bad = 0; bad < 6; ++bad) {
+    BvhBuildParams p;
+    switch (bad) {
+    case 0:
+      p.bins = 1;
+      break;
+    case 1:
+      p.bins = 257;
+      break;
+    case 2:
+      p.max_depth = BvhBuilder::MAX_DEPTH + 1;
+      break;
+    case 3:
+      p.leaf_size = 0;
+      break;
+    case 4:
+      p.max_leaf_size = 0;
+      break;
+    default:
+      p.intersect_cost = 0.0f;
+      break;
+    }
+    EXPECT_THROW(BvhBuilder(none, p), SceneError) << "case " << bad;
+  }
 }
 
 class GrugCoverage : public ::testing::TestWithParam<std::tuple<uint32_t, uint32_t>> {};
