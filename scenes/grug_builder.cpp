@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 namespace scene {
 
@@ -30,7 +31,10 @@ class Constrained {
 public:
   Constrained(const std::vector<Triangle>& tris, const GrugParams& p, GrugStructure& out)
       : m_tris(tris), m_p(p), m_out(out), m_sub(tris, p.kd),
-        m_h(2.0f / static_cast<float>(p.grid)) {}
+        m_h(2.0f / static_cast<float>(p.grid)) {
+    if (p.subtree == SubtreeKind::BVH)
+      m_bvh.emplace(tris, p.bvh);
+  }
 
   float plane(uint32_t c) const { return -1.0f + static_cast<float>(c) * m_h; } // exact
 
@@ -164,10 +168,26 @@ public:
       g.lo[k] = box.lo[k];
       g.hi[k] = box.hi[k];
     }
-    KdStats st;
-    g.root = m_sub.build(refs, box, m_out.subtrees, st);
+    if (m_bvh) {
+      // The BVH's boxes: each triangle's own box within the group's, exact (min and max only),
+      // so that no box is smaller than the part of its triangle inside the group.
+      for (TriRef& r : m_refs) {
+        Aabb tb;
+        for (const glm::vec3& v : m_tris[r.id])
+          tb.extend(v);
+        const Aabb b = tb.intersection(box);
+        if (!b.empty()) // else rounding of the clip: keep the clipped box
+          r.box = b;
+      }
+      BvhStats st;
+      g.root = m_bvh->build(refs, m_out.bvh_subtrees, st);
+      m_out.bvh_subtree_stats.merge(st);
+    } else {
+      KdStats st;
+      g.root = m_sub.build(refs, box, m_out.subtrees, st);
+      m_out.subtree_stats.merge(st);
+    }
     g.tri_count = static_cast<uint32_t>(refs.size());
-    m_out.subtree_stats.merge(st);
     m_out.empty_groups += refs.empty();
     m_out.top_depth = std::max(m_out.top_depth, depth);
     m_out.groups.push_back(g);
@@ -226,6 +246,7 @@ private:
   const GrugParams& m_p;
   GrugStructure& m_out;
   KdBuilder m_sub;
+  std::optional<BvhBuilder> m_bvh; ///< with BVH subtrees
   float m_h;
   int m_max_depth = 0;
   std::vector<CellBox> m_cells;
@@ -249,7 +270,9 @@ uint32_t GrugStructure::entry(uint64_t cell) const {
 
 uint64_t GrugStructure::memory_bytes() const {
   return (hash ? hash->size() : 0) + groups.size() * sizeof(GrugGroup) +
-         subtrees.nodes.size() * sizeof(GrugKdNode) + subtrees.indices.size() * sizeof(uint32_t);
+         subtrees.nodes.size() * sizeof(GrugKdNode) + subtrees.indices.size() * sizeof(uint32_t) +
+         bvh_subtrees.nodes.size() * sizeof(GrugBvhNode) +
+         bvh_subtrees.indices.size() * sizeof(uint32_t);
 }
 
 GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
@@ -260,6 +283,7 @@ GrugStructure GrugBuilder::build(const std::vector<Triangle>& tris,
     throw SceneError(fmt::format("GrUG grid {}: must be a power of two from {} to {}", g, lo, hi));
   GrugStructure out;
   out.grid = g;
+  out.subtree = params.subtree;
   out.cell_order = params.cell_order;
   while ((1u << out.grid_log2) < g)
     ++out.grid_log2;

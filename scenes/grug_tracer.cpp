@@ -36,11 +36,40 @@ Hit GrugTracer::trace(const Ray& ray, TraceCounters& c, std::vector<GrugStep>* s
     if (steps)
       steps->push_back(GrugStep{t_min, t_max, cell, index});
     if (group.tri_count > 0 &&
-        m_kd.traverse(group.root, ray, inv_d, t_min, t_max, t_min, t_max, hit, c))
+        (m_g.subtree == SubtreeKind::BVH
+             ? m_bvh.traverse(group.root, ray, inv_d, t_min, t_max, hit, c)
+             : m_kd.traverse(group.root, ray, inv_d, t_min, t_max, t_min, t_max, hit, c)))
       return hit;
     t_min = t_max;
   } while (t_min < t_abs_max);
   return hit;
+}
+
+bool GrugTracer::occluded(const Ray& ray, float t_lo, float t_hi, TraceCounters& c) const {
+  float inv_d[3];
+  grug_inverse(ray.d, inv_d);
+  float t_enter, t_abs_max;
+  if (!KdTracer::clip_box(ray, inv_d, &m_bounds.lo.x, &m_bounds.hi.x, t_enter, t_abs_max))
+    return false;
+  float t_min = t_enter < t_lo ? t_lo : t_enter;
+  if (!(t_min <= t_abs_max && t_min <= t_hi))
+    return false;
+  GrugRay r;
+  grug_ray_init(&r, ray.o, ray.d, inv_d);
+  do {
+    const uint32_t cell = unit_cell(ray, t_min, m_g.grid_log2, m_g.cell_order);
+    const GrugGroup& group = m_g.groups[m_g.entry(cell)];
+    const float t_max = grug_ray_exit(&r, &group, t_min);
+    ++c.groups;
+    const float t_end = t_max < t_hi ? t_max : t_hi;
+    if (group.tri_count > 0 &&
+        (m_g.subtree == SubtreeKind::BVH
+             ? m_bvh.occluded_in(group.root, ray, inv_d, t_min, t_end, c)
+             : m_kd.occluded_in(group.root, ray, inv_d, t_min, t_end, t_min, t_end, c)))
+      return true;
+    t_min = t_max;
+  } while (t_min < t_abs_max && t_min <= t_hi);
+  return false;
 }
 
 } // namespace scene

@@ -492,6 +492,8 @@ SceneCacheKey SceneCache::key(const std::string& scene_path, const KdBuildParams
   m.pod(kd.intersect_cost);
   m.pod(kd.empty_bonus);
   m.pod(static_cast<int64_t>(kd.max_depth));
+  if (grug && grug->subtree != SubtreeKind::KD)
+    throw SceneError("the scene cache holds GrUG structures with kd subtrees only");
   const uint8_t has_grug = grug != nullptr;
   m.pod(has_grug);
   if (grug) {
@@ -575,6 +577,10 @@ bool SceneCache::store(const SceneCacheKey& key, const CompiledScene& cs,
                        const GrugStructure* grug) const {
   if (!m_ok)
     return false;
+  if (grug && grug->subtree != SubtreeKind::KD) {
+    vp::log_warning(COMPONENT, "not caching a GrUG structure with BVH subtrees (not stored yet)");
+    return false;
+  }
   const std::string file = path(key);
   std::random_device rd;
   const std::string tmp =

@@ -45,7 +45,8 @@ public:
   /// is given (a GrUG-kernel entry), its grid, hash entry size, cell order and kd parameters,
   /// else a marker of a kd-only entry. So the kd-tree and the GrUG kernel keep
   /// separate entries, one per (scene, kd parameters, grid, cell order). The scene's path is not
-  /// in the key. Throws SceneError when the scene file cannot be read.
+  /// in the key. Throws SceneError when the scene file cannot be read, and for GrUG parameters
+  /// with BVH subtrees (GrugParams::subtree), which entries do not hold yet.
   static SceneCacheKey key(const std::string& scene_path, const KdBuildParams& kd,
                            const GrugParams* grug);
 
@@ -62,7 +63,8 @@ public:
   std::optional<CachedScene> load(const SceneCacheKey& key, bool with_grug) const;
   /// Writes the entry of `key` (`grug` null: a kd-only entry) to a unique temporary file in the
   /// folder, then renames it over path(key). False, after a warning naming the file and with no
-  /// temporary file left, when it cannot.
+  /// temporary file left, when it cannot; false after a warning for a structure with BVH
+  /// subtrees.
   bool store(const SceneCacheKey& key, const CompiledScene& cs, const GrugStructure* grug) const;
 
 private:

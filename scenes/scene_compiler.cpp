@@ -111,6 +111,9 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   if (run_kernel != GRUG_RUN_KERNEL_KDTREE && run_kernel != GRUG_RUN_KERNEL_GRUG)
     throw SceneError(fmt::format("run kernel {} is neither kd-tree ({}) nor GrUG ({})", run_kernel,
                                  GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG));
+  if (grug.subtree != SubtreeKind::KD)
+    throw SceneError("memory image: GrUG with BVH subtrees has no layout yet (grug_nodes holds "
+                     "kd nodes)");
   const uint64_t pixels = uint64_t{camera.width()} * camera.height();
   MemoryImage img;
   img.add_zero("boot", sizeof(GrugBootDescriptor));

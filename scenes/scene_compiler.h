@@ -53,6 +53,7 @@ public:
   /// the image's pixel count) adds region "ray_list": the kernels then trace those pixels only.
   /// A `secondary` block (its regions are set here) adds, last, "secondary" and its outputs
   /// "secondary_hits" and "secondary_stats": the host program then launches the second pass.
+  /// `grug` must have kd subtrees (SceneError otherwise: BVH regions are not laid out yet).
   static MemoryImage memory_image(const CompiledScene& cs, const GrugStructure& grug,
                                   const Camera& camera, uint32_t run_kernel = GRUG_RUN_KERNEL_GRUG,
                                   const std::vector<uint32_t>& ray_list = {},

@@ -1,4 +1,5 @@
-/// kd-tree SAH builder, BVH builder, GrUG builder (cell coverage, hash layout) and memory image.
+/// kd-tree SAH builder, BVH builder, GrUG builder (cell coverage, hash layout, BVH subtrees) and
+/// memory image.
 
 #include "scenes/bvh_builder.h"
 #include "scenes/grug_builder.h"
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <set>
 
 using namespace scene;
 
@@ -377,6 +379,86 @@ TEST(BvhBuilder, ParametersOutOfRangeAreAnError) {
     }
     EXPECT_THROW(BvhBuilder(none, p), SceneError) << "case " << bad;
   }
+}
+
+TEST(GrugBuilder, BvhSubtreesHoldEachGroupsKdSubtreeTriangles) {
+  const auto tris = scene_test::random_triangles(2000, 0.06f, 31);
+  std::vector<uint8_t> excluded(tris.size(), 0);
+  excluded[5] = excluded[50] = 1;
+  for (uint32_t grid : {16u, 64u}) {
+    GrugParams p;
+    p.grid = grid;
+    const GrugStructure kd = GrugBuilder::build(tris, excluded, p);
+    p.subtree = SubtreeKind::BVH;
+    const GrugStructure bvh = GrugBuilder::build(tris, excluded, p);
+    const GrugStructure again = GrugBuilder::build(tris, excluded, p);
+    EXPECT_EQ(bvh.subtree, SubtreeKind::BVH);
+    EXPECT_TRUE(bvh.subtrees.nodes.empty());
+    EXPECT_EQ(*bvh.hash, *kd.hash) << "the same groups";
+    ASSERT_EQ(bvh.groups.size(), kd.groups.size());
+    ASSERT_EQ(again.bvh_subtrees.nodes.size(), bvh.bvh_subtrees.nodes.size());
+    EXPECT_EQ(std::memcmp(again.bvh_subtrees.nodes.data(), bvh.bvh_subtrees.nodes.data(),
+                          bvh.bvh_subtrees.nodes.size() * sizeof(GrugBvhNode)),
+              0);
+    EXPECT_EQ(again.bvh_subtrees.indices, bvh.bvh_subtrees.indices);
+    uint64_t reached = 0;
+    for (size_t gi = 0; gi < kd.groups.size(); ++gi) {
+      const GrugGroup& gk = kd.groups[gi];
+      const GrugGroup& gb = bvh.groups[gi];
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(gk.lo[k], gb.lo[k]) << "group " << gi;
+        ASSERT_EQ(gk.hi[k], gb.hi[k]) << "group " << gi;
+      }
+      ASSERT_EQ(gk.tri_count, gb.tri_count);
+      const Aabb group{glm::vec3(gb.lo[0], gb.lo[1], gb.lo[2]),
+                       glm::vec3(gb.hi[0], gb.hi[1], gb.hi[2])};
+      // The kd subtree's triangle set.
+      std::set<uint32_t> kd_ids;
+      walk(kd.subtrees, gk.root, group, 0, [&](const GrugKdNode& n, const Aabb&, int) {
+        for (uint32_t i = 0; i < n.info >> GRUG_KD_SHIFT; ++i)
+          kd_ids.insert(kd.subtrees.indices[n.data + i]);
+      });
+      std::vector<uint32_t> seen(tris.size(), 0);
+      const uint32_t depth = check_bvh(
+          bvh.bvh_subtrees, gb.root,
+          [&](uint32_t id) {
+            const Aabb b = box_of(tris[id]).intersection(group);
+            return b.empty() ? Aabb{} : b;
+          },
+          seen, reached);
+      EXPECT_LE(depth, bvh.bvh_subtree_stats.depth);
+      std::set<uint32_t> bvh_ids;
+      for (size_t id = 0; id < seen.size(); ++id) {
+        ASSERT_LE(seen[id], 1u) << "group " << gi << ": triangle " << id << " twice";
+        if (seen[id])
+          bvh_ids.insert(static_cast<uint32_t>(id));
+      }
+      ASSERT_EQ(bvh_ids, kd_ids) << "group " << gi;
+      ASSERT_EQ(bvh_ids.size(), gb.tri_count) << "group " << gi;
+      EXPECT_FALSE(bvh_ids.count(5) || bvh_ids.count(50)) << "excluded triangles";
+      if (gb.tri_count > 0) {
+        EXPECT_TRUE(contains(group, box_of(bvh.bvh_subtrees.nodes[gb.root]))) << "group " << gi;
+      }
+    }
+    EXPECT_EQ(reached, bvh.bvh_subtrees.nodes.size());
+    EXPECT_EQ(bvh.bvh_subtree_stats.nodes, bvh.bvh_subtrees.nodes.size());
+    EXPECT_EQ(bvh.bvh_subtree_stats.references, bvh.bvh_subtrees.indices.size());
+    EXPECT_EQ(bvh.bvh_subtree_stats.empty_leaves, bvh.empty_groups);
+    EXPECT_GT(bvh.memory_bytes(), kd.hash->size());
+  }
+}
+
+TEST(GrugBuilder, StructuresWithBvhSubtreesHaveNoMemoryImageYet) {
+  Scene s;
+  s.source = "random";
+  s.triangles = scene_test::random_triangles(100, 0.1f, 9);
+  const CompiledScene cs = SceneCompiler::compile(s);
+  GrugParams p;
+  p.grid = 32;
+  p.subtree = SubtreeKind::BVH;
+  const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
+  EXPECT_THROW(SceneCompiler::memory_image(cs, g, Camera(Camera::frame(cs.kd_bounds), 4, 4)),
+               SceneError);
 }
 
 class GrugCoverage : public ::testing::TestWithParam<std::tuple<uint32_t, uint32_t>> {};

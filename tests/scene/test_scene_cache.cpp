@@ -3,6 +3,7 @@
 
 #include "scenes/scene_cache.h"
 #include "scenes/scene_compiler.h"
+#include "scenes/scene_error.h"
 #include "tests/scene/random_scene.h"
 
 #include <gtest/gtest.h>
@@ -161,6 +162,24 @@ TEST(SceneCache, StoresAndLoadsEveryFieldBitForBit) {
   // Asked for with the other kind: foreign, a miss.
   EXPECT_FALSE(cache.load(kd_key, true));
   fs::remove_all(dir.parent_path().parent_path());
+}
+
+// Entries hold GrUG structures with kd subtrees only: one with BVH subtrees is neither keyed nor
+// stored, so it is never read back as a kd structure.
+TEST(SceneCache, GrugStructuresWithBvhSubtreesAreNotCached) {
+  const Fixture f;
+  GrugParams gp = f.gp;
+  gp.subtree = SubtreeKind::BVH;
+  const std::string teapot = std::string(GRUG_SOURCE_DIR) + "/scenes/utah_teapot.glb";
+  EXPECT_THROW(SceneCache::key(teapot, KdBuildParams{}, &gp), SceneError);
+  const GrugStructure bvh = GrugBuilder::build(f.cs.scene.triangles, f.cs.excluded, gp);
+  const fs::path dir = fresh_dir();
+  const SceneCache cache(dir.string());
+  ASSERT_TRUE(cache.ok());
+  EXPECT_FALSE(cache.store(KEY, f.cs, &bvh));
+  EXPECT_FALSE(cache.load(KEY, true));
+  EXPECT_TRUE(fs::is_empty(dir)) << "no entry and no temporary file";
+  fs::remove_all(dir);
 }
 
 TEST(SceneCache, KeyFollowsEveryInputButNotThePath) {

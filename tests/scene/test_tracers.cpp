@@ -1,8 +1,12 @@
-/// Reference tracers: Wald intersection, the hash model, and agreement of the kd-tree and GrUG
-/// tracers with Embree on cornell_box, on random scenes, on planar geometry in split planes and on
-/// interior views of every bundled scene.
+/// Reference tracers: Wald intersection, the hash model, and agreement of the kd-tree, BVH and
+/// GrUG (kd and BVH subtrees) tracers with Embree on cornell_box, on random scenes, on planar
+/// geometry in split planes, on interior views of every bundled scene and on the bundled objects;
+/// their any-hit queries against their own closest hits; the firmware headers' C build against
+/// the C++ tracers.
 
 #include "scenes/agreement.h"
+#include "scenes/bvh_builder.h"
+#include "scenes/bvh_tracer.h"
 #include "scenes/embree_tracer.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/grug_tracer.h"
@@ -16,7 +20,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -29,6 +37,16 @@ float grug_traverse_c_group_tmax(const float o[3], const float d[3], const GrugG
 int grug_traverse_c_kd(const GrugKdNode* nodes, const uint32_t* indices,
                        const GrugWaldTriangle* tris, uint32_t root, const float lo[3],
                        const float hi[3], const float o[3], const float d[3], GrugHit* hit);
+int grug_traverse_c_kd_occluded(const GrugKdNode* nodes, const uint32_t* indices,
+                                const GrugWaldTriangle* tris, uint32_t root, const float lo[3],
+                                const float hi[3], const float o[3], const float d[3], float t_lo,
+                                float t_hi, uint32_t counts[3]);
+int grug_traverse_c_bvh(const GrugBvhNode* nodes, const uint32_t* indices,
+                        const GrugWaldTriangle* tris, uint32_t root, const float o[3],
+                        const float d[3], float t_lo, float t_hi, GrugHit* hit, uint32_t counts[3]);
+int grug_traverse_c_bvh_occluded(const GrugBvhNode* nodes, const uint32_t* indices,
+                                 const GrugWaldTriangle* tris, uint32_t root, const float o[3],
+                                 const float d[3], float t_lo, float t_hi, uint32_t counts[3]);
 }
 
 TEST(WaldTriangle, HitsInsideAndMissesOutside) {
@@ -223,12 +241,122 @@ void expect_only_edge_causes(const Agreement& a) {
         << rays << " rays: " << cause << " " << a.to_json().dump();
 }
 
-/// Every ray through the kd-tree (C++ and the firmware's C header, bit for bit alike) and through
-/// GrUG at each grid agrees with Embree, in at least `min_fraction` of rays and otherwise only at
-/// triangle edges.
+/// A tracer's any-hit query against its own closest hits: occluded(ray, 0, inf) exactly when the
+/// ray hits and, for a hit at t, occluded(ray, 0, t) but not occluded(ray, 0, the float below t)
+/// (the any-hit traversal visits a subset of what the closest-hit one visits, with the same
+/// arithmetic, so this holds exactly).
+void expect_any_hit_consistent(const std::string& name, const std::vector<Ray>& rays,
+                               const std::vector<Hit>& closest,
+                               const std::function<bool(const Ray&, float, float)>& occluded) {
+  const float inf = std::numeric_limits<float>::infinity();
+  uint64_t bad = 0;
+  std::string first;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Hit& h = closest[i];
+    const bool any = occluded(rays[i], 0.0f, inf);
+    const bool at = h.hit() && occluded(rays[i], 0.0f, h.t);
+    const bool below = h.hit() && occluded(rays[i], 0.0f, std::nextafter(h.t, -inf));
+    if (any != h.hit() || (h.hit() && (!at || below))) {
+      if (bad++ == 0)
+        first = fmt::format("ray {}: closest {} t {:.9g}; occluded to inf {}, to t {}, below t {}",
+                            i, h.tri, h.t, any, at, below);
+    }
+  }
+  EXPECT_EQ(bad, 0u) << name << ": " << first;
+}
+
+/// Rays from the points where `hits` are toward a light above the scene (shadow rays: the light
+/// at t = 1), for the rays that hit; the origins moved `offset` of the way toward the light.
+std::vector<Ray> light_rays(const CompiledScene& cs, const std::vector<Ray>& rays,
+                            const std::vector<Hit>& hits, float offset) {
+  const glm::vec3 lo = cs.kd_bounds.lo, hi = cs.kd_bounds.hi;
+  const glm::vec3 light = lo + (hi - lo) * glm::vec3(0.3f, 1.7f, 0.6f);
+  std::vector<Ray> out;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (!hits[i].hit())
+      continue;
+    Ray r;
+    for (int k = 0; k < 3; ++k) {
+      const float p = rays[i].o[k] + hits[i].t * rays[i].d[k];
+      r.o[k] = p + offset * (light[k] - p);
+      r.d[k] = light[k] - r.o[k];
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+/// One tracer's closest hit and any-hit query (t_lo, t_hi) of a ray. `on_surface`: its closest
+/// hit is checked on rays starting exactly on a surface too. Not for the kd-tree's: a ray
+/// starting in a split plane visits the far child over [0, 0] (kd_traverse.h), pushed below
+/// entries of larger t0, and the closest-hit traversal stops at the first of those beyond its
+/// hit, so it misses a triangle at t = 0 there when a farther one is hit first (Embree and
+/// kd_occluded find it; bart_kitchen's interior views have 196 such shadow rays in 20,710).
+struct TracerUnderTest {
+  std::string name;
+  std::function<Hit(const Ray&)> trace;
+  std::function<bool(const Ray&, float, float)> occluded;
+  bool on_surface;
+};
+
+/// The first tracer's answers to "is the light occluded" on the shadow rays, which every other
+/// tracer must give too (they test the same triangles with the same arithmetic).
+struct ShadowAnswers {
+  std::string tracer;
+  std::vector<bool> lit_off, lit_on;
+};
+
+/// Every tracer's any-hit query checked against its hits on `rays` and on shadow rays from
+/// Embree's hits toward a light (starting just off the surface, and for `on_surface` tracers
+/// exactly on it); and every tracer's shadow answers on both sets those of `first`.
+void check_any_hit(const CompiledScene& cs, const std::vector<Ray>& rays,
+                   const std::vector<Hit>& ref, const std::vector<TracerUnderTest>& tracers,
+                   ShadowAnswers& first) {
+  const std::vector<Ray> off = light_rays(cs, rays, ref, 1e-3f);
+  const std::vector<Ray> on = light_rays(cs, rays, ref, 0.0f);
+  if (first.tracer.empty())
+    first.tracer = tracers.front().name;
+  const auto closest = [](const TracerUnderTest& t, const std::vector<Ray>& set) {
+    std::vector<Hit> h;
+    h.reserve(set.size());
+    for (const Ray& r : set)
+      h.push_back(t.trace(r));
+    return h;
+  };
+  const auto same_answers = [&](const TracerUnderTest& t, const std::vector<Ray>& set,
+                                std::vector<bool>& lit, const char* what) {
+    uint64_t differ = 0;
+    for (size_t i = 0; i < set.size(); ++i) {
+      const bool occ = t.occluded(set[i], 0.0f, 1.0f);
+      if (lit.size() < set.size())
+        lit.push_back(!occ);
+      else
+        differ += lit[i] == occ;
+    }
+    EXPECT_EQ(differ, 0u) << t.name << ": " << what << " shadow rays occluded unlike "
+                          << first.tracer;
+  };
+  for (const TracerUnderTest& t : tracers) {
+    expect_any_hit_consistent(t.name + " primary", rays, closest(t, rays), t.occluded);
+    expect_any_hit_consistent(t.name + " shadow", off, closest(t, off), t.occluded);
+    if (t.on_surface)
+      expect_any_hit_consistent(t.name + " shadow from the surface", on, closest(t, on),
+                                t.occluded);
+    same_answers(t, off, first.lit_off, "off-surface");
+    same_answers(t, on, first.lit_on, "on-surface");
+  }
+}
+
+/// Every ray through the kd-tree and the BVH (C++ and the firmware's C headers, bit for bit alike)
+/// and through GrUG with kd and with BVH subtrees at each grid agrees with Embree, in at least
+/// `min_fraction` of rays and otherwise only at triangle edges; GrUG+BVH agrees with GrUG+kd as
+/// well; every tracer's any-hit query agrees with its closest hits (check_any_hit).
 void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, double min_fraction,
                      std::initializer_list<uint32_t> grids) {
   const EmbreeTracer embree(cs.scene.triangles);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float* lo = &cs.kd_bounds.lo.x;
+  const float* hi = &cs.kd_bounds.hi.x;
   std::vector<Hit> ref;
   uint64_t hits = 0;
   for (const Ray& r : rays) {
@@ -240,27 +368,121 @@ void check_agreement(const CompiledScene& cs, const std::vector<Ray>& rays, doub
   Agreement a("kdtree", cs.scene.triangles);
   TraceCounters c;
   for (size_t i = 0; i < rays.size(); ++i) {
-    const Hit h = kd.trace(cs.kd_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], c);
+    const Hit h = kd.trace(cs.kd_root, lo, hi, rays[i], c);
     a.compare(static_cast<uint32_t>(i), rays[i], h, ref[i], &embree);
     // The C build of kd_traverse.h (the firmware's) returns the same hit bit for bit.
     GrugHit ch{0.0f, GRUG_NO_HIT};
-    grug_traverse_c_kd(cs.kd.nodes.data(), cs.kd.indices.data(), cs.wald.data(), cs.kd_root,
-                       &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i].o, rays[i].d, &ch);
+    grug_traverse_c_kd(cs.kd.nodes.data(), cs.kd.indices.data(), cs.wald.data(), cs.kd_root, lo, hi,
+                       rays[i].o, rays[i].d, &ch);
     ASSERT_EQ(ch.tri_id, h.tri) << "ray " << i;
     ASSERT_EQ(grug::float_bits(ch.t), grug::float_bits(h.t)) << "ray " << i;
+    // And kd_occluded the same answer with the same work as KdTracer::occluded.
+    for (const float t_hi : {inf, h.hit() ? h.t : 1.0f}) {
+      TraceCounters cc;
+      uint32_t counts[3];
+      const bool occ = kd.occluded(cs.kd_root, lo, hi, rays[i], 0.0f, t_hi, cc);
+      ASSERT_EQ(grug_traverse_c_kd_occluded(cs.kd.nodes.data(), cs.kd.indices.data(),
+                                            cs.wald.data(), cs.kd_root, lo, hi, rays[i].o,
+                                            rays[i].d, 0.0f, t_hi, counts) != 0,
+                occ)
+          << "ray " << i;
+      ASSERT_EQ(counts[0], cc.inner_steps) << "ray " << i;
+      ASSERT_EQ(counts[1], cc.leaves) << "ray " << i;
+      ASSERT_EQ(counts[2], cc.tests) << "ray " << i;
+    }
   }
   EXPECT_GE(a.fraction(), min_fraction) << a.to_json().dump();
   expect_only_edge_causes(a);
+
+  // The BVH baseline, and the C build of bvh_traverse.h bit for bit, work counts included.
+  BvhArrays bvh;
+  BvhStats bvh_stats;
+  const uint32_t bvh_root = BvhBuilder(cs.scene.triangles).build_all(cs.excluded, bvh, bvh_stats);
+  const BvhTracer bt(bvh.nodes, bvh.indices, cs.wald);
+  Agreement ab("bvh", cs.scene.triangles);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Hit h = bt.trace(bvh_root, lo, hi, rays[i], c);
+    ab.compare(static_cast<uint32_t>(i), rays[i], h, ref[i], &embree);
+    float inv_d[3];
+    KdTracer::inverse(rays[i], inv_d);
+    for (const float t_hi : {inf, h.hit() ? h.t : 1.0f}) {
+      Hit nh;
+      TraceCounters nc;
+      const bool found = bt.traverse(bvh_root, rays[i], inv_d, 0.0f, t_hi, nh, nc);
+      GrugHit ch{0.0f, GRUG_NO_HIT};
+      uint32_t counts[3];
+      ASSERT_EQ(grug_traverse_c_bvh(bvh.nodes.data(), bvh.indices.data(), cs.wald.data(), bvh_root,
+                                    rays[i].o, rays[i].d, 0.0f, t_hi, &ch, counts) != 0,
+                found)
+          << "ray " << i;
+      ASSERT_EQ(ch.tri_id, nh.tri) << "ray " << i;
+      ASSERT_EQ(grug::float_bits(ch.t), grug::float_bits(nh.t)) << "ray " << i;
+      ASSERT_EQ(counts[0], nc.inner_steps) << "ray " << i;
+      ASSERT_EQ(counts[1], nc.leaves) << "ray " << i;
+      ASSERT_EQ(counts[2], nc.tests) << "ray " << i;
+      TraceCounters oc;
+      const bool occ = bt.occluded_in(bvh_root, rays[i], inv_d, 0.0f, t_hi, oc);
+      ASSERT_EQ(grug_traverse_c_bvh_occluded(bvh.nodes.data(), bvh.indices.data(), cs.wald.data(),
+                                             bvh_root, rays[i].o, rays[i].d, 0.0f, t_hi,
+                                             counts) != 0,
+                occ)
+          << "ray " << i;
+      ASSERT_EQ(counts[0], oc.inner_steps) << "ray " << i;
+      ASSERT_EQ(counts[1], oc.leaves) << "ray " << i;
+      ASSERT_EQ(counts[2], oc.tests) << "ray " << i;
+    }
+  }
+  EXPECT_GE(ab.fraction(), min_fraction) << ab.to_json().dump();
+  expect_only_edge_causes(ab);
+
+  std::vector<TracerUnderTest> tracers{
+      {"kdtree", [&](const Ray& r) { return kd.trace(cs.kd_root, lo, hi, r, c); },
+       [&](const Ray& r, float t_lo, float t_hi) {
+         return kd.occluded(cs.kd_root, lo, hi, r, t_lo, t_hi, c);
+       },
+       false},
+      {"bvh", [&](const Ray& r) { return bt.trace(bvh_root, lo, hi, r, c); },
+       [&](const Ray& r, float t_lo, float t_hi) {
+         return bt.occluded(bvh_root, lo, hi, r, t_lo, t_hi, c);
+       },
+       true}};
+  ShadowAnswers shadows;
+  check_any_hit(cs, rays, ref, tracers, shadows);
+
   for (uint32_t grid : grids) {
     GrugParams p;
     p.grid = grid;
     const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
+    p.subtree = SubtreeKind::BVH;
+    const GrugStructure gb = GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
     const GrugTracer gt(g, cs.wald, cs.kd_bounds);
+    const GrugTracer gbt(gb, cs.wald, cs.kd_bounds);
     Agreement ag("grug", cs.scene.triangles);
-    for (size_t i = 0; i < rays.size(); ++i)
-      ag.compare(static_cast<uint32_t>(i), rays[i], gt.trace(rays[i], c), ref[i], &embree);
+    Agreement agb("grug_bvh", cs.scene.triangles);
+    Agreement against_kd("grug_bvh against grug", cs.scene.triangles);
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const Hit hk = gt.trace(rays[i], c);
+      const Hit hb = gbt.trace(rays[i], c);
+      ag.compare(static_cast<uint32_t>(i), rays[i], hk, ref[i], &embree);
+      agb.compare(static_cast<uint32_t>(i), rays[i], hb, ref[i], &embree);
+      against_kd.compare(static_cast<uint32_t>(i), rays[i], hb, hk, &embree);
+    }
     EXPECT_GE(ag.fraction(), min_fraction) << "grid " << grid << ": " << ag.to_json().dump();
     expect_only_edge_causes(ag);
+    EXPECT_GE(agb.fraction(), min_fraction) << "grid " << grid << ": " << agb.to_json().dump();
+    expect_only_edge_causes(agb);
+    EXPECT_GE(against_kd.fraction(), min_fraction)
+        << "grid " << grid << ": " << against_kd.to_json().dump();
+    expect_only_edge_causes(against_kd);
+    check_any_hit(
+        cs, rays, ref,
+        {{fmt::format("grug {}", grid), [&](const Ray& r) { return gt.trace(r, c); },
+          [&](const Ray& r, float t_lo, float t_hi) { return gt.occluded(r, t_lo, t_hi, c); },
+          false},
+         {fmt::format("grug_bvh {}", grid), [&](const Ray& r) { return gbt.trace(r, c); },
+          [&](const Ray& r, float t_lo, float t_hi) { return gbt.occluded(r, t_lo, t_hi, c); },
+          true}},
+        shadows);
   }
 }
 
@@ -420,4 +642,17 @@ TEST(Tracers, AgreeWithEmbreeOnAFlatSceneWithDuplicates) {
     rays.push_back(Ray{{o.x, o.y, o.z}, {d.x, d.y, d.z}});
   }
   check_agreement(cs, rays, 0.9999, {16, 128, 512});
+}
+
+// The bundled objects from the default view at a modest resolution: the BVH baseline, GrUG with
+// BVH subtrees, their any-hit queries and C builds, as check_agreement does for every scene (the
+// bunny's default view has 3 silhouette-edge rays in 262,144 at 512x512 that Wald's test misses).
+TEST(Tracers, AgreeWithEmbreeOnTheBundledObjects) {
+  for (const char* name : {"cornell_box", "utah_teapot", "stanford_bunny"}) {
+    SCOPED_TRACE(name);
+    Scene s = GltfLoader::load_file(std::string(GRUG_SOURCE_DIR) + "/scenes/" + name + ".glb");
+    const CompiledScene cs = SceneCompiler::compile(std::move(s));
+    const Camera cam(Camera::frame(cs.kd_bounds), 160, 160);
+    check_agreement(cs, cam.primary_rays(), 0.9999, {128, 512});
+  }
 }
