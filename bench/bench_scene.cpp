@@ -1,7 +1,9 @@
-/// Scene compiler build times: kd-tree and GrUG 128/256/512 for one scene (argument), by
-/// default the 871k-triangle Stanford dragon of the shared scenes when it is there.
-/// Prints wall-clock and process CPU time (every builder is single-threaded).
+/// Scene compiler build times: kd-tree, BVH and GrUG 128/256/512 (kd subtrees, then BVH
+/// subtrees) for one scene (argument), by default the 871k-triangle Stanford dragon of the shared
+/// scenes when it is there. Prints wall-clock and process CPU time (every builder is
+/// single-threaded).
 
+#include "scenes/bvh_builder.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/grug_builder.h"
 #include "scenes/scene_compiler.h"
@@ -44,16 +46,30 @@ int main(int argc, char** argv) {
     const scene::CompiledScene cs = scene::SceneCompiler::compile(std::move(s));
     fmt::print("  kd-tree     {:8.3f} s wall {:8.3f} s CPU  depth {} nodes {}\n", cs.kd_seconds,
                cs.kd_cpu_seconds, cs.kd_stats.depth, cs.kd.nodes.size());
-    for (uint32_t grid : {128u, 256u, 512u}) {
-      scene::GrugParams p;
-      p.grid = grid;
+    {
       Timer t;
-      const scene::GrugStructure g = scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
-      fmt::print(
-          "  GrUG {:3}    {:8.3f} s wall {:8.3f} s CPU  groups {} subtree depth {} hash {} MiB\n",
-          grid, t.wall_s(), t.cpu_s(), g.groups.size(), g.subtree_stats.depth,
-          g.hash->size() >> 20);
+      scene::BvhBuilder builder(cs.scene.triangles);
+      scene::BvhArrays bvh;
+      scene::BvhStats st;
+      builder.build_all(cs.excluded, bvh, st);
+      fmt::print("  BVH         {:8.3f} s wall {:8.3f} s CPU  depth {} nodes {}\n", t.wall_s(),
+                 t.cpu_s(), st.depth, st.nodes);
     }
+    for (const scene::SubtreeKind kind : {scene::SubtreeKind::KD, scene::SubtreeKind::BVH})
+      for (uint32_t grid : {128u, 256u, 512u}) {
+        scene::GrugParams p;
+        p.grid = grid;
+        p.subtree = kind;
+        Timer t;
+        const scene::GrugStructure g =
+            scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
+        const bool bvh = kind == scene::SubtreeKind::BVH;
+        fmt::print(
+            "  GrUG{} {:3}{}{:8.3f} s wall {:8.3f} s CPU  groups {} subtree depth {} hash {} "
+            "MiB\n",
+            bvh ? "+BVH" : "", grid, bvh ? "" : "    ", t.wall_s(), t.cpu_s(), g.groups.size(),
+            bvh ? g.bvh_subtree_stats.depth : g.subtree_stats.depth, g.hash->size() >> 20);
+      }
   } catch (const scene::SceneError& e) {
     fmt::print(stderr, "bench_scene: {}\n", e.what());
     return EXIT_FAILURE;

@@ -1,11 +1,14 @@
-/// `grugsim scene FILE`: compile a glTF scene into the kd-tree and GrUG structures, print
-/// their figures (paper Table III and Fig. 8) and, with --verify, the agreement of the native
-/// reference tracers with Embree on the camera's primary rays.
+/// `grugsim scene FILE`: compile a glTF scene into the kd-tree, BVH and GrUG structures (GrUG's
+/// group subtrees kd-trees, BVHs or both, --subtree), print their figures (paper Table III and
+/// Fig. 8) and, with --verify, the agreement of the native reference tracers with Embree on the
+/// camera's primary rays.
 
 #include "models/cli/camera_options.h"
 #include "models/cli/command.h"
 #include "models/grug_core/grug_hash.h"
 #include "scenes/agreement.h"
+#include "scenes/bvh_builder.h"
+#include "scenes/bvh_tracer.h"
 #include "scenes/camera.h"
 #include "scenes/embree_tracer.h"
 #include "scenes/gltf_loader.h"
@@ -39,6 +42,7 @@ struct SceneOptions {
   std::string json;
   CameraOptions camera;
   std::string entry = "auto";
+  std::string subtree = "kd"; // GrUG's group subtrees: kd, bvh or both
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -83,21 +87,35 @@ struct SceneJob {
 
   int run() {
     compile();
-    if (o.verify)
+    compile_bvh();
+    if (o.verify) {
       verify_kd();
+      verify_bvh();
+    }
     const scene::HashEntrySize entry = o.entry == "2"   ? scene::HashEntrySize::TWO
                                        : o.entry == "4" ? scene::HashEntrySize::FOUR
                                                         : scene::HashEntrySize::AUTO;
-    for (uint32_t grid : o.grids)
-      grug_grid(grid, entry);
-    if (o.verify && !o.grids.empty())
+    const bool kd_groups = o.subtree != "bvh", bvh_groups = o.subtree != "kd";
+    for (uint32_t grid : o.grids) {
+      if (kd_groups)
+        grug_grid(grid, entry);
+      if (bvh_groups)
+        grug_bvh_grid(grid, entry);
+    }
+    if (o.verify && kd_groups && !o.grids.empty())
       stats.group("verify.grug")
           .scalar("agree_fraction", "fraction", "lowest agreement with Embree of the grids")
           .set(worst_grug);
+    if (o.verify && bvh_groups && !o.grids.empty())
+      stats.group("verify.grug_bvh")
+          .scalar("agree_fraction", "fraction",
+                  "lowest agreement with Embree of the grids (BVH subtrees)")
+          .set(worst_grug_bvh);
 
     fmt::print("\n  Table III    triangles {}  kd-tree depth {}", n_tris, cs.kd_stats.depth);
     for (const Row& r : rows)
-      fmt::print("  GrUG {} depth {} ({} groups)", r.grid, r.depth, r.groups);
+      fmt::print("  GrUG{} {} depth {} ({} groups)", r.bvh ? "+BVH" : "", r.grid, r.depth,
+                 r.groups);
     fmt::print("\n");
     if (!o.json.empty()) {
       std::ofstream f(o.json);
@@ -122,6 +140,7 @@ struct SceneJob {
 
   struct Row {
     uint32_t grid, groups, top_depth, depth;
+    bool bvh; // BVH group subtrees
   };
   const SceneOptions& o;
   vp::StatGroup stats{""}; // the --json file: the figures with units, as stats.json has them
@@ -134,6 +153,10 @@ struct SceneJob {
   std::vector<std::string> below; // tracers whose agreement is below the threshold
   std::vector<Row> rows;
   double worst_grug = 1.0;
+  double worst_grug_bvh = 1.0;
+  scene::BvhArrays bvh; // the BVH baseline
+  uint32_t bvh_root = 0;
+  scene::BvhStats bvh_stats;
 
   /// The scene, its normalisation, camera and kd-tree, printed and into `out`.
   void compile() {
@@ -239,6 +262,59 @@ struct SceneJob {
       below.push_back(fmt::format("the kd-tree {:.4f}%", 100.0 * agree.fraction()));
   }
 
+  /// The BVH baseline over the scene's triangles (those the kd-tree holds), printed and into
+  /// `stats`.
+  void compile_bvh() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    scene::BvhBuilder builder(cs.scene.triangles);
+    bvh_root = builder.build_all(cs.excluded, bvh, bvh_stats);
+    const double build_s = seconds_since(t0);
+    const double build_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    const uint64_t bytes =
+        bvh.nodes.size() * sizeof(GrugBvhNode) + bvh.indices.size() * sizeof(uint32_t);
+    fmt::print("  bvh                depth {}, {} nodes ({} inner, {} leaves), {} refs, largest "
+               "leaf {}, SAH cost {:.1f}, built in {:.3f} s ({:.3f} s CPU)\n",
+               bvh_stats.depth, bvh.nodes.size(), bvh_stats.inner_nodes, bvh_stats.leaves,
+               bvh_stats.references, bvh_stats.largest_leaf, bvh_stats.sah_cost, build_s,
+               build_cpu_s);
+    fmt::print("  memory bvh         {} (nodes+ids) + triangles {} = {}\n", mib(bytes),
+               mib(cs.triangle_bytes()), mib(bytes + cs.triangle_bytes()));
+    vp::StatGroup& st = stats.child("bvh");
+    st.counter("depth", "levels", "depth of the BVH baseline") += bvh_stats.depth;
+    st.counter("nodes", "count", "BVH nodes") += bvh.nodes.size();
+    st.counter("leaves", "count", "BVH leaves") += bvh_stats.leaves;
+    st.counter("references", "count", "triangle references in the leaves") += bvh_stats.references;
+    st.counter("largest_leaf", "count", "triangles in the largest leaf") += bvh_stats.largest_leaf;
+    st.scalar("sah_cost", "cost", "SAH cost of the tree (K_T and K_I units, root area 1)")
+        .set(bvh_stats.sah_cost);
+    st.scalar("build_seconds", "s", "host wall time of the build").set(build_s);
+    st.scalar("build_cpu_seconds", "s", "host CPU time of the build").set(build_cpu_s);
+    st.counter("memory_bytes", "byte", "nodes and triangle ids in memory") += bytes;
+  }
+
+  /// The BVH tracer's agreement with Embree on the primary rays (after verify_kd).
+  void verify_bvh() {
+    const scene::BvhTracer tracer(bvh.nodes, bvh.indices, cs.wald);
+    scene::Agreement agree("bvh", cs.scene.triangles);
+    scene::TraceCounters counters;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < rays.size(); ++i)
+      agree.compare(
+          static_cast<uint32_t>(i), rays[i],
+          tracer.trace(bvh_root, &cs.kd_bounds.lo.x, &cs.kd_bounds.hi.x, rays[i], counters),
+          reference[i], embree.get());
+    fmt::print("  bvh trace          {:.3f} s, {:.2f} inner steps, {:.2f} leaves, {:.2f} tests "
+               "per ray\n",
+               seconds_since(t0), static_cast<double>(counters.inner_steps) / rays.size(),
+               static_cast<double>(counters.leaves) / rays.size(),
+               static_cast<double>(counters.tests) / rays.size());
+    print_agreement(agree);
+    agreement_stats(agree, stats.group("verify.bvh"));
+    if (agree.fraction() < o.agree_threshold)
+      below.push_back(fmt::format("the BVH {:.4f}%", 100.0 * agree.fraction()));
+  }
+
   /// One GrUG grid: its structure's figures and, with --verify, its tracer's agreement.
   void grug_grid(uint32_t grid, scene::HashEntrySize entry) {
     scene::GrugParams params;
@@ -303,7 +379,72 @@ struct SceneJob {
         below.push_back(fmt::format("GrUG grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
     }
     rows.push_back(
-        {grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, g.subtree_stats.depth});
+        {grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, g.subtree_stats.depth, false});
+  }
+
+  /// One GrUG grid with a BVH per group (--subtree bvh or both): its figures and, with --verify,
+  /// its tracer's agreement. No memory image: its BVH regions are not laid out yet.
+  void grug_bvh_grid(uint32_t grid, scene::HashEntrySize entry) {
+    scene::GrugParams params;
+    params.grid = grid;
+    params.entry = entry;
+    params.subtree = scene::SubtreeKind::BVH;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    const scene::GrugStructure g =
+        scene::GrugBuilder::build(cs.scene.triangles, cs.excluded, params);
+    const double build_s = seconds_since(t0);
+    const double build_cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    const scene::BvhStats& bs = g.bvh_subtree_stats;
+    const uint64_t hash_bytes = g.hash->size();
+    const uint64_t group_bytes = g.groups.size() * sizeof(GrugGroup);
+    const uint64_t tree_bytes = g.bvh_subtrees.nodes.size() * sizeof(GrugBvhNode) +
+                                g.bvh_subtrees.indices.size() * sizeof(uint32_t);
+    fmt::print("  grug_bvh {:>3}       {} groups ({} empty), constrained depth {}, BVH depth {}, "
+               "{} nodes, {} refs, largest leaf {}, {}-byte entries, built in {:.3f} s ({:.3f} s "
+               "CPU)\n",
+               grid, g.groups.size(), g.empty_groups, g.top_depth, bs.depth,
+               g.bvh_subtrees.nodes.size(), bs.references, bs.largest_leaf, g.entry_bytes, build_s,
+               build_cpu_s);
+    fmt::print("  memory grug_bvh {:>3} hash {} + groups {} + subtrees {} + triangles {} = {}\n",
+               grid, mib(hash_bytes), mib(group_bytes), mib(tree_bytes), mib(cs.triangle_bytes()),
+               mib(hash_bytes + group_bytes + tree_bytes + cs.triangle_bytes()));
+    vp::StatGroup& st = stats.group("grug_bvh." + std::to_string(grid));
+    st.counter("groups", "count", "GrUG groups (non-empty hash cells' triangle sets)") +=
+        g.groups.size();
+    st.counter("empty_groups", "count", "groups without a triangle") += g.empty_groups;
+    st.counter("depth", "levels", "deepest group BVH") += bs.depth;
+    st.counter("constrained_depth", "levels", "depth of the constrained top tree") += g.top_depth;
+    st.counter("nodes", "count", "BVH nodes of all groups") += g.bvh_subtrees.nodes.size();
+    st.counter("leaves", "count", "BVH leaves of all groups") += bs.leaves;
+    st.counter("references", "count", "triangle references in the BVHs' leaves") += bs.references;
+    st.counter("largest_leaf", "count", "triangles in the largest leaf") += bs.largest_leaf;
+    st.counter("hash_entry_bytes", "byte", "bytes of one hash-table entry") += g.entry_bytes;
+    st.counter("hash_bytes", "byte", "the hash table in memory") += hash_bytes;
+    st.counter("groups_bytes", "byte", "the group records in memory") += group_bytes;
+    st.counter("subtree_bytes", "byte", "the BVHs' nodes and triangle ids in memory") += tree_bytes;
+    st.scalar("build_seconds", "s", "host wall time of the build").set(build_s);
+    st.scalar("build_cpu_seconds", "s", "host CPU time of the build").set(build_cpu_s);
+    if (o.verify) {
+      const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
+      scene::Agreement agree("grug_bvh" + std::to_string(grid), cs.scene.triangles);
+      scene::TraceCounters counters;
+      const auto t1 = std::chrono::steady_clock::now();
+      for (size_t i = 0; i < rays.size(); ++i)
+        agree.compare(static_cast<uint32_t>(i), rays[i], tracer.trace(rays[i], counters),
+                      reference[i], embree.get());
+      fmt::print("  grug_bvh {:>3} trace  {:.3f} s, {:.2f} groups, {:.2f} inner steps, {:.2f} "
+                 "tests per ray\n",
+                 grid, seconds_since(t1), static_cast<double>(counters.groups) / rays.size(),
+                 static_cast<double>(counters.inner_steps) / rays.size(),
+                 static_cast<double>(counters.tests) / rays.size());
+      print_agreement(agree);
+      agreement_stats(agree, stats.group("verify.grug_bvh." + std::to_string(grid)));
+      worst_grug_bvh = std::min(worst_grug_bvh, agree.fraction());
+      if (agree.fraction() < o.agree_threshold)
+        below.push_back(fmt::format("GrUG+BVH grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
+    }
+    rows.push_back({grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, bs.depth, true});
   }
 };
 
@@ -339,6 +480,10 @@ void add_scene_command(CLI::App& app, Action& action) {
   cmd->add_option("--entry", opts->entry,
                   "hash entry size: auto, 2 (error when groups do not fit) or 4")
       ->check(CLI::IsMember({"auto", "2", "4"}));
+  cmd->add_option("--subtree", opts->subtree,
+                  "GrUG group subtrees: kd (the kernels'), bvh (a BVH per group) or both, each "
+                  "grid built and verified with each (default kd)")
+      ->check(CLI::IsMember({"kd", "bvh", "both"}));
   cmd->callback([opts, &action] {
     if (opts->grids.empty())
       opts->grids = grug::unit_grids();

@@ -49,11 +49,22 @@ foreach(case deep_json_gltf deep_json_glb empty_file random_bytes_glb)
             ${GRUG_BAD_SCENE_TEST} ${case} $<TARGET_FILE:grugsim> ${GRUG_BAD})
 endforeach()
 # scene --verify fails (status 1) when a tracer's agreement with Embree is below the threshold:
-# the bunny's default view has 3 edge rays in 262,144 that Wald's test misses.
+# the bunny's default view has 3 edge rays in 262,144 that Wald's test misses (in every tracer:
+# the kd-tree, the BVH and GrUG with kd or BVH subtrees).
 grug_cli_test(grugsim_scene.verify_below_threshold 1
-              "^grugsim scene: agreement with Embree below 100\\.0000%: the kd-tree 99\\.9989%, GrUG grid 128 99\\.9989%$"
+              "^grugsim scene: agreement with Embree below 100\\.0000%: the kd-tree 99\\.9989%, the BVH 99\\.9989%, GrUG grid 128 99\\.9989%$"
               scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128
               --agree-threshold 1)
+grug_cli_test(grugsim_scene.verify_bvh_below_threshold 1
+              "^grugsim scene: agreement with Embree below 100\\.0000%: the kd-tree 99\\.9989%, the BVH 99\\.9989%, GrUG\\+BVH grid 128 99\\.9989%$"
+              scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128
+              --subtree bvh --agree-threshold 1)
+grug_cli_test(grugsim_scene.verify_bvh_passes 0
+              "^  verify grug_bvh128 262141 of 262144 rays agree with Embree \\(99\\.9989%"
+              scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128
+              --subtree both)
+grug_cli_test(grugsim_scene.subtree_not_known 2 "--subtree: octree not in \\{kd,bvh,both\\}"
+              scene ${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb --subtree octree)
 grug_cli_test(grugsim_scene.verify_passes 0
               "^  verify grug128 262141 of 262144 rays agree with Embree \\(99\\.9989%"
               scene ${PROJECT_SOURCE_DIR}/scenes/stanford_bunny.glb --verify --grid 128)
@@ -98,6 +109,16 @@ add_test(NAME grugsim_scene.json
   COMMAND ${GRUG_EXPECT_RUN} 0 "scene_json_test: passed"
           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scene_json_test.py
           $<TARGET_FILE:grugsim> ${GRUG_CORNELL} ${CMAKE_CURRENT_BINARY_DIR}/scene.json)
+# grugsim scene with the BVH baseline and GrUG's BVH subtrees (--subtree both, bvh): the figures
+# and agreements printed and in the JSON file (tests/cli/scene_bvh_test.py).
+foreach(case both bvh_only)
+  add_test(NAME grugsim_scene.bvh_${case}
+    COMMAND ${GRUG_EXPECT_RUN} 0 "scene_bvh_test: passed"
+            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scene_bvh_test.py ${case}
+            $<TARGET_FILE:grugsim> ${GRUG_CORNELL} ${CMAKE_CURRENT_BINARY_DIR}/scene_bvh)
+  set_tests_properties(grugsim_scene.bvh_${case} PROPERTIES LABELS quick
+                       ENVIRONMENT "${GRUG_CLI_ENV}")
+endforeach()
 # grugsim scene --json to a full disk is an error naming the file, not a silent exit 0.
 add_test(NAME grugsim_scene.json_write_failure
   COMMAND ${GRUG_EXPECT_RUN} 1 "grugsim: error: /dev/full: writing the JSON file failed"
