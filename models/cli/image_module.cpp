@@ -18,7 +18,7 @@ int fail(char* error, size_t size, const std::string& text) {
   return 0;
 }
 
-int write_image(const char* path, OIIO::ImageSpec spec, const OIIO::TypeDesc& type,
+int write_image(const char* path, const OIIO::ImageSpec& spec, const OIIO::TypeDesc& type,
                 const void* data, const char* kind, char* error, size_t size) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out)

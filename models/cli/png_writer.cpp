@@ -79,6 +79,7 @@ void write_exr(const std::string& path, uint32_t width, uint32_t height,
   if (channels.empty() || data.size() != size_t{width} * height * channels.size())
     throw std::runtime_error(path + ": the data does not fill the image's channels");
   std::vector<const char*> names;
+  names.reserve(channels.size());
   for (const std::string& c : channels)
     names.push_back(c.c_str());
   char error[512] = "";
