@@ -95,6 +95,12 @@ CompiledScene SceneCompiler::prepare(Scene loaded) {
   return cs;
 }
 
+void SceneCompiler::build_bvh(CompiledScene& cs, const BvhBuildParams& params) {
+  cs.bvh = BvhArrays{};
+  cs.bvh_stats = BvhStats{};
+  cs.bvh_root = BvhBuilder(cs.scene.triangles, params).build_all(cs.excluded, cs.bvh, cs.bvh_stats);
+}
+
 void SceneCompiler::build_kd(CompiledScene& cs, const KdBuildParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = thread_cpu_seconds();
@@ -108,22 +114,34 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
                                         const Camera& camera, uint32_t run_kernel,
                                         const std::vector<uint32_t>& ray_list,
                                         const GrugSecondary* secondary) {
-  if (run_kernel != GRUG_RUN_KERNEL_KDTREE && run_kernel != GRUG_RUN_KERNEL_GRUG)
-    throw SceneError(fmt::format("run kernel {} is neither kd-tree ({}) nor GrUG ({})", run_kernel,
-                                 GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG));
-  if (grug.subtree != SubtreeKind::KD)
-    throw SceneError("memory image: GrUG with BVH subtrees has no layout yet (grug_nodes holds "
-                     "kd nodes)");
+  if (run_kernel > GRUG_RUN_KERNEL_GRUG_BVH)
+    throw SceneError(fmt::format("run kernel {} is none of kd-tree ({}), GrUG ({}), BVH ({}) and "
+                                 "GrUG with BVH subtrees ({})",
+                                 run_kernel, GRUG_RUN_KERNEL_KDTREE, GRUG_RUN_KERNEL_GRUG,
+                                 GRUG_RUN_KERNEL_BVH, GRUG_RUN_KERNEL_GRUG_BVH));
+  const bool bvh_subtrees = grug.subtree == SubtreeKind::BVH;
+  if (bvh_subtrees != (run_kernel == GRUG_RUN_KERNEL_GRUG_BVH) && !grug.groups.empty())
+    throw SceneError(fmt::format("memory image: run kernel {} with {} subtrees", run_kernel,
+                                 bvh_subtrees ? "BVH" : "kd"));
+  if (run_kernel == GRUG_RUN_KERNEL_BVH && cs.bvh.nodes.empty())
+    throw SceneError("memory image: the BVH kernel without a baseline BVH (build_bvh)");
   const uint64_t pixels = uint64_t{camera.width()} * camera.height();
   MemoryImage img;
   img.add_zero("boot", sizeof(GrugBootDescriptor));
   img.add("triangles", bytes_of(cs.wald));
   img.add("kd_nodes", bytes_of(cs.kd.nodes));
   img.add("kd_indices", bytes_of(cs.kd.indices));
+  img.add("bvh_nodes", bytes_of(cs.bvh.nodes)); // empty (no address moves) unless built
+  img.add("bvh_indices", bytes_of(cs.bvh.indices));
   img.add("grug_hash", grug.hash);
   img.add("grug_groups", bytes_of(grug.groups));
-  img.add("grug_nodes", bytes_of(grug.subtrees.nodes));
-  img.add("grug_indices", bytes_of(grug.subtrees.indices));
+  if (bvh_subtrees) {
+    img.add("grug_nodes", bytes_of(grug.bvh_subtrees.nodes));
+    img.add("grug_indices", bytes_of(grug.bvh_subtrees.indices));
+  } else {
+    img.add("grug_nodes", bytes_of(grug.subtrees.nodes));
+    img.add("grug_indices", bytes_of(grug.subtrees.indices));
+  }
   img.add_zero("framebuffer", pixels * sizeof(GrugHit));
   img.add_zero("image", pixels * sizeof(uint32_t));
   img.add_zero("ray_stats", pixels * sizeof(GrugRayStats));
@@ -154,6 +172,9 @@ MemoryImage SceneCompiler::memory_image(const CompiledScene& cs, const GrugStruc
   d.triangles = region(img, "triangles");
   d.kd_nodes = region(img, "kd_nodes");
   d.kd_indices = region(img, "kd_indices");
+  d.bvh_nodes = region(img, "bvh_nodes");
+  d.bvh_indices = region(img, "bvh_indices");
+  d.bvh_root = cs.bvh_root;
   d.grug_hash = region(img, "grug_hash");
   d.grug_groups = region(img, "grug_groups");
   d.grug_nodes = region(img, "grug_nodes");

@@ -21,6 +21,15 @@
 
 #define U(x) ((unsigned long)(x))
 
+/* The frame kernels by GRUG_RUN_KERNEL_*. */
+static const struct {
+  const char* name;
+  void (*entry)(void);
+} KERNELS[] = {{"kd-tree", frame_kdtree_entry},
+               {"GrUG", frame_grug_entry},
+               {"BVH", frame_bvh_entry},
+               {"GrUG with BVH subtrees", frame_grug_bvh_entry}};
+
 static int region_holds(const GrugRegion* r, uint32_t count, uint32_t element_bytes) {
   return r->base != 0 && (uint64_t)count * element_bytes <= r->size;
 }
@@ -43,11 +52,13 @@ static const char* check_descriptor(const GrugBootDescriptor* bd) {
                               !region_holds(&bd->ray_list, bd->ray_count, sizeof(uint32_t))
                         : bd->ray_count != rays)
     return "ray count does not fit the image or the ray list";
-  if (bd->run_kernel != GRUG_RUN_KERNEL_KDTREE && bd->run_kernel != GRUG_RUN_KERNEL_GRUG)
+  if (bd->run_kernel > GRUG_RUN_KERNEL_GRUG_BVH)
     return "unknown run_kernel";
-  if (bd->run_kernel == GRUG_RUN_KERNEL_GRUG &&
+  if ((bd->run_kernel == GRUG_RUN_KERNEL_GRUG || bd->run_kernel == GRUG_RUN_KERNEL_GRUG_BVH) &&
       (bd->grug_hash.base == 0 || bd->grug_groups.base == 0 || bd->group_count == 0))
     return "GrUG kernel without GrUG tables";
+  if (bd->run_kernel == GRUG_RUN_KERNEL_BVH && bd->bvh_nodes.base == 0)
+    return "BVH kernel without a BVH";
   if (bd->secondary.base) {
     const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
     if (bd->secondary.size < sizeof *sec || sec->shadow_rays > 1u ||
@@ -120,7 +131,8 @@ int main(void) {
     printf("frame: boot descriptor at 0x%08lx: %s\n", U(PLATFORM_BOOT_DESCRIPTOR), problem);
     return FRAME_EXIT_DESCRIPTOR;
   }
-  const int use_grug = bd->run_kernel == GRUG_RUN_KERNEL_GRUG;
+  const int use_grug =
+      bd->run_kernel == GRUG_RUN_KERNEL_GRUG || bd->run_kernel == GRUG_RUN_KERNEL_GRUG_BVH;
   const uint32_t rays = bd->ray_count;
 
   GrugDevice grug;
@@ -138,19 +150,16 @@ int main(void) {
     return FRAME_EXIT_DEVICE;
   }
   printf("frame: %s kernel, %lu rays of a %lux%lu image on %lu cores x %lu warps x %lu threads\n",
-         use_grug ? "GrUG" : "kd-tree", U(rays), U(bd->image_width), U(bd->image_height),
+         KERNELS[bd->run_kernel].name, U(rays), U(bd->image_width), U(bd->image_height),
          U(simt.geometry.cores), U(simt.geometry.warps_per_core), U(simt.geometry.warp_size));
 
-  const uint32_t entry = (uint32_t)(uintptr_t)(use_grug ? frame_grug_entry : frame_kdtree_entry);
+  const uint32_t entry = (uint32_t)(uintptr_t)KERNELS[bd->run_kernel].entry;
   int code = run_kernel(&simt, entry, rays);
   if (code == 0 && bd->secondary.base) {
     const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
     printf("frame: secondary rays: %lu shadow and %lu ambient-occlusion rays per hit\n",
            U(sec->shadow_rays), U(sec->ao_rays));
-    code = run_kernel(
-        &simt,
-        (uint32_t)(uintptr_t)(use_grug ? frame_grug_secondary_entry : frame_kdtree_secondary_entry),
-        rays);
+    code = run_kernel(&simt, (uint32_t)(uintptr_t)frame_secondary_pass_entry, rays);
   }
   if (use_grug && !finish_grug(&grug) && code == 0)
     code = FRAME_EXIT_GRUG_ERROR;

@@ -26,6 +26,8 @@ NOINLINE int isect_wald(const GrugWaldTriangle* w, const float o[3], const float
                         float t_hi, float* t_best);
 #define KD_TRAVERSE_INTERSECT isect_wald
 #include "kd_traverse.h"
+#define BVH_TRAVERSE_INTERSECT isect_wald
+#include "bvh_traverse.h"
 
 NOINLINE int isect_wald(const GrugWaldTriangle* w, const float o[3], const float d[3], float t_lo,
                         float t_hi, float* t_best) {
@@ -42,6 +44,13 @@ NOINLINE static int trav_kd(const GrugKdNode* nodes, const uint32_t* indices,
                             const float d[3], const float inv_d[3], float t0, float t1, float t_lo,
                             float t_hi, GrugHit* hit, KdTraverseCounts* c) {
   return kd_traverse(nodes, indices, tris, root, o, d, inv_d, t0, t1, t_lo, t_hi, hit, c);
+}
+
+NOINLINE static int trav_bvh(const GrugBvhNode* nodes, const uint32_t* indices,
+                             const GrugWaldTriangle* tris, uint32_t root, const float o[3],
+                             const float d[3], const float inv_d[3], float t_lo, float t_hi,
+                             GrugHit* hit, KdTraverseCounts* c) {
+  return bvh_traverse(nodes, indices, tris, root, o, d, inv_d, t_lo, t_hi, hit, c);
 }
 
 /* Algorithm 1 after the scene-box clip: from tmin, until tmin reaches tabsmax (at least one
@@ -73,6 +82,40 @@ NOINLINE static int grugsw_traverse(const GrugBootDescriptor* bd, const float o[
     ++n;
     if (group->tri_count > 0 &&
         trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, tmin, tmax, hit, c)) {
+      found = 1;
+      break;
+    }
+    tmin = tmax;
+  } while (tmin < tabsmax);
+  *groups = n;
+  return found;
+}
+
+/* The same loop over groups whose subtrees are BVHs (GRUG_RUN_KERNEL_GRUG_BVH). A function of
+   its own, not grugsw_traverse with a flag: a shared always-inlined body made GCC emit 44 % more
+   GrUG-software instructions for the paper's kernel. */
+NOINLINE static int grugsw_traverse_bvh(const GrugBootDescriptor* bd, const float o[3],
+                                        const float d[3], const float inv_d[3], float tmin,
+                                        float tabsmax, GrugHit* hit, KdTraverseCounts* c,
+                                        uint32_t* groups) {
+  const GrugBvhNode* nodes = (const GrugBvhNode*)bd->grug_nodes.base;
+  const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
+  const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
+  GrugRay ray;
+  grug_ray_init(&ray, o, d, inv_d);
+  grug_set_origin(o[0], o[1], o[2]);
+  grug_set_direction(d[0], d[1], d[2]);
+  uint32_t n = 0;
+  int found = 0;
+  do {
+    const uint32_t address = grug_trav(tmin);
+    if (address == GRUG_INSN_NO_GROUP)
+      break;
+    const GrugGroup* group = (const GrugGroup*)address;
+    const float tmax = grug_ray_exit(&ray, group, tmin);
+    ++n;
+    if (group->tri_count > 0 &&
+        trav_bvh(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, hit, c)) {
       found = 1;
       break;
     }
@@ -173,37 +216,91 @@ void frame_grug(void* arg) {
   write_results(bd, pixel, &hit, &c, groups, d, y);
 }
 
-/* ---- Secondary rays (docs/frame.md, "Secondary rays") ---- */
-
-/* The occluder of the ray (o, d) with t in [t_lo, t_hi] by the kd-tree from the root: the
-   closest triangle hit there, or hit->tri_id GRUG_NO_HIT. The interval is clipped to the scene
-   box (the same trav_clip as a primary ray) and ends at t_hi. */
-NOINLINE static void trav_occluder_kd(const GrugBootDescriptor* bd, const float o[3],
-                                      const float d[3], const float inv_d[3], float t_lo,
-                                      float t_hi, GrugHit* hit, KdTraverseCounts* c) {
+SIMT_KERNEL(frame_bvh);
+void frame_bvh(void* arg) {
+  const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
+  const uint32_t pixel = frame_pixel(bd);
+  const uint32_t x = pixel % bd->image_width;
+  const uint32_t y = pixel / bd->image_width;
+  float o[3], d[3], inv_d[3];
+  raygen(bd, x, y, o, d);
+  grug_inverse(d, inv_d);
+  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
+  KdTraverseCounts c = {0, 0, 0};
   float t0, t1;
-  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
-    return;
-  if (t1 > t_hi)
-    t1 = t_hi;
-  if (t0 <= t1)
-    trav_kd((const GrugKdNode*)bd->kd_nodes.base, (const uint32_t*)bd->kd_indices.base,
-            (const GrugWaldTriangle*)bd->triangles.base, bd->kd_root, o, d, inv_d, t0, t1, t_lo,
-            t_hi, hit, c);
+  /* The scene-box clip only culls: the root's box bounds the BVH's own tests. */
+  if (trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
+    trav_bvh((const GrugBvhNode*)bd->bvh_nodes.base, (const uint32_t*)bd->bvh_indices.base,
+             (const GrugWaldTriangle*)bd->triangles.base, bd->bvh_root, o, d, inv_d, 0.0f,
+             __builtin_inff(), &hit, &c);
+  write_results(bd, pixel, &hit, &c, 0, d, y);
 }
 
-/* The same through the GrUG loop (grugsw_traverse's): from the scene box's entry, group after
-   group along the ray until one's subtree holds a hit with t in [t_lo, t_hi] within the group's
-   interval, or the ray passes t_hi. */
-NOINLINE static void grugsw_occluder(const GrugBootDescriptor* bd, const float o[3],
-                                     const float d[3], const float inv_d[3], float t_lo, float t_hi,
-                                     GrugHit* hit, KdTraverseCounts* c, uint32_t* groups) {
+SIMT_KERNEL(frame_grug_bvh);
+void frame_grug_bvh(void* arg) {
+  const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
+  const uint32_t pixel = frame_pixel(bd);
+  const uint32_t x = pixel % bd->image_width;
+  const uint32_t y = pixel / bd->image_width;
+  float o[3], d[3], inv_d[3];
+  raygen(bd, x, y, o, d);
+  grug_inverse(d, inv_d);
+  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
+  KdTraverseCounts c = {0, 0, 0};
+  uint32_t groups = 0;
   float tmin, tabsmax;
-  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &tmin, &tabsmax))
-    return;
-  if (tabsmax > t_hi)
-    tabsmax = t_hi;
+  if (trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &tmin, &tabsmax))
+    grugsw_traverse_bvh(bd, o, d, inv_d, tmin, tabsmax, &hit, &c, &groups);
+  write_results(bd, pixel, &hit, &c, groups, d, y);
+}
+
+/* ---- Secondary rays (docs/frame.md, "Secondary rays") ---- */
+
+/* Whether the ray (o, d) hits a triangle with t in [t_lo, t_hi], by the kd-tree from the root
+   (kd_occluded, any hit) over the scene box's interval cut to the range. */
+NOINLINE static int trav_occluded_kd(const GrugBootDescriptor* bd, const float o[3],
+                                     const float d[3], const float inv_d[3], float t_lo, float t_hi,
+                                     KdTraverseCounts* c) {
+  float t0, t1;
+  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
+    return 0;
+  if (t0 < t_lo)
+    t0 = t_lo;
+  if (t1 > t_hi)
+    t1 = t_hi;
+  if (!(t0 <= t1))
+    return 0;
+  return kd_occluded((const GrugKdNode*)bd->kd_nodes.base, (const uint32_t*)bd->kd_indices.base,
+                     (const GrugWaldTriangle*)bd->triangles.base, bd->kd_root, o, d, inv_d, t0, t1,
+                     t_lo, t_hi, c);
+}
+
+/* The same by the baseline BVH (bvh_occluded) of a ray that meets the scene box. */
+NOINLINE static int trav_occluded_bvh(const GrugBootDescriptor* bd, const float o[3],
+                                      const float d[3], const float inv_d[3], float t_lo,
+                                      float t_hi, KdTraverseCounts* c) {
+  float t0, t1;
+  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t0, &t1))
+    return 0;
+  return bvh_occluded((const GrugBvhNode*)bd->bvh_nodes.base, (const uint32_t*)bd->bvh_indices.base,
+                      (const GrugWaldTriangle*)bd->triangles.base, bd->bvh_root, o, d, inv_d, t_lo,
+                      t_hi, c);
+}
+
+/* The same through the GrUG loop: from max(the box entry, t_lo), group after group along the
+   ray, each group's subtree (kd, or BVH with `bvh`) asked for any hit over its interval cut
+   to t_hi, until one holds an occluder or the ray leaves the box or passes t_hi. */
+NOINLINE static int grugsw_occluded(const GrugBootDescriptor* bd, const float o[3],
+                                    const float d[3], const float inv_d[3], float t_lo, float t_hi,
+                                    KdTraverseCounts* c, uint32_t* groups, int bvh) {
+  float t_enter, tabsmax;
+  if (!trav_clip(o, d, inv_d, bd->scene_lo, bd->scene_hi, &t_enter, &tabsmax))
+    return 0;
+  float tmin = t_enter < t_lo ? t_lo : t_enter;
+  if (!(tmin <= tabsmax && tmin <= t_hi))
+    return 0;
   const GrugKdNode* nodes = (const GrugKdNode*)bd->grug_nodes.base;
+  const GrugBvhNode* bvh_nodes = (const GrugBvhNode*)bd->grug_nodes.base;
   const uint32_t* indices = (const uint32_t*)bd->grug_indices.base;
   const GrugWaldTriangle* tris = (const GrugWaldTriangle*)bd->triangles.base;
   GrugRay ray;
@@ -211,6 +308,7 @@ NOINLINE static void grugsw_occluder(const GrugBootDescriptor* bd, const float o
   grug_set_origin(o[0], o[1], o[2]);
   grug_set_direction(d[0], d[1], d[2]);
   uint32_t n = 0;
+  int occluded = 0;
   do {
     const uint32_t address = grug_trav(tmin);
     if (address == GRUG_INSN_NO_GROUP)
@@ -218,30 +316,39 @@ NOINLINE static void grugsw_occluder(const GrugBootDescriptor* bd, const float o
     const GrugGroup* group = (const GrugGroup*)address;
     const float tmax = grug_ray_exit(&ray, group, tmin);
     ++n;
-    const float lo = tmin > t_lo ? tmin : t_lo;
-    const float hi = tmax < t_hi ? tmax : t_hi;
-    if (group->tri_count > 0 && lo <= hi &&
-        trav_kd(nodes, indices, tris, group->root, o, d, inv_d, tmin, tmax, lo, hi, hit, c))
+    const float t_end = tmax < t_hi ? tmax : t_hi;
+    if (group->tri_count > 0 &&
+        (bvh ? bvh_occluded(bvh_nodes, indices, tris, group->root, o, d, inv_d, tmin, t_end, c)
+             : kd_occluded(nodes, indices, tris, group->root, o, d, inv_d, tmin, t_end, tmin, t_end,
+                           c))) {
+      occluded = 1;
       break;
+    }
     tmin = tmax;
-  } while (tmin < tabsmax);
+  } while (tmin < tabsmax && tmin <= t_hi);
   *groups = n;
+  return occluded;
 }
 
-/* One secondary ray from p in direction dir (unit) over [tnear, t_hi]: its occluder and work. */
-static void secondary_ray(const GrugBootDescriptor* bd, int use_grug, const float p[3],
+/* One secondary ray from p in direction dir (unit) over [tnear, t_hi] by the frame's structure
+   (`kernel`, GRUG_RUN_KERNEL_*): occluded or not, and its work. */
+static void secondary_ray(const GrugBootDescriptor* bd, uint32_t kernel, const float p[3],
                           const float dir[3], float tnear, float t_hi, GrugHit* out,
                           GrugRayStats* st) {
   float inv_d[3];
   grug_inverse(dir, inv_d);
-  GrugHit hit = {__builtin_inff(), GRUG_NO_HIT};
   KdTraverseCounts c = {0, 0, 0};
   uint32_t groups = 0;
-  if (use_grug)
-    grugsw_occluder(bd, p, dir, inv_d, tnear, t_hi, &hit, &c, &groups);
+  int occluded;
+  if (kernel == GRUG_RUN_KERNEL_KDTREE)
+    occluded = trav_occluded_kd(bd, p, dir, inv_d, tnear, t_hi, &c);
+  else if (kernel == GRUG_RUN_KERNEL_BVH)
+    occluded = trav_occluded_bvh(bd, p, dir, inv_d, tnear, t_hi, &c);
   else
-    trav_occluder_kd(bd, p, dir, inv_d, tnear, t_hi, &hit, &c);
-  *out = hit;
+    occluded = grugsw_occluded(bd, p, dir, inv_d, tnear, t_hi, &c, &groups,
+                               kernel == GRUG_RUN_KERNEL_GRUG_BVH);
+  out->t = occluded ? 0.0f : __builtin_inff();
+  out->tri_id = occluded ? GRUG_OCCLUDED : GRUG_NO_HIT;
   st->inner_steps = c.inner_steps;
   st->leaves = c.leaves;
   st->tests = c.tests;
@@ -258,7 +365,7 @@ static uint32_t shade_secondary(float lit, float ao) {
 
 /* The second pass: this thread's pixel's secondary rays (none when its primary ray missed),
    then its shaded pixel. */
-static void frame_secondary(const GrugBootDescriptor* bd, int use_grug) {
+static void frame_secondary(const GrugBootDescriptor* bd, uint32_t kernel) {
   const GrugSecondary* sec = (const GrugSecondary*)bd->secondary.base;
   const uint32_t pixel = frame_pixel(bd);
   const uint32_t per = sec->shadow_rays + sec->ao_rays;
@@ -287,7 +394,7 @@ static void frame_secondary(const GrugBootDescriptor* bd, int use_grug) {
     float t_light;
     lit = 0.0f;
     if (grug_sec_shadow_ray(p, n, sec->light, dir, &t_light)) {
-      secondary_ray(bd, use_grug, p, dir, sec->tnear, t_light, &out[0], &st[0]);
+      secondary_ray(bd, kernel, p, dir, sec->tnear, t_light, &out[0], &st[0]);
       if (out[0].tri_id == GRUG_NO_HIT)
         lit = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2];
     } else {
@@ -303,19 +410,15 @@ static void frame_secondary(const GrugBootDescriptor* bd, int use_grug) {
   uint32_t open = 0;
   for (uint32_t k = 0; k < sec->ao_rays; ++k, ++j) {
     grug_sec_ao_dir(n, sec->ao_seed, pixel, k, dir);
-    secondary_ray(bd, use_grug, p, dir, sec->tnear, sec->ao_distance, &out[j], &st[j]);
+    secondary_ray(bd, kernel, p, dir, sec->tnear, sec->ao_distance, &out[j], &st[j]);
     open += out[j].tri_id == GRUG_NO_HIT;
   }
   const float ao = sec->ao_rays ? (float)open / (float)sec->ao_rays : 1.0f;
   ((uint32_t*)bd->image.base)[pixel] = shade_secondary(lit, ao);
 }
 
-SIMT_KERNEL(frame_kdtree_secondary);
-void frame_kdtree_secondary(void* arg) {
-  frame_secondary((const GrugBootDescriptor*)arg, 0);
-}
-
-SIMT_KERNEL(frame_grug_secondary);
-void frame_grug_secondary(void* arg) {
-  frame_secondary((const GrugBootDescriptor*)arg, 1);
+SIMT_KERNEL(frame_secondary_pass);
+void frame_secondary_pass(void* arg) {
+  const GrugBootDescriptor* bd = (const GrugBootDescriptor*)arg;
+  frame_secondary(bd, bd->run_kernel);
 }

@@ -6,8 +6,10 @@
 
 void frame_kdtree_entry(void);
 void frame_grug_entry(void);
-/* The second pass (secondary rays), when the descriptor has a GrugSecondary block. */
-void frame_kdtree_secondary_entry(void);
-void frame_grug_secondary_entry(void);
+void frame_bvh_entry(void);
+void frame_grug_bvh_entry(void);
+/* The second pass (secondary rays) of any of them, when the descriptor has a GrugSecondary
+   block: its rays by the descriptor's run_kernel's structure. */
+void frame_secondary_pass_entry(void);
 
 #endif

@@ -6,9 +6,12 @@
      triangles     GrugWaldTriangle[triangle_count], indexed by triangle id
      kd.nodes      GrugKdNode[], the baseline kd-tree; root at kd_root
      kd.indices    uint32_t[], triangle ids of the kd-tree leaves
+     bvh.nodes     GrugBvhNode[], the baseline BVH (BVH kernel only); root at bvh_root
+     bvh.indices   uint32_t[], triangle ids of its leaves
      grug.hash     one entry (2 or 4 bytes, hash_entry_bytes) per grid cell: a group index
      grug.groups   GrugGroup[group_count]
-     grug.nodes    GrugKdNode[], the group subtrees (GrugGroup.root indexes this array)
+     grug.nodes    GrugKdNode[] (GrugBvhNode[] for GRUG_RUN_KERNEL_GRUG_BVH), the group subtrees
+                   (GrugGroup.root indexes this array)
      grug.indices  uint32_t[], triangle ids of the group subtrees' leaves
      framebuffer   GrugHit[image_width * image_height], written by the kernels
      image         uint32_t[image_width * image_height]: shaded pixels, 0xAABBGGRR (RGBA8)
@@ -65,6 +68,9 @@
 /* GrugHit.tri_id of a secondary ray that was not traced: its primary ray missed, or (a shadow
    ray) the light is behind the surface. */
 #define GRUG_NOT_TRACED 0xFFFFFFFEu
+/* GrugHit.tri_id of an occluded secondary ray (t 0): the any-hit queries (kd_occluded,
+   bvh_occluded) stop at the first occluder without saying which. */
+#define GRUG_OCCLUDED 0xFFFFFFFDu
 #define GRUG_MAX_AO_RAYS 64u /* GrugBootDescriptor.ao_rays at most */
 
 /* Hash-table index order (GrugBootDescriptor.cell_order, the unit's CONFIG.CELL_ORDER): x-major
@@ -73,8 +79,10 @@
 #define GRUG_CELL_ORDER_MORTON 1u
 
 /* GrugBootDescriptor.run_kernel: which frame kernel the host program launches. */
-#define GRUG_RUN_KERNEL_KDTREE 0u /* stack-based kd-tree traversal from the root (baseline) */
-#define GRUG_RUN_KERNEL_GRUG 1u   /* the paper's Algorithm 1 with the GrUG instruction */
+#define GRUG_RUN_KERNEL_KDTREE 0u   /* stack-based kd-tree traversal from the root (baseline) */
+#define GRUG_RUN_KERNEL_GRUG 1u     /* the paper's Algorithm 1 with the GrUG instruction */
+#define GRUG_RUN_KERNEL_BVH 2u      /* stack-based BVH traversal from the root (second baseline) */
+#define GRUG_RUN_KERNEL_GRUG_BVH 3u /* Algorithm 1 with a BVH per group (grug_nodes: BVH nodes) */
 
 typedef struct GrugKdNode {
   uint32_t data; /* inner: split position (float bits); leaf: first index offset */
@@ -177,15 +185,17 @@ typedef struct GrugBootDescriptor {
   uint32_t image_height;
   float norm_center[3]; /* p_normalised = (p_scene - norm_center) * norm_scale */
   float norm_scale;
-  GrugRegion image;     /* shaded pixels (RGBA8), written by the frame kernels */
-  GrugRegion ray_stats; /* GrugRayStats per ray */
-  uint32_t run_kernel;  /* GRUG_RUN_KERNEL_*: the kernel the host program launches */
-  uint32_t ray_count;   /* threads to launch: image_width * image_height, or ray_list's length */
-  GrugRegion ray_list;  /* absent (base 0): thread t traces pixel t; else uint32_t pixel
-                           indices, thread t traces pixel ray_list[t] (e.g. the visible rays) */
-  uint32_t cell_order;  /* GRUG_CELL_ORDER_*: how grug_hash is indexed */
-  uint32_t reserved;
-  GrugRegion secondary; /* GrugSecondary, or absent (base 0): no secondary rays */
+  GrugRegion image;       /* shaded pixels (RGBA8), written by the frame kernels */
+  GrugRegion ray_stats;   /* GrugRayStats per ray */
+  uint32_t run_kernel;    /* GRUG_RUN_KERNEL_*: the kernel the host program launches */
+  uint32_t ray_count;     /* threads to launch: image_width * image_height, or ray_list's length */
+  GrugRegion ray_list;    /* absent (base 0): thread t traces pixel t; else uint32_t pixel
+                             indices, thread t traces pixel ray_list[t] (e.g. the visible rays) */
+  uint32_t cell_order;    /* GRUG_CELL_ORDER_*: how grug_hash is indexed */
+  uint32_t bvh_root;      /* GRUG_RUN_KERNEL_BVH: the root of bvh_nodes */
+  GrugRegion secondary;   /* GrugSecondary, or absent (base 0): no secondary rays */
+  GrugRegion bvh_nodes;   /* GrugBvhNode[]: the baseline BVH (GRUG_RUN_KERNEL_BVH) */
+  GrugRegion bvh_indices; /* uint32_t[]: triangle ids of its leaves */
 } GrugBootDescriptor;
 
 GRUG_STATIC_ASSERT(sizeof(GrugKdNode) == 8, "kd node is 8 bytes");
@@ -212,7 +222,8 @@ GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, image) == 192, "frame outputs");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, run_kernel) == 208, "run choice");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, ray_list) == 216, "ray list after the count");
 GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, secondary) == 232, "secondary rays last");
-GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 240, "boot descriptor is 240 bytes");
+GRUG_STATIC_ASSERT(offsetof(GrugBootDescriptor, bvh_nodes) == 240, "BVH after secondary rays");
+GRUG_STATIC_ASSERT(sizeof(GrugBootDescriptor) == 256, "boot descriptor is 256 bytes");
 GRUG_STATIC_ASSERT(sizeof(GrugSecondary) == 48, "secondary-ray block is 48 bytes");
 GRUG_STATIC_ASSERT(offsetof(GrugSecondary, hits) == 32, "secondary outputs");
 

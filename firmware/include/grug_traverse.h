@@ -303,8 +303,11 @@ static inline uint32_t grug_ray_left(const GrugRay* r, float f0, float f1, float
    (grug_ray_left is monotone). The smallest slab estimate is within a few floats of the exit:
    walk from it, down while the float below has left too, else up until one has left (three
    projections a step; usually one or two steps), and only a walk longer than
-   GRUG_RAY_EXIT_WALK (or an estimate <= tmin, infinite or NaN) runs the search. */
-static inline float grug_ray_exit(const GrugRay* r, const GrugGroup* g, float tmin) {
+   GRUG_RAY_EXIT_WALK (or an estimate <= tmin, infinite or NaN) runs the search. Always
+   inlined: with more loops calling it (the BVH-subtree and any-hit loops) GCC would call it out
+   of line, which made the GrUG kernel's software part 35 % more instructions. */
+__attribute__((always_inline)) static inline float grug_ray_exit(const GrugRay* r,
+                                                                 const GrugGroup* g, float tmin) {
   const char* base = (const char*)g;
   const float f0 = *(const float*)(const void*)(base + r->far0);
   const float f1 = *(const float*)(const void*)(base + r->far1);

@@ -1,6 +1,7 @@
 #include "models/frame/frame_job.h"
 
 #include "models/grug_core/grug_hash.h"
+#include "scenes/bvh_tracer.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/grug_tracer.h"
 #include "scenes/kd_tracer.h"
@@ -66,9 +67,10 @@ FrameSettings FrameSettings::from_config(vp::Config& c) {
   s.scene = c.get<std::string>("run.scene", "",
                                "glTF scene to render; empty: the built-in default scene "
                                "(the Stanford Bunny)");
-  s.kernel = c.get_enum("run.kernel", "grug", {"kdtree", "grug"},
+  s.kernel = c.get_enum("run.kernel", "grug", {"kdtree", "grug", "bvh", "grug_bvh"},
                         "kdtree: traverse the whole kd-tree from the root (baseline); grug: "
-                        "the paper's Algorithm 1 with the GrUG unit");
+                        "the paper's Algorithm 1 with the GrUG unit; bvh: a SAH BVH from the "
+                        "root (second baseline); grug_bvh: Algorithm 1 with a BVH per group");
   s.visible_only =
       c.get_enum("run.rays", "all", {"all", "visible"},
                  "all: one ray per pixel; visible: only the pixels whose primary "
@@ -186,6 +188,9 @@ void FrameJob::compile(const CameraFn& camera_for) {
   gp.grid = m_s.grid;
   gp.cell_order = m_s.cell_order;
   gp.kd = m_s.kd;
+  gp.subtree = m_s.kernel == "grug_bvh" ? scene::SubtreeKind::BVH : scene::SubtreeKind::KD;
+  // The cache holds kd-tree subtrees only: with BVH subtrees it keeps the kd-tree alone.
+  const bool cache_grug = grug_kernel && gp.subtree == scene::SubtreeKind::KD;
   // The compiled-scene cache (run.scene_cache): a hit replaces loading and both builds.
   const auto t_compile = std::chrono::steady_clock::now();
   std::optional<scene::SceneCache> cache;
@@ -195,8 +200,8 @@ void FrameJob::compile(const CameraFn& camera_for) {
     cache.emplace(m_s.scene_cache);
     try {
       if (cache->ok()) {
-        cache_key = scene::SceneCache::key(m_scene_path, m_s.kd, grug_kernel ? &gp : nullptr);
-        cached = cache->load(cache_key, grug_kernel);
+        cache_key = scene::SceneCache::key(m_scene_path, m_s.kd, cache_grug ? &gp : nullptr);
+        cached = cache->load(cache_key, cache_grug);
       }
     } catch (const scene::SceneError& e) {
       // The scene cannot be read (the loader below then says so) or the executable cannot.
@@ -213,8 +218,10 @@ void FrameJob::compile(const CameraFn& camera_for) {
   if (cache_hit) {
     m_cs = std::move(cached->cs);
     m_cs.scene.source = m_scene_path; // as the loader names it (the path is not in the key)
-    if (grug_kernel)
+    if (cache_grug)
       m_grug = std::move(*cached->grug);
+    else if (grug_kernel)
+      m_grug = scene::GrugBuilder::build(m_cs.scene.triangles, m_cs.excluded, gp);
     cached.reset();
     fmt::print("scene cache: hit {}\n", cache->path(cache_key));
   } else {
@@ -246,7 +253,7 @@ void FrameJob::compile(const CameraFn& camera_for) {
     if (grug_kernel)
       m_grug = grug_build.get();
     if (cache) {
-      cache_stores = cache->store(cache_key, m_cs, grug_kernel ? &m_grug : nullptr);
+      cache_stores = cache->store(cache_key, m_cs, cache_grug ? &m_grug : nullptr);
       if (cache_stores)
         fmt::print("scene cache: miss, stored {}\n", cache->path(cache_key));
       else
@@ -256,11 +263,13 @@ void FrameJob::compile(const CameraFn& camera_for) {
   }
   if (!grug_kernel)
     m_grug.hash = std::make_shared<std::vector<uint8_t>>();
+  if (m_s.kernel == "bvh")
+    scene::SceneCompiler::build_bvh(m_cs);
   if (m_s.secondary.enabled())
     m_block = secondary_block(m_s.secondary, m_cs, view.light);
   m_image.emplace(scene::SceneCompiler::memory_image(
-      m_cs, m_grug, camera, grug_kernel ? GRUG_RUN_KERNEL_GRUG : GRUG_RUN_KERNEL_KDTREE,
-      m_s.visible_only ? m_traced : std::vector<uint32_t>{}, m_block ? &*m_block : nullptr));
+      m_cs, m_grug, camera, m_s.run_kernel(), m_s.visible_only ? m_traced : std::vector<uint32_t>{},
+      m_block ? &*m_block : nullptr));
 
   vp::StatGroup& st_scene = m_stats.child("scene");
   st_scene.counter("triangles", "count", "triangles in the scene") += m_cs.scene.triangles.size();
@@ -316,15 +325,18 @@ void FrameJob::verify() {
   const auto t_ref = std::chrono::steady_clock::now();
   if (m_s.reference) {
     const scene::KdTracer kd(m_cs.kd.nodes, m_cs.kd.indices, m_cs.wald);
+    const scene::BvhTracer bvh(m_cs.bvh.nodes, m_cs.bvh.indices, m_cs.wald);
     std::optional<scene::GrugTracer> gt;
     if (grug_kernel)
       gt.emplace(m_grug, m_cs.wald, m_cs.kd_bounds);
+    const float* lo = &m_cs.kd_bounds.lo.x;
+    const float* hi = &m_cs.kd_bounds.hi.x;
     for (size_t i = 0; i < m_traced.size(); ++i) {
       const scene::Ray& ray = m_all_rays[m_traced[i]];
       scene::TraceCounters c;
-      const scene::Hit h =
-          grug_kernel ? gt->trace(ray, c)
-                      : kd.trace(m_cs.kd_root, &m_cs.kd_bounds.lo.x, &m_cs.kd_bounds.hi.x, ray, c);
+      const scene::Hit h = grug_kernel           ? gt->trace(ray, c)
+                           : m_s.kernel == "bvh" ? bvh.trace(m_cs.bvh_root, lo, hi, ray, c)
+                                                 : kd.trace(m_cs.kd_root, lo, hi, ray, c);
       m_ref.compare(m_traced[i], m_out.hits[i], m_out.ray_stats[i], h, c);
     }
   }
@@ -352,7 +364,12 @@ void FrameJob::verify_secondary() {
   const uint32_t per = b.shadow_rays + b.ao_rays;
   const bool grug_kernel = m_s.grug_kernel();
   const scene::KdTracer kd(m_cs.kd.nodes, m_cs.kd.indices, m_cs.wald);
-  const scene::KdTracer subtrees(m_grug.subtrees.nodes, m_grug.subtrees.indices, m_cs.wald);
+  const scene::BvhTracer bvh(m_cs.bvh.nodes, m_cs.bvh.indices, m_cs.wald);
+  std::optional<scene::GrugTracer> gt;
+  if (grug_kernel)
+    gt.emplace(m_grug, m_cs.wald, m_cs.kd_bounds);
+  const float* lo = &m_cs.kd_bounds.lo.x;
+  const float* hi = &m_cs.kd_bounds.hi.x;
   const size_t outputs = m_out.secondary_hits.size();
   for (size_t i = 0; i < m_traced.size(); ++i) {
     const uint32_t pixel = m_traced[i];
@@ -373,12 +390,23 @@ void FrameJob::verify_secondary() {
         ++k.not_traced;
         ref.tri = GRUG_NOT_TRACED;
       } else {
-        ref = grug_kernel ? grug_occluder(m_grug, subtrees, m_cs.kd_bounds, r, c)
-                          : kd_occluder(kd, m_cs.kd_root, m_cs.kd_bounds, r, c);
+        const bool occluded = grug_kernel ? gt->occluded(r.ray, r.t_lo, r.t_hi, c)
+                              : m_s.kernel == "bvh"
+                                  ? bvh.occluded(m_cs.bvh_root, lo, hi, r.ray, r.t_lo, r.t_hi, c)
+                                  : kd.occluded(m_cs.kd_root, lo, hi, r.ray, r.t_lo, r.t_hi, c);
+        if (occluded)
+          ref = scene::Hit{0.0f, GRUG_OCCLUDED};
         ++k.traced;
-        const scene::Hit ours{sim.t, sim.tri_id};
-        k.occluded += ours.hit();
-        k.embree.compare(r, ours, m_embree->trace(r.ray, r.t_lo, r.t_hi));
+        const bool ours = sim.tri_id == GRUG_OCCLUDED;
+        k.occluded += ours;
+        const scene::Hit embree = m_embree->trace(r.ray, r.t_lo, r.t_hi);
+        // Where only ours is occluded, its occluder for the tie rule: the closest hit in the
+        // range (the any-hit query does not say which).
+        scene::TraceCounters unused;
+        const scene::Hit occluder =
+            ours && !embree.hit() ? closest_occluder(kd, m_cs.kd_root, m_cs.kd_bounds, r, unused)
+                                  : scene::Hit{};
+        k.embree.compare(r, ours, occluder, embree);
         k.work.inner_steps += sim_work.inner_steps;
         k.work.leaves += sim_work.leaves;
         k.work.tests += sim_work.tests;

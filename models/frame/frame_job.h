@@ -54,7 +54,15 @@ struct FrameSettings {
   std::string scene_cache;
   SecondarySettings secondary; ///< run.shadows, run.ao_rays, ...
 
-  bool grug_kernel() const { return kernel == "grug"; }
+  /// The GrUG kernels: grug and grug_bvh.
+  bool grug_kernel() const { return kernel == "grug" || kernel == "grug_bvh"; }
+  /// GRUG_RUN_KERNEL_* of `kernel`.
+  uint32_t run_kernel() const {
+    return kernel == "grug"       ? GRUG_RUN_KERNEL_GRUG
+           : kernel == "bvh"      ? GRUG_RUN_KERNEL_BVH
+           : kernel == "grug_bvh" ? GRUG_RUN_KERNEL_GRUG_BVH
+                                  : GRUG_RUN_KERNEL_KDTREE;
+  }
   /// Declares and reads the run.* and kd.* keys; vp::ConfigError naming a bad value.
   static FrameSettings from_config(vp::Config& config);
 };

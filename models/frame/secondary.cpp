@@ -1,9 +1,7 @@
 #include "models/frame/secondary.h"
 
-#include "firmware/include/grug_traverse.h"
 #include "firmware/include/secondary_rays.h"
 #include "scenes/agreement.h"
-#include "scenes/grug_tracer.h"
 
 #include <fmt/format.h>
 
@@ -123,8 +121,8 @@ std::vector<SecondaryRay> secondary_rays(const GrugSecondary& block,
   return rays;
 }
 
-scene::Hit kd_occluder(const scene::KdTracer& kd, uint32_t root, const scene::Aabb& bounds,
-                       const SecondaryRay& r, scene::TraceCounters& c) {
+scene::Hit closest_occluder(const scene::KdTracer& kd, uint32_t root, const scene::Aabb& bounds,
+                            const SecondaryRay& r, scene::TraceCounters& c) {
   scene::Hit hit;
   float inv_d[3], t0, t1;
   scene::KdTracer::inverse(r.ray, inv_d);
@@ -137,50 +135,23 @@ scene::Hit kd_occluder(const scene::KdTracer& kd, uint32_t root, const scene::Aa
   return hit;
 }
 
-scene::Hit grug_occluder(const scene::GrugStructure& g, const scene::KdTracer& subtrees,
-                         const scene::Aabb& bounds, const SecondaryRay& r,
-                         scene::TraceCounters& c) {
-  scene::Hit hit;
-  float inv_d[3], t_min, t_abs_max;
-  scene::KdTracer::inverse(r.ray, inv_d);
-  if (!scene::KdTracer::clip_box(r.ray, inv_d, &bounds.lo.x, &bounds.hi.x, t_min, t_abs_max))
-    return hit;
-  if (t_abs_max > r.t_hi)
-    t_abs_max = r.t_hi;
-  GrugRay gr;
-  grug_ray_init(&gr, r.ray.o, r.ray.d, inv_d);
-  do {
-    const uint32_t cell = scene::GrugTracer::unit_cell(r.ray, t_min, g.grid_log2, g.cell_order);
-    const GrugGroup& group = g.groups[g.entry(cell)];
-    const float t_max = grug_ray_exit(&gr, &group, t_min);
-    ++c.groups;
-    const float lo = t_min > r.t_lo ? t_min : r.t_lo;
-    const float hi = t_max < r.t_hi ? t_max : r.t_hi;
-    if (group.tri_count > 0 && lo <= hi &&
-        subtrees.traverse(group.root, r.ray, inv_d, t_min, t_max, lo, hi, hit, c))
-      return hit;
-    t_min = t_max;
-  } while (t_min < t_abs_max);
-  return hit;
-}
-
-void OcclusionAgreement::compare(const SecondaryRay& r, const scene::Hit& ours,
+void OcclusionAgreement::compare(const SecondaryRay& r, bool ours, const scene::Hit& occluder_ours,
                                  const scene::Hit& embree) {
   ++m_rays;
-  if (ours.hit() == embree.hit()) {
+  if (ours == embree.hit()) {
     ++m_agreed;
     return;
   }
-  const scene::Hit& occluder = ours.hit() ? ours : embree;
+  const scene::Hit& occluder = ours ? occluder_ours : embree;
   const auto near = [](float t, float end) {
     return std::fabs(double(t) - end) <= scene::Agreement::T_REL_TOL * std::max(1.0, double(end));
   };
-  if (near(occluder.t, r.t_lo) || near(occluder.t, r.t_hi)) {
+  if (occluder.hit() && (near(occluder.t, r.t_lo) || near(occluder.t, r.t_hi))) {
     ++m_agreed;
     ++m_ties;
     return;
   }
-  ++m_causes[ours.hit() ? "occluded by ours only" : "occluded by Embree only"];
+  ++m_causes[ours ? "occluded by ours only" : "occluded by Embree only"];
 }
 
 } // namespace frame

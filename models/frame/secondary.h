@@ -63,22 +63,21 @@ std::vector<SecondaryRay> secondary_rays(const GrugSecondary& block,
                                          const scene::Ray& primary, const GrugHit& hit,
                                          uint32_t pixel);
 
-/// The kd-tree kernel's occluder query (trav_occluder_kd): the closest hit of `r` in
-/// [t_lo, t_hi] by the tree from `root`, the ray clipped to `bounds`.
-scene::Hit kd_occluder(const scene::KdTracer& kd, uint32_t root, const scene::Aabb& bounds,
-                       const SecondaryRay& r, scene::TraceCounters& c);
-/// The GrUG kernel's (grugsw_occluder): the GrUG loop over the groups along `r` until one's
-/// subtree (`subtrees`: the structure's) holds a hit in [t_lo, t_hi] within its interval.
-scene::Hit grug_occluder(const scene::GrugStructure& g, const scene::KdTracer& subtrees,
-                         const scene::Aabb& bounds, const SecondaryRay& r, scene::TraceCounters& c);
+/// The closest hit of `r` in [t_lo, t_hi] by the kd-tree from `root`, the ray clipped to
+/// `bounds`: which triangle occludes a ray, where the kernels' any-hit queries say only whether.
+scene::Hit closest_occluder(const scene::KdTracer& kd, uint32_t root, const scene::Aabb& bounds,
+                            const SecondaryRay& r, scene::TraceCounters& c);
 
 /// Whether secondary rays agree with Embree on being occluded (Embree's closest hit in
-/// [t_lo, t_hi]). Where they differ but the occluder's t lies within Agreement::T_REL_TOL of
-/// an end of the range (a surface at the light, or at the AO distance), the ray agrees through
-/// a tie.
+/// [t_lo, t_hi]). Where they differ but the one occluder's t lies within Agreement::T_REL_TOL
+/// of an end of the range (a surface at the light, or at the AO distance), the ray agrees
+/// through a tie.
 class OcclusionAgreement {
 public:
-  void compare(const SecondaryRay& r, const scene::Hit& ours, const scene::Hit& embree);
+  /// `ours`: whether our query found an occluder, `occluder` which one (for the tie rule, where
+  /// only ours is occluded); `embree`: Embree's closest hit in the range.
+  void compare(const SecondaryRay& r, bool ours, const scene::Hit& occluder,
+               const scene::Hit& embree);
   uint64_t rays() const { return m_rays; }
   uint64_t agreed() const { return m_agreed; }
   uint64_t ties() const { return m_ties; }

@@ -75,8 +75,8 @@ void expect_exact_frame(const CliRun& r) {
   EXPECT_GT(value(r, "sim.cycles"), 0);
 }
 
-TEST(Frame, BothKernelsMatchTheReferenceOnTheCornellBox) {
-  for (const char* kernel : {"kdtree", "grug"}) {
+TEST(Frame, EveryKernelMatchesTheReferenceOnTheCornellBox) {
+  for (const char* kernel : {"kdtree", "grug", "bvh", "grug_bvh"}) {
     SCOPED_TRACE(kernel);
     const CliRun r = grugsim_run(fmt::format("cornell_{}", kernel),
                                  fmt::format("{} --kernel {} --grid 128 --width 48 --height 40",
@@ -149,16 +149,17 @@ TEST(Frame, TwoRunsGiveIdenticalStatisticsApartFromHostTime) {
   EXPECT_EQ(a.stats, b.stats);
 }
 
-// Secondary rays (run.shadows, run.ao_rays) in a second launch: both kernels in both modes on the
+// Secondary rays (run.shadows, run.ao_rays) in a second launch: every kernel in both modes on the
 // Cornell box (an interior: walls occlude), every secondary ray matching the native reference
-// bit for bit and Embree; the primary pass's figures stay the primary launch's.
+// bit for bit and Embree; the primary pass's figures stay the primary launch's; every structure
+// occludes the same rays.
 TEST(Frame, SecondaryRaysMatchTheReferenceAndEmbree) {
   const std::string common = scene("cornell_box.glb") +
                              " --grid 128 --width 32 --height 32 --set run.shadows=true "
                              "--set run.ao_rays=4 --set run.ao_distance=0.5";
   double occluded[2] = {0, 0};
   for (const char* mode : {"functional", "timed"})
-    for (const char* kernel : {"kdtree", "grug"}) {
+    for (const char* kernel : {"kdtree", "grug", "bvh", "grug_bvh"}) {
       SCOPED_TRACE(fmt::format("{} {}", mode, kernel));
       const CliRun plain =
           grugsim_run(fmt::format("secondary_off_{}_{}", mode, kernel),
@@ -185,7 +186,7 @@ TEST(Frame, SecondaryRaysMatchTheReferenceAndEmbree) {
                     r.stats.at("secondary.lane_instructions").at("total").get<double>(),
                 value(r, "simt.lane_instructions"));
       EXPECT_GT(value(r, "secondary.cycles"), 0);
-      if (std::string(kernel) == "grug") {
+      if (std::string(kernel).rfind("grug", 0) == 0) {
         EXPECT_GT(value(r, "secondary.ao.grug_iterations"), 0);
       }
       // Both structures answer the same occlusion question.

@@ -121,11 +121,11 @@ TEST(SecondaryRays, OcclusionAgreementCountsTiesAtTheRangesEnds) {
   r.t_hi = 2.0f;
   const scene::Hit none, mid{1.0f, 3u}, at_end{2.0f, 4u};
   frame::OcclusionAgreement a;
-  a.compare(r, none, none);
-  a.compare(r, mid, scene::Hit{1.0f, 5u});
-  a.compare(r, at_end, none);
-  a.compare(r, mid, none);
-  a.compare(r, none, mid);
+  a.compare(r, false, none, none);
+  a.compare(r, true, mid, scene::Hit{1.0f, 5u});
+  a.compare(r, true, at_end, none);
+  a.compare(r, true, mid, none);
+  a.compare(r, false, none, mid);
   EXPECT_EQ(a.rays(), 5u);
   EXPECT_EQ(a.agreed(), 3u);
   EXPECT_EQ(a.ties(), 1u);

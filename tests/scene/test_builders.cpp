@@ -448,17 +448,32 @@ TEST(GrugBuilder, BvhSubtreesHoldEachGroupsKdSubtreeTriangles) {
   }
 }
 
-TEST(GrugBuilder, StructuresWithBvhSubtreesHaveNoMemoryImageYet) {
+// A structure's subtrees go to grug_nodes and grug_indices, BVH nodes for the GrUG-BVH kernel
+// only (each kernel reads the kind it was built for); the BVH kernel needs the baseline BVH.
+TEST(GrugBuilder, MemoryImageHoldsTheSubtreesOfTheKernelsKind) {
   Scene s;
   s.source = "random";
   s.triangles = scene_test::random_triangles(100, 0.1f, 9);
-  const CompiledScene cs = SceneCompiler::compile(s);
+  CompiledScene cs = SceneCompiler::compile(s);
   GrugParams p;
   p.grid = 32;
   p.subtree = SubtreeKind::BVH;
   const GrugStructure g = GrugBuilder::build(cs.scene.triangles, cs.excluded, p);
-  EXPECT_THROW(SceneCompiler::memory_image(cs, g, Camera(Camera::frame(cs.kd_bounds), 4, 4)),
-               SceneError);
+  const Camera cam(Camera::frame(cs.kd_bounds), 4, 4);
+  EXPECT_THROW(SceneCompiler::memory_image(cs, g, cam, GRUG_RUN_KERNEL_GRUG), SceneError);
+  const MemoryImage img = SceneCompiler::memory_image(cs, g, cam, GRUG_RUN_KERNEL_GRUG_BVH);
+  EXPECT_EQ(img.find("grug_nodes")->size, g.bvh_subtrees.nodes.size() * sizeof(GrugBvhNode));
+  EXPECT_EQ(img.find("grug_indices")->size, g.bvh_subtrees.indices.size() * sizeof(uint32_t));
+  EXPECT_EQ(img.find("bvh_nodes")->size, 0u);
+  EXPECT_THROW(SceneCompiler::memory_image(cs, g, cam, GRUG_RUN_KERNEL_BVH), SceneError);
+  SceneCompiler::build_bvh(cs);
+  const MemoryImage b = SceneCompiler::memory_image(cs, GrugStructure{}, cam, GRUG_RUN_KERNEL_BVH);
+  EXPECT_EQ(b.find("bvh_nodes")->size, cs.bvh.nodes.size() * sizeof(GrugBvhNode));
+  GrugBootDescriptor d{};
+  std::memcpy(&d, b.find("boot")->data->data(), sizeof d);
+  EXPECT_EQ(d.bvh_nodes.base, b.find("bvh_nodes")->base);
+  EXPECT_EQ(d.bvh_root, cs.bvh_root);
+  EXPECT_EQ(d.run_kernel, GRUG_RUN_KERNEL_BVH);
 }
 
 class GrugCoverage : public ::testing::TestWithParam<std::tuple<uint32_t, uint32_t>> {};
