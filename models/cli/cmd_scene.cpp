@@ -383,7 +383,7 @@ struct SceneJob {
   }
 
   /// One GrUG grid with a BVH per group (--subtree bvh or both): its figures and, with --verify,
-  /// its tracer's agreement. No memory image: its BVH regions are not laid out yet.
+  /// its tracer's agreement.
   void grug_bvh_grid(uint32_t grid, scene::HashEntrySize entry) {
     scene::GrugParams params;
     params.grid = grid;
@@ -425,6 +425,10 @@ struct SceneJob {
     st.counter("subtree_bytes", "byte", "the BVHs' nodes and triangle ids in memory") += tree_bytes;
     st.scalar("build_seconds", "s", "host wall time of the build").set(build_s);
     st.scalar("build_cpu_seconds", "s", "host CPU time of the build").set(build_cpu_s);
+    const scene::MemoryImage image =
+        scene::SceneCompiler::memory_image(cs, g, *camera, GRUG_RUN_KERNEL_GRUG_BVH);
+    st.counter("image_bytes", "byte", "the scene's whole memory image at this grid (grug_bvh)") +=
+        image.end() - scene::MemoryImage::DEFAULT_BASE;
     if (o.verify) {
       const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
       scene::Agreement agree("grug_bvh" + std::to_string(grid), cs.scene.triangles);

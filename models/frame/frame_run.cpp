@@ -32,7 +32,7 @@ uint64_t counter_value(const vp::StatGroup& g, const std::string& path) {
 
 std::string function_group(const std::string& function) {
   const auto starts = [&](const char* prefix) { return function.rfind(prefix, 0) == 0; };
-  if (starts("trav_") || starts("kd_"))
+  if (starts("trav_") || starts("kd_") || starts("bvh_"))
     return "traversal";
   if (starts("isect_") || starts("wald_"))
     return "intersection";

@@ -51,9 +51,9 @@ struct FrameOutputs {
   std::vector<GrugRayStats> secondary_stats; ///< secondary_stats region
 };
 
-/// The instruction group of a SIMT firmware function, by name prefix: "trav_"/"kd_" traversal,
-/// "isect_"/"wald_" intersection, "grugsw_"/"grug_" grug_software (the GrUG software part: the
-/// scene-box entry, the box read and tmax), anything else "other" (docs/frame.md).
+/// The instruction group of a SIMT firmware function, by name prefix: "trav_"/"kd_"/"bvh_"
+/// traversal, "isect_"/"wald_" intersection, "grugsw_"/"grug_" grug_software (the GrUG software
+/// part: the scene-box entry, the box read and tmax), anything else "other" (docs/frame.md).
 std::string function_group(const std::string& function);
 
 /// Loads `image` (regions of size 0 skipped) and `firmware` into `soc`, runs the simulation

@@ -146,7 +146,7 @@ set_tests_properties(grugsim_run.writes_results grugsim_run.kdtree_kernel
                      grugsim_run.output_write_failure grugsim_scene.empty_file
                      grugsim_scene.random_bytes_glb grugsim_scene.all_degenerate
                      grugsim_scene.extent_underflow grugsim_scene.extent_overflow
-                     grugsim_run.memory_too_small grugsim_scene.json_write_failure
+                     grugsim_run.memory_too_small grugsim_scene.json_write_failure grugsim_scene.json
                      PROPERTIES LABELS quick ENVIRONMENT "${GRUG_CLI_ENV}")
 
 # The study and plot scripts, with the venv that tools/setup.sh makes (it sees matplotlib).

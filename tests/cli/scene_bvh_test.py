@@ -7,7 +7,7 @@ Cases:
             beside GrUG's, and Table III with both; the JSON holds bvh.* (the BVH of the 14
             triangles left after 8 degenerate ones and 14 duplicates, its memory 32 bytes a node
             and 4 an id), verify.bvh.*, grug_bvh.128.* (the same groups and hash table as
-            grug.128.*, no memory image) and verify.grug_bvh.*, and every kd and GrUG key as
+            grug.128.*, its memory image too) and verify.grug_bvh.*, and every kd and GrUG key as
             before
   bvh_only  --subtree bvh: GrUG with BVH subtrees only, so no grug.128.* and no
             verify.grug.* keys, and Table III names GrUG+BVH alone
@@ -87,11 +87,10 @@ def case_both(grugsim, scene, out):
                   ("verify.grug_bvh.agree_fraction", "fraction", lambda v: v == 1.0),
                   ("verify.grug.agree_fraction", "fraction", lambda v: v == 1.0),
                   ("kdtree.depth", "levels", lambda v: v >= 1),
-                  ("grug.128.image_bytes", "byte", lambda v: v > 0)])
+                  ("grug.128.image_bytes", "byte", lambda v: v > 0),
+                  ("grug_bvh.128.image_bytes", "byte", lambda v: v > 0)])
     for prefix in ("verify.bvh", "verify.grug_bvh.128", "verify.kdtree", "verify.grug.128"):
         agrees_everywhere(stats, prefix)
-    if "grug_bvh.128.image_bytes" in stats:
-        fail("grug_bvh.128.image_bytes: GrUG with BVH subtrees has no memory image")
 
 
 def case_bvh_only(grugsim, scene, out):

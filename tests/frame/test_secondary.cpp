@@ -2,6 +2,7 @@
 // native reference share: the polynomial sine and cosine, the normal, the shadow ray and the
 // cosine distribution of the ambient-occlusion directions; the run.* keys and their block.
 #include "firmware/include/secondary_rays.h"
+#include "models/frame/frame_run.h"
 #include "models/frame/secondary.h"
 #include "tlm/config.h"
 
@@ -131,6 +132,24 @@ TEST(SecondaryRays, OcclusionAgreementCountsTiesAtTheRangesEnds) {
   EXPECT_EQ(a.ties(), 1u);
   EXPECT_EQ(a.causes().at("occluded by ours only"), 1u);
   EXPECT_EQ(a.causes().at("occluded by Embree only"), 1u);
+}
+
+} // namespace
+
+namespace {
+
+// Every frame kernel function lands in its group by name prefix, the BVH's out-of-line
+// traversal (bvh_traverse, bvh_occluded) in traversal.
+TEST(FunctionGroups, ByNamePrefix) {
+  for (const char* f : {"trav_kd", "trav_occluded_bvh", "kd_traverse", "kd_occluded",
+                        "bvh_traverse", "bvh_occluded"})
+    EXPECT_EQ(frame::function_group(f), "traversal") << f;
+  for (const char* f : {"isect_wald", "wald_intersect"})
+    EXPECT_EQ(frame::function_group(f), "intersection") << f;
+  for (const char* f : {"grugsw_traverse", "grugsw_occluded", "grug_ray_exit"})
+    EXPECT_EQ(frame::function_group(f), "grug_software") << f;
+  for (const char* f : {"raygen", "write_results", "frame_secondary_pass"})
+    EXPECT_EQ(frame::function_group(f), "other") << f;
 }
 
 } // namespace
