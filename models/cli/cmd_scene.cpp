@@ -359,27 +359,33 @@ struct SceneJob {
     const scene::MemoryImage image = scene::SceneCompiler::memory_image(cs, g, *camera);
     st.counter("image_bytes", "byte", "the scene's whole memory image at this grid") +=
         image.end() - scene::MemoryImage::DEFAULT_BASE;
-    if (o.verify) {
-      const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
-      scene::Agreement agree("grug" + std::to_string(grid), cs.scene.triangles);
-      scene::TraceCounters counters;
-      const auto t1 = std::chrono::steady_clock::now();
-      for (size_t i = 0; i < rays.size(); ++i)
-        agree.compare(static_cast<uint32_t>(i), rays[i], tracer.trace(rays[i], counters),
-                      reference[i], embree.get());
-      fmt::print("  grug {:>3} trace      {:.3f} s, {:.2f} groups, {:.2f} inner steps, {:.2f} "
-                 "tests per ray\n",
-                 grid, seconds_since(t1), static_cast<double>(counters.groups) / rays.size(),
-                 static_cast<double>(counters.inner_steps) / rays.size(),
-                 static_cast<double>(counters.tests) / rays.size());
-      print_agreement(agree);
-      agreement_stats(agree, stats.group("verify.grug." + std::to_string(grid)));
-      worst_grug = std::min(worst_grug, agree.fraction());
-      if (agree.fraction() < o.agree_threshold)
-        below.push_back(fmt::format("GrUG grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
-    }
+    if (o.verify)
+      worst_grug = std::min(worst_grug, verify_grug(g, "grug", "GrUG", grid));
     rows.push_back(
         {grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, g.subtree_stats.depth, false});
+  }
+
+  /// `g`'s tracer (GrUG with either subtree kind) against Embree on the camera's rays, printed
+  /// and into verify.`name`.`grid`.*; `label` names it in the verdict. Returns its agreement.
+  double verify_grug(const scene::GrugStructure& g, const char* name, const char* label,
+                     uint32_t grid) {
+    const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
+    scene::Agreement agree(name + std::to_string(grid), cs.scene.triangles);
+    scene::TraceCounters counters;
+    const auto t1 = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < rays.size(); ++i)
+      agree.compare(static_cast<uint32_t>(i), rays[i], tracer.trace(rays[i], counters),
+                    reference[i], embree.get());
+    fmt::print("{:<22}{:.3f} s, {:.2f} groups, {:.2f} inner steps, {:.2f} tests per ray\n",
+               fmt::format("  {} {:>3} trace", name, grid), seconds_since(t1),
+               static_cast<double>(counters.groups) / rays.size(),
+               static_cast<double>(counters.inner_steps) / rays.size(),
+               static_cast<double>(counters.tests) / rays.size());
+    print_agreement(agree);
+    agreement_stats(agree, stats.group(fmt::format("verify.{}.{}", name, grid)));
+    if (agree.fraction() < o.agree_threshold)
+      below.push_back(fmt::format("{} grid {} {:.4f}%", label, grid, 100.0 * agree.fraction()));
+    return agree.fraction();
   }
 
   /// One GrUG grid with a BVH per group (--subtree bvh or both): its figures and, with --verify,
@@ -429,25 +435,8 @@ struct SceneJob {
         scene::SceneCompiler::memory_image(cs, g, *camera, GRUG_RUN_KERNEL_GRUG_BVH);
     st.counter("image_bytes", "byte", "the scene's whole memory image at this grid (grug_bvh)") +=
         image.end() - scene::MemoryImage::DEFAULT_BASE;
-    if (o.verify) {
-      const scene::GrugTracer tracer(g, cs.wald, cs.kd_bounds);
-      scene::Agreement agree("grug_bvh" + std::to_string(grid), cs.scene.triangles);
-      scene::TraceCounters counters;
-      const auto t1 = std::chrono::steady_clock::now();
-      for (size_t i = 0; i < rays.size(); ++i)
-        agree.compare(static_cast<uint32_t>(i), rays[i], tracer.trace(rays[i], counters),
-                      reference[i], embree.get());
-      fmt::print("  grug_bvh {:>3} trace  {:.3f} s, {:.2f} groups, {:.2f} inner steps, {:.2f} "
-                 "tests per ray\n",
-                 grid, seconds_since(t1), static_cast<double>(counters.groups) / rays.size(),
-                 static_cast<double>(counters.inner_steps) / rays.size(),
-                 static_cast<double>(counters.tests) / rays.size());
-      print_agreement(agree);
-      agreement_stats(agree, stats.group("verify.grug_bvh." + std::to_string(grid)));
-      worst_grug_bvh = std::min(worst_grug_bvh, agree.fraction());
-      if (agree.fraction() < o.agree_threshold)
-        below.push_back(fmt::format("GrUG+BVH grid {} {:.4f}%", grid, 100.0 * agree.fraction()));
-    }
+    if (o.verify)
+      worst_grug_bvh = std::min(worst_grug_bvh, verify_grug(g, "grug_bvh", "GrUG+BVH", grid));
     rows.push_back({grid, static_cast<uint32_t>(g.groups.size()), g.top_depth, bs.depth, true});
   }
 };
