@@ -1,6 +1,7 @@
 /// grugsim: the GrUG virtual platform's command-line entry.
 
 #include "models/cli/command.h"
+#include "models/cli/png_writer.h"
 #include "tlm/build_info.h"
 #include "tlm/log.h"
 
@@ -73,12 +74,15 @@ int sc_main(int argc, char* argv[]) {
                std::strerror(errno));
     return cli::STATUS_USAGE;
   }
+  int status;
   try {
-    return action ? action() : cli::STATUS_USAGE;
+    status = action ? action() : cli::STATUS_USAGE;
   } catch (const std::exception& e) {
     fmt::print(stderr, "grugsim: error: {}\n", e.what());
-    return cli::status_of_error(e);
+    status = cli::status_of_error(e);
   }
+  cli::wait_for_image_writers();
+  return status;
 }
 
 /// The banner of SystemC is printed before sc_main runs; hide it unless asked for.

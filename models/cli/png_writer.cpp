@@ -66,6 +66,11 @@ void start_loading_image_writers() {
   std::call_once(g_started, [] { g_module = std::async(std::launch::async, load_module).share(); });
 }
 
+void wait_for_image_writers() {
+  if (g_module.valid())
+    g_module.wait();
+}
+
 void write_png(const std::string& path, uint32_t width, uint32_t height,
                const std::vector<uint32_t>& rgba) {
   if (rgba.size() != size_t{width} * height)

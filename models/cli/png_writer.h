@@ -14,6 +14,9 @@ namespace cli {
 
 /// Starts loading the module on a thread of its own (once; the writers below wait for it).
 void start_loading_image_writers();
+/// Waits until a load that was started has ended (main() before it returns: exiting while the
+/// loader thread runs OpenImageIO's static constructors aborts in them).
+void wait_for_image_writers();
 
 /// Writes `rgba` (0xAABBGGRR per pixel, rows from the top) as an 8-bit RGB PNG; throws
 /// std::runtime_error naming the file on failure (or the module when it cannot be loaded).
